@@ -1,0 +1,66 @@
+// Offset vector fields U(s) on a base surface's parameter box, for generalized offsets
+// X(s,t) = x(s) + t U(s) (FORMULATION §1).
+//
+// Kinds: static (U = 0), translation (U = v), morph (U = y(phi(s)) - x(s), with phi the affine
+// map between the two boxes), normal offset (a bicubic B-spline fitted to d n(s)), and explicit
+// vector poles on the base surface's own knots. All are immutable and shareable.
+#pragma once
+
+#include <Geom_BSplineSurface.hxx>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tracer/core/types.h"
+#include "tracer/geometry/surface.h"
+
+namespace tracer {
+
+struct FieldD1 {
+  Vec3 u = Vec3::Zero(), du = Vec3::Zero(), dv = Vec3::Zero();
+};
+struct FieldD2 : FieldD1 {
+  Vec3 duu = Vec3::Zero(), duv = Vec3::Zero(), dvv = Vec3::Zero();
+};
+
+enum class FieldKind { Static, Translation, Morph, NormalOffset, Poles };
+
+class OffsetField {
+ public:
+  virtual ~OffsetField() = default;
+  virtual FieldKind kind() const = 0;
+  // U and its first (and second) derivatives at base parameter s.
+  virtual FieldD1 d1(const Vec2& s) const = 0;
+  virtual FieldD2 d2(const Vec2& s) const = 0;
+  Vec3 value(const Vec2& s) const { return d1(s).u; }
+  // For translations: the constant vector; zero for Static.
+  virtual Vec3 constant() const { return Vec3::Zero(); }
+  virtual std::string describe() const = 0;
+};
+
+using OffsetFieldPtr = std::shared_ptr<const OffsetField>;
+
+OffsetFieldPtr makeStaticField();
+
+// Throws InvalidInput for a zero or non-finite vector (use Static for no motion).
+OffsetFieldPtr makeTranslationField(const Vec3& v);
+
+// U = y(phi(s)) - x(s), phi the affine map of base's box onto target's box. Throws InvalidInput
+// when the domains cannot be matched: a closed (periodic) direction of the base mapped onto an
+// open one of the target would tear the surface along the seam.
+OffsetFieldPtr makeMorphField(const Surface& base, const Surface& target);
+
+// U = distance * n(s), n the unit normal, fitted by a bicubic B-spline within `tolerance`.
+// Throws InvalidInput for a zero or non-finite distance.
+OffsetFieldPtr makeNormalOffsetField(const Surface& base, double distance, double tolerance);
+
+// U = sum N_i(u) N_j(v) P_ij on the base surface's knots and degrees (non-rational).
+// @param[in] poles  #NbUPoles rows of #NbVPoles vectors (periodic B-splines count each pole once)
+OffsetFieldPtr makePoleField(const Surface& base, const std::vector<std::vector<Vec3>>& poles);
+
+// Checks that `field` moves `base`: rejects (DegenerateGeometry) a non-static field that is
+// tangent to the surface at every point of a sample grid, where the surface slides in itself.
+void checkTransversal(const Surface& base, const OffsetField& field);
+
+}  // namespace tracer

@@ -1,0 +1,78 @@
+// A parametric surface x(s), s = (u, v), as Tracer sees it: an OCCT B-spline surface (rational
+// or not) on a rectangular parameter box, with periodic directions that wrap.
+//
+// Analytic faces (plane, sphere, cylinder, cone, torus, revolution, extrusion) are converted to
+// their exact rational B-spline form by OCCT, so that every later stage (evaluation, Bernstein
+// forms, fitting) works on one representation. The face's natural bounds (its UV box) are kept;
+// trimming curves inside that box are not yet used.
+#pragma once
+
+#include <Geom_BSplineSurface.hxx>
+#include <TopoDS_Face.hxx>
+
+#include <memory>
+#include <string>
+
+#include "tracer/core/types.h"
+#include "tracer/geometry/bezier_patches.h"
+
+namespace tracer {
+
+// Position and first derivatives at one parameter point.
+struct SurfaceD1 {
+  Vec3 p, du, dv;
+  Vec3 normal() const { return du.cross(dv); }  // not normalised
+};
+
+// Position, first and second derivatives.
+struct SurfaceD2 : SurfaceD1 {
+  Vec3 duu, duv, dvv;
+};
+
+class Surface {
+ public:
+  // @param[in] bspline  the surface; must not be null
+  // @param[in] box      parameter box, inside the B-spline's own domain
+  Surface(Handle(Geom_BSplineSurface) bspline, const ParamBox& box);
+
+  // The face's surface with the face's location applied, converted to B-spline, on the face's
+  // UV bounds. Throws DegenerateGeometry for a face of zero extent or with a vanishing normal
+  // everywhere, InvalidInput for an infinite face.
+  static Surface fromFace(const TopoDS_Face& face);
+  // The first face of a shape given as a BREP string (FreeCAD's exportBrepToString()).
+  // Throws InvalidInput if the string holds no face or more than one.
+  static Surface fromBrep(const std::string& brep);
+
+  const ParamBox& box() const { return box_; }
+  bool periodic(int dir) const { return periodic_[dir]; }
+  double period(int dir) const { return box_.extent(dir); }
+  const Handle(Geom_BSplineSurface)& bspline() const { return bspline_; }
+  // The same surface as rational Bezier patches (evaluation and Bernstein forms).
+  const BezierPatches& patches() const { return *patches_; }
+
+  // Wraps periodic coordinates into [lower, lower + period).
+  Vec2 wrap(const Vec2& s) const;
+  // b - a, with periodic coordinates reduced to (-period/2, period/2].
+  Vec2 delta(const Vec2& a, const Vec2& b) const;
+  // True if s lies in the box up to `slack` in the non-periodic directions.
+  bool contains(const Vec2& s, double slack = 0) const;
+
+  Vec3 point(const Vec2& s) const;
+  SurfaceD1 d1(const Vec2& s) const;
+  SurfaceD2 d2(const Vec2& s) const;
+
+  // Largest |x_u| and |x_v| over a sample grid: a scale for parameter-space tolerances.
+  double speed(int dir) const { return speed_[dir]; }
+  // Diameter of the sample grid's bounding box: a length scale.
+  double size() const { return size_; }
+
+ private:
+  Handle(Geom_BSplineSurface) bspline_;
+  std::shared_ptr<const BezierPatches> patches_;
+  ParamBox box_;
+  bool periodic_[2] = {false, false};
+  double speed_[2] = {1, 1};
+  double size_ = 1;
+};
+
+}  // namespace tracer

@@ -1,0 +1,86 @@
+// Local differential geometry of the intersection of two deforming surfaces A and B
+// (FORMULATION §2-4): the residual d = X^ - X, the evolution velocity of an intersection point
+// (Algorithm 1 with the fields zeta, eta or chi), and refinement onto the exact intersection.
+//
+// Notation: A is X(s,t), B is X^(s^,t); a Sample holds (s, s^) and its 3D point.
+#pragma once
+
+#include <limits>
+#include <memory>
+
+#include "tracer/core/types.h"
+#include "tracer/geometry/deforming_surface.h"
+
+namespace tracer {
+
+// One sample of an intersection curve at some time.
+struct Sample {
+  Vec2 s = Vec2::Zero();   // parameters on A
+  Vec2 sh = Vec2::Zero();  // parameters on B
+  Vec3 p = Vec3::Zero();   // 3D point: the midpoint of X(s,t) and X^(s^,t)
+  Vec3 tangent = Vec3::Zero();  // unit tangent N x N^ / |N x N^| (consistent along a loop)
+  // Derivatives of A at (s, jetTime) and of B at (s^, jetTime), left by the last refinement
+  // so that the next velocity evaluation need not evaluate the surfaces again.
+  DeformedD1 jetA, jetB;
+  double jetTime = std::numeric_limits<double>::quiet_NaN();
+  // Parameter velocity of the previous evolution step and that step's dt (0: none), for the
+  // two-step (Adams-Bashforth) predictor.
+  Vec2 lastDs = Vec2::Zero(), lastDsh = Vec2::Zero();
+  double lastStep = 0;
+};
+
+// Which evolution vector field moves the intersection points (paper §2).
+enum class EvolutionField {
+  Zeta,  // velocity decomposed in A's basis {U, X_0, X_1}: Algorithm 1
+  Eta,   // the same in B's basis {U^, X^_0, X^_1}
+  Chi,   // front propagation: the velocity has no component along the curve
+};
+
+// Parameter velocities (ds/dt, ds^/dt) and the 3D velocity of an intersection point.
+struct Velocity {
+  Vec2 ds = Vec2::Zero(), dsh = Vec2::Zero();
+  Vec3 dp = Vec3::Zero();
+};
+
+struct RefineResult {
+  bool converged = false;
+  int iterations = 0;
+  double residual = 0;  // |X^ - X| at the end
+};
+
+class IntersectionPair {
+ public:
+  IntersectionPair(std::shared_ptr<const DeformingSurface> a,
+                   std::shared_ptr<const DeformingSurface> b);
+
+  const DeformingSurface& a() const { return *a_; }
+  const DeformingSurface& b() const { return *b_; }
+  // A length scale of the pair (smaller of the two surfaces' sizes).
+  double size() const { return size_; }
+
+  // d(s, s^, t) = X^(s^,t) - X(s,t).
+  Vec3 residual(const Sample& q, double t) const;
+
+  // Velocity of the intersection point q at time t along `field`. Returns false where the
+  // field's linear systems are singular (coincident tangent planes: a transition point; or a
+  // singular parametrisation), leaving `v` unset.
+  bool velocity(const Sample& q, double t, EvolutionField field, Velocity& v) const;
+
+  // Minimum-norm Gauss-Newton on d(s, s^) = 0 at fixed t (equivalent to Algorithm 2, with
+  // quadratic convergence). Updates q (parameters wrapped, p and tangent set) in place.
+  RefineResult refine(Sample& q, double t, double tolerance, int maxIterations) const;
+
+  // Newton on d = 0 together with (X - c).n = 0: the intersection point on the plane through c
+  // with normal n. Used to measure how far a fitted curve is from the exact intersection.
+  RefineResult refineOnPlane(Sample& q, double t, const Vec3& c, const Vec3& n, double tolerance,
+                             int maxIterations) const;
+
+  // Sets q.p and q.tangent from q's parameters.
+  void updateGeometry(Sample& q, double t) const;
+
+ private:
+  std::shared_ptr<const DeformingSurface> a_, b_;
+  double size_ = 1;
+};
+
+}  // namespace tracer

@@ -1,0 +1,39 @@
+// An intersection curve at one time: an ordered list of samples, closed (a loop) or open
+// (a segment whose ends lie on a boundary).
+#pragma once
+
+#include <vector>
+
+#include "tracer/track/intersection_pair.h"
+
+namespace tracer {
+
+struct Loop {
+  std::vector<Sample> samples;  // in order along the curve; a closed loop does not repeat its first
+  bool closed = true;
+  // 3D length of the sample polygon (closing chord included for a closed loop).
+  double polygonLength() const;
+};
+
+// Bounds on the sampling of a loop. Gaps and turning are measured between neighbours.
+struct SpacingOptions {
+  double maxSpacing = 0.25;   // largest 3D gap between neighbours, model units
+  double minSpacing = 0.02;   // gaps below this are merged where the bounds above allow
+  double maxTurning = 0.05;   // largest angle between neighbouring tangents, radians
+  int minSamples = 8;         // a closed loop never has fewer samples
+};
+
+struct ResampleStats {
+  int inserted = 0, deleted = 0;
+};
+
+// Inserts samples (refined midpoints) where a gap or turning exceeds its bound, and deletes
+// samples that are closer than minSpacing to a neighbour where that keeps every bound.
+// Returns false if an inserted sample cannot be refined onto the intersection.
+bool resampleLoop(const IntersectionPair& pair, double t, const SpacingOptions& options,
+                  double tolerance, Loop& loop, ResampleStats* stats = nullptr);
+
+// Angle between two unit tangents, in radians.
+double turningAngle(const Vec3& a, const Vec3& b);
+
+}  // namespace tracer

@@ -1,0 +1,23 @@
+// Marching along the intersection curve of two surfaces frozen at time t: the classical
+// predictor (a step along the tangent N x N^) and corrector (Newton on the plane normal to the
+// step). Tracer uses it once per loop at the start time, to turn one seed point into a whole
+// loop, so that a static intersection that misses a piece of a loop cannot lose it.
+#pragma once
+
+#include "tracer/track/loop.h"
+
+namespace tracer {
+
+struct MarchOptions {
+  SpacingOptions spacing;     // step lengths follow maxSpacing and maxTurning
+  double tolerance = 1e-7;    // corrector tolerance on |X^ - X|
+  int maxSteps = 200000;      // guard against a curve that never closes
+};
+
+// Traces the whole curve through `start`: a closed loop, or an open segment that runs from
+// one boundary to another (its ends are the last points inside both parameter boxes).
+// Throws NotConverged if the corrector fails even with tiny steps.
+Loop marchCurve(const IntersectionPair& pair, double t, const Sample& start,
+                const MarchOptions& options);
+
+}  // namespace tracer

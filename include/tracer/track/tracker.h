@@ -1,0 +1,100 @@
+// Tracking the intersection curves of two deforming surfaces through time (paper §2):
+// loops are seeded at t0 (seed.h), then every sample evolves along the evolution vector field
+// and is refined onto the exact intersection at each new time; loops are resampled after each
+// step, and the time step adapts to the refinement effort and to failures.
+//
+// `Tracker` is the stateful object for repeated runs on one pair; `track()` is the one-off.
+//
+// Limits (this version): no topological events are handled yet, so [t0, t1] must be free of
+// transition points; a loop that reaches a face boundary raises Unsupported.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tracer/track/loop.h"
+#include "tracer/track/seed.h"
+
+namespace tracer {
+
+struct TrackOptions {
+  double tolerance = 1e-7;             // every reported sample has |X^ - X| below this
+  EvolutionField field = EvolutionField::Zeta;  // evolution vector field (paper §2)
+  SpacingOptions spacing{-1, -1, 0.2, 8};        // maxSpacing/minSpacing <= 0: size / 20, / 200
+  double maxStep = 0;                  // largest time step; 0: |t1 - t0| / 100
+  double minStep = 0;                  // smallest before giving up; 0: |t1 - t0| * 1e-12
+  int maxRefineIterations = 6;         // a step whose refinement needs more is retried smaller
+  int parallelThreshold = 256;         // evolve samples in parallel (TBB) from this many on
+  SeedOptions seed;                    // options of the seeding at t0
+};
+
+// A topological event (filled once events are handled; empty in this version).
+struct Event {
+  std::string kind;  // 'create', 'annihilate', 'split', 'merge'
+  double time = 0;
+  Vec3 point = Vec3::Zero();
+  Vec2 uvA = Vec2::Zero(), uvB = Vec2::Zero();
+};
+
+struct Frame {
+  double time = 0;
+  std::vector<Loop> loops;
+};
+
+struct TrackStats {
+  long steps = 0;              // accepted evolution steps
+  long rejectedSteps = 0;      // steps retried with a smaller dt
+  long samplesEvolved = 0;     // sample updates in accepted steps
+  long refineIterations = 0;   // Gauss-Newton iterations in accepted steps
+  long inserted = 0, deleted = 0;  // resampling
+  SeedReport seed;
+  double meanRefineIterations() const {
+    return samplesEvolved ? double(refineIterations) / samplesEvolved : 0;
+  }
+};
+
+struct TrackResult {
+  std::vector<Frame> frames;
+  std::vector<Event> events;
+  TrackStats stats;
+};
+
+// Progress: called after each frame with (frames done, frames total, time); return false to
+// cancel (the run then throws Cancelled).
+using ProgressCallback = std::function<bool(int, int, double)>;
+
+class Tracker {
+ public:
+  // Throws InvalidInput for t1 == t0 or non-finite times.
+  Tracker(std::shared_ptr<const DeformingSurface> a, std::shared_ptr<const DeformingSurface> b,
+          double t0, double t1, TrackOptions options = {});
+
+  // Frames at `times`, which must lie in [t0, t1] and run from t0 towards t1 (non-strictly).
+  TrackResult run(const std::vector<double>& times, const ProgressCallback& progress = {}) const;
+
+  // `frames` evenly spaced times from t0 to t1 inclusive (frames >= 1; one frame is t0).
+  std::vector<double> evenTimes(int frames) const;
+
+  const IntersectionPair& pair() const { return *pair_; }
+  std::shared_ptr<const IntersectionPair> pairPtr() const { return pair_; }
+  const TrackOptions& options() const { return options_; }
+  double t0() const { return t0_; }
+  double t1() const { return t1_; }
+
+ private:
+  // Advances `loops` from t to target; updates the adaptive step h.
+  void evolve(std::vector<Loop>& loops, double& t, double target, double& h, TrackStats& st) const;
+  // One step of every sample from t to t + dt; false if any sample fails.
+  bool stepAll(std::vector<Loop>& loops, double t, double dt, long& iterations) const;
+
+  std::shared_ptr<const IntersectionPair> pair_;
+  double t0_, t1_;
+  TrackOptions options_;
+};
+
+TrackResult track(std::shared_ptr<const DeformingSurface> a, std::shared_ptr<const DeformingSurface> b,
+                  double t0, double t1, int frames, const TrackOptions& options = {});
+
+}  // namespace tracer

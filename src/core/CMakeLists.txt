@@ -1,0 +1,20 @@
+# The Tracer core: geometry, tracking. No Python, no FreeCAD.
+add_library(tracer_core STATIC
+  geometry/bezier_patches.cpp
+  geometry/surface.cpp
+  geometry/fit_surface.cpp
+  geometry/offset_field.cpp
+  geometry/deforming_surface.cpp
+  track/intersection_pair.cpp
+  track/loop.cpp
+  track/march.cpp
+  track/seed.cpp
+  track/tracker.cpp
+  track/curve_fit.cpp
+)
+target_include_directories(tracer_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_include_directories(tracer_core SYSTEM PUBLIC ${OpenCASCADE_INCLUDE_DIR})
+target_link_libraries(tracer_core PUBLIC
+  Eigen3::Eigen TBB::tbb Boost::headers
+  TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKGeomAlgo TKTopAlgo)
+target_compile_options(tracer_core PRIVATE -Wall -Wextra -Wno-deprecated-declarations)

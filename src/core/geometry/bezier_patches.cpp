@@ -1,0 +1,144 @@
+#include "tracer/geometry/bezier_patches.h"
+
+#include <GeomConvert_BSplineSurfaceToBezierSurface.hxx>
+#include <Geom_BezierSurface.hxx>
+#include <TColGeom_Array2OfBezierSurface.hxx>
+#include <TColStd_Array1OfReal.hxx>
+
+#include <algorithm>
+
+#include "tracer/core/error.h"
+
+namespace tracer {
+namespace {
+
+constexpr int kMaxDegree = 25;  // OCCT's own limit
+
+// Bernstein basis values B_i^n(x) and their first two derivatives with respect to x.
+struct Basis {
+  double b[kMaxDegree + 1], d[kMaxDegree + 1], dd[kMaxDegree + 1];
+};
+
+// Bernstein triangle up to level n; levels n-1 and n-2 give the derivatives.
+void bernstein(int n, double x, int order, Basis& out) {
+  double level[kMaxDegree + 1], level1[kMaxDegree + 1], level2[kMaxDegree + 1];  // n, n-1, n-2
+  level[0] = 1;
+  level1[0] = level2[0] = n == 1 ? 1 : 0;
+  if (n == 2) level2[0] = 1;
+  const double y = 1 - x;
+  for (int k = 1; k <= n; ++k) {
+    level[k] = x * level[k - 1];
+    for (int i = k - 1; i >= 1; --i) level[i] = y * level[i] + x * level[i - 1];
+    level[0] = y * level[0];
+    if (k == n - 1) std::copy(level, level + k + 1, level1);
+    if (k == n - 2) std::copy(level, level + k + 1, level2);
+  }
+  std::copy(level, level + n + 1, out.b);
+  if (order < 1) return;
+  // dB_i^n = n (B_{i-1}^{n-1} - B_i^{n-1}), with B_{-1} = B_n^{n-1} = 0.
+  for (int i = 0; i <= n; ++i) {
+    const double left = i >= 1 ? level1[i - 1] : 0, right = i <= n - 1 ? level1[i] : 0;
+    out.d[i] = n * (left - right);
+  }
+  if (order < 2) return;
+  // ddB_i^n = n (n-1) (B_{i-2}^{n-2} - 2 B_{i-1}^{n-2} + B_i^{n-2}).
+  for (int i = 0; i <= n; ++i) {
+    const double a = (i >= 2) ? level2[i - 2] : 0;
+    const double b = (i >= 1 && i - 1 <= n - 2) ? level2[i - 1] : 0;
+    const double c = (i <= n - 2) ? level2[i] : 0;
+    out.dd[i] = n * (n - 1) * (a - 2 * b + c);
+  }
+}
+
+int locate(const std::vector<double>& knots, double x) {
+  const auto it = std::upper_bound(knots.begin() + 1, knots.end() - 1, x);
+  return static_cast<int>(it - knots.begin()) - 1;
+}
+
+}  // namespace
+
+BezierPatches::BezierPatches(const Handle(Geom_BSplineSurface)& surface) {
+  Handle(Geom_BSplineSurface) s = Handle(Geom_BSplineSurface)::DownCast(surface->Copy());
+  if (s->IsUPeriodic()) s->SetUNotPeriodic();
+  if (s->IsVPeriodic()) s->SetVNotPeriodic();
+  if (s->UDegree() > kMaxDegree || s->VDegree() > kMaxDegree)
+    throw InvalidInput("BezierPatches: degree above 25");
+  GeomConvert_BSplineSurfaceToBezierSurface conv(s);
+  const int nu = conv.NbUPatches(), nv = conv.NbVPatches();
+  TColGeom_Array2OfBezierSurface patches(1, nu, 1, nv);
+  conv.Patches(patches);
+  TColStd_Array1OfReal uk(1, nu + 1), vk(1, nv + 1);
+  conv.UKnots(uk);
+  conv.VKnots(vk);
+  uKnots_.assign(uk.begin(), uk.end());
+  vKnots_.assign(vk.begin(), vk.end());
+  rational_ = s->IsURational() || s->IsVRational();
+  patches_.resize(static_cast<size_t>(nu) * nv);
+  for (int i = 0; i < nu; ++i) {
+    for (int j = 0; j < nv; ++j) {
+      const Handle(Geom_BezierSurface)& b = patches(i + 1, j + 1);
+      BezierPatch& p = patches_[i * nv + j];
+      p.degreeU = b->UDegree();
+      p.degreeV = b->VDegree();
+      p.u0 = uKnots_[i], p.u1 = uKnots_[i + 1];
+      p.v0 = vKnots_[j], p.v1 = vKnots_[j + 1];
+      p.poles.resize(static_cast<size_t>(p.degreeU + 1) * (p.degreeV + 1));
+      for (int a = 0; a <= p.degreeU; ++a) {
+        for (int c = 0; c <= p.degreeV; ++c) {
+          const gp_Pnt P = b->Pole(a + 1, c + 1);
+          const double w = b->Weight(a + 1, c + 1);
+          p.poles[a * (p.degreeV + 1) + c] = Vec4(w * P.X(), w * P.Y(), w * P.Z(), w);
+        }
+      }
+    }
+  }
+}
+
+void BezierPatches::evaluate(double u, double v, int order, PatchJet& out) const {
+  const int i = locate(uKnots_, u), j = locate(vKnots_, v);
+  const BezierPatch& p = patches_[i * countV() + j];
+  const double su = 1 / (p.u1 - p.u0), sv = 1 / (p.v1 - p.v0);
+  Basis bu, bv;
+  bernstein(p.degreeU, (u - p.u0) * su, order, bu);
+  bernstein(p.degreeV, (v - p.v0) * sv, order, bv);
+  // Homogeneous sums H, H_u, H_v, H_uu, H_uv, H_vv.
+  Vec4 H = Vec4::Zero(), Hu = Vec4::Zero(), Hv = Vec4::Zero();
+  Vec4 Huu = Vec4::Zero(), Huv = Vec4::Zero(), Hvv = Vec4::Zero();
+  const int nv = p.degreeV + 1;
+  for (int a = 0; a <= p.degreeU; ++a) {
+    Vec4 row = Vec4::Zero(), rowV = Vec4::Zero(), rowVV = Vec4::Zero();
+    for (int c = 0; c < nv; ++c) {
+      const Vec4& P = p.poles[a * nv + c];
+      row += bv.b[c] * P;
+      if (order >= 1) rowV += bv.d[c] * P;
+      if (order >= 2) rowVV += bv.dd[c] * P;
+    }
+    H += bu.b[a] * row;
+    if (order >= 1) {
+      Hu += bu.d[a] * row;
+      Hv += bu.b[a] * rowV;
+    }
+    if (order >= 2) {
+      Huu += bu.dd[a] * row;
+      Huv += bu.d[a] * rowV;
+      Hvv += bu.b[a] * rowVV;
+    }
+  }
+  Hu *= su;
+  Hv *= sv;
+  Huu *= su * su;
+  Huv *= su * sv;
+  Hvv *= sv * sv;
+  // Quotient rule for P = H.xyz / w.
+  const double w = H.w();
+  out.p = H.head<3>() / w;
+  if (order < 1) return;
+  out.du = (Hu.head<3>() - Hu.w() * out.p) / w;
+  out.dv = (Hv.head<3>() - Hv.w() * out.p) / w;
+  if (order < 2) return;
+  out.duu = (Huu.head<3>() - 2 * Hu.w() * out.du - Huu.w() * out.p) / w;
+  out.dvv = (Hvv.head<3>() - 2 * Hv.w() * out.dv - Hvv.w() * out.p) / w;
+  out.duv = (Huv.head<3>() - Hu.w() * out.dv - Hv.w() * out.du - Huv.w() * out.p) / w;
+}
+
+}  // namespace tracer

@@ -1,0 +1,180 @@
+#include "tracer/geometry/surface.h"
+
+#include <BRepTools.hxx>
+#include <BRep_Builder.hxx>
+#include <BRep_Tool.hxx>
+#include <GeomConvert.hxx>
+#include <Geom_RectangularTrimmedSurface.hxx>
+#include <Precision.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopoDS.hxx>
+#include <TopoDS_Shape.hxx>
+#include <gp_Pnt.hxx>
+#include <gp_Vec.hxx>
+
+#include <cmath>
+#include <sstream>
+
+#include "tracer/core/error.h"
+
+namespace tracer {
+namespace {
+
+// Converts any OCCT surface restricted to [u0,u1] x [v0,v1] to an exact B-spline, keeping
+// full periods periodic so that loops may cross the seam.
+Handle(Geom_BSplineSurface) toBSpline(const Handle(Geom_Surface)& surface, ParamBox& box) {
+  constexpr double kPeriodTol = 1e-9;
+  const bool fullU = surface->IsUPeriodic() &&
+                     std::abs(box.extent(0) - surface->UPeriod()) < kPeriodTol * surface->UPeriod();
+  const bool fullV = surface->IsVPeriodic() &&
+                     std::abs(box.extent(1) - surface->VPeriod()) < kPeriodTol * surface->VPeriod();
+
+  Handle(Geom_BSplineSurface) result = Handle(Geom_BSplineSurface)::DownCast(surface);
+  if (!result.IsNull()) {
+    result = Handle(Geom_BSplineSurface)::DownCast(result->Copy());
+    // A B-spline face may be a sub-patch of its surface: keep the face's box.
+    return result;
+  }
+  Handle(Geom_Surface) restricted = surface;
+  if (!fullU || !fullV) {
+    restricted = new Geom_RectangularTrimmedSurface(surface, box.u0, box.u1, box.v0, box.v1);
+  }
+  result = GeomConvert::SurfaceToBSplineSurface(restricted);
+  if (result.IsNull()) throw DegenerateGeometry("OCCT could not convert the face to a B-spline");
+  if (fullU && !result->IsUPeriodic() && result->IsUClosed()) result->SetUPeriodic();
+  if (fullV && !result->IsVPeriodic() && result->IsVClosed()) result->SetVPeriodic();
+  // The conversion keeps the end parameters but not the interior parametrisation: the
+  // B-spline's own bounds are the box from now on.
+  result->Bounds(box.u0, box.u1, box.v0, box.v1);
+  return result;
+}
+
+}  // namespace
+
+Surface::Surface(Handle(Geom_BSplineSurface) bspline, const ParamBox& box)
+    : bspline_(std::move(bspline)), box_(box) {
+  if (bspline_.IsNull()) throw InvalidInput("Surface: null B-spline");
+  patches_ = std::make_shared<BezierPatches>(bspline_);
+  for (int dir = 0; dir < 2; ++dir) {
+    if (!(box_.extent(dir) > 1e-12) || !std::isfinite(box_.extent(dir)))
+      throw DegenerateGeometry("Surface: the face has a parameter range of zero extent");
+  }
+  double su0, su1, sv0, sv1;
+  bspline_->Bounds(su0, su1, sv0, sv1);
+  constexpr double kTol = 1e-9;
+  periodic_[0] = bspline_->IsUPeriodic() && std::abs(box_.extent(0) - (su1 - su0)) < kTol;
+  periodic_[1] = bspline_->IsVPeriodic() && std::abs(box_.extent(1) - (sv1 - sv0)) < kTol;
+
+  // Sample a grid for scales and to reject degenerate faces.
+  constexpr int n = 9;
+  double maxNormal = 0;
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  speed_[0] = speed_[1] = 0;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const Vec2 s(box_.u0 + box_.extent(0) * i / (n - 1), box_.v0 + box_.extent(1) * j / (n - 1));
+      const SurfaceD1 d = d1(s);
+      if (!d.p.allFinite()) throw DegenerateGeometry("Surface: evaluation gives NaN");
+      maxNormal = std::max(maxNormal, d.normal().norm());
+      speed_[0] = std::max(speed_[0], d.du.norm());
+      speed_[1] = std::max(speed_[1], d.dv.norm());
+      lo = lo.cwiseMin(d.p);
+      hi = hi.cwiseMax(d.p);
+    }
+  }
+  size_ = (hi - lo).norm();
+  if (!(size_ > 0) || !(maxNormal > 1e-14 * speed_[0] * speed_[1]) || !(speed_[0] > 0) ||
+      !(speed_[1] > 0))
+    throw DegenerateGeometry("Surface: the face is degenerate (its normal vanishes everywhere)");
+}
+
+Surface Surface::fromFace(const TopoDS_Face& face) {
+  if (face.IsNull()) throw InvalidInput("Surface: null face");
+  Handle(Geom_Surface) surface = BRep_Tool::Surface(face);
+  if (surface.IsNull()) throw InvalidInput("Surface: the face has no underlying surface");
+  ParamBox box;
+  BRepTools::UVBounds(face, box.u0, box.u1, box.v0, box.v1);
+  for (double b : {box.u0, box.u1, box.v0, box.v1}) {
+    if (Precision::IsInfinite(b) || !std::isfinite(b))
+      throw InvalidInput("Surface: the face is unbounded; bound it first");
+  }
+  Handle(Geom_BSplineSurface) bspline = toBSpline(surface, box);
+  return Surface(bspline, box);
+}
+
+Surface Surface::fromBrep(const std::string& brep) {
+  if (brep.empty()) throw InvalidInput("Surface: empty BREP string");
+  std::istringstream in(brep);
+  TopoDS_Shape shape;
+  BRep_Builder builder;
+  BRepTools::Read(shape, in, builder);
+  if (shape.IsNull()) throw InvalidInput("Surface: the BREP string holds no shape");
+  TopoDS_Face face;
+  int faces = 0;
+  for (TopExp_Explorer it(shape, TopAbs_FACE); it.More(); it.Next()) {
+    if (faces++ == 0) face = TopoDS::Face(it.Current());
+  }
+  if (faces == 0) throw InvalidInput("Surface: the shape holds no face (select a face, not an edge)");
+  if (faces > 1)
+    throw InvalidInput("Surface: the shape holds " + std::to_string(faces) +
+                       " faces; pass exactly one face");
+  return fromFace(face);
+}
+
+Vec2 Surface::wrap(const Vec2& s) const {
+  Vec2 r = s;
+  for (int dir = 0; dir < 2; ++dir) {
+    if (!periodic_[dir]) continue;
+    const double p = period(dir), lo = box_.lower(dir);
+    r[dir] = lo + (s[dir] - lo) - p * std::floor((s[dir] - lo) / p);
+  }
+  return r;
+}
+
+Vec2 Surface::delta(const Vec2& a, const Vec2& b) const {
+  Vec2 d = b - a;
+  for (int dir = 0; dir < 2; ++dir) {
+    if (!periodic_[dir]) continue;
+    const double p = period(dir);
+    d[dir] -= p * std::round(d[dir] / p);
+  }
+  return d;
+}
+
+bool Surface::contains(const Vec2& s, double slack) const {
+  for (int dir = 0; dir < 2; ++dir) {
+    if (periodic_[dir]) continue;
+    if (s[dir] < box_.lower(dir) - slack || s[dir] > box_.upper(dir) + slack) return false;
+  }
+  return true;
+}
+
+Vec3 Surface::point(const Vec2& s) const {
+  const Vec2 w = wrap(s);
+  PatchJet j;
+  patches_->evaluate(w.x(), w.y(), 0, j);
+  return j.p;
+}
+
+SurfaceD1 Surface::d1(const Vec2& s) const {
+  const Vec2 w = wrap(s);
+  PatchJet j;
+  patches_->evaluate(w.x(), w.y(), 1, j);
+  return {j.p, j.du, j.dv};
+}
+
+SurfaceD2 Surface::d2(const Vec2& s) const {
+  const Vec2 w = wrap(s);
+  PatchJet j;
+  patches_->evaluate(w.x(), w.y(), 2, j);
+  SurfaceD2 r;
+  r.p = j.p;
+  r.du = j.du;
+  r.dv = j.dv;
+  r.duu = j.duu;
+  r.duv = j.duv;
+  r.dvv = j.dvv;
+  return r;
+}
+
+}  // namespace tracer

@@ -1,0 +1,99 @@
+#include "tracer/track/curve_fit.h"
+
+#include <BRepBuilderAPI_MakeEdge.hxx>
+#include <TopoDS_Edge.hxx>
+#include <BRepTools.hxx>
+#include <BRep_Builder.hxx>
+#include <GeomAPI_Interpolate.hxx>
+#include <TColStd_HArray1OfReal.hxx>
+#include <TColgp_HArray1OfPnt.hxx>
+
+#include <sstream>
+
+#include "tracer/core/error.h"
+
+namespace tracer {
+namespace {
+
+Handle(Geom_BSplineCurve) interpolate(const Loop& loop, std::vector<double>& params) {
+  const auto& q = loop.samples;
+  const int n = static_cast<int>(q.size());
+  Handle(TColgp_HArray1OfPnt) pts = new TColgp_HArray1OfPnt(1, n);
+  for (int i = 0; i < n; ++i) pts->SetValue(i + 1, gp_Pnt(q[i].p.x(), q[i].p.y(), q[i].p.z()));
+  const int np = loop.closed ? n + 1 : n;
+  params.assign(np, 0.0);
+  for (int i = 1; i < np; ++i) params[i] = params[i - 1] + (q[i % n].p - q[i - 1].p).norm();
+  Handle(TColStd_HArray1OfReal) par = new TColStd_HArray1OfReal(1, np);
+  for (int i = 0; i < np; ++i) par->SetValue(i + 1, params[i]);
+  GeomAPI_Interpolate interp(pts, par, loop.closed, 1e-14);
+  interp.Perform();
+  if (!interp.IsDone()) throw NotConverged("fitLoop: OCCT's GeomAPI_Interpolate failed");
+  return interp.Curve();
+}
+
+}  // namespace
+
+CurveFit fitLoop(const IntersectionPair& pair, double t, Loop& loop, double tolerance) {
+  if (loop.samples.size() < 2) throw InvalidInput("fitLoop: a curve needs at least two samples");
+  CurveFit fit;
+  const Surface& A = pair.a().base();
+  const Surface& B = pair.b().base();
+  for (int round = 0; round < 12; ++round) {
+    std::vector<double> params;
+    fit.curve = interpolate(loop, params);
+    fit.maxDeviation = 0;
+    std::vector<Sample> out;
+    const auto& q = loop.samples;
+    const size_t n = q.size();
+    bool added = false;
+    for (size_t i = 0; i < n; ++i) {
+      out.push_back(q[i]);
+      if (!loop.closed && i + 1 == n) break;
+      const double tau = 0.5 * (params[i] + params[i + 1]);
+      gp_Pnt c;
+      gp_Vec d;
+      fit.curve->D1(tau, c, d);
+      const Vec3 cp(c.X(), c.Y(), c.Z()), cd(d.X(), d.Y(), d.Z());
+      const Sample& a = q[i];
+      const Sample& b = q[(i + 1) % n];
+      Sample m;
+      m.s = A.wrap(a.s + 0.5 * A.delta(a.s, b.s));
+      m.sh = B.wrap(a.sh + 0.5 * B.delta(a.sh, b.sh));
+      if (!pair.refineOnPlane(m, t, cp, cd, 0.01 * tolerance, 20).converged)
+        throw NotConverged("fitLoop: no exact intersection point near a fitted span");
+      const double dev = (m.p - cp).norm();
+      fit.maxDeviation = std::max(fit.maxDeviation, dev);
+      if (dev > tolerance) {
+        out.push_back(m);
+        added = true;
+        ++fit.samplesAdded;
+      }
+    }
+    if (!added) return fit;
+    loop.samples.swap(out);
+  }
+  throw NotConverged("fitLoop: the fitted curve did not reach the tolerance");
+}
+
+TopoDS_Compound loopsToCompound(const IntersectionPair& pair, double t, const std::vector<Loop>& loops,
+                                double tolerance) {
+  BRep_Builder builder;
+  TopoDS_Compound compound;
+  builder.MakeCompound(compound);
+  for (const Loop& l : loops) {
+    Loop copy = l;
+    const CurveFit fit = fitLoop(pair, t, copy, tolerance);
+    BRepBuilderAPI_MakeEdge edge(fit.curve);
+    if (!edge.IsDone()) throw NotConverged("loopsToCompound: OCCT could not make an edge");
+    builder.Add(compound, edge.Edge());
+  }
+  return compound;
+}
+
+std::string toBrepString(const TopoDS_Shape& shape) {
+  std::ostringstream out;
+  BRepTools::Write(shape, out);
+  return out.str();
+}
+
+}  // namespace tracer

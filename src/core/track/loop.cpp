@@ -1,0 +1,105 @@
+#include "tracer/track/loop.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tracer {
+
+double Loop::polygonLength() const {
+  double length = 0;
+  const size_t n = samples.size();
+  for (size_t i = 0; i + 1 < n; ++i) length += (samples[i + 1].p - samples[i].p).norm();
+  if (closed && n > 1) length += (samples.front().p - samples.back().p).norm();
+  return length;
+}
+
+double turningAngle(const Vec3& a, const Vec3& b) {
+  // atan2 of |a x b| and a.b is accurate for small angles, unlike acos.
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+namespace {
+
+bool needsInsertion(const Sample& a, const Sample& b, const SpacingOptions& o) {
+  return (b.p - a.p).norm() > o.maxSpacing || turningAngle(a.tangent, b.tangent) > o.maxTurning;
+}
+
+// The refined midpoint of a and b, or false if refinement fails or lands off the arc a-b.
+bool midpoint(const IntersectionPair& pair, double t, double tolerance, const Sample& a,
+              const Sample& b, Sample& m) {
+  const Surface& A = pair.a().base();
+  const Surface& B = pair.b().base();
+  m.s = A.wrap(a.s + 0.5 * A.delta(a.s, b.s));
+  m.sh = B.wrap(a.sh + 0.5 * B.delta(a.sh, b.sh));
+  // Constrain to the bisecting plane of the chord so the new sample lands between a and b.
+  const Vec3 c = 0.5 * (a.p + b.p), n = b.p - a.p;
+  if (n.norm() == 0) return false;
+  if (!pair.refineOnPlane(m, t, c, n, tolerance, 12).converged) return false;
+  const double gap = n.norm();
+  return (m.p - a.p).norm() < gap && (m.p - b.p).norm() < gap;
+}
+
+}  // namespace
+
+bool resampleLoop(const IntersectionPair& pair, double t, const SpacingOptions& o, double tolerance,
+                  Loop& loop, ResampleStats* stats) {
+  auto& q = loop.samples;
+  // Insertion: repeat until no gap violates a bound (each pass halves offending gaps).
+  for (int pass = 0; pass < 30; ++pass) {
+    bool changed = false;
+    std::vector<Sample> out;
+    out.reserve(q.size() * 2);
+    const size_t n = q.size();
+    const size_t gaps = loop.closed ? n : (n == 0 ? 0 : n - 1);
+    for (size_t i = 0; i < n; ++i) {
+      out.push_back(q[i]);
+      if (i >= gaps) continue;
+      const Sample& a = q[i];
+      const Sample& b = q[(i + 1) % n];
+      if (!needsInsertion(a, b, o)) continue;
+      Sample m;
+      if (!midpoint(pair, t, tolerance, a, b, m)) return false;
+      out.push_back(m);
+      changed = true;
+      if (stats) ++stats->inserted;
+    }
+    q.swap(out);
+    if (!changed) break;
+  }
+  // Closed loops keep a minimal number of samples: split the longest gaps.
+  while (loop.closed && q.size() >= 2 && static_cast<int>(q.size()) < o.minSamples) {
+    size_t longest = 0;
+    for (size_t i = 0; i < q.size(); ++i) {
+      if ((q[(i + 1) % q.size()].p - q[i].p).norm() > (q[(longest + 1) % q.size()].p - q[longest].p).norm())
+        longest = i;
+    }
+    Sample m;
+    if (!midpoint(pair, t, tolerance, q[longest], q[(longest + 1) % q.size()], m)) return false;
+    q.insert(q.begin() + static_cast<long>(longest) + 1, m);
+    if (stats) ++stats->inserted;
+  }
+  // Deletion: drop a sample whose neighbours are close and whose removal keeps the bounds.
+  for (size_t i = 0; q.size() > static_cast<size_t>(o.minSamples) && i < q.size();) {
+    const size_t n = q.size();
+    const bool interior = loop.closed || (i > 0 && i + 1 < n);
+    if (!interior) {
+      ++i;
+      continue;
+    }
+    const Sample& prev = q[(i + n - 1) % n];
+    const Sample& next = q[(i + 1) % n];
+    const bool crowded = std::min((q[i].p - prev.p).norm(), (next.p - q[i].p).norm()) < o.minSpacing;
+    // Keep a margin below the bounds so that deletion and insertion do not alternate.
+    const bool allowed = (next.p - prev.p).norm() <= 0.75 * o.maxSpacing &&
+                         turningAngle(prev.tangent, next.tangent) <= 0.75 * o.maxTurning;
+    if (crowded && allowed) {
+      q.erase(q.begin() + static_cast<long>(i));
+      if (stats) ++stats->deleted;
+    } else {
+      ++i;
+    }
+  }
+  return true;
+}
+
+}  // namespace tracer

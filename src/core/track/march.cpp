@@ -1,0 +1,115 @@
+#include "tracer/track/march.h"
+
+#include <algorithm>
+#include <sstream>
+
+#include "tracer/core/error.h"
+
+namespace tracer {
+namespace {
+
+enum class MarchEnd { Closed, Boundary };
+
+bool solveInTangentPlane(const Vec3& e0, const Vec3& e1, const Vec3& w, Vec2& ab) {
+  const double g00 = e0.dot(e0), g01 = e0.dot(e1), g11 = e1.dot(e1);
+  const double det = g00 * g11 - g01 * g01;
+  if (!(det > 1e-24 * g00 * g11)) return false;
+  const double r0 = e0.dot(w), r1 = e1.dot(w);
+  ab = Vec2((g11 * r0 - g01 * r1) / det, (g00 * r1 - g01 * r0) / det);
+  return true;
+}
+
+// One predictor-corrector step of length h along direction T from q.
+bool step(const IntersectionPair& pair, double t, const Sample& q, const Vec3& T, double h,
+          double tolerance, Sample& next) {
+  const DeformedD1 x = pair.a().d1(q.s, t), y = pair.b().d1(q.sh, t);
+  Vec2 ds, dsh;
+  if (!solveInTangentPlane(x.X0, x.X1, h * T, ds) || !solveInTangentPlane(y.X0, y.X1, h * T, dsh))
+    return false;
+  next.s = q.s + ds;
+  next.sh = q.sh + dsh;
+  const Vec3 c = q.p + h * T;
+  return pair.refineOnPlane(next, t, c, T, tolerance, 10).converged;
+}
+
+bool inside(const IntersectionPair& pair, const Sample& q) {
+  return pair.a().base().contains(q.s) && pair.b().base().contains(q.sh);
+}
+
+MarchEnd marchOneWay(const IntersectionPair& pair, double t, const Sample& start, double sign,
+                     const MarchOptions& o, std::vector<Sample>& out) {
+  const SpacingOptions& sp = o.spacing;
+  const double hMin = 1e-9 * pair.size();
+  Sample cur = start;
+  double h = 0.5 * sp.maxSpacing;
+  for (int steps = 0; steps < o.maxSteps; ++steps) {
+    const Vec3 T = sign * cur.tangent;
+    // Closed when the start lies just ahead.
+    const Vec3 toStart = start.p - cur.p;
+    if (out.size() >= 2 && toStart.norm() <= std::max(h, 1.2 * sp.minSpacing) && toStart.dot(T) > 0 &&
+        turningAngle(T, sign * start.tangent) <= 2 * sp.maxTurning)
+      return MarchEnd::Closed;
+
+    Sample next;
+    bool ok = step(pair, t, cur, T, h, o.tolerance, next);
+    if (ok) {
+      const double gap = (next.p - cur.p).norm();
+      ok = gap > 0.3 * h && gap < 2 * h && (next.p - cur.p).dot(T) > 0 &&
+           turningAngle(cur.tangent, next.tangent) <= sp.maxTurning;
+    }
+    if (!ok) {
+      h *= 0.5;
+      if (h < hMin) {
+        std::ostringstream msg;
+        msg << "march: the intersection curve cannot be followed near (" << cur.p.x() << ", "
+            << cur.p.y() << ", " << cur.p.z() << ") at t=" << t
+            << " (tangent planes nearly coincide?)";
+        throw NotConverged(msg.str());
+      }
+      continue;
+    }
+    if (!inside(pair, next)) {
+      // Bisect the step length down to the boundary; keep the last inside point.
+      double lo = 0, hi = h;
+      Sample last = cur;
+      for (int k = 0; k < 50 && hi - lo > 1e-12 * pair.size(); ++k) {
+        const double mid = 0.5 * (lo + hi);
+        Sample trial;
+        if (step(pair, t, cur, T, mid, o.tolerance, trial) && inside(pair, trial)) {
+          lo = mid;
+          last = trial;
+        } else {
+          hi = mid;
+        }
+      }
+      if (lo > 0) out.push_back(last);
+      return MarchEnd::Boundary;
+    }
+    out.push_back(next);
+    cur = next;
+    h = std::min(1.5 * h, sp.maxSpacing);
+  }
+  throw NotConverged("march: the curve did not close within " + std::to_string(o.maxSteps) + " steps");
+}
+
+}  // namespace
+
+Loop marchCurve(const IntersectionPair& pair, double t, const Sample& start, const MarchOptions& o) {
+  Loop loop;
+  std::vector<Sample> forward;
+  if (marchOneWay(pair, t, start, +1, o, forward) == MarchEnd::Closed) {
+    loop.closed = true;
+    loop.samples.push_back(start);
+    loop.samples.insert(loop.samples.end(), forward.begin(), forward.end());
+    return loop;
+  }
+  std::vector<Sample> backward;
+  marchOneWay(pair, t, start, -1, o, backward);
+  loop.closed = false;
+  loop.samples.assign(backward.rbegin(), backward.rend());
+  loop.samples.push_back(start);
+  loop.samples.insert(loop.samples.end(), forward.begin(), forward.end());
+  return loop;
+}
+
+}  // namespace tracer

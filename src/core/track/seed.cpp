@@ -1,0 +1,103 @@
+#include "tracer/track/seed.h"
+
+#include <GeomInt_IntSS.hxx>
+#include <Geom2d_Curve.hxx>
+#include <GeomAPI_ProjectPointOnSurf.hxx>
+#include <Geom_Curve.hxx>
+#include <Precision.hxx>
+
+#include <algorithm>
+#include <cmath>
+
+#include "tracer/core/error.h"
+
+namespace tracer {
+namespace {
+
+double segmentDistance(const Vec3& a, const Vec3& b, const Vec3& q) {
+  const Vec3 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double u = len2 > 0 ? std::clamp((q - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + u * ab - q).norm();
+}
+
+bool project(const Handle(Geom_BSplineSurface)& s, const gp_Pnt& p, Vec2& uv) {
+  GeomAPI_ProjectPointOnSurf proj(p, s);
+  if (!proj.IsDone() || proj.NbPoints() == 0) return false;
+  double u, v;
+  proj.LowerDistanceParameters(u, v);
+  uv = Vec2(u, v);
+  return true;
+}
+
+}  // namespace
+
+bool loopCovers(const Loop& loop, const Vec3& q, double tolerance) {
+  const auto& s = loop.samples;
+  const size_t n = s.size();
+  if (n == 1) return (s[0].p - q).norm() <= tolerance;
+  const size_t gaps = loop.closed ? n : n - 1;
+  for (size_t i = 0; i < gaps; ++i) {
+    const Sample& a = s[i];
+    const Sample& b = s[(i + 1) % n];
+    // A chord of length L turning by theta deviates from its arc by about L theta / 8.
+    const double sagitta = (b.p - a.p).norm() * turningAngle(a.tangent, b.tangent) / 8;
+    if (segmentDistance(a.p, b.p, q) <= 2 * sagitta + tolerance) return true;
+  }
+  return false;
+}
+
+std::vector<Loop> seedLoops(const IntersectionPair& pair, double t, const MarchOptions& march,
+                            const SeedOptions& options, SeedReport* report) {
+  SeedReport rep;
+  const Handle(Geom_BSplineSurface) sa = pair.a().snapshot(t, 0.1 * march.tolerance);
+  const Handle(Geom_BSplineSurface) sb = pair.b().snapshot(t, 0.1 * march.tolerance);
+  // GeomInt_IntSS is what GeomAPI_IntSS runs; asked for the lines' pcurves as well, it gives
+  // the seeds' parameters without projecting points onto the surfaces.
+  GeomInt_IntSS intss;
+  intss.Perform(sa, sb, options.intssTolerance, true, true, true);
+  if (!intss.IsDone()) throw NotConverged("seed: OCCT's GeomAPI_IntSS failed at t=" + std::to_string(t));
+  rep.intssLines = intss.NbLines();
+
+  std::vector<Sample> seeds;
+  for (int i = 1; i <= intss.NbLines(); ++i) {
+    const Handle(Geom_Curve) c = intss.Line(i);
+    double f = c->FirstParameter(), l = c->LastParameter();
+    if (Precision::IsInfinite(f) || Precision::IsInfinite(l)) continue;
+    for (int k = 0; k < options.pointsPerLine; ++k) {
+      const double w = f + (l - f) * (k + 0.5) / options.pointsPerLine;
+      const gp_Pnt p = c->Value(w);
+      Sample q;
+      if (intss.HasLineOnS1(i) && intss.HasLineOnS2(i)) {
+        const gp_Pnt2d a = intss.LineOnS1(i)->Value(w), b = intss.LineOnS2(i)->Value(w);
+        q.s = Vec2(a.X(), a.Y());
+        q.sh = Vec2(b.X(), b.Y());
+      } else if (!project(sa, p, q.s) || !project(sb, p, q.sh)) {
+        continue;
+      }
+      q.s = pair.a().base().wrap(q.s);
+      q.sh = pair.b().base().wrap(q.sh);
+      if (!pair.refine(q, t, 0.1 * march.tolerance, 20).converged) continue;
+      if (!pair.a().base().contains(q.s) || !pair.b().base().contains(q.sh)) continue;
+      seeds.push_back(q);
+    }
+  }
+  rep.seedPoints = static_cast<int>(seeds.size());
+
+  std::vector<Loop> loops;
+  const double coverTol = 1e3 * march.tolerance + 1e-9 * pair.size();
+  for (const Sample& q : seeds) {
+    const bool covered = std::any_of(loops.begin(), loops.end(),
+                                     [&](const Loop& l) { return loopCovers(l, q.p, coverTol); });
+    if (covered) continue;
+    Loop loop = marchCurve(pair, t, q, march);
+    if (!resampleLoop(pair, t, march.spacing, 0.1 * march.tolerance, loop))
+      throw NotConverged("seed: a marched curve could not be resampled at t=" + std::to_string(t));
+    loops.push_back(std::move(loop));
+    ++rep.marched;
+  }
+  if (report) *report = rep;
+  return loops;
+}
+
+}  // namespace tracer

@@ -1,0 +1,191 @@
+#include "tracer/track/tracker.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+#include <cmath>
+#include <sstream>
+
+#include "tracer/core/error.h"
+
+namespace tracer {
+
+Tracker::Tracker(std::shared_ptr<const DeformingSurface> a, std::shared_ptr<const DeformingSurface> b,
+                 double t0, double t1, TrackOptions options)
+    : pair_(std::make_shared<IntersectionPair>(std::move(a), std::move(b))),
+      t0_(t0),
+      t1_(t1),
+      options_(options) {
+  if (!std::isfinite(t0) || !std::isfinite(t1)) throw InvalidInput("Tracker: t0 and t1 must be finite");
+  if (t0 == t1) throw InvalidInput("Tracker: t1 == t0; the time range is empty");
+  if (!(options_.tolerance > 0) || !std::isfinite(options_.tolerance))
+    throw InvalidInput("Tracker: the tolerance must be positive");
+  if (pair_->a().isStatic() && pair_->b().isStatic())
+    throw InvalidInput("Tracker: both fields are static, so nothing deforms; give one a motion");
+  SpacingOptions& sp = options_.spacing;
+  if (!(sp.maxSpacing > 0)) sp.maxSpacing = pair_->size() / 20;
+  if (!(sp.minSpacing > 0)) sp.minSpacing = sp.maxSpacing / 10;
+  if (!(sp.maxTurning > 0) || sp.minSpacing >= sp.maxSpacing)
+    throw InvalidInput("Tracker: spacing bounds need 0 < minSpacing < maxSpacing and maxTurning > 0");
+  const double range = std::abs(t1 - t0);
+  if (!(options_.maxStep > 0)) options_.maxStep = range / 100;
+  if (!(options_.minStep > 0)) options_.minStep = range * 1e-12;
+}
+
+std::vector<double> Tracker::evenTimes(int frames) const {
+  if (frames < 1) throw InvalidInput("Tracker: frames must be at least 1");
+  std::vector<double> times(frames);
+  for (int i = 0; i < frames; ++i) times[i] = frames == 1 ? t0_ : t0_ + (t1_ - t0_) * i / (frames - 1);
+  if (frames > 1) times.back() = t1_;
+  return times;
+}
+
+bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& iterations) const {
+  std::vector<Sample*> all;
+  for (Loop& l : loops)
+    for (Sample& q : l.samples) all.push_back(&q);
+  std::atomic<bool> failed{false};
+  std::atomic<long> iters{0};
+  const double tol = 0.1 * options_.tolerance;  // margin: the midpoint is within |d|/2 of both
+  auto update = [&](size_t i) {
+    Sample& q = *all[i];
+    Velocity v;
+    if (!pair_->velocity(q, t, options_.field, v)) {
+      // Where the chosen field's systems are singular, the others may not be.
+      if (!pair_->velocity(q, t, EvolutionField::Chi, v) && !pair_->velocity(q, t, EvolutionField::Eta, v)) {
+        failed = true;
+        return;
+      }
+    }
+    // Two-step Adams-Bashforth predictor where the sample has a previous velocity (its error
+    // is O(dt^3), so refinement mostly only confirms), Euler otherwise.
+    Vec2 ds = v.ds, dsh = v.dsh;
+    if (q.lastStep != 0) {
+      const double k = dt / (2 * q.lastStep);
+      ds = (1 + k) * v.ds - k * q.lastDs;
+      dsh = (1 + k) * v.dsh - k * q.lastDsh;
+    }
+    q.lastDs = v.ds;
+    q.lastDsh = v.dsh;
+    q.lastStep = dt;
+    q.s = pair_->a().base().wrap(q.s + dt * ds);
+    q.sh = pair_->b().base().wrap(q.sh + dt * dsh);
+    const RefineResult r = pair_->refine(q, t + dt, tol, options_.maxRefineIterations);
+    if (!r.converged) failed = true;
+    iters += r.iterations;
+  };
+  if (static_cast<int>(all.size()) >= options_.parallelThreshold) {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, all.size(), 32), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t i = r.begin(); i != r.end() && !failed; ++i) update(i);
+    });
+  } else {
+    for (size_t i = 0; i < all.size() && !failed; ++i) update(i);
+  }
+  iterations = iters;
+  return !failed;
+}
+
+void Tracker::evolve(std::vector<Loop>& loops, double& t, double target, double& h, TrackStats& st) const {
+  const double dir = t1_ > t0_ ? 1 : -1;
+  const double tol = 0.1 * options_.tolerance;
+  while (dir * (target - t) > 0) {
+    if (loops.empty()) {
+      t = target;
+      return;
+    }
+    const double remaining = dir * (target - t);
+    // Land exactly on target; avoid a sliver step just before it.
+    const double dt = dir * (remaining <= 1.1 * h ? remaining : h);
+    std::vector<Loop> trial = loops;
+    long iterations = 0;
+    bool ok = stepAll(trial, t, dt, iterations);
+    ResampleStats rs;
+    if (ok) {
+      for (Loop& l : trial) {
+        if (!resampleLoop(*pair_, t + dt, options_.spacing, tol, l, &rs)) {
+          ok = false;
+          break;
+        }
+      }
+    }
+    if (ok) {
+      for (const Loop& l : trial) {
+        for (const Sample& q : l.samples) {
+          if (!pair_->a().base().contains(q.s, 1e-12) || !pair_->b().base().contains(q.sh, 1e-12)) {
+            std::ostringstream msg;
+            msg << "Tracker: a loop reached a face boundary at t=" << t + dt
+                << "; open segments on boundaries are not handled in this version";
+            throw Unsupported(msg.str());
+          }
+        }
+      }
+    }
+    if (!ok) {
+      ++st.rejectedSteps;
+      h *= 0.5;
+      if (h < options_.minStep) {
+        std::ostringstream msg;
+        msg << "Tracker: the evolution did not converge at t=" << t
+            << " even with the smallest time step (a transition point near this time?)";
+        throw NotConverged(msg.str());
+      }
+      continue;
+    }
+    long samples = 0;
+    for (const Loop& l : loops) samples += static_cast<long>(l.samples.size());
+    loops.swap(trial);
+    t += dt;
+    ++st.steps;
+    st.samplesEvolved += samples;
+    st.refineIterations += iterations;
+    st.inserted += rs.inserted;
+    st.deleted += rs.deleted;
+    // Grow the step while refinement is cheap, shrink it when it works hard.
+    const double mean = samples ? double(iterations) / samples : 0;
+    if (mean <= 1.5)
+      h = std::min(1.5 * h, options_.maxStep);
+    else if (mean > 3)
+      h *= 0.7;
+  }
+}
+
+TrackResult Tracker::run(const std::vector<double>& times, const ProgressCallback& progress) const {
+  if (times.empty()) throw InvalidInput("Tracker.run: no times given");
+  const double dir = t1_ > t0_ ? 1 : -1;
+  const double lo = std::min(t0_, t1_), hi = std::max(t0_, t1_);
+  double prev = t0_;
+  for (double t : times) {
+    if (!std::isfinite(t)) throw InvalidInput("Tracker.run: a time is NaN or infinite");
+    if (t < lo || t > hi) {
+      std::ostringstream msg;
+      msg << "Tracker.run: time " << t << " lies outside [t0, t1] = [" << t0_ << ", " << t1_ << "]";
+      throw InvalidInput(msg.str());
+    }
+    if (dir * (t - prev) < 0) throw InvalidInput("Tracker.run: times must run from t0 towards t1");
+    prev = t;
+  }
+
+  TrackResult result;
+  MarchOptions march;
+  march.spacing = options_.spacing;
+  march.tolerance = options_.tolerance;
+  std::vector<Loop> loops = seedLoops(*pair_, t0_, march, options_.seed, &result.stats.seed);
+  double t = t0_;
+  double h = options_.maxStep;
+  const int total = static_cast<int>(times.size());
+  for (int i = 0; i < total; ++i) {
+    evolve(loops, t, times[i], h, result.stats);
+    result.frames.push_back({times[i], loops});
+    if (progress && !progress(i + 1, total, times[i])) throw Cancelled("Tracker.run: cancelled");
+  }
+  return result;
+}
+
+TrackResult track(std::shared_ptr<const DeformingSurface> a, std::shared_ptr<const DeformingSurface> b,
+                  double t0, double t1, int frames, const TrackOptions& options) {
+  const Tracker tracker(std::move(a), std::move(b), t0, t1, options);
+  return tracker.run(tracker.evenTimes(frames));
+}
+
+}  // namespace tracer
