@@ -1,1 +1,19 @@
+# Benchmarks: standalone executables that print a table (and optionally write JSON).
 
+# The scenarios with exact answers live in tests/support; tests/ defines tracer_scenarios only
+# when testing is on, so otherwise the benchmarks build their own copy.
+if(TARGET tracer_scenarios)
+  set(TRACER_BENCH_SCENARIOS tracer_scenarios)
+else()
+  add_library(tracer_bench_scenarios STATIC ${PROJECT_SOURCE_DIR}/tests/support/scenarios.cpp)
+  target_include_directories(tracer_bench_scenarios PUBLIC ${PROJECT_SOURCE_DIR}/tests/support)
+  target_link_libraries(tracer_bench_scenarios PUBLIC tracer_core TKPrim)
+  set(TRACER_BENCH_SCENARIOS tracer_bench_scenarios)
+endif()
+
+# Tracking vs GeomAPI_IntSS recomputed at every frame: CPU time, accuracy, loop counts.
+add_executable(track_vs_intss track_vs_intss.cpp)
+target_link_libraries(track_vs_intss PRIVATE ${TRACER_BENCH_SCENARIOS})
+target_compile_options(track_vs_intss PRIVATE -Wall -Wextra -Wno-deprecated-declarations)
+# The build type goes into the report: figures from a Debug build mean little.
+target_compile_definitions(track_vs_intss PRIVATE TRACER_BENCH_BUILD_TYPE="$<CONFIG>")

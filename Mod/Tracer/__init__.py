@@ -1,0 +1,23 @@
+"""Tracer: track intersection curves of deforming B-spline surfaces in FreeCAD.
+
+Macro API (see README.md)::
+
+    import Tracer
+    tr = Tracer.Tracker(faceA, faceB, fieldA=Tracer.Translation(FreeCAD.Vector(0, 0, -4)),
+                        fieldB=Tracer.Static(), t0=0.0, t1=1.0, tolerance=1e-7)
+    res = tr.run(frames=201)
+"""
+
+from .fields import Static, Translation, Morph, NormalOffset, Poles, pole_counts  # noqa: F401
+from .tracking import Tracker, TrackResult, Frame, Loop, Event  # noqa: F401
+from .errors import (  # noqa: F401
+    TracerError,
+    InvalidInputError,
+    DegenerateGeometryError,
+    NotConvergedError,
+    CancelledError,
+    UnsupportedError,
+    GeometryKernelError,
+)
+
+__version__ = "0.1.0"

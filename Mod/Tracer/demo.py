@@ -1,0 +1,84 @@
+"""The bundled demo: the torus-through-plane scenario, tracked and written to a document.
+
+Scenario (exact answers known): a torus R = 2, r = 0.7, centre (0,0,2), axis tilted 30
+degrees about x, translated by (0,0,-4) over t in [0,1] through the static square plane z = 0.
+The height of the torus's critical points gives the events at t = 0.075 (create), 0.425
+(split), 0.575 (merge) and 0.925 (annihilate).
+"""
+
+import math
+import os
+import time as _time
+
+TORUS_CENTRE = (0.0, 0.0, 2.0)
+TORUS_AXIS = (0.0, -0.5, math.sqrt(3) / 2)
+TORUS_R, TORUS_r = 2.0, 0.7
+MOTION = (0.0, 0.0, -4.0)
+
+
+def exact_loop_count(t):
+    """Loops of the scenario at time t (away from the event times)."""
+    if t < 0.075 or t > 0.925:
+        return 0
+    if 0.425 < t < 0.575:
+        return 2
+    return 1
+
+
+def torus_distance(p, t):
+    """Distance of point p from the exact torus at time t."""
+    c = (TORUS_CENTRE[0] + t * MOTION[0], TORUS_CENTRE[1] + t * MOTION[1], TORUS_CENTRE[2] + t * MOTION[2])
+    q = (p[0] - c[0], p[1] - c[1], p[2] - c[2])
+    h = sum(a * b for a, b in zip(q, TORUS_AXIS))
+    rho = math.sqrt(max(0.0, sum(x * x for x in q) - h * h))
+    return abs(math.hypot(rho - TORUS_R, h) - TORUS_r)
+
+
+def make_scenario(doc):
+    """Adds the torus and the plane to `doc`; returns (torus_obj, plane_obj)."""
+    import FreeCAD
+    import Part
+
+    torus = doc.addObject("Part::Feature", "Torus")
+    torus.Shape = Part.makeTorus(TORUS_R, TORUS_r, FreeCAD.Vector(*TORUS_CENTRE), FreeCAD.Vector(*TORUS_AXIS))
+    plane = doc.addObject("Part::Feature", "Plane")
+    plane.Shape = Part.makePlane(8, 8, FreeCAD.Vector(-4, -4, 0))
+    doc.recompute()
+    return torus, plane
+
+
+def run(out_dir, t0=0.10, t1=0.40, frames=31, tolerance=1e-7, log=print):
+    """Tracks the scenario, prints the loop count per frame, writes the document and JSON.
+
+    Returns (document path, TrackResult)."""
+    import FreeCAD
+    import Tracer
+
+    os.makedirs(out_dir, exist_ok=True)
+    doc = FreeCAD.newDocument("TracerDemo")
+    torus, plane = make_scenario(doc)
+    tracker = Tracer.Tracker(torus.Shape.Faces[0], plane.Shape.Faces[0],
+                             fieldA=Tracer.Translation(FreeCAD.Vector(*MOTION)),
+                             fieldB=Tracer.Static(), t0=t0, t1=t1, tolerance=tolerance)
+    log(f"Tracer demo: torus through plane, t in [{t0:g}, {t1:g}], {frames} frames, tolerance {tolerance:g}")
+    start = _time.process_time()
+    res = tracker.run(frames=frames, progress=lambda done, total, t: log(f"  frame {done}/{total}") if done % 10 == 0 else None)
+    cpu = _time.process_time() - start
+    worst = 0.0
+    group = doc.addObject("App::DocumentObjectGroup", "Frames")
+    for i, f in enumerate(res.frames):
+        dev = max((max(torus_distance(p, f.time), abs(p.z)) for l in f.loops for p in l.points), default=0.0)
+        worst = max(worst, dev)
+        log(f"  t={f.time:.4f}  loops={len(f.loops)}  (exact {exact_loop_count(f.time)})  "
+            f"samples={sum(len(l) for l in f.loops)}  max deviation {dev:.2e}")
+        feature = doc.addObject("Part::Feature", f"Curves{i:03d}")
+        feature.Label = f"Curves t={f.time:.4f}"
+        feature.Shape = res.shape(i)
+        group.addObject(feature)
+    doc.recompute()
+    path = os.path.join(out_dir, "TracerDemo.FCStd")
+    doc.saveAs(path)
+    res.to_json(os.path.join(out_dir, "TracerDemo.json"))
+    log(f"tracking CPU {cpu * 1e3 / len(res.frames):.3f} ms per frame; worst sample deviation {worst:.2e}")
+    log(f"wrote {path}")
+    return path, res

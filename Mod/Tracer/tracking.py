@@ -1,0 +1,218 @@
+"""Tracking intersection curves of two deforming faces: the macro API.
+
+    tr = Tracer.Tracker(faceA, faceB, fieldA=Tracer.Translation(v), fieldB=Tracer.Static(),
+                        t0=0.0, t1=1.0, tolerance=1e-7)
+    res = tr.run(frames=201)          # or tr.run(times=[...])
+    res.frames[i].loops[j].points     # FreeCAD.Vector samples, exact within the tolerance
+    res.shape(i)                      # Part compound of B-spline edges for frame i
+"""
+
+import json
+import math
+
+from . import _core
+from .errors import InvalidInputError
+from .fields import Field, Static
+from .shapes import shape_from_brep, surface_of
+
+
+def _vector(t):
+    import FreeCAD
+
+    return FreeCAD.Vector(*t)
+
+
+class Loop:
+    """One intersection curve at one time: ordered samples, closed or open."""
+
+    __slots__ = ("points", "uv_a", "uv_b", "closed")
+
+    def __init__(self, core_loop):
+        self.points = [_vector(p) for p in core_loop.points]
+        self.uv_a = list(core_loop.uv_a)
+        self.uv_b = list(core_loop.uv_b)
+        self.closed = core_loop.closed
+
+    def __len__(self):
+        return len(self.points)
+
+    def length(self):
+        """Length of the sample polygon (closing chord included for a closed loop)."""
+        pts = self.points + (self.points[:1] if self.closed else [])
+        return sum((b - a).Length for a, b in zip(pts, pts[1:]))
+
+    def __repr__(self):
+        kind = "closed" if self.closed else "open"
+        return f"<Tracer.Loop {kind}, {len(self.points)} samples, length {self.length():.6g}>"
+
+
+class Frame:
+    """The curves at one time."""
+
+    __slots__ = ("time", "loops")
+
+    def __init__(self, core_frame):
+        self.time = core_frame.time
+        self.loops = [Loop(l) for l in core_frame.loops]
+
+    def __repr__(self):
+        return f"<Tracer.Frame t={self.time:.6g}, {len(self.loops)} loops>"
+
+
+class Event:
+    """A topological event: kind in 'create', 'annihilate', 'split', 'merge'."""
+
+    __slots__ = ("kind", "time", "point", "uv_a", "uv_b")
+
+    def __init__(self, core_event):
+        self.kind = core_event.kind
+        self.time = core_event.time
+        self.point = _vector(core_event.point)
+        self.uv_a = core_event.uv_a
+        self.uv_b = core_event.uv_b
+
+    def __repr__(self):
+        p = self.point
+        return f"<Tracer.Event {self.kind} t={self.time:.9g} at ({p.x:.6g}, {p.y:.6g}, {p.z:.6g})>"
+
+
+class TrackResult:
+    """Frames, events and statistics of one run."""
+
+    def __init__(self, core_result, tolerance):
+        self._core = core_result
+        self.tolerance = tolerance
+        self.frames = [Frame(f) for f in core_result.frames]
+        self.events = [Event(e) for e in core_result.events]
+        self.stats = core_result.stats
+
+    @property
+    def times(self):
+        return [f.time for f in self.frames]
+
+    def loop_counts(self):
+        return [len(f.loops) for f in self.frames]
+
+    def shape(self, i, tolerance=None):
+        """Part compound with one B-spline edge per loop of frame i, within the tolerance of
+        the exact intersection (samples are added where the interpolant strays)."""
+        n = len(self.frames)
+        if not -n <= i < n:
+            raise IndexError(f"frame {i} out of range (0..{n - 1})")
+        tol = self.tolerance if tolerance is None else float(tolerance)
+        return shape_from_brep(self._core.frame_brep(i % n, tol))
+
+    def to_dict(self):
+        return {
+            "tolerance": self.tolerance,
+            "frames": [
+                {
+                    "time": f.time,
+                    "loops": [
+                        {
+                            "closed": l.closed,
+                            "points": [[p.x, p.y, p.z] for p in l.points],
+                            "uv_a": [list(uv) for uv in l.uv_a],
+                            "uv_b": [list(uv) for uv in l.uv_b],
+                        }
+                        for l in f.loops
+                    ],
+                }
+                for f in self.frames
+            ],
+            "events": [
+                {"kind": e.kind, "time": e.time, "point": [e.point.x, e.point.y, e.point.z],
+                 "uv_a": list(e.uv_a), "uv_b": list(e.uv_b)}
+                for e in self.events
+            ],
+            "stats": dict(self.stats),
+        }
+
+    def to_json(self, path):
+        """Writes frames, events and statistics as JSON."""
+        with open(path, "w") as out:
+            json.dump(self.to_dict(), out)
+
+    def __len__(self):
+        return len(self.frames)
+
+    def __repr__(self):
+        return (f"<Tracer.TrackResult {len(self.frames)} frames, {len(self.events)} events, "
+                f"loop counts {min(self.loop_counts(), default=0)}..{max(self.loop_counts(), default=0)}>")
+
+
+class Tracker:
+    """Tracks the intersection curves of two deforming faces over [t0, t1].
+
+    Each face deforms as X(s,t) = x(s) + t U(s) with its field (Static, Translation, Morph,
+    NormalOffset or Poles). Options: tolerance (|X^ - X| of every sample), evolution
+    ('zeta', 'eta' or 'chi'), max_spacing, min_spacing, max_turning (sampling bounds),
+    max_step (largest time step).
+    """
+
+    _OPTIONS = ("evolution", "max_spacing", "min_spacing", "max_turning", "max_step",
+                "max_refine_iterations", "parallel_threshold")
+
+    def __init__(self, faceA, faceB, fieldA=None, fieldB=None, t0=0.0, t1=1.0, tolerance=1e-7,
+                 **options):
+        fieldA = Static() if fieldA is None else fieldA
+        fieldB = Static() if fieldB is None else fieldB
+        for name, f in (("fieldA", fieldA), ("fieldB", fieldB)):
+            if not isinstance(f, Field):
+                raise InvalidInputError(
+                    f"{name}: expected a Tracer field (Static, Translation, Morph, NormalOffset, "
+                    f"Poles), got {type(f).__name__}")
+        self.t0, self.t1 = self._number(t0, "t0"), self._number(t1, "t1")
+        if self.t0 == self.t1:
+            raise InvalidInputError("t1 == t0: the time range is empty")
+        self.tolerance = self._number(tolerance, "tolerance")
+        if self.tolerance <= 0:
+            raise InvalidInputError("tolerance must be positive")
+        self.fieldA, self.fieldB = fieldA, fieldB
+        opts = _core.TrackOptions()
+        opts.tolerance = self.tolerance
+        for key, value in options.items():
+            if key not in self._OPTIONS:
+                raise InvalidInputError(f"unknown option {key!r}; known: {', '.join(self._OPTIONS)}")
+            setattr(opts, key, value)
+        baseA, baseB = surface_of(faceA, "faceA"), surface_of(faceB, "faceB")
+        self._a = _core.DeformingSurface(baseA, fieldA.build(baseA, self.tolerance))
+        self._b = _core.DeformingSurface(baseB, fieldB.build(baseB, self.tolerance))
+        self._core = _core.Tracker(self._a, self._b, self.t0, self.t1, opts)
+
+    @staticmethod
+    def _number(x, name):
+        try:
+            v = float(x)
+        except (TypeError, ValueError):
+            raise InvalidInputError(f"{name}: expected a number, got {x!r}") from None
+        if not math.isfinite(v):
+            raise InvalidInputError(f"{name} is NaN or infinite")
+        return v
+
+    def times(self, frames):
+        """`frames` evenly spaced times from t0 to t1 inclusive."""
+        if isinstance(frames, bool) or not isinstance(frames, int):
+            raise InvalidInputError(f"frames: expected an integer, got {frames!r}")
+        if frames < 1:
+            raise InvalidInputError(f"frames must be at least 1, got {frames}")
+        return self._core.even_times(frames)
+
+    def run(self, frames=None, times=None, progress=None):
+        """Frames at `frames` evenly spaced times, or at the given `times` (from t0 towards t1).
+
+        progress(done, total, t) is called after each frame; returning False cancels the run
+        (CancelledError)."""
+        if (frames is None) == (times is None):
+            raise InvalidInputError("run: give either frames=N or times=[...]")
+        if times is None:
+            times = self.times(frames)
+        else:
+            times = [self._number(t, "time") for t in times]
+            if not times:
+                raise InvalidInputError("run: times is empty")
+        return TrackResult(self._core.run(times, progress), self.tolerance)
+
+    def __repr__(self):
+        return (f"<Tracer.Tracker {self.fieldA!r} x {self.fieldB!r} on [{self.t0:g}, {self.t1:g}], "
+                f"tolerance {self.tolerance:g}>")

@@ -1,0 +1,253 @@
+// Tracer._core: the pybind11 binding of the C++ core. Conversions only: shapes arrive as
+// BREP strings, vectors as 3-tuples; results leave as plain tuples and lists. Every C++
+// failure is translated here, once, into a Python exception of the same meaning.
+#include <Standard_Failure.hxx>
+#include <pybind11/functional.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <sstream>
+
+#include "tracer/core/error.h"
+#include "tracer/track/curve_fit.h"
+#include "tracer/track/tracker.h"
+
+namespace py = pybind11;
+using namespace tracer;
+
+namespace {
+
+using Tuple3 = std::tuple<double, double, double>;
+using Tuple2 = std::tuple<double, double>;
+
+Vec3 toVec3(const Tuple3& v) { return {std::get<0>(v), std::get<1>(v), std::get<2>(v)}; }
+Tuple3 toTuple(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+Tuple2 toTuple(const Vec2& v) { return {v.x(), v.y()}; }
+
+EvolutionField parseField(const std::string& name) {
+  if (name == "zeta") return EvolutionField::Zeta;
+  if (name == "eta") return EvolutionField::Eta;
+  if (name == "chi") return EvolutionField::Chi;
+  throw InvalidInput("evolution field must be 'zeta', 'eta' or 'chi', not '" + name + "'");
+}
+
+std::string fieldName(EvolutionField f) {
+  switch (f) {
+    case EvolutionField::Zeta: return "zeta";
+    case EvolutionField::Eta: return "eta";
+    case EvolutionField::Chi: return "chi";
+  }
+  return "?";
+}
+
+// A run's result with the pair it came from, so that curves can be fitted on demand.
+struct PyTrackResult {
+  TrackResult result;
+  std::shared_ptr<const IntersectionPair> pair;
+  double tolerance = 1e-7;
+};
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "Tracer C++ core: deforming-surface intersection tracking (conversions only).";
+
+  // Exceptions: one Python class per C++ class, translated once here.
+  static py::exception<Error> tracerError(m, "TracerError", PyExc_RuntimeError);
+  static py::object invalidInput = py::reinterpret_steal<py::object>(PyErr_NewExceptionWithDoc(
+      "_core.InvalidInputError", "Bad input: the message names the problem.",
+      py::make_tuple(tracerError, py::handle(PyExc_ValueError)).release().ptr(), nullptr));
+  static py::object degenerate = py::reinterpret_steal<py::object>(PyErr_NewExceptionWithDoc(
+      "_core.DegenerateGeometryError", "Degenerate geometry where regular geometry is needed.",
+      py::make_tuple(tracerError, py::handle(PyExc_ValueError)).release().ptr(), nullptr));
+  static py::exception<NotConverged> notConverged(m, "NotConvergedError", tracerError.ptr());
+  static py::exception<Cancelled> cancelled(m, "CancelledError", tracerError.ptr());
+  static py::object unsupported = py::reinterpret_steal<py::object>(PyErr_NewExceptionWithDoc(
+      "_core.UnsupportedError", "A capability this version does not have yet.",
+      py::make_tuple(tracerError, py::handle(PyExc_NotImplementedError)).release().ptr(), nullptr));
+  static py::exception<Standard_Failure> kernelError(m, "GeometryKernelError", tracerError.ptr());
+  m.attr("InvalidInputError") = invalidInput;
+  m.attr("DegenerateGeometryError") = degenerate;
+  m.attr("UnsupportedError") = unsupported;
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InvalidInput& e) {
+      PyErr_SetString(invalidInput.ptr(), e.what());
+    } catch (const DegenerateGeometry& e) {
+      PyErr_SetString(degenerate.ptr(), e.what());
+    } catch (const NotConverged& e) {
+      PyErr_SetString(notConverged.ptr(), e.what());
+    } catch (const Cancelled& e) {
+      PyErr_SetString(cancelled.ptr(), e.what());
+    } catch (const Unsupported& e) {
+      PyErr_SetString(unsupported.ptr(), e.what());
+    } catch (const Error& e) {
+      PyErr_SetString(tracerError.ptr(), e.what());
+    } catch (const Standard_Failure& e) {
+      std::ostringstream msg;
+      msg << "OCCT " << e.DynamicType()->Name() << ": " << e.GetMessageString();
+      PyErr_SetString(kernelError.ptr(), msg.str().c_str());
+    }
+  });
+
+  py::class_<Surface>(m, "Surface", "A face's surface as an exact B-spline on its UV box.")
+      .def_static("from_brep", &Surface::fromBrep, py::arg("brep"),
+                  "The surface of the single face in a BREP string (Part.Shape.exportBrepToString()).")
+      .def_property_readonly("box", [](const Surface& s) {
+        return std::make_tuple(s.box().u0, s.box().u1, s.box().v0, s.box().v1);
+      })
+      .def_property_readonly("periodic", [](const Surface& s) {
+        return std::make_tuple(s.periodic(0), s.periodic(1));
+      })
+      .def_property_readonly("rational", [](const Surface& s) { return s.patches().rational(); })
+      .def("point", [](const Surface& s, double u, double v) { return toTuple(s.point({u, v})); })
+      .def("d1", [](const Surface& s, double u, double v) {
+        const SurfaceD1 d = s.d1({u, v});
+        return std::make_tuple(toTuple(d.p), toTuple(d.du), toTuple(d.dv));
+      });
+
+  py::class_<OffsetField, std::shared_ptr<OffsetField>>(m, "OffsetField", "U(s) of X(s,t) = x(s) + t U(s).")
+      .def("value", [](const OffsetField& f, double u, double v) { return toTuple(f.value({u, v})); })
+      .def("__repr__", &OffsetField::describe);
+  m.def("static_field", [] { return std::const_pointer_cast<OffsetField>(makeStaticField()); });
+  m.def("translation_field", [](const Tuple3& v) {
+    return std::const_pointer_cast<OffsetField>(makeTranslationField(toVec3(v)));
+  }, py::arg("vector"));
+  m.def("morph_field", [](const Surface& base, const Surface& target) {
+    return std::const_pointer_cast<OffsetField>(makeMorphField(base, target));
+  }, py::arg("base"), py::arg("target"));
+  m.def("normal_offset_field", [](const Surface& base, double d, double tol) {
+    py::gil_scoped_release release;
+    return std::const_pointer_cast<OffsetField>(makeNormalOffsetField(base, d, tol));
+  }, py::arg("base"), py::arg("distance"), py::arg("tolerance"));
+  m.def("pole_field", [](const Surface& base, const std::vector<std::vector<Tuple3>>& poles) {
+    std::vector<std::vector<Vec3>> p;
+    for (const auto& row : poles) {
+      p.emplace_back();
+      for (const auto& v : row) p.back().push_back(toVec3(v));
+    }
+    return std::const_pointer_cast<OffsetField>(makePoleField(base, p));
+  }, py::arg("base"), py::arg("poles"));
+  m.def("pole_counts", [](const Surface& base) {
+    return std::make_tuple(base.bspline()->NbUPoles(), base.bspline()->NbVPoles());
+  }, py::arg("base"), "Rows and columns of poles a pole field on this surface needs.");
+
+  py::class_<DeformingSurface, std::shared_ptr<DeformingSurface>>(m, "DeformingSurface")
+      .def(py::init([](const Surface& base, std::shared_ptr<OffsetField> field) {
+        return std::make_shared<DeformingSurface>(base, field);
+      }), py::arg("base"), py::arg("field"))
+      .def("point", [](const DeformingSurface& d, double u, double v, double t) {
+        return toTuple(d.point({u, v}, t));
+      }, py::arg("u"), py::arg("v"), py::arg("t"))
+      .def_property_readonly("base", &DeformingSurface::base);
+
+  py::class_<TrackOptions>(m, "TrackOptions")
+      .def(py::init<>())
+      .def_readwrite("tolerance", &TrackOptions::tolerance)
+      .def_property("evolution", [](const TrackOptions& o) { return fieldName(o.field); },
+                    [](TrackOptions& o, const std::string& n) { o.field = parseField(n); })
+      .def_property("max_spacing", [](const TrackOptions& o) { return o.spacing.maxSpacing; },
+                    [](TrackOptions& o, double v) { o.spacing.maxSpacing = v; })
+      .def_property("min_spacing", [](const TrackOptions& o) { return o.spacing.minSpacing; },
+                    [](TrackOptions& o, double v) { o.spacing.minSpacing = v; })
+      .def_property("max_turning", [](const TrackOptions& o) { return o.spacing.maxTurning; },
+                    [](TrackOptions& o, double v) { o.spacing.maxTurning = v; })
+      .def_readwrite("max_step", &TrackOptions::maxStep)
+      .def_readwrite("min_step", &TrackOptions::minStep)
+      .def_readwrite("max_refine_iterations", &TrackOptions::maxRefineIterations)
+      .def_readwrite("parallel_threshold", &TrackOptions::parallelThreshold);
+
+  py::class_<Loop>(m, "Loop")
+      .def_property_readonly("points", [](const Loop& l) {
+        std::vector<Tuple3> r;
+        for (const Sample& q : l.samples) r.push_back(toTuple(q.p));
+        return r;
+      })
+      .def_property_readonly("uv_a", [](const Loop& l) {
+        std::vector<Tuple2> r;
+        for (const Sample& q : l.samples) r.push_back(toTuple(q.s));
+        return r;
+      })
+      .def_property_readonly("uv_b", [](const Loop& l) {
+        std::vector<Tuple2> r;
+        for (const Sample& q : l.samples) r.push_back(toTuple(q.sh));
+        return r;
+      })
+      .def_property_readonly("tangents", [](const Loop& l) {
+        std::vector<Tuple3> r;
+        for (const Sample& q : l.samples) r.push_back(toTuple(q.tangent));
+        return r;
+      })
+      .def_readonly("closed", &Loop::closed)
+      .def("__len__", [](const Loop& l) { return l.samples.size(); });
+
+  py::class_<Frame>(m, "Frame")
+      .def_readonly("time", &Frame::time)
+      .def_readonly("loops", &Frame::loops);
+
+  py::class_<Event>(m, "Event")
+      .def_readonly("kind", &Event::kind)
+      .def_readonly("time", &Event::time)
+      .def_property_readonly("point", [](const Event& e) { return toTuple(e.point); })
+      .def_property_readonly("uv_a", [](const Event& e) { return toTuple(e.uvA); })
+      .def_property_readonly("uv_b", [](const Event& e) { return toTuple(e.uvB); });
+
+  py::class_<PyTrackResult>(m, "TrackResult")
+      .def_property_readonly("frames", [](const PyTrackResult& r) { return r.result.frames; })
+      .def_property_readonly("events", [](const PyTrackResult& r) { return r.result.events; })
+      .def_property_readonly("stats", [](const PyTrackResult& r) {
+        const TrackStats& s = r.result.stats;
+        py::dict d;
+        d["steps"] = s.steps;
+        d["rejected_steps"] = s.rejectedSteps;
+        d["samples_evolved"] = s.samplesEvolved;
+        d["refine_iterations"] = s.refineIterations;
+        d["mean_refine_iterations"] = s.meanRefineIterations();
+        d["inserted"] = s.inserted;
+        d["deleted"] = s.deleted;
+        d["seed_intss_lines"] = s.seed.intssLines;
+        d["seed_points"] = s.seed.seedPoints;
+        d["seed_marched"] = s.seed.marched;
+        return d;
+      })
+      .def("frame_brep", [](const PyTrackResult& r, size_t i, double tolerance) {
+        if (i >= r.result.frames.size()) throw py::index_error("frame index out of range");
+        const Frame& f = r.result.frames[i];
+        std::string brep;
+        {
+          py::gil_scoped_release release;
+          brep = toBrepString(loopsToCompound(*r.pair, f.time, f.loops, tolerance));
+        }
+        return brep;
+      }, py::arg("index"), py::arg("tolerance"),
+         "BREP string of a compound with one B-spline edge per loop of frame `index`, within tolerance.");
+
+  py::class_<Tracker>(m, "Tracker")
+      .def(py::init([](std::shared_ptr<DeformingSurface> a, std::shared_ptr<DeformingSurface> b,
+                       double t0, double t1, const TrackOptions& o) {
+        return std::make_unique<Tracker>(a, b, t0, t1, o);
+      }), py::arg("a"), py::arg("b"), py::arg("t0"), py::arg("t1"), py::arg("options"))
+      .def("even_times", &Tracker::evenTimes, py::arg("frames"))
+      .def_property_readonly("t0", &Tracker::t0)
+      .def_property_readonly("t1", &Tracker::t1)
+      .def("run", [](const Tracker& t, const std::vector<double>& times, py::object progress) {
+        ProgressCallback cb;
+        if (!progress.is_none()) {
+          cb = [progress](int done, int total, double time) {
+            py::gil_scoped_acquire acquire;
+            py::object r = progress(done, total, time);
+            return r.is_none() || r.cast<bool>();
+          };
+        }
+        PyTrackResult out;
+        out.pair = t.pairPtr();
+        out.tolerance = t.options().tolerance;
+        {
+          py::gil_scoped_release release;
+          out.result = t.run(times, cb);
+        }
+        return out;
+      }, py::arg("times"), py::arg("progress") = py::none(),
+         "Frames at `times`; progress(done, total, t) may return False to cancel.");
+}
