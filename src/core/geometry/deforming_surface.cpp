@@ -60,7 +60,8 @@ Handle(Geom_BSplineSurface) DeformingSurface::snapshot(double t, double toleranc
   }
   FitOptions options;
   options.tolerance = tolerance;
-  return fitVectorFunction([&](const Vec2& s) { return point(s, t); }, base_.box(), options);
+  return fitVectorFunction([&](const Vec2& s) { return point(s, t); }, base_.box(), options, nullptr,
+                           knotBreaks(base_.bspline(), 0), knotBreaks(base_.bspline(), 1));
 }
 
 }  // namespace tracer

@@ -17,31 +17,43 @@ namespace {
 
 constexpr int kDegree = 3;
 
-// Not-a-knot cubic interpolation at n >= 4 uniform sites on [a, b].
+// Cubic interpolation on [breaks.front(), breaks.back()]: every break interval gets `cells`
+// uniform cells (cells + 1 sites) and its own not-a-knot cubic; the pieces join with triple
+// knots at the breaks (C0). Breaks are the base surface's knots, where the fitted function
+// (a normal, a rational parametrisation) may itself be only C1; a smooth spline across them
+// would converge only quadratically.
 struct Interpolation1D {
-  std::vector<double> sites;      // n parameters
+  std::vector<double> sites;      // parameters, breaks included once
   std::vector<double> knots;      // distinct knots
   std::vector<int> mults;         // their multiplicities
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
 
-  Interpolation1D(double a, double b, int n) {
-    sites.resize(n);
-    for (int i = 0; i < n; ++i) sites[i] = a + (b - a) * i / (n - 1);
-    sites.back() = b;
-    // Knots: a (x4), sites[2..n-3], b (x4): n basis functions.
-    knots.push_back(a);
-    mults.push_back(kDegree + 1);
-    for (int i = 2; i <= n - 3; ++i) {
-      knots.push_back(sites[i]);
-      mults.push_back(1);
+  Interpolation1D(const std::vector<double>& breaks, int cells) {
+    const int spans = static_cast<int>(breaks.size()) - 1;
+    for (int k = 0; k < spans; ++k) {
+      const double a = breaks[k], b = breaks[k + 1];
+      std::vector<double> local(cells + 1);
+      for (int i = 0; i <= cells; ++i) local[i] = a + (b - a) * i / cells;
+      local.back() = b;
+      sites.insert(sites.end(), local.begin() + (k == 0 ? 0 : 1), local.end());
+      knots.push_back(a);
+      mults.push_back(k == 0 ? kDegree + 1 : kDegree);
+      for (int i = 2; i <= cells - 2; ++i) {  // not-a-knot: skip the second and last-but-one sites
+        knots.push_back(local[i]);
+        mults.push_back(1);
+      }
     }
-    knots.push_back(b);
+    knots.push_back(breaks.back());
     mults.push_back(kDegree + 1);
 
-    TColStd_Array1OfReal flat(1, n + kDegree + 1);
+    const int n = static_cast<int>(sites.size());
+    int flatCount = 0;
+    for (int m : mults) flatCount += m;
+    TColStd_Array1OfReal flat(1, flatCount);
     int k = 1;
     for (size_t i = 0; i < knots.size(); ++i)
       for (int m = 0; m < mults[i]; ++m) flat(k++) = knots[i];
+    if (flatCount - kDegree - 1 != n) throw Error("fit: inconsistent interpolation layout");
     Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
     math_Matrix basis(1, 1, 1, kDegree + 1);
     for (int i = 0; i < n; ++i) {
@@ -96,26 +108,46 @@ Handle(Geom_BSplineSurface) interpolate(const std::function<Vec3(const Vec2&)>& 
 
 Handle(Geom_BSplineSurface) fitVectorFunction(const std::function<Vec3(const Vec2&)>& f,
                                               const ParamBox& box, const FitOptions& options,
-                                              FitReport* report) {
-  int cells = std::max(options.initialCells, kDegree + 1);
+                                              FitReport* report, const std::vector<double>& breaksU,
+                                              const std::vector<double>& breaksV) {
+  auto clean = [](std::vector<double> b, double lo, double hi) {
+    std::vector<double> r{lo};
+    std::sort(b.begin(), b.end());
+    for (double x : b)
+      if (x > r.back() + 1e-9 * (hi - lo) && x < hi - 1e-9 * (hi - lo)) r.push_back(x);
+    r.push_back(hi);
+    return r;
+  };
+  const std::vector<double> bu = clean(breaksU, box.u0, box.u1), bv = clean(breaksV, box.v0, box.v1);
+  const int spans = static_cast<int>(std::max(bu.size(), bv.size())) - 1;
+  // Cells per break interval: at least 4 (a not-a-knot cubic needs 4 sites), and about
+  // initialCells over the whole box.
+  int cells = std::max(4, options.initialCells / spans);
   double lastError = 0;
-  while (cells <= options.maxCells) {
-    const Interpolation1D iu(box.u0, box.u1, cells + 1), iv(box.v0, box.v1, cells + 1);
+  while (cells * spans <= options.maxCells) {
+    const Interpolation1D iu(bu, cells), iv(bv, cells);
     Handle(Geom_BSplineSurface) fit = interpolate(f, iu, iv);
     // Check at cell centres and edge midpoints, where interpolation errors peak.
+    auto halfway = [](const std::vector<double>& sites) {
+      std::vector<double> r;
+      for (size_t i = 0; i < sites.size(); ++i) {
+        r.push_back(sites[i]);
+        if (i + 1 < sites.size()) r.push_back(0.5 * (sites[i] + sites[i + 1]));
+      }
+      return r;
+    };
+    const std::vector<double> cu = halfway(iu.sites), cv = halfway(iv.sites);
     double err = 0;
-    for (int i = 0; i <= 2 * cells && err <= options.tolerance; ++i) {
-      for (int j = 0; j <= 2 * cells; ++j) {
-        if (i % 2 == 0 && j % 2 == 0) continue;  // grid sites are exact
-        const Vec2 s(box.u0 + box.extent(0) * i / (2.0 * cells),
-                     box.v0 + box.extent(1) * j / (2.0 * cells));
-        const gp_Pnt p = fit->Value(s.x(), s.y());
-        err = std::max(err, (Vec3(p.X(), p.Y(), p.Z()) - f(s)).norm());
+    for (size_t i = 0; i < cu.size() && err <= options.tolerance; ++i) {
+      for (size_t j = 0; j < cv.size(); ++j) {
+        if (i % 2 == 0 && j % 2 == 0) continue;  // interpolation sites are exact
+        const gp_Pnt p = fit->Value(cu[i], cv[j]);
+        err = std::max(err, (Vec3(p.X(), p.Y(), p.Z()) - f(Vec2(cu[i], cv[j]))).norm());
       }
     }
     lastError = err;
     if (err <= options.tolerance) {
-      if (report) *report = {err, cells, cells};
+      if (report) *report = {err, static_cast<int>(iu.sites.size()) - 1, static_cast<int>(iv.sites.size()) - 1};
       return fit;
     }
     cells *= 2;
@@ -123,6 +155,13 @@ Handle(Geom_BSplineSurface) fitVectorFunction(const std::function<Vec3(const Vec
   throw NotConverged("fit: the B-spline fit did not reach the tolerance " +
                      std::to_string(options.tolerance) + " (error " + std::to_string(lastError) +
                      " with " + std::to_string(options.maxCells) + " cells per direction)");
+}
+
+std::vector<double> knotBreaks(const Handle(Geom_BSplineSurface)& surface, int dir) {
+  const int n = dir == 0 ? surface->NbUKnots() : surface->NbVKnots();
+  std::vector<double> r(n);
+  for (int i = 1; i <= n; ++i) r[i - 1] = dir == 0 ? surface->UKnot(i) : surface->VKnot(i);
+  return r;
 }
 
 }  // namespace tracer

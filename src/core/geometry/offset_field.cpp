@@ -155,7 +155,8 @@ OffsetFieldPtr makeNormalOffsetField(const Surface& base, double distance, doubl
   };
   FitOptions options;
   options.tolerance = tolerance;
-  Handle(Geom_BSplineSurface) fit = fitVectorFunction(offset, base.box(), options);
+  Handle(Geom_BSplineSurface) fit = fitVectorFunction(offset, base.box(), options, nullptr,
+                                                      knotBreaks(surface, 0), knotBreaks(surface, 1));
   std::ostringstream o;
   o << "NormalOffset(" << distance << ")";
   return std::make_shared<BSplineField>(FieldKind::NormalOffset, fit, o.str());

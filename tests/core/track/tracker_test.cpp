@@ -1,0 +1,207 @@
+// Tracking between events, checked against exact answers: the torus-through-plane scenario,
+// a torus whose loops cross the periodic seams, a sphere growing by a normal offset, a plane
+// morphing into a higher one, runs backwards in time, and the sampling bounds.
+#include "tracer/track/tracker.h"
+
+#include <gtest/gtest.h>
+
+#include <BRepPrimAPI_MakeSphere.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopoDS.hxx>
+
+#include <cmath>
+
+#include "scenarios.h"
+#include "tracer/core/error.h"
+
+namespace tracer {
+namespace {
+
+using scenarios::TorusThroughPlane;
+
+TopoDS_Face sphereFace(const Vec3& c, double r) {
+  BRepPrimAPI_MakeSphere mk(gp_Pnt(c.x(), c.y(), c.z()), r);
+  TopExp_Explorer it(mk.Shape(), TopAbs_FACE);
+  return TopoDS::Face(it.Current());
+}
+
+// Largest distance of any sample from the two exact surfaces of the torus scenario.
+double worstDeviation(const TorusThroughPlane& sc, const TrackResult& res) {
+  double worst = 0;
+  for (const Frame& f : res.frames) {
+    const scenarios::Torus torus = sc.torusAt(f.time);
+    for (const Loop& l : f.loops)
+      for (const Sample& q : l.samples)
+        worst = std::max({worst, torus.distance(q.p), TorusThroughPlane::planeDistance(q.p)});
+  }
+  return worst;
+}
+
+TEST(TrackTracker, TorusThroughPlaneBetweenEventsIsExact) {
+  const TorusThroughPlane sc;
+  Tracker tracker(sc.torus(), sc.plane(), 0.10, 0.40);
+  const TrackResult res = tracker.run(tracker.evenTimes(301));
+  ASSERT_EQ(res.frames.size(), 301u);
+  for (const Frame& f : res.frames) {
+    EXPECT_EQ(static_cast<int>(f.loops.size()), TorusThroughPlane::loopCount(f.time)) << "t=" << f.time;
+    for (const Loop& l : f.loops) {
+      EXPECT_TRUE(l.closed);
+      EXPECT_GE(l.samples.size(), 8u);
+    }
+  }
+  EXPECT_LE(worstDeviation(sc, res), 1e-7);
+  EXPECT_TRUE(res.events.empty());
+  EXPECT_EQ(res.stats.rejectedSteps, 0);
+}
+
+TEST(TrackTracker, SamplingStaysWithinItsBounds) {
+  const TorusThroughPlane sc;
+  TrackOptions o;
+  o.spacing = {0.15, 0.03, 0.12, 8};
+  Tracker tracker(sc.torus(), sc.plane(), 0.10, 0.40, o);
+  const TrackResult res = tracker.run(tracker.evenTimes(61));
+  for (const Frame& f : res.frames) {
+    for (const Loop& l : f.loops) {
+      const auto& q = l.samples;
+      const size_t n = q.size();
+      for (size_t i = 0; i < n; ++i) {
+        const Sample& a = q[i];
+        const Sample& b = q[(i + 1) % n];
+        EXPECT_LE((b.p - a.p).norm(), o.spacing.maxSpacing + 1e-12) << "t=" << f.time;
+        EXPECT_LE(turningAngle(a.tangent, b.tangent), o.spacing.maxTurning + 1e-12);
+        // A gap below minSpacing survives only where deleting either end would break a bound.
+        if ((b.p - a.p).norm() < o.spacing.minSpacing) {
+          const Sample& before = q[(i + n - 1) % n];
+          const Sample& after = q[(i + 2) % n];
+          const bool keepA = (b.p - before.p).norm() > 0.75 * o.spacing.maxSpacing ||
+                             turningAngle(before.tangent, b.tangent) > 0.75 * o.spacing.maxTurning;
+          const bool keepB = (after.p - a.p).norm() > 0.75 * o.spacing.maxSpacing ||
+                             turningAngle(a.tangent, after.tangent) > 0.75 * o.spacing.maxTurning;
+          EXPECT_TRUE((keepA && keepB) || n <= 8u) << "t=" << f.time << " gap " << (b.p - a.p).norm();
+        }
+      }
+    }
+  }
+}
+
+TEST(TrackTracker, AllEvolutionFieldsAndParallelAgree) {
+  const TorusThroughPlane sc;
+  for (EvolutionField field : {EvolutionField::Zeta, EvolutionField::Eta, EvolutionField::Chi}) {
+    TrackOptions o;
+    o.field = field;
+    Tracker tracker(sc.torus(), sc.plane(), 0.15, 0.35, o);
+    const TrackResult res = tracker.run(tracker.evenTimes(41));
+    EXPECT_LE(worstDeviation(sc, res), 1e-7) << "field " << int(field);
+    for (const Frame& f : res.frames) EXPECT_EQ(f.loops.size(), 1u);
+  }
+  // The TBB path evolves each sample exactly as the serial one does.
+  TrackOptions serial, parallel;
+  serial.parallelThreshold = 1 << 30;
+  parallel.parallelThreshold = 1;
+  const TrackResult a = Tracker(sc.torus(), sc.plane(), 0.2, 0.3, serial).run({0.25, 0.3});
+  const TrackResult b = Tracker(sc.torus(), sc.plane(), 0.2, 0.3, parallel).run({0.25, 0.3});
+  ASSERT_EQ(a.frames.back().loops.at(0).samples.size(), b.frames.back().loops.at(0).samples.size());
+  for (size_t i = 0; i < a.frames.back().loops[0].samples.size(); ++i)
+    EXPECT_EQ(a.frames.back().loops[0].samples[i].p, b.frames.back().loops[0].samples[i].p);
+}
+
+TEST(TrackTracker, RunsBackwardsInTime) {
+  const TorusThroughPlane sc;
+  Tracker tracker(sc.torus(), sc.plane(), 0.40, 0.10);
+  const TrackResult res = tracker.run(tracker.evenTimes(31));
+  EXPECT_DOUBLE_EQ(res.frames.front().time, 0.40);
+  EXPECT_DOUBLE_EQ(res.frames.back().time, 0.10);
+  for (const Frame& f : res.frames) EXPECT_EQ(f.loops.size(), 1u);
+  EXPECT_LE(worstDeviation(sc, res), 1e-7);
+}
+
+TEST(TrackTracker, LoopsCrossPeriodicSeams) {
+  // Tilted about y, the torus's lowest point lies on its u seam (the +x side): the loops
+  // around it straddle the seam, and their parameters must wrap.
+  const double a = 30 * M_PI / 180;
+  const Vec3 axis(std::sin(a), 0, std::cos(a));
+  const Vec3 centre(0, 0, 2);
+  auto torus = std::make_shared<DeformingSurface>(
+      Surface::fromFace(scenarios::makeTorusFace(centre, axis, 2, 0.7)), makeTranslationField(Vec3(0, 0, -4)));
+  auto plane = std::make_shared<DeformingSurface>(Surface::fromFace(scenarios::makeSquarePlaneFace(4, 0)),
+                                                  makeStaticField());
+  Tracker tracker(torus, plane, 0.10, 0.40);
+  const TrackResult res = tracker.run(tracker.evenTimes(31));
+  const Surface& A = torus->base();
+  int crossings[2] = {0, 0};
+  for (const Frame& f : res.frames) {
+    ASSERT_EQ(f.loops.size(), 1u);
+    const scenarios::Torus exact{centre + f.time * Vec3(0, 0, -4), axis, 2, 0.7};
+    const auto& q = f.loops[0].samples;
+    for (size_t i = 0; i < q.size(); ++i) {
+      EXPECT_LE(exact.distance(q[i].p), 1e-7);
+      EXPECT_LE(std::abs(q[i].p.z()), 1e-7);
+      const Vec2 raw = q[(i + 1) % q.size()].s - q[i].s;
+      for (int dir = 0; dir < 2; ++dir) {
+        EXPECT_GE(q[i].s[dir], A.box().lower(dir));  // stored wrapped
+        EXPECT_LT(q[i].s[dir], A.box().upper(dir));
+        if (std::abs(raw[dir]) > 0.5 * A.period(dir)) ++crossings[dir];
+      }
+    }
+  }
+  EXPECT_GT(crossings[0], 0) << "no loop crossed the u seam: the test lost its point";
+}
+
+TEST(TrackTracker, GrowingSphereThroughPlaneByNormalOffset) {
+  // Sphere of radius 1 at height 0.5 grows by 0.6 over [0,1]: it meets z = 0 in a circle of
+  // radius sqrt((1 + 0.6 t)^2 - 0.25).
+  const Vec3 centre(0.1, -0.2, 0.5);
+  const Surface base = Surface::fromFace(sphereFace(centre, 1.0));
+  auto sphere = std::make_shared<DeformingSurface>(base, makeNormalOffsetField(base, 0.6, 1e-8));
+  auto plane = std::make_shared<DeformingSurface>(Surface::fromFace(scenarios::makeSquarePlaneFace(3, 0)),
+                                                  makeStaticField());
+  Tracker tracker(sphere, plane, 0.0, 1.0);
+  const TrackResult res = tracker.run(tracker.evenTimes(11));
+  for (const Frame& f : res.frames) {
+    ASSERT_EQ(f.loops.size(), 1u) << "t=" << f.time;
+    const double radius = 1 + 0.6 * f.time;
+    const double circle = std::sqrt(radius * radius - 0.25);
+    for (const Sample& q : f.loops[0].samples) {
+      EXPECT_NEAR(q.p.z(), 0.0, 1e-7);
+      EXPECT_NEAR(std::hypot(q.p.x() - centre.x(), q.p.y() - centre.y()), circle, 2e-7) << "t=" << f.time;
+    }
+  }
+}
+
+TEST(TrackTracker, PlaneMorphingIntoAHigherPlaneCutsASphere) {
+  // The plane z = -0.5 morphs into z = 0.5 (same square): a static unit sphere at the origin
+  // is cut in circles of radius sqrt(1 - z(t)^2), z(t) = -0.5 + t.
+  auto lower = Surface::fromFace(scenarios::makeSquarePlaneFace(2, -0.5));
+  auto upper = Surface::fromFace(scenarios::makeSquarePlaneFace(2, 0.5));
+  auto plane = std::make_shared<DeformingSurface>(lower, makeMorphField(lower, upper));
+  auto sphere = std::make_shared<DeformingSurface>(Surface::fromFace(sphereFace(Vec3::Zero(), 1.0)),
+                                                   makeStaticField());
+  Tracker tracker(plane, sphere, 0.0, 1.0);
+  const TrackResult res = tracker.run(tracker.evenTimes(21));
+  for (const Frame& f : res.frames) {
+    ASSERT_EQ(f.loops.size(), 1u);
+    const double z = -0.5 + f.time;
+    for (const Sample& q : f.loops[0].samples) {
+      EXPECT_NEAR(q.p.z(), z, 1e-7);
+      EXPECT_NEAR(q.p.norm(), 1.0, 1e-7);
+    }
+  }
+}
+
+TEST(TrackTracker, RejectsBadInput) {
+  const TorusThroughPlane sc;
+  EXPECT_THROW(Tracker(sc.torus(), sc.plane(), 0.3, 0.3), InvalidInput);
+  EXPECT_THROW(Tracker(sc.torus(), sc.plane(), 0.0, std::nan("")), InvalidInput);
+  Tracker tracker(sc.torus(), sc.plane(), 0.1, 0.4);
+  EXPECT_THROW(tracker.evenTimes(0), InvalidInput);
+  EXPECT_THROW(tracker.run({0.5}), InvalidInput);
+  EXPECT_THROW(tracker.run({0.3, 0.2}), InvalidInput);
+  EXPECT_THROW(tracker.run({}), InvalidInput);
+  auto still = std::make_shared<DeformingSurface>(Surface::fromFace(sc.torusFace()), makeStaticField());
+  EXPECT_THROW(Tracker(still, sc.plane(), 0.0, 1.0), InvalidInput);
+  // A cancelled run says so.
+  EXPECT_THROW(tracker.run(tracker.evenTimes(5), [](int, int, double) { return false; }), Cancelled);
+}
+
+}  // namespace
+}  // namespace tracer
