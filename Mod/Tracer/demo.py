@@ -34,6 +34,31 @@ def torus_distance(p, t):
     return abs(math.hypot(rho - TORUS_R, h) - TORUS_r)
 
 
+def plot_timeline(res, path, exact=None):
+    """Loop count over time (and the exact count, if given), with the events marked; PNG."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    times = res.times
+    fig, ax = plt.subplots(figsize=(7, 3), dpi=100)
+    ax.step(times, res.loop_counts(), where="post", label="tracked loops", linewidth=2)
+    if exact is not None:
+        ax.plot(times, [exact(t) for t in times], "k:", label="exact")
+    for e in res.events:
+        ax.axvline(e.time, color="r", alpha=0.5)
+        ax.annotate(e.kind, (e.time, 0.1), rotation=90, fontsize=8, color="r")
+    ax.set_xlabel("time t")
+    ax.set_ylabel("loops")
+    ax.set_title("Tracer: loops over time")
+    ax.legend(loc="upper right", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return path
+
+
 def make_scenario(doc):
     """Adds the torus and the plane to `doc`; returns (torus_obj, plane_obj)."""
     import FreeCAD
@@ -79,6 +104,8 @@ def run(out_dir, t0=0.10, t1=0.40, frames=31, tolerance=1e-7, log=print):
     path = os.path.join(out_dir, "TracerDemo.FCStd")
     doc.saveAs(path)
     res.to_json(os.path.join(out_dir, "TracerDemo.json"))
+    plot = plot_timeline(res, os.path.join(out_dir, "TracerDemo_timeline.png"), exact=exact_loop_count)
+    log(f"wrote {plot}")
     log(f"tracking CPU {cpu * 1e3 / len(res.frames):.3f} ms per frame; worst sample deviation {worst:.2e}")
     log(f"wrote {path}")
     return path, res

@@ -63,6 +63,7 @@ CurveFit fitLoop(const IntersectionPair& pair, double t, Loop& loop, double tole
         throw NotConverged("fitLoop: no exact intersection point near a fitted span");
       const double dev = (m.p - cp).norm();
       fit.maxDeviation = std::max(fit.maxDeviation, dev);
+
       if (dev > tolerance) {
         out.push_back(m);
         added = true;

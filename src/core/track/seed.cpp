@@ -77,7 +77,7 @@ std::vector<Loop> seedLoops(const IntersectionPair& pair, double t, const MarchO
       }
       q.s = pair.a().base().wrap(q.s);
       q.sh = pair.b().base().wrap(q.sh);
-      if (!pair.refine(q, t, 0.1 * march.tolerance, 20).converged) continue;
+      if (!pair.refine(q, t, march.tolerance, 20).converged) continue;
       if (!pair.a().base().contains(q.s) || !pair.b().base().contains(q.sh)) continue;
       seeds.push_back(q);
     }
@@ -91,7 +91,7 @@ std::vector<Loop> seedLoops(const IntersectionPair& pair, double t, const MarchO
                                      [&](const Loop& l) { return loopCovers(l, q.p, coverTol); });
     if (covered) continue;
     Loop loop = marchCurve(pair, t, q, march);
-    if (!resampleLoop(pair, t, march.spacing, 0.1 * march.tolerance, loop))
+    if (!resampleLoop(pair, t, march.spacing, march.tolerance, loop))
       throw NotConverged("seed: a marched curve could not be resampled at t=" + std::to_string(t));
     loops.push_back(std::move(loop));
     ++rep.marched;

@@ -169,7 +169,7 @@ TrackResult Tracker::run(const std::vector<double>& times, const ProgressCallbac
   TrackResult result;
   MarchOptions march;
   march.spacing = options_.spacing;
-  march.tolerance = options_.tolerance;
+  march.tolerance = 0.1 * options_.tolerance;  // like evolution: margin below the tolerance
   std::vector<Loop> loops = seedLoops(*pair_, t0_, march, options_.seed, &result.stats.seed);
   double t = t0_;
   double h = options_.maxStep;
