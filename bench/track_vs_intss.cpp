@@ -59,10 +59,13 @@ Vec3 toVec(const gp_Pnt& p) { return Vec3(p.X(), p.Y(), p.Z()); }
 // Largest distance of points from the exact torus and from the plane z = 0.
 struct Deviation {
   double torus = 0, plane = 0;
+  double worstTime = 0;  // frame time of the largest of the two
   long points = 0;
-  void add(const tracer::scenarios::Torus& exact, const Vec3& p) {
-    torus = std::max(torus, exact.distance(p));
-    plane = std::max(plane, TorusThroughPlane::planeDistance(p));
+  void add(const tracer::scenarios::Torus& exact, const Vec3& p, double t) {
+    const double dt = exact.distance(p), dp = TorusThroughPlane::planeDistance(p);
+    if (std::max(dt, dp) > max()) worstTime = t;
+    torus = std::max(torus, dt);
+    plane = std::max(plane, dp);
     ++points;
   }
   double max() const { return std::max(torus, plane); }
@@ -74,6 +77,7 @@ struct IntssFrame {
   int lines = 0;
   int components = 0;
   int openComponents = 0;  // components with an end that meets no other end: a missing piece
+  double gap = 0;          // largest distance from an unmatched end to the nearest other end
   std::string failure;     // set if IntSS itself failed
   bool wrong() const { return !failure.empty() || components != 1 || openComponents > 0; }
 };
@@ -107,6 +111,13 @@ void chainLines(const std::vector<std::pair<Vec3, Vec3>>& ends, IntssFrame& out)
     if (!met[i] && std::find(openRoots.begin(), openRoots.end(), r) == openRoots.end())
       openRoots.push_back(r);
   }
+  for (int i = 0; i < n; ++i) {
+    if (met[i]) continue;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < n; ++j)
+      if (j != i) nearest = std::min(nearest, (point(i) - point(j)).norm());
+    out.gap = std::max(out.gap, nearest);
+  }
   out.components = static_cast<int>(roots.size());
   out.openComponents = static_cast<int>(openRoots.size());
 }
@@ -132,7 +143,7 @@ std::string timesList(const std::vector<double>& times) {
 
 std::string jsonList(const std::vector<double>& v) {
   std::ostringstream s;
-  s.precision(17);
+  s.precision(10);
   s << '[';
   for (size_t i = 0; i < v.size(); ++i) s << (i ? ", " : "") << v[i];
   s << ']';
@@ -164,7 +175,7 @@ int run(const std::string& jsonPath) {
     trackFull = std::min(trackFull, cpuSeconds() - c);
     c = cpuSeconds();
     const tracer::Tracker ts(torus, plane, kT0, kT1, options);
-    const tracer::TrackResult seedOnly = ts.run({kT0});
+    const tracer::TrackResult seedOnly = ts.run({kT0});  // kept: its destruction is not timed
     trackSeed = std::min(trackSeed, cpuSeconds() - c);
     tracked = std::move(full);
   }
@@ -172,15 +183,18 @@ int run(const std::string& jsonPath) {
   // Frame 0 is the seeding itself; the other kFrames - 1 frames are evolved.
   const double evolvePerFrame = (trackFull - trackSeed) / (kFrames - 1);
 
-  Deviation trackDev;
+  Deviation trackDev, evolvedDev;  // evolvedDev: frames after t0 (no seeded samples)
   std::vector<double> trackWrong;
   long trackSamples = 0;
   for (const tracer::Frame& f : tracked.frames) {
     const auto exact = sc.torusAt(f.time);
     if (f.loops.size() != 1) trackWrong.push_back(f.time);
     for (const tracer::Loop& l : f.loops) {
-      if (!l.closed && f.loops.size() == 1) trackWrong.push_back(f.time);
-      for (const tracer::Sample& q : l.samples) trackDev.add(exact, q.p);
+      if (!l.closed && f.loops.size() == 1) trackWrong.push_back(f.time);  // a loop, not a segment
+      for (const tracer::Sample& q : l.samples) {
+        trackDev.add(exact, q.p, f.time);
+        if (f.time != kT0) evolvedDev.add(exact, q.p, f.time);
+      }
       trackSamples += static_cast<long>(l.samples.size());
     }
   }
@@ -232,7 +246,7 @@ int run(const std::string& jsonPath) {
     for (int j = 1; j < c->NbKnots(); ++j) {
       const double a = c->Knot(j), b = c->Knot(j + 1);
       for (int m = 0; m < kFitPointsPerSpan; ++m)
-        fitDev.add(exact, toVec(c->Value(a + (b - a) * m / kFitPointsPerSpan)));
+        fitDev.add(exact, toVec(c->Value(a + (b - a) * m / kFitPointsPerSpan)), fittedTimes[k]);
       ++fitSpans;
     }
   }
@@ -291,7 +305,7 @@ int run(const std::string& jsonPath) {
             continue;
           }
           for (int m = 0; m < kIntssPointsPerLine; ++m)
-            intssDev.add(exact, toVec(c->Value(f + (l - f) * m / (kIntssPointsPerLine - 1))));
+            intssDev.add(exact, toVec(c->Value(f + (l - f) * m / (kIntssPointsPerLine - 1))), fr.time);
           ends.emplace_back(toVec(c->Value(f)), toVec(c->Value(l)));
         }
       }
@@ -304,7 +318,12 @@ int run(const std::string& jsonPath) {
     intssFrames.push_back(fr);
   }
   std::vector<double> intssWrong, intssCountWrong, intssOpen, intssFailed;
+  double minGap = std::numeric_limits<double>::infinity(), maxGap = 0;  // over open frames
   for (const IntssFrame& fr : intssFrames) {
+    if (fr.openComponents > 0) {
+      minGap = std::min(minGap, fr.gap);
+      maxGap = std::max(maxGap, fr.gap);
+    }
     if (!fr.wrong()) continue;
     intssWrong.push_back(fr.time);
     if (!fr.failure.empty()) intssFailed.push_back(fr.time);
@@ -348,13 +367,17 @@ int run(const std::string& jsonPath) {
   std::printf("  amortised with seeding   %8.1f   %s\n", ratioAmortised, passAmortised ? "PASS" : "FAIL");
   std::printf("  evolution only           %8.1f   %s\n\n", ratioEvolution, passEvolution ? "PASS" : "FAIL");
 
-  std::printf("Max deviation from the exact surfaces        points    torus        plane z=0\n");
-  std::printf("  tracking samples (all frames)          %10ld    %.3e    %.3e\n", trackDev.points,
-              trackDev.torus, trackDev.plane);
-  std::printf("  tracking fitted curves (%d frames)      %10ld    %.3e    %.3e   (%d per span, %d spans)\n",
-              fitFrames, fitDev.points, fitDev.torus, fitDev.plane, kFitPointsPerSpan, fitSpans);
-  std::printf("  IntSS lines (%d per line, all frames)  %10ld    %.3e    %.3e\n\n", kIntssPointsPerLine,
-              intssDev.points, intssDev.torus, intssDev.plane);
+  auto deviationRow = [](const std::string& label, const Deviation& d) {
+    std::printf("  %-40s %8ld    %.3e    %.3e    %.3f\n", label.c_str(), d.points, d.torus, d.plane,
+                d.worstTime);
+  };
+  std::printf("Max deviation from the exact surfaces         points    torus        plane z=0    worst at t\n");
+  deviationRow("tracking samples, all frames", trackDev);
+  deviationRow("tracking samples, evolved frames only", evolvedDev);
+  deviationRow("tracking fitted curves, " + std::to_string(fitFrames) + " frames", fitDev);
+  deviationRow("IntSS lines, " + std::to_string(kIntssPointsPerLine) + " points per line", intssDev);
+  std::printf("  fitted curves sampled at %d points per knot span, %d spans\n", kFitPointsPerSpan,
+              fitSpans);
   std::printf("  fitLoop: its own span-midpoint deviation max %.3e, %d samples added, %d failures\n",
               fitReported, fitSamplesAdded, fitFailures);
   std::printf("  tracking: %.1f samples per frame on average; %ld steps (%ld rejected), %.2f refine\n"
@@ -371,6 +394,8 @@ int run(const std::string& jsonPath) {
   std::printf("    components != 1: %zu; with a missing piece (an unmatched end): %zu; IntSS failed: %zu\n",
               intssCountWrong.size(), intssOpen.size(), intssFailed.size());
   std::printf("    (IntSS line ends closer than %.0e are joined into components)\n", kJoinDistance);
+  if (!intssOpen.empty())
+    std::printf("    gap at an unmatched end, to the nearest other end: %.3e to %.3e\n", minGap, maxGap);
 
   if (!jsonPath.empty()) {
     std::ofstream out(jsonPath);
@@ -397,19 +422,23 @@ int run(const std::string& jsonPath) {
         << ", \"pass_evolution_only\": " << (passEvolution ? "true" : "false") << "},\n"
         << "  \"deviation\": {\n"
         << "    \"tracking_samples\": {\"points\": " << trackDev.points << ", \"torus\": " << trackDev.torus
-        << ", \"plane\": " << trackDev.plane << "},\n"
+        << ", \"plane\": " << trackDev.plane << ", \"worst_time\": " << trackDev.worstTime << "},\n"
+        << "    \"tracking_samples_evolved\": {\"points\": " << evolvedDev.points << ", \"torus\": "
+        << evolvedDev.torus << ", \"plane\": " << evolvedDev.plane << ", \"worst_time\": "
+        << evolvedDev.worstTime << "},\n"
         << "    \"tracking_fit\": {\"frames\": " << fitFrames << ", \"points\": " << fitDev.points
         << ", \"torus\": " << fitDev.torus << ", \"plane\": " << fitDev.plane
-        << ", \"fitloop_reported\": " << fitReported << ", \"failures\": " << fitFailures << "},\n"
+        << ", \"worst_time\": " << fitDev.worstTime << ", \"fitloop_reported\": " << fitReported << ", \"failures\": " << fitFailures << "},\n"
         << "    \"intss\": {\"points\": " << intssDev.points << ", \"torus\": " << intssDev.torus
-        << ", \"plane\": " << intssDev.plane << "}\n"
+        << ", \"plane\": " << intssDev.plane << ", \"worst_time\": " << intssDev.worstTime << "}\n"
         << "  },\n"
         << "  \"wrong_frames\": {\n"
         << "    \"tracking\": " << jsonList(trackWrong) << ",\n"
         << "    \"intss\": " << jsonList(intssWrong) << ",\n"
         << "    \"intss_component_count\": " << jsonList(intssCountWrong) << ",\n"
         << "    \"intss_missing_piece\": " << jsonList(intssOpen) << ",\n"
-        << "    \"intss_failed\": " << jsonList(intssFailed) << "\n"
+        << "    \"intss_failed\": " << jsonList(intssFailed) << ",\n"
+        << "    \"intss_gap_max\": " << maxGap << "\n"
         << "  },\n"
         << "  \"intss_lines\": {\"min\": " << minLines << ", \"max\": " << maxLines
         << ", \"timed_total\": " << intssLinesTimed << "}\n"

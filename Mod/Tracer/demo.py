@@ -68,7 +68,6 @@ def make_scenario(doc):
     torus.Shape = Part.makeTorus(TORUS_R, TORUS_r, FreeCAD.Vector(*TORUS_CENTRE), FreeCAD.Vector(*TORUS_AXIS))
     plane = doc.addObject("Part::Feature", "Plane")
     plane.Shape = Part.makePlane(8, 8, FreeCAD.Vector(-4, -4, 0))
-    doc.recompute()
     return torus, plane
 
 
@@ -100,7 +99,6 @@ def run(out_dir, t0=0.10, t1=0.40, frames=31, tolerance=1e-7, log=print):
         feature.Label = f"Curves t={f.time:.4f}"
         feature.Shape = res.shape(i)
         group.addObject(feature)
-    doc.recompute()
     path = os.path.join(out_dir, "TracerDemo.FCStd")
     doc.saveAs(path)
     res.to_json(os.path.join(out_dir, "TracerDemo.json"))
