@@ -14,14 +14,15 @@ namespace tracer {
 
 struct CurveFit {
   Handle(Geom_BSplineCurve) curve;  // periodic for closed loops
-  double maxDeviation = 0;          // at span midpoints, from the exact intersection
+  double maxDeviation = 0;          // at the check points, from the exact intersection
   int samplesAdded = 0;             // samples inserted to meet the tolerance
 };
 
-// Interpolates the loop's points (chord-length parameters, OCCT's GeomAPI_Interpolate) and
-// checks every span midpoint against the exact intersection point on the normal plane there;
-// where one is off by more than `tolerance`, that exact point joins the samples and the curve
-// is fitted again. `loop` receives the added samples.
+// Interpolates the loop's points and exact unit tangents (chord-length parameters, OCCT's
+// GeomAPI_Interpolate) and checks every span at 1/4, 1/2 and 3/4 against the exact
+// intersection point on the normal plane there; where the worst is off by more than 0.8
+// tolerance, that exact point joins the samples and the curve is fitted again. `loop`
+// receives the added samples. Limits: the check is by sampling, not a bound.
 // Throws NotConverged if 12 rounds do not reach the tolerance.
 CurveFit fitLoop(const IntersectionPair& pair, double t, Loop& loop, double tolerance);
 

@@ -5,9 +5,12 @@
 #include <BRepTools.hxx>
 #include <BRep_Builder.hxx>
 #include <GeomAPI_Interpolate.hxx>
+#include <TColStd_HArray1OfBoolean.hxx>
 #include <TColStd_HArray1OfReal.hxx>
+#include <TColgp_Array1OfVec.hxx>
 #include <TColgp_HArray1OfPnt.hxx>
 
+#include <algorithm>
 #include <sstream>
 
 #include "tracer/core/error.h"
@@ -26,6 +29,19 @@ Handle(Geom_BSplineCurve) interpolate(const Loop& loop, std::vector<double>& par
   Handle(TColStd_HArray1OfReal) par = new TColStd_HArray1OfReal(1, np);
   for (int i = 0; i < np; ++i) par->SetValue(i + 1, params[i]);
   GeomAPI_Interpolate interp(pts, par, loop.closed, 1e-14);
+  // The exact unit tangents N x N^ are known at every sample; with chord-length parameters
+  // (close to arc length) they are the derivatives, and Hermite data needs far fewer samples
+  // than points alone for the same accuracy.
+  TColgp_Array1OfVec tangents(1, n);
+  Handle(TColStd_HArray1OfBoolean) flags = new TColStd_HArray1OfBoolean(1, n);
+  for (int i = 0; i < n; ++i) {
+    const Vec3 along = q[std::min(i + 1, n - 1)].p - q[std::max(i - 1, 0)].p;
+    const Vec3 t = q[i].tangent.dot(along) < 0 ? -q[i].tangent : q[i].tangent;
+    const bool known = t.norm() > 0.5;
+    tangents(i + 1) = gp_Vec(t.x(), t.y(), t.z());
+    flags->SetValue(i + 1, known);
+  }
+  interp.Load(tangents, flags, false);
   interp.Perform();
   if (!interp.IsDone()) throw NotConverged("fitLoop: OCCT's GeomAPI_Interpolate failed");
   return interp.Curve();
@@ -49,23 +65,33 @@ CurveFit fitLoop(const IntersectionPair& pair, double t, Loop& loop, double tole
     for (size_t i = 0; i < n; ++i) {
       out.push_back(q[i]);
       if (!loop.closed && i + 1 == n) break;
-      const double tau = 0.5 * (params[i] + params[i + 1]);
-      gp_Pnt c;
-      gp_Vec d;
-      fit.curve->D1(tau, c, d);
-      const Vec3 cp(c.X(), c.Y(), c.Z()), cd(d.X(), d.Y(), d.Z());
       const Sample& a = q[i];
       const Sample& b = q[(i + 1) % n];
-      Sample m;
-      m.s = A.wrap(a.s + 0.5 * A.delta(a.s, b.s));
-      m.sh = B.wrap(a.sh + 0.5 * B.delta(a.sh, b.sh));
-      if (!pair.refineOnPlane(m, t, cp, cd, 0.01 * tolerance, 20).converged)
-        throw NotConverged("fitLoop: no exact intersection point near a fitted span");
-      const double dev = (m.p - cp).norm();
-      fit.maxDeviation = std::max(fit.maxDeviation, dev);
-
-      if (dev > tolerance) {
-        out.push_back(m);
+      // Check inside the span at a quarter, half and three quarters: with tangents imposed the
+      // largest error is not always at the midpoint. Insert the worst exact point, if any.
+      Sample worst;
+      double worstDev = 0;
+      for (double f : {0.25, 0.5, 0.75}) {
+        const double tau = params[i] + f * (params[i + 1] - params[i]);
+        gp_Pnt c;
+        gp_Vec d;
+        fit.curve->D1(tau, c, d);
+        const Vec3 cp(c.X(), c.Y(), c.Z()), cd(d.X(), d.Y(), d.Z());
+        Sample m;
+        m.s = A.wrap(a.s + f * A.delta(a.s, b.s));
+        m.sh = B.wrap(a.sh + f * B.delta(a.sh, b.sh));
+        if (!pair.refineOnPlane(m, t, cp, cd, 0.01 * tolerance, 20).converged)
+          throw NotConverged("fitLoop: no exact intersection point near a fitted span");
+        const double dev = (m.p - cp).norm();
+        fit.maxDeviation = std::max(fit.maxDeviation, dev);
+        if (dev > worstDev) {
+          worstDev = dev;
+          worst = m;
+        }
+      }
+      // A margin below the tolerance covers the parts of the span between the checks.
+      if (worstDev > 0.8 * tolerance) {
+        out.push_back(worst);
         added = true;
         ++fit.samplesAdded;
       }
