@@ -78,7 +78,14 @@ class IntersectionPair {
   // Sets q.p and q.tangent from q's parameters.
   void updateGeometry(Sample& q, double t) const;
 
+  // A sample whose parameters lie the fraction f of the way from a to b on both surfaces
+  // (across seams the short way); geometry unset, to be refined.
+  Sample between(const Sample& a, const Sample& b, double f) const;
+
  private:
+  // Records a converged refinement: point, tangent and the derivative jets.
+  static void setConverged(Sample& q, double t, const DeformedD1& x, const DeformedD1& y);
+
   std::shared_ptr<const DeformingSurface> a_, b_;
   double size_ = 1;
 };

@@ -51,7 +51,8 @@ DeformedD2 DeformingSurface::d2(const Vec2& s, double t) const {
 
 Handle(Geom_BSplineSurface) DeformingSurface::snapshot(double t, double tolerance) const {
   const FieldKind kind = field_->kind();
-  if (kind == FieldKind::Static || t == 0) return base_.bspline();
+  if (kind == FieldKind::Static || t == 0)
+    return Handle(Geom_BSplineSurface)::DownCast(base_.bspline()->Copy());
   if (kind == FieldKind::Translation) {
     Handle(Geom_BSplineSurface) moved = Handle(Geom_BSplineSurface)::DownCast(base_.bspline()->Copy());
     const Vec3 v = t * field_->constant();

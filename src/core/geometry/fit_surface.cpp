@@ -8,6 +8,7 @@
 
 #include <Eigen/LU>
 #include <algorithm>
+#include <sstream>
 #include <vector>
 
 #include "tracer/core/error.h"
@@ -119,42 +120,57 @@ Handle(Geom_BSplineSurface) fitVectorFunction(const std::function<Vec3(const Vec
     return r;
   };
   const std::vector<double> bu = clean(breaksU, box.u0, box.u1), bv = clean(breaksV, box.v0, box.v1);
-  const int spans = static_cast<int>(std::max(bu.size(), bv.size())) - 1;
-  // Cells per break interval: at least 4 (a not-a-knot cubic needs 4 sites), and about
-  // initialCells over the whole box.
-  int cells = std::max(4, options.initialCells / spans);
+  const int spans[2] = {static_cast<int>(bu.size()) - 1, static_cast<int>(bv.size()) - 1};
+  // Cells per break interval, per direction: at least 4 (a not-a-knot cubic needs 4 sites),
+  // and about initialCells over the whole box. The first grid is always tried; a direction is
+  // refined only while its own error (at the midpoints along it) is above the tolerance.
+  int cells[2];
+  for (int d = 0; d < 2; ++d) cells[d] = std::max(4, options.initialCells / spans[d]);
+  auto halfway = [](const std::vector<double>& sites) {
+    std::vector<double> r;
+    for (size_t i = 0; i < sites.size(); ++i) {
+      r.push_back(sites[i]);
+      if (i + 1 < sites.size()) r.push_back(0.5 * (sites[i] + sites[i + 1]));
+    }
+    return r;
+  };
   double lastError = 0;
-  while (cells * spans <= options.maxCells) {
-    const Interpolation1D iu(bu, cells), iv(bv, cells);
+  for (;;) {
+    const Interpolation1D iu(bu, cells[0]), iv(bv, cells[1]);
     Handle(Geom_BSplineSurface) fit = interpolate(f, iu, iv);
-    // Check at cell centres and edge midpoints, where interpolation errors peak.
-    auto halfway = [](const std::vector<double>& sites) {
-      std::vector<double> r;
-      for (size_t i = 0; i < sites.size(); ++i) {
-        r.push_back(sites[i]);
-        if (i + 1 < sites.size()) r.push_back(0.5 * (sites[i] + sites[i + 1]));
-      }
-      return r;
-    };
+    // Check at cell centres and edge midpoints, where interpolation errors peak: midpoints
+    // along u (odd i, even j) measure the u direction, along v the v direction.
     const std::vector<double> cu = halfway(iu.sites), cv = halfway(iv.sites);
-    double err = 0;
-    for (size_t i = 0; i < cu.size() && err <= options.tolerance; ++i) {
+    double err[3] = {0, 0, 0};  // along u, along v, cell centres
+    for (size_t i = 0; i < cu.size(); ++i) {
       for (size_t j = 0; j < cv.size(); ++j) {
         if (i % 2 == 0 && j % 2 == 0) continue;  // interpolation sites are exact
         const gp_Pnt p = fit->Value(cu[i], cv[j]);
-        err = std::max(err, (Vec3(p.X(), p.Y(), p.Z()) - f(Vec2(cu[i], cv[j]))).norm());
+        const double e = (Vec3(p.X(), p.Y(), p.Z()) - f(Vec2(cu[i], cv[j]))).norm();
+        const int kind = (i % 2 == 1 && j % 2 == 1) ? 2 : (i % 2 == 1 ? 0 : 1);
+        err[kind] = std::max(err[kind], e);
       }
     }
-    lastError = err;
-    if (err <= options.tolerance) {
-      if (report) *report = {err, static_cast<int>(iu.sites.size()) - 1, static_cast<int>(iv.sites.size()) - 1};
+    lastError = std::max({err[0], err[1], err[2]});
+    if (lastError <= options.tolerance) {
+      if (report) *report = {lastError, static_cast<int>(iu.sites.size()) - 1, static_cast<int>(iv.sites.size()) - 1};
       return fit;
     }
-    cells *= 2;
+    bool refine[2] = {err[0] > options.tolerance, err[1] > options.tolerance};
+    if (!refine[0] && !refine[1]) refine[0] = refine[1] = true;  // only the centres fail
+    bool grew = false;
+    for (int d = 0; d < 2; ++d) {
+      if (refine[d] && 2 * cells[d] * spans[d] <= options.maxCells) {
+        cells[d] *= 2;
+        grew = true;
+      }
+    }
+    if (!grew) break;
   }
-  throw NotConverged("fit: the B-spline fit did not reach the tolerance " +
-                     std::to_string(options.tolerance) + " (error " + std::to_string(lastError) +
-                     " with " + std::to_string(options.maxCells) + " cells per direction)");
+  std::ostringstream msg;
+  msg << "fit: the B-spline fit did not reach the tolerance " << options.tolerance << " (error "
+      << lastError << " with at most " << options.maxCells << " cells per direction)";
+  throw NotConverged(msg.str());
 }
 
 std::vector<double> knotBreaks(const Handle(Geom_BSplineSurface)& surface, int dir) {

@@ -124,7 +124,7 @@ OffsetFieldPtr makeStaticField() { return std::make_shared<StaticField>(); }
 
 OffsetFieldPtr makeTranslationField(const Vec3& v) {
   if (!v.allFinite()) throw InvalidInput("Translation: the vector has NaN or infinite components");
-  if (v.norm() == 0) throw InvalidInput("Translation: the vector is zero; use Static() for no motion");
+  if ((v.array() == 0).all()) throw InvalidInput("Translation: the vector is zero; use Static() for no motion");
   return std::make_shared<TranslationField>(v);
 }
 

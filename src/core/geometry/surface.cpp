@@ -32,7 +32,16 @@ Handle(Geom_BSplineSurface) toBSpline(const Handle(Geom_Surface)& surface, Param
   Handle(Geom_BSplineSurface) result = Handle(Geom_BSplineSurface)::DownCast(surface);
   if (!result.IsNull()) {
     result = Handle(Geom_BSplineSurface)::DownCast(result->Copy());
-    // A B-spline face may be a sub-patch of its surface: keep the face's box.
+    // A B-spline face may be a sub-patch of its surface, possibly across a periodic seam:
+    // cut the surface to the face (a full period stays periodic, on the surface's own bounds).
+    double su0, su1, sv0, sv1;
+    result->Bounds(su0, su1, sv0, sv1);
+    const bool cutU = !fullU && (box.u0 > su0 || box.u1 < su1 || result->IsUPeriodic());
+    const bool cutV = !fullV && (box.v0 > sv0 || box.v1 < sv1 || result->IsVPeriodic());
+    if (cutU || cutV) {
+      result->Segment(cutU ? box.u0 : su0, cutU ? box.u1 : su1, cutV ? box.v0 : sv0, cutV ? box.v1 : sv1);
+    }
+    result->Bounds(box.u0, box.u1, box.v0, box.v1);
     return result;
   }
   Handle(Geom_Surface) restricted = surface;
@@ -127,6 +136,7 @@ Vec2 Surface::wrap(const Vec2& s) const {
     if (!periodic_[dir]) continue;
     const double p = period(dir), lo = box_.lower(dir);
     r[dir] = lo + (s[dir] - lo) - p * std::floor((s[dir] - lo) / p);
+    if (r[dir] >= lo + p) r[dir] = lo;  // rounding can land on the upper end
   }
   return r;
 }
@@ -136,7 +146,7 @@ Vec2 Surface::delta(const Vec2& a, const Vec2& b) const {
   for (int dir = 0; dir < 2; ++dir) {
     if (!periodic_[dir]) continue;
     const double p = period(dir);
-    d[dir] -= p * std::round(d[dir] / p);
+    d[dir] -= p * std::ceil(d[dir] / p - 0.5);  // into (-p/2, p/2]
   }
   return d;
 }

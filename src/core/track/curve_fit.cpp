@@ -52,8 +52,6 @@ Handle(Geom_BSplineCurve) interpolate(const Loop& loop, std::vector<double>& par
 CurveFit fitLoop(const IntersectionPair& pair, double t, Loop& loop, double tolerance) {
   if (loop.samples.size() < 2) throw InvalidInput("fitLoop: a curve needs at least two samples");
   CurveFit fit;
-  const Surface& A = pair.a().base();
-  const Surface& B = pair.b().base();
   for (int round = 0; round < 12; ++round) {
     std::vector<double> params;
     fit.curve = interpolate(loop, params);
@@ -77,9 +75,7 @@ CurveFit fitLoop(const IntersectionPair& pair, double t, Loop& loop, double tole
         gp_Vec d;
         fit.curve->D1(tau, c, d);
         const Vec3 cp(c.X(), c.Y(), c.Z()), cd(d.X(), d.Y(), d.Z());
-        Sample m;
-        m.s = A.wrap(a.s + f * A.delta(a.s, b.s));
-        m.sh = B.wrap(a.sh + f * B.delta(a.sh, b.sh));
+        Sample m = pair.between(a, b, f);
         if (!pair.refineOnPlane(m, t, cp, cd, 0.01 * tolerance, 20).converged)
           throw NotConverged("fitLoop: no exact intersection point near a fitted span");
         const double dev = (m.p - cp).norm();

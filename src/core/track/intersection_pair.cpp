@@ -4,20 +4,10 @@
 #include <cmath>
 
 #include "tracer/core/error.h"
+#include "tracer/core/tangent_coordinates.h"
 
 namespace tracer {
 namespace {
-
-// Least-squares coefficients (a, b) of w in the basis {e0, e1} (2x2 normal equations).
-// Returns false when the basis is (nearly) dependent.
-bool solveInPlane(const Vec3& e0, const Vec3& e1, const Vec3& w, Vec2& ab) {
-  const double g00 = e0.dot(e0), g01 = e0.dot(e1), g11 = e1.dot(e1);
-  const double det = g00 * g11 - g01 * g01;
-  if (!(det > 1e-24 * g00 * g11) || !(det > 0)) return false;
-  const double r0 = e0.dot(w), r1 = e1.dot(w);
-  ab = Vec2((g11 * r0 - g01 * r1) / det, (g00 * r1 - g01 * r0) / det);
-  return true;
-}
 
 // Relative conditioning floor for the 3x3 and 4x4 systems: below it the tangent planes are
 // taken as coincident (a transition point) or a parametrisation as singular.
@@ -30,6 +20,24 @@ IntersectionPair::IntersectionPair(std::shared_ptr<const DeformingSurface> a,
     : a_(std::move(a)), b_(std::move(b)) {
   if (!a_ || !b_) throw InvalidInput("IntersectionPair: missing surface");
   size_ = std::min(a_->base().size(), b_->base().size());
+}
+
+void IntersectionPair::setConverged(Sample& q, double t, const DeformedD1& x, const DeformedD1& y) {
+  q.p = 0.5 * (x.X + y.X);
+  const Vec3 T = x.normal().cross(y.normal());
+  if (T.norm() > 0) q.tangent = T.normalized();
+  q.jetA = x;
+  q.jetB = y;
+  q.jetTime = t;
+}
+
+Sample IntersectionPair::between(const Sample& a, const Sample& b, double f) const {
+  const Surface& A = a_->base();
+  const Surface& B = b_->base();
+  Sample m;
+  m.s = A.wrap(a.s + f * A.delta(a.s, b.s));
+  m.sh = B.wrap(a.sh + f * B.delta(a.sh, b.sh));
+  return m;
 }
 
 Vec3 IntersectionPair::residual(const Sample& q, double t) const {
@@ -65,7 +73,7 @@ bool IntersectionPair::velocity(const Sample& q, double t, EvolutionField field,
       if (!(std::abs(det) > kSingular * x.X0.norm() * x.X1.norm() * Nb.norm())) return false;
       const Vec3 abc = M.inverse() * dU;
       Vec2 abh;
-      if (!solveInPlane(y.X0, y.X1, -abc.z() * Nb, abh)) return false;
+      if (!tangentCoordinates(y.X0, y.X1, -abc.z() * Nb, abh)) return false;
       v.ds = abc.head<2>();
       v.dsh = abh;
       v.dp = x.U + abc.x() * x.X0 + abc.y() * x.X1;
@@ -80,7 +88,7 @@ bool IntersectionPair::velocity(const Sample& q, double t, EvolutionField field,
       if (!(std::abs(det) > kSingular * y.X0.norm() * y.X1.norm() * Na.norm())) return false;
       const Vec3 abc = M.inverse() * (-dU);
       Vec2 ab;
-      if (!solveInPlane(x.X0, x.X1, -abc.z() * Na, ab)) return false;
+      if (!tangentCoordinates(x.X0, x.X1, -abc.z() * Na, ab)) return false;
       v.ds = ab;
       v.dsh = abc.head<2>();
       v.dp = y.U + abc.x() * y.X0 + abc.y() * y.X1;
@@ -124,12 +132,7 @@ RefineResult IntersectionPair::refine(Sample& q, double t, double tolerance, int
     r.iterations = it;
     if (!std::isfinite(r.residual)) return r;
     if (r.residual <= tolerance) {
-      q.p = 0.5 * (x.X + y.X);
-      const Vec3 T = x.normal().cross(y.normal());
-      if (T.norm() > 0) q.tangent = T.normalized();
-      q.jetA = x;
-      q.jetB = y;
-      q.jetTime = t;
+      setConverged(q, t, x, y);
       r.converged = true;
       return r;
     }
@@ -160,12 +163,7 @@ RefineResult IntersectionPair::refineOnPlane(Sample& q, double t, const Vec3& c,
     r.iterations = it;
     if (!F.allFinite()) return r;
     if (F.norm() <= tolerance) {
-      q.p = 0.5 * (x.X + y.X);
-      const Vec3 T = x.normal().cross(y.normal());
-      if (T.norm() > 0) q.tangent = T.normalized();
-      q.jetA = x;
-      q.jetB = y;
-      q.jetTime = t;
+      setConverged(q, t, x, y);
       r.converged = true;
       return r;
     }

@@ -27,10 +27,7 @@ bool needsInsertion(const Sample& a, const Sample& b, const SpacingOptions& o) {
 // The refined midpoint of a and b, or false if refinement fails or lands off the arc a-b.
 bool midpoint(const IntersectionPair& pair, double t, double tolerance, const Sample& a,
               const Sample& b, Sample& m) {
-  const Surface& A = pair.a().base();
-  const Surface& B = pair.b().base();
-  m.s = A.wrap(a.s + 0.5 * A.delta(a.s, b.s));
-  m.sh = B.wrap(a.sh + 0.5 * B.delta(a.sh, b.sh));
+  m = pair.between(a, b, 0.5);
   // Constrain to the bisecting plane of the chord so the new sample lands between a and b.
   const Vec3 c = 0.5 * (a.p + b.p), n = b.p - a.p;
   if (n.norm() == 0) return false;

@@ -4,27 +4,20 @@
 #include <sstream>
 
 #include "tracer/core/error.h"
+#include "tracer/core/tangent_coordinates.h"
 
 namespace tracer {
 namespace {
 
 enum class MarchEnd { Closed, Boundary };
 
-bool solveInTangentPlane(const Vec3& e0, const Vec3& e1, const Vec3& w, Vec2& ab) {
-  const double g00 = e0.dot(e0), g01 = e0.dot(e1), g11 = e1.dot(e1);
-  const double det = g00 * g11 - g01 * g01;
-  if (!(det > 1e-24 * g00 * g11)) return false;
-  const double r0 = e0.dot(w), r1 = e1.dot(w);
-  ab = Vec2((g11 * r0 - g01 * r1) / det, (g00 * r1 - g01 * r0) / det);
-  return true;
-}
 
 // One predictor-corrector step of length h along direction T from q.
 bool step(const IntersectionPair& pair, double t, const Sample& q, const Vec3& T, double h,
           double tolerance, Sample& next) {
   const DeformedD1 x = pair.a().d1(q.s, t), y = pair.b().d1(q.sh, t);
   Vec2 ds, dsh;
-  if (!solveInTangentPlane(x.X0, x.X1, h * T, ds) || !solveInTangentPlane(y.X0, y.X1, h * T, dsh))
+  if (!tangentCoordinates(x.X0, x.X1, h * T, ds) || !tangentCoordinates(y.X0, y.X1, h * T, dsh))
     return false;
   next.s = q.s + ds;
   next.sh = q.sh + dsh;
