@@ -5,6 +5,8 @@ add_library(tracer_core STATIC
   geometry/fit_surface.cpp
   geometry/offset_field.cpp
   geometry/deforming_surface.cpp
+  solver/bernstein.cpp
+  solver/subdivision.cpp
   track/intersection_pair.cpp
   track/loop.cpp
   track/march.cpp

@@ -1,0 +1,54 @@
+// All roots of a square polynomial system f(x) = 0 in a box, by subdivision on Bernstein forms
+// (Elber & Kim 2001, with Sherbrooke-Patrikalakis projected-polyhedron domain reduction and a
+// Krawczyk uniqueness test).
+//
+// Written by hand: no packaged library here solves multivariate polynomial systems.
+//
+// Per box: discard it when some f_i (or some row of J^-1 f, J the Jacobian at the box centre)
+// has coefficients of one sign; shrink it to where the convex hulls of the preconditioned
+// coefficients meet zero; accept it when the Krawczyk operator maps a slightly inflated copy
+// into its own interior (then exactly one root lies there, and Newton polishes it); otherwise
+// split it. Roots found from neighbouring boxes (a root on a split plane) are merged.
+//
+// Limits: a multiple root, or a root set of positive dimension, is reported as uncertified
+// candidates at the resolution `minWidth`, not as one certified root.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "tracer/solver/bernstein.h"
+
+namespace tracer {
+
+struct SolverOptions {
+  double minWidth = 1e-10;    // boxes narrower than this (relative to the domain) stop splitting
+  double newtonTolerance = 1e-13;  // |f| of a polished root (relative to the coefficient scale)
+  double mergeDistance = 1e-8;     // roots closer than this (relative) are one root
+  long maxBoxes = 2000000;         // a guard: NotConverged beyond this many boxes
+  double inflation = 0.02;    // the Krawczyk test works on the box grown by this fraction
+};
+
+struct SolverRoot {
+  Eigen::VectorXd x;       // in the domain's coordinates
+  bool certified = false;  // proven unique in a box (Krawczyk); false: a candidate at minWidth
+  double residual = 0;     // max |f_i(x)|
+};
+
+struct SolverStats {
+  long boxes = 0;       // boxes examined
+  long discarded = 0;   // removed by the sign tests
+  long reductions = 0;  // projected-polyhedron reductions
+  long certified = 0;   // boxes accepted by the Krawczyk test
+  int maxDepth = 0;
+};
+
+// Solves f(x) = 0 for x in the box [lo, hi]. Each f_i is a Bernstein polynomial in local
+// coordinates of that box (x = lo + y (hi - lo), y in [0,1]^n); all must have n variables.
+// Throws InvalidInput for a non-square system, NotConverged past maxBoxes.
+std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& f,
+                                              const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
+                                              const SolverOptions& options = {},
+                                              SolverStats* stats = nullptr);
+
+}  // namespace tracer
