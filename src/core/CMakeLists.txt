@@ -11,6 +11,9 @@ add_library(tracer_core STATIC
   track/loop.cpp
   track/march.cpp
   track/seed.cpp
+  track/transition_system.cpp
+  track/transition.cpp
+  track/events.cpp
   track/tracker.cpp
   track/curve_fit.cpp
 )

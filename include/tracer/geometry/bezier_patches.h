@@ -38,6 +38,11 @@ class BezierPatches {
   int countV() const { return static_cast<int>(vKnots_.size()) - 1; }
   const BezierPatch& patch(int i, int j) const { return patches_[i * countV() + j]; }
   bool rational() const { return rational_; }
+  // Patch boundaries (distinct knots) in direction dir.
+  const std::vector<double>& knots(int dir) const { return dir == 0 ? uKnots_ : vKnots_; }
+  // Indices of the patch that holds (u, v) (end patches for points outside).
+  int locateU(double u) const;
+  int locateV(double v) const;
 
   // Evaluates at (u, v) in the B-spline's own domain (no wrapping here); outside it, the
   // end patches extrapolate. order is 0, 1 or 2.

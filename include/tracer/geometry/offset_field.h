@@ -37,6 +37,13 @@ class OffsetField {
   // For translations: the constant vector; zero for Static.
   virtual Vec3 constant() const { return Vec3::Zero(); }
   virtual std::string describe() const = 0;
+
+  // Piecewise-polynomial forms, for the Bernstein-based transition solver.
+  // B-spline fields (normal offset, poles): their Bezier patches on the base's parameters.
+  virtual const BezierPatches* bezierPatches() const { return nullptr; }
+  // Morphs: the target surface, reached from base parameters through targetParameter().
+  virtual const Surface* morphTarget() const { return nullptr; }
+  virtual Vec2 targetParameter(const Vec2& s) const { return s; }
 };
 
 using OffsetFieldPtr = std::shared_ptr<const OffsetField>;

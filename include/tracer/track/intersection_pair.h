@@ -46,6 +46,7 @@ struct RefineResult {
   bool converged = false;
   int iterations = 0;
   double residual = 0;  // |X^ - X| at the end
+  double initialResidual = 0;  // |X^ - X| before the first step
 };
 
 class IntersectionPair {

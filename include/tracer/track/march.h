@@ -20,4 +20,12 @@ struct MarchOptions {
 Loop marchCurve(const IntersectionPair& pair, double t, const Sample& start,
                 const MarchOptions& options);
 
+// Marches from `start` along sign * tangent until one of `targets` lies just ahead on a curve
+// running along (returns its index; the start itself counts once two steps are made), or
+// until the curve leaves a face (returns -1). Appends the samples after `start` and before the
+// target to `path`.
+int marchToTargets(const IntersectionPair& pair, double t, const Sample& start, double sign,
+                   const std::vector<Sample>& targets, const MarchOptions& options,
+                   std::vector<Sample>& path);
+
 }  // namespace tracer

@@ -5,17 +5,24 @@
 //
 // `Tracker` is the stateful object for repeated runs on one pair; `track()` is the one-off.
 //
-// Limits (this version): no topological events are handled yet, so [t0, t1] must be free of
-// transition points; a loop that reaches a face boundary raises Unsupported.
+// Topological events: the transition points in [t0, t1] are found first (transition.h); the
+// run evolves to just before each, applies it (events.h: a loop is created or removed, or two
+// arcs are cut out and the exact curves re-marched across the saddle), and goes on from just
+// after it. The offset dt_p from the event shrinks so that no frame falls inside.
+//
+// Limits: degenerate transition points (parabolic and worse) are passed as if no event
+// happened; a loop that reaches a face boundary raises Unsupported.
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "tracer/track/loop.h"
 #include "tracer/track/seed.h"
+#include "tracer/track/transition.h"
 
 namespace tracer {
 
@@ -28,19 +35,27 @@ struct TrackOptions {
   int maxRefineIterations = 6;         // a step whose refinement needs more is retried smaller
   int parallelThreshold = 256;         // evolve samples in parallel (TBB) from this many on
   SeedOptions seed;                    // options of the seeding at t0
+  bool events = true;                  // find and apply transition events
+  TransitionOptions transitions;       // options of the transition-point solver
+  double eventRadius = 0.02;           // surgery radius around an event, relative to the size
 };
 
-// A topological event (filled once events are handled; empty in this version).
+// A topological event, in the direction the run goes.
 struct Event {
   std::string kind;  // 'create', 'annihilate', 'split', 'merge'
   double time = 0;
   Vec3 point = Vec3::Zero();
   Vec2 uvA = Vec2::Zero(), uvB = Vec2::Zero();
+  double offset = 0;  // dt_p: the loops were cut or built at time +-offset from the event
 };
 
 struct Frame {
-  double time = 0;
+  double time = 0;        // the time asked for
   std::vector<Loop> loops;
+  // The time the loops are exact at: `time`, except for a frame at an event's very time, which
+  // shows the curves just after the event (at time + offset in the run's direction), since the
+  // curves at the event itself are degenerate (a point, or two arcs that touch).
+  double sampleTime = 0;
 };
 
 struct TrackStats {
@@ -58,6 +73,7 @@ struct TrackStats {
 struct TrackResult {
   std::vector<Frame> frames;
   std::vector<Event> events;
+  std::vector<TransitionPoint> transitions;  // every transition point in [t0, t1]
   TrackStats stats;
 };
 
@@ -84,14 +100,21 @@ class Tracker {
   double t1() const { return t1_; }
 
  private:
-  // Advances `loops` from t to target; updates the adaptive step h.
-  void evolve(std::vector<Loop>& loops, double& t, double target, double& h, TrackStats& st) const;
+  // Advances `loops` from t to target; updates the adaptive step h. Steps never exceed half the
+  // time to the nearest transition point, where sample velocities grow without bound, except
+  // `crossing`: the event being applied, whose singular part has been cut out of the loops.
+  void evolve(std::vector<Loop>& loops, double& t, double target, double& h, TrackStats& st,
+              double crossing = std::numeric_limits<double>::quiet_NaN()) const;
   // One step of every sample from t to t + dt; false if any sample fails.
   bool stepAll(std::vector<Loop>& loops, double t, double dt, long& iterations) const;
+  // Applies the event at p: loops at t = p.t - dir offset on entry, at p.t + dir offset on exit.
+  Event applyEvent(const TransitionPoint& p, double offset, std::vector<Loop>& loops, double& t,
+                   double& h, TrackStats& st) const;
 
   std::shared_ptr<const IntersectionPair> pair_;
   double t0_, t1_;
   TrackOptions options_;
+  mutable std::vector<double> transitionTimes_;  // of the current run, for step control
 };
 
 TrackResult track(std::shared_ptr<const DeformingSurface> a, std::shared_ptr<const DeformingSurface> b,

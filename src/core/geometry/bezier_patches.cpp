@@ -94,6 +94,9 @@ BezierPatches::BezierPatches(const Handle(Geom_BSplineSurface)& surface) {
   }
 }
 
+int BezierPatches::locateU(double u) const { return locate(uKnots_, u); }
+int BezierPatches::locateV(double v) const { return locate(vKnots_, v); }
+
 void BezierPatches::evaluate(double u, double v, int order, PatchJet& out) const {
   const int i = locate(uKnots_, u), j = locate(vKnots_, v);
   const BezierPatch& p = patches_[i * countV() + j];

@@ -73,6 +73,7 @@ class BSplineField : public OffsetField {
     return r;
   }
   std::string describe() const override { return description_; }
+  const BezierPatches* bezierPatches() const override { return &patches_; }
 
  private:
   FieldKind kind_;
@@ -112,6 +113,8 @@ class MorphField final : public OffsetField {
     return r;
   }
   std::string describe() const override { return "Morph(target face)"; }
+  const Surface* morphTarget() const override { return &target_; }
+  Vec2 targetParameter(const Vec2& s) const override { return map(s); }
 
  private:
   Surface base_, target_;

@@ -129,6 +129,7 @@ RefineResult IntersectionPair::refine(Sample& q, double t, double tolerance, int
     const DeformedD1 x = a_->d1(q.s, t), y = b_->d1(q.sh, t);
     const Vec3 d = y.X - x.X;
     r.residual = d.norm();
+    if (it == 0) r.initialResidual = r.residual;
     r.iterations = it;
     if (!std::isfinite(r.residual)) return r;
     if (r.residual <= tolerance) {

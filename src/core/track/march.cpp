@@ -9,7 +9,6 @@
 namespace tracer {
 namespace {
 
-enum class MarchEnd { Closed, Boundary };
 
 
 // One predictor-corrector step of length h along direction T from q.
@@ -29,19 +28,24 @@ bool inside(const IntersectionPair& pair, const Sample& q) {
   return pair.a().base().contains(q.s) && pair.b().base().contains(q.sh);
 }
 
-MarchEnd marchOneWay(const IntersectionPair& pair, double t, const Sample& start, double sign,
-                     const MarchOptions& o, std::vector<Sample>& out) {
+}  // namespace
+
+int marchToTargets(const IntersectionPair& pair, double t, const Sample& start, double sign,
+                   const std::vector<Sample>& targets, const MarchOptions& o, std::vector<Sample>& out) {
   const SpacingOptions& sp = o.spacing;
   const double hMin = 1e-9 * pair.size();
   Sample cur = start;
   double h = 0.5 * sp.maxSpacing;
   for (int steps = 0; steps < o.maxSteps; ++steps) {
     const Vec3 T = sign * cur.tangent;
-    // Closed when the start lies just ahead.
-    const Vec3 toStart = start.p - cur.p;
-    if (out.size() >= 2 && toStart.norm() <= std::max(h, 1.2 * sp.minSpacing) && toStart.dot(T) > 0 &&
-        turningAngle(T, sign * start.tangent) <= 2 * sp.maxTurning)
-      return MarchEnd::Closed;
+    // Arrived when a target lies just ahead, on a curve running the same way.
+    for (size_t k = 0; k < targets.size(); ++k) {
+      const Vec3 to = targets[k].p - cur.p;
+      const bool isStart = (targets[k].p - start.p).norm() == 0;
+      if (out.size() >= (isStart ? 2u : 0u) && to.norm() <= std::max(h, 1.2 * sp.minSpacing) &&
+          to.dot(T) > 0 && std::abs(T.dot(targets[k].tangent)) >= std::cos(2 * sp.maxTurning))
+        return static_cast<int>(k);
+    }
 
     Sample next;
     bool ok = step(pair, t, cur, T, h, o.tolerance, next);
@@ -76,7 +80,7 @@ MarchEnd marchOneWay(const IntersectionPair& pair, double t, const Sample& start
         }
       }
       if (lo > 0) out.push_back(last);
-      return MarchEnd::Boundary;
+      return -1;
     }
     out.push_back(next);
     cur = next;
@@ -85,19 +89,17 @@ MarchEnd marchOneWay(const IntersectionPair& pair, double t, const Sample& start
   throw NotConverged("march: the curve did not close within " + std::to_string(o.maxSteps) + " steps");
 }
 
-}  // namespace
-
 Loop marchCurve(const IntersectionPair& pair, double t, const Sample& start, const MarchOptions& o) {
   Loop loop;
   std::vector<Sample> forward;
-  if (marchOneWay(pair, t, start, +1, o, forward) == MarchEnd::Closed) {
+  if (marchToTargets(pair, t, start, +1, {start}, o, forward) == 0) {
     loop.closed = true;
     loop.samples.push_back(start);
     loop.samples.insert(loop.samples.end(), forward.begin(), forward.end());
     return loop;
   }
   std::vector<Sample> backward;
-  marchOneWay(pair, t, start, -1, o, backward);
+  marchToTargets(pair, t, start, -1, {}, o, backward);
   loop.closed = false;
   loop.samples.assign(backward.rbegin(), backward.rend());
   loop.samples.push_back(start);

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "tracer/core/error.h"
+#include "tracer/track/events.h"
 
 namespace tracer {
 
@@ -72,7 +73,9 @@ bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& itera
     q.s = pair_->a().base().wrap(q.s + dt * ds);
     q.sh = pair_->b().base().wrap(q.sh + dt * dsh);
     const RefineResult r = pair_->refine(q, t + dt, tol, options_.maxRefineIterations);
-    if (!r.converged) failed = true;
+    // A correction that is not small against the step itself means the prediction left the
+    // curve (near a transition point it may even reach the other branch): take a smaller step.
+    if (!r.converged || r.initialResidual > 0.25 * std::abs(dt) * v.dp.norm() + 10 * tol) failed = true;
     iters += r.iterations;
   };
   if (static_cast<int>(all.size()) >= options_.parallelThreshold) {
@@ -86,7 +89,8 @@ bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& itera
   return !failed;
 }
 
-void Tracker::evolve(std::vector<Loop>& loops, double& t, double target, double& h, TrackStats& st) const {
+void Tracker::evolve(std::vector<Loop>& loops, double& t, double target, double& h, TrackStats& st,
+                     double crossing) const {
   const double dir = t1_ > t0_ ? 1 : -1;
   const double tol = 0.1 * options_.tolerance;
   while (dir * (target - t) > 0) {
@@ -95,8 +99,11 @@ void Tracker::evolve(std::vector<Loop>& loops, double& t, double target, double&
       return;
     }
     const double remaining = dir * (target - t);
+    double hNow = h;
+    for (double te : transitionTimes_)
+      if (te != crossing) hNow = std::min(hNow, 0.5 * std::abs(te - t));
     // Land exactly on target; avoid a sliver step just before it.
-    const double dt = dir * (remaining <= 1.1 * h ? remaining : h);
+    const double dt = dir * (remaining <= 1.1 * hNow ? remaining : hNow);
     std::vector<Loop> trial = loops;
     long iterations = 0;
     bool ok = stepAll(trial, t, dt, iterations);
@@ -123,7 +130,7 @@ void Tracker::evolve(std::vector<Loop>& loops, double& t, double target, double&
     }
     if (!ok) {
       ++st.rejectedSteps;
-      h *= 0.5;
+      h = 0.5 * std::min(h, std::abs(dt));
       if (h < options_.minStep) {
         std::ostringstream msg;
         msg << "Tracker: the evolution did not converge at t=" << t
@@ -171,15 +178,134 @@ TrackResult Tracker::run(const std::vector<double>& times, const ProgressCallbac
   march.spacing = options_.spacing;
   march.tolerance = 0.1 * options_.tolerance;  // like evolution: margin below the tolerance
   std::vector<Loop> loops = seedLoops(*pair_, t0_, march, options_.seed, &result.stats.seed);
+  const double range = std::abs(t1_ - t0_);
+  const double atEvent = 1e-12 * range;  // frames this close to an event show the state after it
+
+  // Events strictly inside the run, in its direction.
+  std::vector<TransitionPoint> events;
+  transitionTimes_.clear();
+  if (options_.events) {
+    result.transitions = findTransitionPoints(*pair_, t0_, t1_, options_.transitions);
+    for (const TransitionPoint& p : result.transitions) transitionTimes_.push_back(p.t);
+    for (const TransitionPoint& p : result.transitions) {
+      if (p.type == TransitionType::Degenerate) continue;
+      if (std::abs(p.t - t0_) <= atEvent || std::abs(p.t - t1_) <= atEvent) continue;
+      events.push_back(p);
+    }
+    if (dir < 0) std::reverse(events.begin(), events.end());
+  }
+  // The offset dt_p of each event: from the surgery radius, then small enough that no frame,
+  // no other event and no end of the run falls within it.
+  auto offsetFor = [&](size_t k) {
+    const TransitionPoint& p = events[k];
+    double d = timeOffsetForRadius(*pair_, p, options_.eventRadius * pair_->size());
+    auto limit = [&](double other, double fraction) {
+      const double gap = std::abs(other - p.t);
+      if (gap > atEvent) d = std::min(d, fraction * gap);
+    };
+    for (double f : times) limit(f, 0.5);
+    for (const TransitionPoint& q : events) limit(q.t, 0.4);
+    limit(t0_, 0.5);
+    limit(t1_, 0.5);
+    return d;
+  };
+
   double t = t0_;
   double h = options_.maxStep;
   const int total = static_cast<int>(times.size());
+  size_t next = 0;
   for (int i = 0; i < total; ++i) {
-    evolve(loops, t, times[i], h, result.stats);
-    result.frames.push_back({times[i], loops});
+    while (next < events.size() && dir * (events[next].t - times[i]) <= atEvent) {
+      const double offset = offsetFor(next);
+      evolve(loops, t, events[next].t - dir * offset, h, result.stats);
+      result.events.push_back(applyEvent(events[next], offset, loops, t, h, result.stats));
+      ++next;
+    }
+    if (dir * (times[i] - t) > 0) evolve(loops, t, times[i], h, result.stats);
+    result.frames.push_back({times[i], loops, t});
     if (progress && !progress(i + 1, total, times[i])) throw Cancelled("Tracker.run: cancelled");
   }
   return result;
+}
+
+Event Tracker::applyEvent(const TransitionPoint& p, double offset, std::vector<Loop>& loops, double& t,
+                          double& h, TrackStats& st) const {
+  const double dir = t1_ > t0_ ? 1 : -1;
+  const double after = p.t + dir * offset;
+  const double tol = 0.1 * options_.tolerance;
+  MarchOptions march;
+  march.spacing = options_.spacing;
+  march.tolerance = tol;
+  const LocalScale scale = localScale(*pair_, p, offset);
+  Event e;
+  e.time = p.t;
+  e.point = p.point;
+  e.uvA = p.s;
+  e.uvB = p.sh;
+  e.offset = offset;
+  auto fail = [&](const std::string& what) {
+    std::ostringstream msg;
+    msg << "Tracker: the " << toString(p.type) << " transition at t=" << p.t << " near (" << p.point.x()
+        << ", " << p.point.y() << ", " << p.point.z() << "): " << what;
+    throw NotConverged(msg.str());
+  };
+  const bool extremum = p.type == TransitionType::Minimum || p.type == TransitionType::Maximum;
+  // A minimum creates a loop when time runs forward, a maximum when it runs backward.
+  const bool creates = (p.type == TransitionType::Minimum) == (dir > 0);
+  if (extremum && creates) {
+    evolve(loops, t, after, h, st, p.t);
+    try {
+      Loop born = createLoop(*pair_, p, after, march);
+      if (!resampleLoop(*pair_, after, options_.spacing, tol, born)) fail("the new loop cannot be resampled");
+      loops.push_back(std::move(born));
+    } catch (const NotConverged& ex) {
+      fail(ex.what());
+    }
+    e.kind = "create";
+    return e;
+  }
+  if (extremum) {
+    if (!removeLoopAround(loops, p.point, 3 * scale.radius)) fail("no loop shrinks into the point");
+    evolve(loops, t, after, h, st, p.t);
+    e.kind = "annihilate";
+    return e;
+  }
+  // Saddle: cut both arcs out of a disk around the point, evolve the rest across the event, and
+  // join the cut ends through the disk along the exact curves.
+  const double cut = 2.5 * scale.radius;
+  std::vector<Piece> pieces = cutAround(loops, p.point, cut);
+  int origins = 0;
+  {
+    std::vector<int> seen;
+    for (const Piece& q : pieces)
+      if (std::find(seen.begin(), seen.end(), q.origin) == seen.end()) seen.push_back(q.origin);
+    origins = static_cast<int>(seen.size());
+  }
+  if (pieces.empty()) fail("no loop passes near the point");
+  if (pieces.size() > 2) fail("more than two arcs pass near the point");
+  std::vector<Loop> open;
+  for (const Piece& q : pieces) open.push_back(q.curve);
+  const size_t kept = loops.size();
+  loops.insert(loops.end(), open.begin(), open.end());
+  evolve(loops, t, after, h, st, p.t);
+  for (size_t k = 0; k < pieces.size(); ++k) pieces[k].curve = loops[kept + k];
+  loops.resize(kept);
+  MarchOptions local = march;
+  local.spacing.maxSpacing = std::min(march.spacing.maxSpacing, scale.minRadius / 3);
+  local.spacing.minSpacing = std::min(march.spacing.minSpacing, local.spacing.maxSpacing / 10);
+  std::vector<Loop> joined;
+  try {
+    joined = reconnect(*pair_, after, pieces, local);
+  } catch (const NotConverged& ex) {
+    fail(ex.what());
+  }
+  for (Loop& l : joined) {
+    if (!resampleLoop(*pair_, after, options_.spacing, tol, l)) fail("a reconnected loop cannot be resampled");
+    loops.push_back(std::move(l));
+  }
+  const int now = static_cast<int>(joined.size());
+  e.kind = now > origins ? "split" : now < origins ? "merge" : "switch";
+  return e;
 }
 
 TrackResult track(std::shared_ptr<const DeformingSurface> a, std::shared_ptr<const DeformingSurface> b,

@@ -1,0 +1,60 @@
+// Transition points of two deforming surfaces: the critical points of the height t on the
+// intersection manifold I (FORMULATION §5), found by the subdivision solver on the Bernstein
+// transition system of every pair of cells, then classified by the Hessian of t on I.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "tracer/solver/subdivision.h"
+#include "tracer/track/intersection_pair.h"
+
+namespace tracer {
+
+enum class TransitionType {
+  Minimum,     // elliptic, t has a local minimum on I: a loop appears as t increases
+  Maximum,     // elliptic, local maximum: a loop vanishes as t increases
+  Saddle,      // hyperbolic: two arcs exchange partners (split or merge)
+  Degenerate,  // parabolic or worse (det of the Hessian ~ 0): no generic event
+};
+
+std::string toString(TransitionType type);
+
+struct TransitionPoint {
+  Vec2 s = Vec2::Zero(), sh = Vec2::Zero();  // parameters on A and B
+  double t = 0;                              // time
+  Vec3 point = Vec3::Zero();
+  // Near the point, I is a graph over A's parameters s: s^ = s^(s), t = t(s). `hessian` is
+  // d2t/ds2 there (the second fundamental form of I w.r.t. the height t, in the basis of s) and
+  // `sigma` is ds^/ds (Algorithm 3's map of tangent coordinates to B's parameters).
+  Eigen::Matrix2d hessian = Eigen::Matrix2d::Zero();
+  Eigen::Matrix2d sigma = Eigen::Matrix2d::Zero();
+  TransitionType type = TransitionType::Degenerate;
+  bool certified = false;  // the solver proved the root unique in its box
+};
+
+struct TransitionOptions {
+  SolverOptions solver;        // the subdivision solver's options
+  double degenerateRatio = 1e-8;  // |det H| below this times |H|^2: Degenerate
+};
+
+struct TransitionStats {
+  long cellPairs = 0;      // pairs of cells considered
+  long pairsSolved = 0;    // pairs whose bounding boxes overlap, given to the solver
+  long rootsFound = 0;     // solver roots before merging across cells
+  SolverStats solver;      // summed over pairs
+};
+
+// Every transition point with t in [min(t0,t1), max(t0,t1)], sorted by time.
+std::vector<TransitionPoint> findTransitionPoints(const IntersectionPair& pair, double t0, double t1,
+                                                  const TransitionOptions& options = {},
+                                                  TransitionStats* stats = nullptr);
+
+// Fills hessian, sigma and type of a transition point from the surfaces' second derivatives:
+// with X_i = X^_a sigma_ai (first order) and T^{0^1^d} = [X^_0 X^_1 dU],
+//     H_ij = ( N^.X_ij - sigma_ai sigma_bj N^.X^_ab ) / T^{0^1^d}.
+// Throws DegenerateGeometry where T^{0^1^d} = 0 (the relative motion is tangent).
+void classifyTransition(const IntersectionPair& pair, TransitionPoint& p, double degenerateRatio = 1e-8);
+
+}  // namespace tracer

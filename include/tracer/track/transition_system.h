@@ -1,0 +1,42 @@
+// The transition system of two deforming surfaces (FORMULATION §5) as Bernstein forms.
+//
+// On a cell of A (a parameter rectangle where x and U are single polynomial pieces), X is
+// written in homogeneous form X = N(s,t) / D(s): for polynomial or constant offset fields,
+// N = P + t w U and D = w (P = w x, the patch's homogeneous poles); for a morph into y = Q / v,
+// N = (1 - t) P v + t Q w and D = w v. Then, since D, D^ > 0 (positive weights), the five
+// equations
+//     D X^ - ... :  N^ D - N D^ = 0                          (3: X^ = X)
+//     [N_0 D - N D_0, N^_0 D^ - N^ D^_0, N^_1 D^ - N^ D^_1] = 0 (T^{00^1^} = 0)
+//     [N_1 D - N D_1, N^_0 D^ - N^ D^_0, N^_1 D^ - N^ D^_1] = 0 (T^{10^1^} = 0)
+// have the same zeros as the rational system: each X_i is (N_i D - N D_i) / D^2.
+// Variables, in this order: s0, s1 (A), s^0, s^1 (B), t; every polynomial is in the local
+// coordinates of the cell pair's box.
+#pragma once
+
+#include <vector>
+
+#include "tracer/core/types.h"
+#include "tracer/geometry/deforming_surface.h"
+#include "tracer/solver/bernstein.h"
+
+namespace tracer {
+
+// A deforming surface on one cell over a time interval: N (3 polynomials) and D in the cell's
+// local (u, v, t).
+struct DeformedCell {
+  ParamBox box;             // the cell, in the base surface's parameters
+  Bernstein N[3], D;        // 3 variables: u, v, t (D has t-degree 0)
+  Vec3 lo, hi;              // bounding box of X over the cell and the time interval
+};
+
+// The cells of a deforming surface (base patches split where the field's pieces change),
+// restricted to the base's parameter box, over [t0, t1].
+std::vector<DeformedCell> deformedCells(const DeformingSurface& s, double t0, double t1);
+
+// The five polynomials of the transition system on the cell pair (a, b), 5 variables.
+std::vector<Bernstein> transitionSystem(const DeformedCell& a, const DeformedCell& b);
+
+// Embeds a polynomial in `map.size()` variables into `vars` variables: variable k goes to map[k].
+Bernstein liftVariables(const Bernstein& p, int vars, const std::vector<int>& map);
+
+}  // namespace tracer

@@ -1,0 +1,119 @@
+#include "tracer/track/transition.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "tracer/core/error.h"
+#include "tracer/core/tangent_coordinates.h"
+#include "tracer/track/transition_system.h"
+
+namespace tracer {
+
+namespace {
+constexpr double kCellGrowth = 1e-6;  // relative growth of each cell pair's box
+}  // namespace
+
+std::string toString(TransitionType type) {
+  switch (type) {
+    case TransitionType::Minimum: return "minimum";
+    case TransitionType::Maximum: return "maximum";
+    case TransitionType::Saddle: return "saddle";
+    case TransitionType::Degenerate: return "degenerate";
+  }
+  return "?";
+}
+
+void classifyTransition(const IntersectionPair& pair, TransitionPoint& p, double degenerateRatio) {
+  const DeformedD2 x = pair.a().d2(p.s, p.t), y = pair.b().d2(p.sh, p.t);
+  const Vec3 Nh = y.X0.cross(y.X1);
+  const Vec3 dU = y.U - x.U;
+  const double T01d = Nh.dot(dU);  // [X^_0 X^_1 dU]
+  if (!(std::abs(T01d) > 1e-14 * Nh.norm() * (dU.norm() + 1e-300)))
+    throw DegenerateGeometry("transition: the relative motion is tangent to the surfaces at a transition point");
+  // First order: X_i = sigma_0i X^_0 + sigma_1i X^_1 (X_i lies in B's tangent plane there).
+  for (int i = 0; i < 2; ++i) {
+    Vec2 c;
+    if (!tangentCoordinates(y.X0, y.X1, i == 0 ? x.X0 : x.X1, c))
+      throw DegenerateGeometry("transition: B's parametrisation is singular at a transition point");
+    p.sigma.col(i) = c;
+  }
+  const Vec3 Xij[2][2] = {{x.X00, x.X01}, {x.X01, x.X11}};
+  const Vec3 Yab[2][2] = {{y.X00, y.X01}, {y.X01, y.X11}};
+  for (int i = 0; i < 2; ++i) {
+    for (int j = 0; j < 2; ++j) {
+      double h = Nh.dot(Xij[i][j]);
+      for (int a = 0; a < 2; ++a)
+        for (int b = 0; b < 2; ++b) h -= p.sigma(a, i) * p.sigma(b, j) * Nh.dot(Yab[a][b]);
+      p.hessian(i, j) = h / T01d;
+    }
+  }
+  const double det = p.hessian.determinant(), scale = p.hessian.squaredNorm();
+  if (!(std::abs(det) > degenerateRatio * scale))
+    p.type = TransitionType::Degenerate;
+  else if (det < 0)
+    p.type = TransitionType::Saddle;
+  else
+    p.type = p.hessian.trace() > 0 ? TransitionType::Minimum : TransitionType::Maximum;
+  p.point = 0.5 * (x.X + y.X);
+}
+
+std::vector<TransitionPoint> findTransitionPoints(const IntersectionPair& pair, double t0, double t1,
+                                                  const TransitionOptions& o, TransitionStats* statsOut) {
+  const double lo = std::min(t0, t1), hi = std::max(t0, t1);
+  const std::vector<DeformedCell> ca = deformedCells(pair.a(), lo, hi);
+  const std::vector<DeformedCell> cb = deformedCells(pair.b(), lo, hi);
+  TransitionStats st;
+  std::vector<TransitionPoint> points;
+  const double slack = 1e-9 * pair.size();
+  for (const DeformedCell& a : ca) {
+    for (const DeformedCell& b : cb) {
+      ++st.cellPairs;
+      if (((a.lo.array() - slack) > b.hi.array()).any() || ((b.lo.array() - slack) > a.hi.array()).any()) continue;
+      ++st.pairsSolved;
+      Eigen::VectorXd dlo(5), dhi(5);
+      dlo << a.box.u0, a.box.v0, b.box.u0, b.box.v0, lo;
+      dhi << a.box.u1, a.box.v1, b.box.u1, b.box.v1, hi;
+      // A root on a cell boundary (a knot, often where symmetric geometry puts it) is decided by
+      // rounding in the boundary coefficients: solve on the box grown by a sliver, and merge.
+      std::vector<Bernstein> f = transitionSystem(a, b);
+      for (int k = 0; k < 5; ++k) {
+        const double grow = kCellGrowth;
+        for (Bernstein& p : f) p = p.restricted(k, -grow, 1 + grow);
+        const double w = dhi(k) - dlo(k);
+        dlo(k) -= grow * w;
+        dhi(k) += grow * w;
+      }
+      SolverStats ss;
+      const std::vector<SolverRoot> roots = solvePolynomialSystem(f, dlo, dhi, o.solver, &ss);
+      st.solver.boxes += ss.boxes;
+      st.solver.discarded += ss.discarded;
+      st.solver.reductions += ss.reductions;
+      st.solver.certified += ss.certified;
+      st.solver.maxDepth = std::max(st.solver.maxDepth, ss.maxDepth);
+      for (const SolverRoot& r : roots) {
+        ++st.rootsFound;
+        if (r.x(4) < lo - 1e-12 * (hi - lo) || r.x(4) > hi + 1e-12 * (hi - lo)) continue;
+        if (!pair.a().base().contains(Vec2(r.x(0), r.x(1)), 1e-12) ||
+            !pair.b().base().contains(Vec2(r.x(2), r.x(3)), 1e-12))
+          continue;
+        TransitionPoint p;
+        p.s = Vec2(r.x(0), r.x(1));
+        p.sh = Vec2(r.x(2), r.x(3));
+        p.t = r.x(4);
+        p.certified = r.certified;
+        classifyTransition(pair, p, o.degenerateRatio);
+        // Roots on a cell boundary are found from both cells: merge by point and time.
+        const bool duplicate = std::any_of(points.begin(), points.end(), [&](const TransitionPoint& q) {
+          return std::abs(q.t - p.t) <= 1e-9 * (hi - lo) && (q.point - p.point).norm() <= 1e-7 * pair.size();
+        });
+        if (!duplicate) points.push_back(p);
+      }
+    }
+  }
+  std::sort(points.begin(), points.end(), [](const TransitionPoint& a, const TransitionPoint& b) { return a.t < b.t; });
+  if (statsOut) *statsOut = st;
+  return points;
+}
+
+}  // namespace tracer

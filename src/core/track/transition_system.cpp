@@ -1,0 +1,175 @@
+#include "tracer/track/transition_system.h"
+
+#include <algorithm>
+#include <set>
+
+#include "tracer/core/error.h"
+
+namespace tracer {
+namespace {
+
+// Component c (0..3: w x, w y, w z, w) of a Bezier patch as a 2-variable polynomial.
+Bernstein component(const BezierPatch& p, int c) {
+  Bernstein r({p.degreeU, p.degreeV});
+  for (int i = 0; i <= p.degreeU; ++i)
+    for (int j = 0; j <= p.degreeV; ++j) r.at({i, j}) = p.pole(i, j)[c];
+  return r;
+}
+
+// The patch of `patches` holding the cell, restricted to it (cell inside one patch).
+std::vector<Bernstein> restrictedPatch(const BezierPatches& patches, const ParamBox& cell) {
+  const double um = 0.5 * (cell.u0 + cell.u1), vm = 0.5 * (cell.v0 + cell.v1);
+  const BezierPatch& p = patches.patch(patches.locateU(um), patches.locateV(vm));
+  const double a0 = (cell.u0 - p.u0) / (p.u1 - p.u0), a1 = (cell.u1 - p.u0) / (p.u1 - p.u0);
+  const double b0 = (cell.v0 - p.v0) / (p.v1 - p.v0), b1 = (cell.v1 - p.v0) / (p.v1 - p.v0);
+  std::vector<Bernstein> r;
+  for (int c = 0; c < 4; ++c) r.push_back(component(p, c).restricted(0, a0, a1).restricted(1, b0, b1));
+  return r;
+}
+
+// Breakpoints in [lo, hi] from a knot list, ends included.
+void addBreaks(std::set<double>& out, const std::vector<double>& knots, double lo, double hi) {
+  for (double k : knots)
+    if (k > lo && k < hi) out.insert(k);
+}
+
+std::vector<double> finish(std::set<double> b, double lo, double hi) {
+  b.insert(lo);
+  b.insert(hi);
+  std::vector<double> r;
+  for (double x : b)
+    if (r.empty() || x - r.back() > 1e-12 * (hi - lo)) r.push_back(x);
+  r.back() = hi;
+  return r;
+}
+
+}  // namespace
+
+Bernstein liftVariables(const Bernstein& p, int vars, const std::vector<int>& map) {
+  std::vector<int> deg(vars, 0);
+  for (int k = 0; k < p.vars(); ++k) deg[map[k]] = p.degree(k);
+  Bernstein r(deg);
+  std::vector<int> src(p.vars(), 0), dst(vars, 0);
+  for (size_t f = 0; f < p.size(); ++f) {
+    size_t rest = f;
+    for (int k = p.vars() - 1; k >= 0; --k) {
+      src[k] = static_cast<int>(rest % (p.degree(k) + 1));
+      rest /= p.degree(k) + 1;
+    }
+    for (int k = 0; k < p.vars(); ++k) dst[map[k]] = src[k];
+    r.at(dst) = p.coeffs()[f];
+  }
+  return r;
+}
+
+std::vector<DeformedCell> deformedCells(const DeformingSurface& s, double t0, double t1) {
+  const Surface& base = s.base();
+  const OffsetField& field = s.field();
+  const ParamBox& box = base.box();
+  std::set<double> bu, bv;
+  addBreaks(bu, base.patches().knots(0), box.u0, box.u1);
+  addBreaks(bv, base.patches().knots(1), box.v0, box.v1);
+  if (const BezierPatches* fp = field.bezierPatches()) {
+    addBreaks(bu, fp->knots(0), box.u0, box.u1);
+    addBreaks(bv, fp->knots(1), box.v0, box.v1);
+  }
+  const Surface* target = field.morphTarget();
+  if (target) {
+    // Target knots, pulled back through the affine map.
+    const Vec2 o = field.targetParameter(Vec2(box.u0, box.v0));
+    const Vec2 e = field.targetParameter(Vec2(box.u1, box.v1));
+    for (double k : target->patches().knots(0)) bu.insert(box.u0 + (k - o.x()) / (e.x() - o.x()) * box.extent(0));
+    for (double k : target->patches().knots(1)) bv.insert(box.v0 + (k - o.y()) / (e.y() - o.y()) * box.extent(1));
+    for (auto* b : {&bu, &bv}) {
+      const double lo = b == &bu ? box.u0 : box.v0, hi = b == &bu ? box.u1 : box.v1;
+      for (auto it = b->begin(); it != b->end();) it = (*it <= lo || *it >= hi) ? b->erase(it) : std::next(it);
+    }
+  }
+  const std::vector<double> us = finish(bu, box.u0, box.u1), vs = finish(bv, box.v0, box.v1);
+  const Bernstein tLocal = Bernstein::affine(3, 2, t0, t1);
+
+  std::vector<DeformedCell> cells;
+  for (size_t i = 0; i + 1 < us.size(); ++i) {
+    for (size_t j = 0; j + 1 < vs.size(); ++j) {
+      DeformedCell c;
+      c.box = {us[i], us[i + 1], vs[j], vs[j + 1]};
+      const std::vector<Bernstein> x = restrictedPatch(base.patches(), c.box);  // w x, w
+      const Bernstein w = liftVariables(x[3], 3, {0, 1});
+      Bernstein P[3];
+      for (int k = 0; k < 3; ++k) P[k] = liftVariables(x[k], 3, {0, 1});
+      switch (field.kind()) {
+        case FieldKind::Static:
+          for (int k = 0; k < 3; ++k) c.N[k] = P[k];
+          c.D = w;
+          break;
+        case FieldKind::Translation: {
+          const Vec3 u = field.constant();
+          for (int k = 0; k < 3; ++k) c.N[k] = P[k] + tLocal * w * u[k];
+          c.D = w;
+          break;
+        }
+        case FieldKind::NormalOffset:
+        case FieldKind::Poles: {
+          const std::vector<Bernstein> f = restrictedPatch(*field.bezierPatches(), c.box);  // non-rational
+          for (int k = 0; k < 3; ++k) c.N[k] = P[k] + tLocal * w * liftVariables(f[k], 3, {0, 1});
+          c.D = w;
+          break;
+        }
+        case FieldKind::Morph: {
+          const Vec2 a = field.targetParameter(Vec2(c.box.u0, c.box.v0));
+          const Vec2 b = field.targetParameter(Vec2(c.box.u1, c.box.v1));
+          const std::vector<Bernstein> y = restrictedPatch(target->patches(), {a.x(), b.x(), a.y(), b.y()});
+          const Bernstein v = liftVariables(y[3], 3, {0, 1});
+          const Bernstein oneMinusT = Bernstein::affine(3, 2, 1 - t0, 1 - t1);
+          for (int k = 0; k < 3; ++k) c.N[k] = oneMinusT * P[k] * v + tLocal * liftVariables(y[k], 3, {0, 1}) * w;
+          c.D = w * v;
+          break;
+        }
+      }
+      // X over the cell and the time range lies in the hull of the control points N / D at
+      // t0 and t1 (X is a convex combination in t for fixed s; weights are positive).
+      const Bernstein Ds = c.D.elevated(c.N[0].degrees());
+      const Bernstein Ns[3] = {c.N[0].elevated(Ds.degrees()), c.N[1].elevated(Ds.degrees()),
+                               c.N[2].elevated(Ds.degrees())};
+      c.lo = Vec3::Constant(1e300);
+      c.hi = Vec3::Constant(-1e300);
+      for (size_t f = 0; f < Ds.size(); ++f) {
+        Vec3 q;
+        for (int k = 0; k < 3; ++k) q[k] = Ns[k].coeffs()[f] / Ds.coeffs()[f];
+        c.lo = c.lo.cwiseMin(q);
+        c.hi = c.hi.cwiseMax(q);
+      }
+      cells.push_back(std::move(c));
+    }
+  }
+  return cells;
+}
+
+std::vector<Bernstein> transitionSystem(const DeformedCell& a, const DeformedCell& b) {
+  // A in variables (0, 1, 4), B in (2, 3, 4).
+  const std::vector<int> mapA = {0, 1, 4}, mapB = {2, 3, 4};
+  auto tangentNumerators = [](const DeformedCell& c, int dir) {
+    // N_i D - N D_i, the numerator of X_i (D^2 X_i).
+    std::vector<Bernstein> r;
+    const Bernstein Di = c.D.derivative(dir);
+    for (int k = 0; k < 3; ++k) r.push_back(c.N[k].derivative(dir) * c.D - c.N[k] * Di);
+    return r;
+  };
+  std::vector<Bernstein> A0 = tangentNumerators(a, 0), A1 = tangentNumerators(a, 1);
+  std::vector<Bernstein> B0 = tangentNumerators(b, 0), B1 = tangentNumerators(b, 1);
+  for (auto* v : {&A0, &A1})
+    for (Bernstein& p : *v) p = liftVariables(p, 5, mapA);
+  for (auto* v : {&B0, &B1})
+    for (Bernstein& p : *v) p = liftVariables(p, 5, mapB);
+  const Bernstein Da = liftVariables(a.D, 5, mapA), Db = liftVariables(b.D, 5, mapB);
+  std::vector<Bernstein> f;
+  for (int k = 0; k < 3; ++k)
+    f.push_back(liftVariables(b.N[k], 5, mapB) * Da - liftVariables(a.N[k], 5, mapA) * Db);
+  // B's normal numerator B0 x B1, shared by both triple products.
+  const Bernstein n[3] = {B0[1] * B1[2] - B0[2] * B1[1], B0[2] * B1[0] - B0[0] * B1[2],
+                          B0[0] * B1[1] - B0[1] * B1[0]};
+  for (const auto* Ai : {&A0, &A1}) f.push_back((*Ai)[0] * n[0] + (*Ai)[1] * n[1] + (*Ai)[2] * n[2]);
+  return f;
+}
+
+}  // namespace tracer
