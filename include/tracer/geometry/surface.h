@@ -50,8 +50,12 @@ class Surface {
   // The same surface as rational Bezier patches (evaluation and Bernstein forms).
   const BezierPatches& patches() const { return *patches_; }
 
-  // Wraps periodic coordinates into [lower, lower + period).
+  // Wraps periodic coordinates into [lower, lower + period), and carries a point past a pole
+  // (see pole()) back into the box on the other side: v -> 2 v_pole - v, u -> u + period / 2.
   Vec2 wrap(const Vec2& s) const;
+  // True where the iso-line dir = lower (end 0) or upper (end 1) is a single point, as at a
+  // sphere's poles, and the other direction is periodic: curves pass over it.
+  bool pole(int dir, int end) const { return pole_[dir][end]; }
   // b - a, with periodic coordinates reduced to (-period/2, period/2].
   Vec2 delta(const Vec2& a, const Vec2& b) const;
   // True if s lies in the box up to `slack` in the non-periodic directions.
@@ -71,6 +75,7 @@ class Surface {
   std::shared_ptr<const BezierPatches> patches_;
   ParamBox box_;
   bool periodic_[2] = {false, false};
+  bool pole_[2][2] = {{false, false}, {false, false}};
   double speed_[2] = {1, 1};
   double size_ = 1;
 };

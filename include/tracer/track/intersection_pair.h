@@ -79,9 +79,15 @@ class IntersectionPair {
   // Sets q.p and q.tangent from q's parameters.
   void updateGeometry(Sample& q, double t) const;
 
-  // A sample whose parameters lie the fraction f of the way from a to b on both surfaces
-  // (across seams the short way); geometry unset, to be refined.
-  Sample between(const Sample& a, const Sample& b, double f) const;
+  // Parameters of the point of surface `side` (0: A, 1: B) at time t nearest to P, by
+  // Gauss-Newton from `s`. Used where a parametrisation is nearly singular (near a pole),
+  // where parameter velocities blow up but positions do not.
+  bool projectOnto(int side, const Vec3& P, double t, Vec2& s) const;
+
+  // A sample whose parameters lie the fraction f of the way from a to b on both surfaces at
+  // time t (across seams the short way; across a pole, projected from the chord); geometry
+  // unset, to be refined.
+  Sample between(const Sample& a, const Sample& b, double f, double t) const;
 
  private:
   // Records a converged refinement: point, tangent and the derivative jets.

@@ -43,6 +43,8 @@ struct TransitionStats {
   long cellPairs = 0;      // pairs of cells considered
   long pairsSolved = 0;    // pairs whose bounding boxes overlap, given to the solver
   long rootsFound = 0;     // solver roots before merging across cells
+  long singularRoots = 0;  // roots at singular points of a parametrisation, dropped (limit:
+                           // a real transition exactly at a sphere's pole is dropped too)
   SolverStats solver;      // summed over pairs
 };
 

@@ -92,6 +92,25 @@ Surface::Surface(Handle(Geom_BSplineSurface) bspline, const ParamBox& box)
     }
   }
   size_ = (hi - lo).norm();
+  // Poles: a boundary iso-line that is one point, across a periodic direction.
+  for (int dir = 0; dir < 2; ++dir) {
+    const int other = 1 - dir;
+    if (!periodic_[other] || periodic_[dir]) continue;
+    for (int end = 0; end < 2; ++end) {
+      const double c = end == 0 ? box_.lower(dir) : box_.upper(dir);
+      Vec3 first = Vec3::Zero();
+      double spread = 0;
+      for (int k = 0; k < 8; ++k) {
+        Vec2 s;
+        s[dir] = c;
+        s[other] = box_.lower(other) + box_.extent(other) * k / 8;
+        const Vec3 q = d1(s).p;
+        if (k == 0) first = q;
+        spread = std::max(spread, (q - first).norm());
+      }
+      pole_[dir][end] = spread <= 1e-12 * size_;
+    }
+  }
   if (!(size_ > 0) || !(maxNormal > 1e-14 * speed_[0] * speed_[1]) || !(speed_[0] > 0) ||
       !(speed_[1] > 0))
     throw DegenerateGeometry("Surface: the face is degenerate (its normal vanishes everywhere)");
@@ -132,6 +151,17 @@ Surface Surface::fromBrep(const std::string& brep) {
 
 Vec2 Surface::wrap(const Vec2& s) const {
   Vec2 r = s;
+  // Over a pole: reflect across it and turn half a period in the other direction.
+  for (int dir = 0; dir < 2; ++dir) {
+    const int other = 1 - dir;
+    if (pole_[dir][0] && r[dir] < box_.lower(dir)) {
+      r[dir] = 2 * box_.lower(dir) - r[dir];
+      r[other] += 0.5 * period(other);
+    } else if (pole_[dir][1] && r[dir] > box_.upper(dir)) {
+      r[dir] = 2 * box_.upper(dir) - r[dir];
+      r[other] += 0.5 * period(other);
+    }
+  }
   for (int dir = 0; dir < 2; ++dir) {
     if (!periodic_[dir]) continue;
     const double p = period(dir), lo = box_.lower(dir);

@@ -75,7 +75,7 @@ CurveFit fitLoop(const IntersectionPair& pair, double t, Loop& loop, double tole
         gp_Vec d;
         fit.curve->D1(tau, c, d);
         const Vec3 cp(c.X(), c.Y(), c.Z()), cd(d.X(), d.Y(), d.Z());
-        Sample m = pair.between(a, b, f);
+        Sample m = pair.between(a, b, f, t);
         if (!pair.refineOnPlane(m, t, cp, cd, 0.01 * tolerance, 20).converged)
           throw NotConverged("fitLoop: no exact intersection point near a fitted span");
         const double dev = (m.p - cp).norm();

@@ -31,12 +31,36 @@ void IntersectionPair::setConverged(Sample& q, double t, const DeformedD1& x, co
   q.jetTime = t;
 }
 
-Sample IntersectionPair::between(const Sample& a, const Sample& b, double f) const {
+bool IntersectionPair::projectOnto(int side, const Vec3& P, double t, Vec2& s) const {
+  const DeformingSurface& S = side == 0 ? *a_ : *b_;
+  for (int it = 0; it < 8; ++it) {
+    const DeformedD1 x = S.d1(s, t);
+    Vec2 ds;
+    if (!tangentCoordinates(x.X0, x.X1, P - x.X, ds)) return false;
+    s = S.base().wrap(s + ds);
+    if ((x.X0 * ds.x() + x.X1 * ds.y()).norm() <= 1e-3 * (P - x.X).norm() + 1e-15 * size_) break;
+  }
+  return s.allFinite();
+}
+
+Sample IntersectionPair::between(const Sample& a, const Sample& b, double f, double t) const {
   const Surface& A = a_->base();
   const Surface& B = b_->base();
   Sample m;
   m.s = A.wrap(a.s + f * A.delta(a.s, b.s));
   m.sh = B.wrap(a.sh + f * B.delta(a.sh, b.sh));
+  // Across a pole the parameters do not interpolate (u turns half a period): start instead
+  // from the projections of the point on the chord.
+  const Vec3 c = a.p + f * (b.p - a.p);
+  const double gap = (b.p - a.p).norm();
+  if ((a_->point(m.s, t) - c).norm() > 0.5 * gap) {
+    m.s = a.s;
+    projectOnto(0, c, t, m.s);
+  }
+  if ((b_->point(m.sh, t) - c).norm() > 0.5 * gap) {
+    m.sh = a.sh;
+    projectOnto(1, c, t, m.sh);
+  }
   return m;
 }
 

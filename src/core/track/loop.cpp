@@ -27,7 +27,7 @@ bool needsInsertion(const Sample& a, const Sample& b, const SpacingOptions& o) {
 // The refined midpoint of a and b, or false if refinement fails or lands off the arc a-b.
 bool midpoint(const IntersectionPair& pair, double t, double tolerance, const Sample& a,
               const Sample& b, Sample& m) {
-  m = pair.between(a, b, 0.5);
+  m = pair.between(a, b, 0.5, t);
   // Constrain to the bisecting plane of the chord so the new sample lands between a and b.
   const Vec3 c = 0.5 * (a.p + b.p), n = b.p - a.p;
   if (n.norm() == 0) return false;

@@ -49,10 +49,28 @@ bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& itera
   std::atomic<bool> failed{false};
   std::atomic<long> iters{0};
   const double tol = 0.1 * options_.tolerance;  // margin: the midpoint is within |d|/2 of both
+  // |X_0 x X_1| / max(|X_0|, |X_1|)^2: near 0 at a pole of a parametrisation, where one
+  // tangent shrinks to nothing.
+  auto regularity = [](const DeformedD1& d) {
+    const double m = std::max(d.X0.norm(), d.X1.norm());
+    return d.normal().norm() / (m * m + 1e-300);
+  };
+  constexpr double kNearPole = 0.05;
   auto update = [&](size_t i) {
     Sample& q = *all[i];
+    if (q.jetTime != t) {  // samples made by marching or bisection carry no jet yet
+      q.jetA = pair_->a().d1(q.s, t);
+      q.jetB = pair_->b().d1(q.sh, t);
+      q.jetTime = t;
+    }
+    const bool singularA = regularity(q.jetA) < kNearPole, singularB = regularity(q.jetB) < kNearPole;
+    // Near a pole of one surface, take the velocity from the field built on the other one's
+    // basis, and move the singular side by projecting the predicted point onto it.
+    EvolutionField field = options_.field;
+    if (singularA && !singularB) field = EvolutionField::Eta;
+    if (singularB && !singularA) field = EvolutionField::Zeta;
     Velocity v;
-    if (!pair_->velocity(q, t, options_.field, v)) {
+    if (!pair_->velocity(q, t, field, v)) {
       // Where the chosen field's systems are singular, the others may not be.
       if (!pair_->velocity(q, t, EvolutionField::Chi, v) && !pair_->velocity(q, t, EvolutionField::Eta, v)) {
         failed = true;
@@ -62,16 +80,25 @@ bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& itera
     // Two-step Adams-Bashforth predictor where the sample has a previous velocity (its error
     // is O(dt^3), so refinement mostly only confirms), Euler otherwise.
     Vec2 ds = v.ds, dsh = v.dsh;
-    if (q.lastStep != 0) {
+    if (q.lastStep != 0 && !singularA && !singularB) {
       const double k = dt / (2 * q.lastStep);
       ds = (1 + k) * v.ds - k * q.lastDs;
       dsh = (1 + k) * v.dsh - k * q.lastDsh;
     }
     q.lastDs = v.ds;
     q.lastDsh = v.dsh;
-    q.lastStep = dt;
-    q.s = pair_->a().base().wrap(q.s + dt * ds);
-    q.sh = pair_->b().base().wrap(q.sh + dt * dsh);
+    q.lastStep = (singularA || singularB) ? 0 : dt;
+    const Vec3 predicted = q.p + dt * v.dp;
+    if (singularA) {
+      if (!pair_->projectOnto(0, predicted, t + dt, q.s)) failed = true;
+    } else {
+      q.s = pair_->a().base().wrap(q.s + dt * ds);
+    }
+    if (singularB) {
+      if (!pair_->projectOnto(1, predicted, t + dt, q.sh)) failed = true;
+    } else {
+      q.sh = pair_->b().base().wrap(q.sh + dt * dsh);
+    }
     const RefineResult r = pair_->refine(q, t + dt, tol, options_.maxRefineIterations);
     // A correction that is not small against the step itself means the prediction left the
     // curve (near a transition point it may even reach the other branch): take a smaller step.

@@ -102,6 +102,19 @@ std::vector<TransitionPoint> findTransitionPoints(const IntersectionPair& pair, 
         p.sh = Vec2(r.x(2), r.x(3));
         p.t = r.x(4);
         p.certified = r.certified;
+        // At a singular point of a parametrisation (a sphere's pole) X_0 x X_1 = 0 and the
+        // triple products vanish whatever the tangent planes do: keep only roots where both
+        // normals exist and are parallel.
+        {
+          const DeformedD1 x = pair.a().d1(p.s, p.t), y = pair.b().d1(p.sh, p.t);
+          const Vec3 n = x.normal(), nh = y.normal();
+          const double scale = x.X0.norm() * x.X1.norm() * y.X0.norm() * y.X1.norm();
+          if (!(n.norm() * nh.norm() > 1e-8 * scale)) {
+            ++st.singularRoots;
+            continue;
+          }
+          if (n.normalized().cross(nh.normalized()).norm() > 1e-6) continue;
+        }
         classifyTransition(pair, p, o.degenerateRatio);
         // Roots on a cell boundary are found from both cells: merge by point and time.
         const bool duplicate = std::any_of(points.begin(), points.end(), [&](const TransitionPoint& q) {

@@ -43,6 +43,50 @@ std::vector<double> finish(std::set<double> b, double lo, double hi) {
   return r;
 }
 
+// Divides the vector polynomial v (its components together) by x_k or (1 - x_k) as long as it
+// vanishes on the face x_k = 0 or x_k = 1 of the box. A singular row of a parametrisation
+// (a sphere's pole: all poles of the row coincide) makes the tangent numerators vanish there
+// for every value of the other variables, a root set of positive dimension that is no
+// transition; the factor is positive inside the box, so the division keeps every real root.
+// Uses x B^{d-1}_j = (j+1)/d B^d_{j+1} and (1 - x) B^{d-1}_j = (d-j)/d B^d_j.
+void divideBoundaryFactors(std::vector<Bernstein>& v, int k) {
+  for (int guard = 0; guard < 4; ++guard) {
+    const int d = v[0].degree(k);
+    if (d == 0) return;
+    double scale = 0;
+    for (const Bernstein& p : v)
+      for (double c : p.coeffs()) scale = std::max(scale, std::abs(c));
+    if (scale == 0) return;
+    bool divided = false;
+    for (int end : {0, d}) {
+      bool zero = true;
+      for (const Bernstein& p : v) {
+        const size_t sk = p.stride(k);
+        for (size_t f = 0; f < p.size() && zero; ++f)
+          if (static_cast<int>((f / sk) % (d + 1)) == end && std::abs(p.coeffs()[f]) > 1e-11 * scale) zero = false;
+      }
+      if (!zero) continue;
+      for (Bernstein& p : v) {
+        std::vector<int> deg = p.degrees();
+        deg[k] = d - 1;
+        Bernstein q(deg);
+        const size_t sk = p.stride(k), qk = q.stride(k);
+        for (size_t f = 0; f < q.size(); ++f) {
+          const int j = static_cast<int>((f / qk) % d);
+          const size_t outer = f / (qk * d), inner = f % qk;
+          const int src = end == 0 ? j + 1 : j;
+          const double c = p.coeffs()[outer * sk * (d + 1) + src * sk + inner];
+          q.coeffs()[f] = end == 0 ? c * d / (j + 1) : c * d / (d - j);
+        }
+        p = std::move(q);
+      }
+      divided = true;
+      break;
+    }
+    if (!divided) return;
+  }
+}
+
 }  // namespace
 
 Bernstein liftVariables(const Bernstein& p, int vars, const std::vector<int>& map) {
@@ -161,13 +205,17 @@ std::vector<Bernstein> transitionSystem(const DeformedCell& a, const DeformedCel
     for (Bernstein& p : *v) p = liftVariables(p, 5, mapA);
   for (auto* v : {&B0, &B1})
     for (Bernstein& p : *v) p = liftVariables(p, 5, mapB);
+  // X_0 vanishes on a singular row of A (and so does B's normal on one of B's).
+  for (int k : {0, 1}) divideBoundaryFactors(A0, k);
   const Bernstein Da = liftVariables(a.D, 5, mapA), Db = liftVariables(b.D, 5, mapB);
   std::vector<Bernstein> f;
   for (int k = 0; k < 3; ++k)
     f.push_back(liftVariables(b.N[k], 5, mapB) * Da - liftVariables(a.N[k], 5, mapA) * Db);
   // B's normal numerator B0 x B1, shared by both triple products.
-  const Bernstein n[3] = {B0[1] * B1[2] - B0[2] * B1[1], B0[2] * B1[0] - B0[0] * B1[2],
-                          B0[0] * B1[1] - B0[1] * B1[0]};
+  std::vector<Bernstein> n = {B0[1] * B1[2] - B0[2] * B1[1], B0[2] * B1[0] - B0[0] * B1[2],
+                             B0[0] * B1[1] - B0[1] * B1[0]};
+  for (int k : {2, 3}) divideBoundaryFactors(n, k);
+  for (int k : {0, 1}) divideBoundaryFactors(A1, k);
   for (const auto* Ai : {&A0, &A1}) f.push_back((*Ai)[0] * n[0] + (*Ai)[1] * n[1] + (*Ai)[2] * n[2]);
   return f;
 }
