@@ -56,6 +56,8 @@ std::vector<TransitionPoint> findTransitionPoints(const IntersectionPair& pair, 
 // Fills hessian, sigma and type of a transition point from the surfaces' second derivatives:
 // with X_i = X^_a sigma_ai (first order) and T^{0^1^d} = [X^_0 X^_1 dU],
 //     H_ij = ( N^.X_ij - sigma_ai sigma_bj N^.X^_ab ) / T^{0^1^d}.
+// At a knot of a rational parametrisation (C1 only) the Hessian is the one-sided one of the
+// patch the point was found in; its signs, and so the type, are the same on both sides.
 // Throws DegenerateGeometry where T^{0^1^d} = 0 (the relative motion is tangent).
 void classifyTransition(const IntersectionPair& pair, TransitionPoint& p, double degenerateRatio = 1e-8);
 
