@@ -17,7 +17,9 @@ MOTION = (0.0, 0.0, -4.0)
 
 
 def exact_loop_count(t):
-    """Loops of the scenario at time t (away from the event times)."""
+    """Loops of the scenario at time t; None at an event's very time, where it is degenerate."""
+    if any(abs(t - e) < 1e-9 for e in (0.075, 0.425, 0.575, 0.925)):
+        return None
     if t < 0.075 or t > 0.925:
         return 0
     if 0.425 < t < 0.575:
@@ -45,7 +47,7 @@ def plot_timeline(res, path, exact=None):
     fig, ax = plt.subplots(figsize=(7, 3), dpi=100)
     ax.step(times, res.loop_counts(), where="post", label="tracked loops", linewidth=2)
     if exact is not None:
-        ax.plot(times, [exact(t) for t in times], "k:", label="exact")
+        ax.plot(times, [exact(t) if exact(t) is not None else float("nan") for t in times], "k:", label="exact")
     for e in res.events:
         ax.axvline(e.time, color="r", alpha=0.5)
         ax.annotate(e.kind, (e.time, 0.1), rotation=90, fontsize=8, color="r")
@@ -71,7 +73,10 @@ def make_scenario(doc):
     return torus, plane
 
 
-def run(out_dir, t0=0.10, t1=0.40, frames=31, tolerance=1e-7, log=print):
+EXACT_EVENTS = [(0.075, "create"), (0.425, "split"), (0.575, "merge"), (0.925, "annihilate")]
+
+
+def run(out_dir, t0=0.0, t1=1.0, frames=41, tolerance=1e-7, log=print):
     """Tracks the scenario, prints the loop count per frame, writes the document and JSON.
 
     Returns (document path, TrackResult)."""
@@ -91,15 +96,21 @@ def run(out_dir, t0=0.10, t1=0.40, frames=31, tolerance=1e-7, log=print):
     worst = 0.0
     group = doc.addObject("App::DocumentObjectGroup", "Frames")
     for i, f in enumerate(res.frames):
-        dev = max((max(torus_distance(p, f.time), abs(p.z)) for l in f.loops for p in l.points), default=0.0)
+        dev = max((max(torus_distance(p, f.sample_time), abs(p.z)) for l in f.loops for p in l.points), default=0.0)
         worst = max(worst, dev)
-        log(f"  t={f.time:.4f}  loops={len(f.loops)}  (exact {exact_loop_count(f.time)})  "
+        log(f"  t={f.time:.4f}  loops={len(f.loops)}  (exact {exact_loop_count(f.time) if exact_loop_count(f.time) is not None else 'event: shown just after'})  "
             f"samples={sum(len(l) for l in f.loops)}  max deviation {dev:.2e}")
-        feature = doc.addObject("Part::Feature", f"Curves{i:03d}")
-        feature.Label = f"Curves t={f.time:.4f}"
-        feature.Shape = res.shape(i)
-        group.addObject(feature)
+        if f.loops:
+            feature = doc.addObject("Part::Feature", f"Curves{i:03d}")
+            feature.Label = f"Curves t={f.time:.4f}"
+            feature.Shape = res.shape(i)
+            group.addObject(feature)
     path = os.path.join(out_dir, "TracerDemo.FCStd")
+    log("events (exact times in brackets):")
+    for e in res.events:
+        exact = min(EXACT_EVENTS, key=lambda x: abs(x[0] - e.time))
+        log(f"  {e.kind:<11} t={e.time:.12f}  [{exact[1]} at {exact[0]}]  at ({e.point.x:+.6f}, "
+            f"{e.point.y:+.6f}, {e.point.z:+.6f})  uv_a=({e.uv_a[0]:.6f}, {e.uv_a[1]:.6f})")
     doc.saveAs(path)
     res.to_json(os.path.join(out_dir, "TracerDemo.json"))
     plot = plot_timeline(res, os.path.join(out_dir, "TracerDemo_timeline.png"), exact=exact_loop_count)

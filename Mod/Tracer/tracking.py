@@ -47,12 +47,14 @@ class Loop:
 
 
 class Frame:
-    """The curves at one time."""
+    """The curves at one time. `sample_time` is the time the samples are exact at: `time`,
+    except for a frame at an event's very time, which shows the curves just after it."""
 
-    __slots__ = ("time", "loops")
+    __slots__ = ("time", "sample_time", "loops")
 
     def __init__(self, core_frame):
         self.time = core_frame.time
+        self.sample_time = core_frame.sample_time
         self.loops = [Loop(l) for l in core_frame.loops]
 
     def __repr__(self):
@@ -62,11 +64,12 @@ class Frame:
 class Event:
     """A topological event: kind in 'create', 'annihilate', 'split', 'merge'."""
 
-    __slots__ = ("kind", "time", "point", "uv_a", "uv_b")
+    __slots__ = ("kind", "time", "point", "uv_a", "uv_b", "offset")
 
     def __init__(self, core_event):
         self.kind = core_event.kind
         self.time = core_event.time
+        self.offset = core_event.offset
         self.point = _vector(core_event.point)
         self.uv_a = core_event.uv_a
         self.uv_b = core_event.uv_b
@@ -84,6 +87,9 @@ class TrackResult:
         self.tolerance = tolerance
         self.frames = [Frame(f) for f in core_result.frames]
         self.events = [Event(e) for e in core_result.events]
+        # Every transition point in [t0, t1]: (time, type, point) with type 'minimum',
+        # 'maximum', 'saddle' or 'degenerate'.
+        self.transitions = [(p.time, p.type, _vector(p.point)) for p in core_result.transitions]
         self.stats = core_result.stats
 
     @property
@@ -108,6 +114,7 @@ class TrackResult:
             "frames": [
                 {
                     "time": f.time,
+                    "sample_time": f.sample_time,
                     "loops": [
                         {
                             "closed": l.closed,
@@ -147,11 +154,12 @@ class Tracker:
     Each face deforms as X(s,t) = x(s) + t U(s) with its field (Static, Translation, Morph,
     NormalOffset or Poles). Options: tolerance (|X^ - X| of every sample), evolution
     ('zeta', 'eta' or 'chi'), max_spacing, min_spacing, max_turning (sampling bounds),
-    max_step (largest time step).
+    max_step (largest time step), events (find and apply topological events, default True),
+    event_radius (surgery radius around an event, relative to the surfaces' size).
     """
 
     _OPTIONS = ("evolution", "max_spacing", "min_spacing", "max_turning", "max_step",
-                "max_refine_iterations", "parallel_threshold")
+                "max_refine_iterations", "parallel_threshold", "events", "event_radius")
 
     def __init__(self, faceA, faceB, fieldA=None, fieldB=None, t0=0.0, t1=1.0, tolerance=1e-7,
                  **options):

@@ -156,7 +156,9 @@ PYBIND11_MODULE(_core, m) {
       .def_readwrite("max_step", &TrackOptions::maxStep)
       .def_readwrite("min_step", &TrackOptions::minStep)
       .def_readwrite("max_refine_iterations", &TrackOptions::maxRefineIterations)
-      .def_readwrite("parallel_threshold", &TrackOptions::parallelThreshold);
+      .def_readwrite("parallel_threshold", &TrackOptions::parallelThreshold)
+      .def_readwrite("events", &TrackOptions::events)
+      .def_readwrite("event_radius", &TrackOptions::eventRadius);
 
   py::class_<Loop>(m, "Loop")
       .def_property_readonly("points", [](const Loop& l) {
@@ -184,18 +186,29 @@ PYBIND11_MODULE(_core, m) {
 
   py::class_<Frame>(m, "Frame")
       .def_readonly("time", &Frame::time)
+      .def_readonly("sample_time", &Frame::sampleTime)
       .def_readonly("loops", &Frame::loops);
+
+  py::class_<TransitionPoint>(m, "TransitionPoint")
+      .def_readonly("time", &TransitionPoint::t)
+      .def_property_readonly("type", [](const TransitionPoint& p) { return toString(p.type); })
+      .def_property_readonly("point", [](const TransitionPoint& p) { return toTuple(p.point); })
+      .def_property_readonly("uv_a", [](const TransitionPoint& p) { return toTuple(p.s); })
+      .def_property_readonly("uv_b", [](const TransitionPoint& p) { return toTuple(p.sh); })
+      .def_readonly("certified", &TransitionPoint::certified);
 
   py::class_<Event>(m, "Event")
       .def_readonly("kind", &Event::kind)
       .def_readonly("time", &Event::time)
       .def_property_readonly("point", [](const Event& e) { return toTuple(e.point); })
       .def_property_readonly("uv_a", [](const Event& e) { return toTuple(e.uvA); })
-      .def_property_readonly("uv_b", [](const Event& e) { return toTuple(e.uvB); });
+      .def_property_readonly("uv_b", [](const Event& e) { return toTuple(e.uvB); })
+      .def_readonly("offset", &Event::offset);
 
   py::class_<PyTrackResult>(m, "TrackResult")
       .def_property_readonly("frames", [](const PyTrackResult& r) { return r.result.frames; })
       .def_property_readonly("events", [](const PyTrackResult& r) { return r.result.events; })
+      .def_property_readonly("transitions", [](const PyTrackResult& r) { return r.result.transitions; })
       .def_property_readonly("stats", [](const PyTrackResult& r) {
         const TrackStats& s = r.result.stats;
         py::dict d;
@@ -217,7 +230,7 @@ PYBIND11_MODULE(_core, m) {
         std::string brep;
         {
           py::gil_scoped_release release;
-          brep = toBrepString(loopsToCompound(*r.pair, f.time, f.loops, tolerance));
+          brep = toBrepString(loopsToCompound(*r.pair, f.sampleTime, f.loops, tolerance));
         }
         return brep;
       }, py::arg("index"), py::arg("tolerance"),

@@ -68,6 +68,29 @@ class TorusThroughPlane(unittest.TestCase):
         self.assertLessEqual(worst, 1e-7)
         self.assertEqual(res.events, [])
 
+    def test_events_over_the_whole_run(self):
+        # Exact events from the torus's critical heights -1.7, -0.3, 0.3, 1.7: t = (2 + h) / 4.
+        res = self.tracker(t0=0.0, t1=1.0).run(frames=201)
+        kinds = [e.kind for e in res.events]
+        self.assertEqual(kinds, ["create", "split", "merge", "annihilate"])
+        for e, h in zip(res.events, (-1.7, -0.3, 0.3, 1.7)):
+            self.assertAlmostEqual(e.time, (2 + h) / 4, delta=1e-9)
+            self.assertLessEqual(torus_distance(e.point, e.time), 1e-9)
+            self.assertAlmostEqual(e.point.z, 0.0, delta=1e-9)
+        for f in res.frames:
+            t = f.time
+            if min(abs(t - e.time) for e in res.events) < 1e-9:
+                continue
+            expected = 0 if t < 0.075 or t > 0.925 else (2 if 0.425 < t < 0.575 else 1)
+            self.assertEqual(len(f.loops), expected, f"t={t}")
+            for loop in f.loops:
+                for p in loop.points:
+                    self.assertLessEqual(torus_distance(p, f.sample_time), 1e-7)
+        # The same run backwards reports the mirror events.
+        back = self.tracker(t0=1.0, t1=0.0).run(frames=101)
+        self.assertEqual([e.kind for e in back.events], ["create", "split", "merge", "annihilate"])
+        self.assertAlmostEqual(back.events[0].time, 0.925, delta=1e-9)
+
     def test_loop_grows_as_the_torus_sinks(self):
         # The section of the tilted torus lengthens monotonically on [0.1, 0.4].
         res = self.tracker().run(times=[0.1, 0.2, 0.3, 0.4])

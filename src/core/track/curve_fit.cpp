@@ -53,6 +53,17 @@ CurveFit fitLoop(const IntersectionPair& pair, double t, Loop& loop, double tole
   if (loop.samples.size() < 2) throw InvalidInput("fitLoop: a curve needs at least two samples");
   CurveFit fit;
   for (int round = 0; round < 12; ++round) {
+    // Samples closer than a few tolerances (a march's last step onto its start, a bridge end
+    // next to a cut end) are one point: an interpolation span that short only makes a kink.
+    {
+      auto& q = loop.samples;
+      std::vector<Sample> kept;
+      for (const Sample& s : q)
+        if (kept.empty() || (s.p - kept.back().p).norm() > 50 * tolerance) kept.push_back(s);
+      if (loop.closed && kept.size() > 2 && (kept.back().p - kept.front().p).norm() <= 50 * tolerance)
+        kept.pop_back();
+      if (kept.size() >= 2) q.swap(kept);
+    }
     std::vector<double> params;
     fit.curve = interpolate(loop, params);
     fit.maxDeviation = 0;
