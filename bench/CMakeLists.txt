@@ -17,3 +17,8 @@ target_link_libraries(track_vs_intss PRIVATE ${TRACER_BENCH_SCENARIOS})
 target_compile_options(track_vs_intss PRIVATE -Wall -Wextra -Wno-deprecated-declarations)
 # The build type goes into the report: figures from a Debug build mean little.
 target_compile_definitions(track_vs_intss PRIVATE TRACER_BENCH_BUILD_TYPE="$<CONFIG>")
+
+# Transition points (torus pair, two B-spline sheets) and a whole run with events vs IntSS.
+add_executable(transitions_vs_intss transitions_vs_intss.cpp)
+target_link_libraries(transitions_vs_intss PRIVATE ${TRACER_BENCH_SCENARIOS})
+target_compile_options(transitions_vs_intss PRIVATE -Wall -Wextra -Wno-deprecated-declarations)

@@ -1,0 +1,352 @@
+// Transition points and whole runs with events:
+//   1. the transition points of torus-through-plane on [0,1] (exact: 0.075, 0.425, 0.575, 0.925);
+//   2. the transition points of two bicubic B-spline sheets (4x4 patches each), one translated
+//      through the other, checked against the surfaces themselves;
+//   3. a 1001-frame tracked run of torus-through-plane on [0,1] with its four events, vs
+//      GeomAPI_IntSS recomputed at every frame: CPU time per frame and wrong loop counts.
+// All times are single-thread process CPU time (TBB limited to one thread).
+//
+// Usage: transitions_vs_intss
+
+#include <BRepBuilderAPI_MakeFace.hxx>
+#include <GeomAPI_IntSS.hxx>
+#include <Geom_BSplineSurface.hxx>
+#include <Geom_Curve.hxx>
+#include <Precision.hxx>
+#include <Standard_Failure.hxx>
+#include <TColStd_Array1OfInteger.hxx>
+#include <TColStd_Array1OfReal.hxx>
+#include <TColgp_Array2OfPnt.hxx>
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <functional>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <numeric>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "scenarios.h"
+#include "tracer/core/error.h"
+#include "tracer/track/tracker.h"
+#include "tracer/track/transition.h"
+
+namespace {
+
+using tracer::Vec3;
+using tracer::scenarios::TorusThroughPlane;
+
+constexpr double kExactTimes[4] = {0.075, 0.425, 0.575, 0.925};
+constexpr const char* kExactKinds[4] = {"create", "split", "merge", "annihilate"};
+constexpr int kFrames = 1001;
+constexpr double kTolerance = 1e-7;
+constexpr double kEventSkip = 1e-9;    // frames this close to an event are not judged
+constexpr double kJoinDistance = 1e-6;  // IntSS line ends closer than this are one point
+constexpr int kListed = 30;
+
+double cpuSeconds() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+Vec3 toVec(const gp_Pnt& p) { return Vec3(p.X(), p.Y(), p.Z()); }
+
+// Signed error of t against the nearest exact event time of the torus scenario.
+double exactError(double t) {
+  double best = std::numeric_limits<double>::infinity();
+  for (double e : kExactTimes)
+    if (std::abs(t - e) < std::abs(best)) best = t - e;
+  return best;
+}
+
+bool nearEvent(double t) {
+  for (double e : kExactTimes)
+    if (std::abs(t - e) <= kEventSkip) return true;
+  return false;
+}
+
+// Minimum CPU time of `repeats` runs of f.
+double minTime(int repeats, const std::function<void()>& f) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < repeats; ++i) {
+    const double c = cpuSeconds();
+    f();
+    best = std::min(best, cpuSeconds() - c);
+  }
+  return best;
+}
+
+void printStats(const tracer::TransitionStats& s) {
+  std::printf("  stats: %ld cell pairs, %ld pairs solved, %ld solver boxes (%ld discarded, %ld "
+              "certified, max depth %d), %ld roots before merging, %ld singular dropped\n",
+              s.cellPairs, s.pairsSolved, s.solver.boxes, s.solver.discarded, s.solver.certified,
+              s.solver.maxDepth, s.rootsFound, s.singularRoots);
+}
+
+// IntSS lines chained into components by their end points (union-find); a component is open if
+// one of its ends meets no other end.
+// gap: largest distance from an unmatched end to the nearest other end.
+void chainLines(const std::vector<std::pair<Vec3, Vec3>>& ends, int& components, int& open,
+                double& gap) {
+  const int n = static_cast<int>(ends.size()) * 2;
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  auto point = [&](int i) { return i % 2 ? ends[i / 2].second : ends[i / 2].first; };
+  std::vector<bool> met(n, false);
+  for (int i = 0; i < n; i += 2) parent[find(i)] = find(i + 1);
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      if ((point(i) - point(j)).norm() < kJoinDistance) {
+        met[i] = met[j] = true;
+        parent[find(i)] = find(j);
+      }
+  std::vector<int> roots, openRoots;
+  for (int i = 0; i < n; ++i) {
+    const int r = find(i);
+    if (std::find(roots.begin(), roots.end(), r) == roots.end()) roots.push_back(r);
+    if (!met[i] && std::find(openRoots.begin(), openRoots.end(), r) == openRoots.end())
+      openRoots.push_back(r);
+  }
+  gap = 0;
+  for (int i = 0; i < n; ++i) {
+    if (met[i]) continue;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < n; ++j)
+      if (j != i) nearest = std::min(nearest, (point(i) - point(j)).norm());
+    gap = std::max(gap, nearest);
+  }
+  components = static_cast<int>(roots.size());
+  open = static_cast<int>(openRoots.size());
+}
+
+std::string timesList(const std::vector<double>& times) {
+  std::string s;
+  char buf[32];
+  for (size_t i = 0; i < times.size() && i < kListed; ++i) {
+    std::snprintf(buf, sizeof buf, "%s%.3f", i ? ", " : "", times[i]);
+    s += buf;
+  }
+  if (times.size() > kListed) s += ", ...";
+  return s.empty() ? "-" : s;
+}
+
+// A 7x7-pole bicubic B-spline sheet over [-2,2]^2 (4x4 patches, uniform knots 0..4, end
+// multiplicity 4) with poles at the grid positions and heights z(x, y).
+TopoDS_Face makeSheet(const std::function<double(double, double)>& z) {
+  constexpr int n = 7;
+  TColgp_Array2OfPnt poles(1, n, 1, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double x = -2 + 4.0 * i / (n - 1), y = -2 + 4.0 * j / (n - 1);
+      poles(i + 1, j + 1) = gp_Pnt(x, y, z(x, y));
+    }
+  TColStd_Array1OfReal knots(1, 5);
+  TColStd_Array1OfInteger mults(1, 5);
+  for (int k = 1; k <= 5; ++k) {
+    knots(k) = k - 1;
+    mults(k) = (k == 1 || k == 5) ? 4 : 1;
+  }
+  Handle(Geom_BSplineSurface) s = new Geom_BSplineSurface(poles, knots, knots, mults, mults, 3, 3);
+  return BRepBuilderAPI_MakeFace(s, 1e-7).Face();
+}
+
+int run() {
+  tbb::global_control oneThread(tbb::global_control::max_allowed_parallelism, 1);
+  const double ms = 1e3;
+  const TorusThroughPlane sc;
+  const auto torus = sc.torus();
+  const auto plane = sc.plane();
+
+  // --- 1. Transition points of torus-through-plane. ------------------------------------------
+  {
+    const tracer::IntersectionPair pair(torus, plane);
+    std::vector<tracer::TransitionPoint> pts;
+    tracer::TransitionStats stats;
+    const double t = minTime(5, [&] {
+      tracer::TransitionStats s;
+      pts = tracer::findTransitionPoints(pair, 0, 1, {}, &s);
+      stats = s;
+    });
+    std::printf("1. Transition points, torus through plane, t in [0,1]\n");
+    std::printf("  CPU time (min of 5): %.3f ms   target < 500 ms: %s\n", t * ms,
+                t < 0.5 ? "PASS" : "FAIL");
+    printStats(stats);
+    std::printf("  %zu points (exact: 4)\n", pts.size());
+    for (const auto& p : pts)
+      std::printf("    t = %.15f  %-10s  error %+.3e  certified %d\n", p.t,
+                  tracer::toString(p.type).c_str(), exactError(p.t), int(p.certified));
+    std::printf("\n");
+  }
+
+  // --- 2. Transition points of two bicubic B-spline sheets. ----------------------------------
+  {
+    const TopoDS_Face fa = makeSheet([](double x, double y) { return 0.3 * std::sin(x) * std::cos(y) + 0.75; });
+    const TopoDS_Face fb = makeSheet([](double x, double y) { return 0.2 * std::cos(1.3 * x + 0.4) * std::sin(0.7 * y); });
+    const auto a = std::make_shared<tracer::DeformingSurface>(tracer::Surface::fromFace(fa),
+                                                              tracer::makeTranslationField(Vec3(0, 0, -1.5)));
+    const auto b = std::make_shared<tracer::DeformingSurface>(tracer::Surface::fromFace(fb),
+                                                              tracer::makeStaticField());
+    const tracer::IntersectionPair pair(a, b);
+    std::vector<tracer::TransitionPoint> pts;
+    tracer::TransitionStats stats;
+    const double t = minTime(3, [&] {
+      tracer::TransitionStats s;
+      pts = tracer::findTransitionPoints(pair, 0, 1, {}, &s);
+      stats = s;
+    });
+    std::printf("2. Transition points, two bicubic B-spline sheets (7x7 poles, 4x4 patches each),\n"
+                "   A: z = 0.3 sin x cos y + 0.75 moved by (0,0,-1.5); B: z = 0.2 cos(1.3x+0.4) sin(0.7y) static\n");
+    std::printf("  CPU time (min of 3): %.3f ms   target < 5000 ms: %s\n", t * ms,
+                t < 5 ? "PASS" : "FAIL");
+    printStats(stats);
+    std::printf("  %zu points\n", pts.size());
+    int bad = 0;
+    for (const auto& p : pts) {
+      const tracer::DeformedD1 x = pair.a().d1(p.s, p.t), y = pair.b().d1(p.sh, p.t);
+      const double res = (y.X - x.X).norm();
+      const double par = x.normal().normalized().cross(y.normal().normalized()).norm();
+      const bool ok = res < 1e-9 && par < 1e-7;
+      if (!ok) ++bad;
+      std::printf("    t = %.12f  %-10s  s = (%.6f, %.6f)  s^ = (%.6f, %.6f)  P = (%.6f, %.6f, %.6f)\n"
+                  "        |X^-X| = %.2e  |n x n^| = %.2e  certified %d  %s\n",
+                  p.t, tracer::toString(p.type).c_str(), p.s.x(), p.s.y(), p.sh.x(), p.sh.y(),
+                  p.point.x(), p.point.y(), p.point.z(), res, par, int(p.certified),
+                  ok ? "ok" : "FAILS CHECK");
+    }
+    std::printf("  points failing |X^-X| < 1e-9 or |n x n^| < 1e-7: %d\n\n", bad);
+  }
+
+  // --- 3. Whole run with events vs IntSS at every frame. -------------------------------------
+  tracer::TrackOptions options;
+  options.tolerance = kTolerance;
+  options.parallelThreshold = std::numeric_limits<int>::max();
+  const tracer::Tracker tracker(torus, plane, 0, 1, options);
+  const std::vector<double> times = tracker.evenTimes(kFrames);
+
+  tracer::TrackResult tracked;
+  const double trackTime = minTime(3, [&] {
+    const tracer::Tracker tr(torus, plane, 0, 1, options);
+    tracer::TrackResult r = tr.run(times);
+    tracked = std::move(r);  // the previous result's destruction is inside, negligible
+  });
+  std::vector<double> trackWrong;
+  int openLoops = 0;
+  for (const tracer::Frame& f : tracked.frames) {
+    for (const tracer::Loop& l : f.loops) openLoops += !l.closed;
+    if (nearEvent(f.time)) continue;
+    if (static_cast<int>(f.loops.size()) != TorusThroughPlane::loopCount(f.time)) trackWrong.push_back(f.time);
+  }
+
+  // IntSS: snapshots outside the timing; each frame's intersection timed, then analysed.
+  std::vector<Handle(Geom_Surface)> snapA(kFrames), snapB(kFrames);
+  for (int i = 0; i < kFrames; ++i) {
+    snapA[i] = torus->snapshot(times[i], 1e-9);
+    snapB[i] = plane->snapshot(times[i], 1e-9);
+  }
+  double intssTime = 0;
+  std::vector<double> intssWrong;
+  int intssFailed = 0, intssOpenFrames = 0, infiniteLines = 0;
+  double minGap = std::numeric_limits<double>::infinity(), maxGap = 0;  // over open frames
+  int minLines = std::numeric_limits<int>::max(), maxLines = 0;
+  for (int i = 0; i < kFrames; ++i) {
+    const double t = times[i];
+    std::vector<std::pair<Vec3, Vec3>> ends;
+    bool failed = false;
+    int lines = 0;
+    const double c = cpuSeconds();
+    try {
+      GeomAPI_IntSS inter(snapA[i], snapB[i], kTolerance);
+      intssTime += cpuSeconds() - c;
+      if (!inter.IsDone()) {
+        failed = true;
+      } else {
+        lines = inter.NbLines();
+        for (int k = 1; k <= lines; ++k) {
+          const Handle(Geom_Curve) cv = inter.Line(k);
+          const double f = cv->FirstParameter(), l = cv->LastParameter();
+          if (Precision::IsInfinite(f) || Precision::IsInfinite(l)) {
+            ++infiniteLines;
+            continue;
+          }
+          ends.emplace_back(toVec(cv->Value(f)), toVec(cv->Value(l)));
+        }
+      }
+    } catch (const Standard_Failure&) {
+      intssTime += cpuSeconds() - c;
+      failed = true;
+    }
+    minLines = std::min(minLines, lines);
+    maxLines = std::max(maxLines, lines);
+    if (nearEvent(t)) continue;
+    const int expected = TorusThroughPlane::loopCount(t);
+    if (failed) {
+      ++intssFailed;
+      intssWrong.push_back(t);
+      continue;
+    }
+    if (expected == 0 && lines == 0) continue;
+    int components = 0, open = 0;
+    double gap = 0;
+    chainLines(ends, components, open, gap);
+    if (open > 0) {
+      ++intssOpenFrames;
+      minGap = std::min(minGap, gap);
+      maxGap = std::max(maxGap, gap);
+    }
+    if (components != expected || open > 0) intssWrong.push_back(t);
+  }
+
+  const double trackPerFrame = trackTime / kFrames, intssPerFrame = intssTime / kFrames;
+  const double ratio = intssPerFrame / trackPerFrame;
+  std::printf("3. Torus through plane, t in [0,1], %d frames, with events (tolerance %.0e)\n", kFrames,
+              kTolerance);
+  std::printf("  tracking, whole run (min of 3)   %10.3f ms total   %10.5f ms per frame\n",
+              trackTime * ms, trackPerFrame * ms);
+  std::printf("  IntSS at every frame (1 run)     %10.3f ms total   %10.5f ms per frame\n",
+              intssTime * ms, intssPerFrame * ms);
+  std::printf("  ratio IntSS / tracking per frame: %.1f   target >= 100: %s\n", ratio,
+              ratio >= 100 ? "PASS" : "FAIL");
+  std::printf("  events reported by the tracker: %zu (exact: 4)\n", tracked.events.size());
+  for (const tracer::Event& e : tracked.events) {
+    double err = std::numeric_limits<double>::quiet_NaN();
+    for (int k = 0; k < 4; ++k)
+      if (e.kind == kExactKinds[k]) err = e.time - kExactTimes[k];
+    std::printf("    %-10s t = %.15f  error %+.3e  offset %.3e\n", e.kind.c_str(), e.time, err, e.offset);
+  }
+  std::printf("  transition points in the result: %zu\n", tracked.transitions.size());
+  std::printf("  frames with a wrong loop count (frames within %.0e of an event skipped)\n", kEventSkip);
+  std::printf("    tracking %3zu of %d: %s  (open loops over all frames: %d)\n", trackWrong.size(), kFrames,
+              timesList(trackWrong).c_str(), openLoops);
+  std::printf("    IntSS    %3zu of %d: %s\n", intssWrong.size(), kFrames, timesList(intssWrong).c_str());
+  std::printf("      IntSS failed: %d; frames with an open component: %d; infinite lines skipped: %d;\n"
+              "      %d to %d lines per frame (line ends closer than %.0e joined)\n",
+              intssFailed, intssOpenFrames, infiniteLines, minLines, maxLines, kJoinDistance);
+  if (intssOpenFrames > 0)
+    std::printf("      gap at an unmatched end, to the nearest other end: %.3e to %.3e\n", minGap, maxGap);
+  std::printf("  tracking: zero wrong frames (target): %s\n", trackWrong.empty() ? "PASS" : "FAIL");
+  return 0;
+}
+
+}  // namespace
+
+int main() {
+  try {
+    return run();
+  } catch (const std::exception& e) {
+    std::cerr << "transitions_vs_intss: " << e.what() << "\n";
+  } catch (const Standard_Failure& e) {
+    std::cerr << "transitions_vs_intss: OCCT: " << e.GetMessageString() << "\n";
+  }
+  return 1;
+}
