@@ -116,6 +116,28 @@ bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& itera
   return !failed;
 }
 
+namespace {
+
+// True if no sample overtook a neighbour: every chord keeps its direction along the tangent.
+// Near a transition point samples move fast against their spacing, and a step that is too
+// long can fold the sample polygon even though every sample lies on the curve.
+bool orderKept(const std::vector<Loop>& before, const std::vector<Loop>& after) {
+  for (size_t k = 0; k < before.size(); ++k) {
+    const auto& a = before[k].samples;
+    const auto& b = after[k].samples;
+    const size_t n = a.size();
+    const size_t gaps = before[k].closed ? n : n - 1;
+    for (size_t i = 0; i < gaps; ++i) {
+      const size_t j = (i + 1) % n;
+      const double da = (a[j].p - a[i].p).dot(a[i].tangent), db = (b[j].p - b[i].p).dot(b[i].tangent);
+      if (da * db <= 0) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
 void Tracker::evolve(std::vector<Loop>& loops, double& t, double target, double& h, TrackStats& st,
                      double crossing) const {
   const double dir = t1_ > t0_ ? 1 : -1;
@@ -133,7 +155,7 @@ void Tracker::evolve(std::vector<Loop>& loops, double& t, double target, double&
     const double dt = dir * (remaining <= 1.1 * hNow ? remaining : hNow);
     std::vector<Loop> trial = loops;
     long iterations = 0;
-    bool ok = stepAll(trial, t, dt, iterations);
+    bool ok = stepAll(trial, t, dt, iterations) && orderKept(loops, trial);
     ResampleStats rs;
     if (ok) {
       for (Loop& l : trial) {
