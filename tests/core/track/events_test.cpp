@@ -104,6 +104,63 @@ TEST(TrackEvents, SmallTiltSplitsIntoConcentricLoops) {
   }
 }
 
+TEST(TrackEvents, SteepTiltStartsWithALoopAndSplits) {
+  // Tilt 60 degrees: the critical heights are -R sin a -+ r = -2.432, -1.032 and 1.032, 2.432
+  // relative to the centre; the plane sweeps -2..2, so a loop exists at t = 0 (seeded by IntSS),
+  // splits at -1.032 and merges at +1.032, and one loop is left at t = 1.
+  const double a = 60 * M_PI / 180, R = 2, r = 0.7;
+  const Vec3 axis(0, -std::sin(a), std::cos(a));
+  auto torus = std::make_shared<DeformingSurface>(
+      Surface::fromFace(scenarios::makeTorusFace(Vec3(0, 0, 2), axis, R, r)), makeTranslationField(Vec3(0, 0, -4)));
+  auto plane = std::make_shared<DeformingSurface>(Surface::fromFace(scenarios::makeSquarePlaneFace(4, 0)),
+                                                  makeStaticField());
+  const std::vector<double> exact = {(2 - R * std::sin(a) + r) / 4, (2 + R * std::sin(a) - r) / 4};
+  Tracker tracker(torus, plane, 0.0, 1.0);
+  const TrackResult res = tracker.run(framesWithEvents(exact, true));
+  ASSERT_EQ(res.events.size(), 2u);
+  EXPECT_EQ(res.events[0].kind, "split");
+  EXPECT_EQ(res.events[1].kind, "merge");
+  for (int k = 0; k < 2; ++k) EXPECT_NEAR(res.events[k].time, exact[k], 1e-9);
+  for (const Frame& f : res.frames) {
+    if (nearAny(f.time, exact)) continue;
+    EXPECT_EQ(f.loops.size(), (f.time > exact[0] && f.time < exact[1]) ? 2u : 1u) << "t=" << f.time;
+    const scenarios::Torus exactTorus{Vec3(0, 0, 2 - 4 * f.sampleTime), axis, R, r};
+    for (const Loop& l : f.loops)
+      for (const Sample& q : l.samples) ASSERT_LE(exactTorus.distance(q.p), 1e-7);
+  }
+}
+
+TEST(TrackEvents, PlaneMorphingUpThroughAStaticTorus) {
+  // The plane z = 0 morphs into z = 4 (same square) through the static torus of the scenario
+  // at its t = 0 position: it meets the torus at relative height 4t - 2, so the events come at
+  // the scenario's times, in the same order.
+  const TorusThroughPlane sc;
+  const Surface lower = Surface::fromFace(scenarios::makeSquarePlaneFace(4, 0));
+  const Surface upper = Surface::fromFace(scenarios::makeSquarePlaneFace(4, 4));
+  auto plane = std::make_shared<DeformingSurface>(lower, makeMorphField(lower, upper));
+  auto torus = std::make_shared<DeformingSurface>(Surface::fromFace(sc.torusFace()), makeStaticField());
+  const std::vector<double> exact = {0.075, 0.425, 0.575, 0.925};
+  Tracker tracker(plane, torus, 0.0, 1.0);
+  const TrackResult res = tracker.run(framesWithEvents(exact, true));
+  ASSERT_EQ(res.events.size(), 4u);
+  const char* kinds[4] = {"create", "split", "merge", "annihilate"};
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_NEAR(res.events[k].time, exact[k], 1e-9);
+    EXPECT_EQ(res.events[k].kind, kinds[k]);
+  }
+  const scenarios::Torus still = sc.torusAt(0);
+  for (const Frame& f : res.frames) {
+    if (!nearAny(f.time, exact))
+      EXPECT_EQ(static_cast<int>(f.loops.size()), TorusThroughPlane::loopCount(f.time)) << "t=" << f.time;
+    for (const Loop& l : f.loops) {
+      for (const Sample& q : l.samples) {
+        ASSERT_LE(still.distance(q.p), 1e-7);
+        ASSERT_NEAR(q.p.z(), 4 * f.sampleTime, 1e-7);
+      }
+    }
+  }
+}
+
 TEST(TrackEvents, TwoSpheresPassingThroughEachOther) {
   // A static unit sphere at the origin; a sphere of radius 0.5 moves from (-2,0,0) to (2,0,0).
   // Centre distance d(t) = |4t - 2|: external tangency at d = 1.5, internal at d = 0.5.
