@@ -226,7 +226,6 @@ TrackResult Tracker::run(const std::vector<double>& times, const ProgressCallbac
   MarchOptions march;
   march.spacing = options_.spacing;
   march.tolerance = 0.1 * options_.tolerance;  // like evolution: margin below the tolerance
-  std::vector<Loop> loops = seedLoops(*pair_, t0_, march, options_.seed, &result.stats.seed);
   const double range = std::abs(t1_ - t0_);
   const double atEvent = 1e-12 * range;  // frames this close to an event show the state after it
 
@@ -235,11 +234,12 @@ TrackResult Tracker::run(const std::vector<double>& times, const ProgressCallbac
   transitionTimes_.clear();
   if (options_.events) {
     result.transitions = findTransitionPoints(*pair_, t0_, t1_, options_.transitions);
-    for (const TransitionPoint& p : result.transitions) transitionTimes_.push_back(p.t);
+    // Steps slow down near the events that are applied; a degenerate point (parabolic) has no
+    // event and is passed without slowing (limit: samples very near it may need small steps).
+    for (const TransitionPoint& p : result.transitions)
+      if (p.type != TransitionType::Degenerate) transitionTimes_.push_back(p.t);
     for (const TransitionPoint& p : result.transitions) {
-      if (p.type == TransitionType::Degenerate) continue;
-      if (std::abs(p.t - t0_) <= atEvent || std::abs(p.t - t1_) <= atEvent) continue;
-      events.push_back(p);
+      if (p.type != TransitionType::Degenerate) events.push_back(p);
     }
     if (dir < 0) std::reverse(events.begin(), events.end());
   }
@@ -259,7 +259,11 @@ TrackResult Tracker::run(const std::vector<double>& times, const ProgressCallbac
     return d;
   };
 
+  // Seeding at an event's time is ill-posed (the curves are degenerate there): seed just
+  // before it instead, and apply the event as the run's first step.
   double t = t0_;
+  if (!events.empty() && std::abs(events.front().t - t0_) <= atEvent) t = t0_ - dir * offsetFor(0);
+  std::vector<Loop> loops = seedLoops(*pair_, t, march, options_.seed, &result.stats.seed);
   double h = options_.maxStep;
   const int total = static_cast<int>(times.size());
   size_t next = 0;

@@ -62,6 +62,32 @@ void checkTorusRun(bool forward) {
 TEST(TrackEvents, TorusThroughPlaneForwards) { checkTorusRun(true); }
 TEST(TrackEvents, TorusThroughPlaneBackwardsMirrorsTheEvents) { checkTorusRun(false); }
 
+TEST(TrackEvents, RunsThatStartOrEndAtAnEvent) {
+  // Seeding at an event's time is degenerate: the run seeds just before and applies the event
+  // first; a frame at an event's time shows the curves just after it.
+  const TorusThroughPlane sc;
+  struct Case {
+    double t0, t1;
+    std::vector<std::string> kinds;
+    size_t firstLoops, lastLoops;
+  };
+  for (const Case& c : {Case{0.075, 0.5, {"create", "split"}, 1, 2}, Case{0.0, 0.925, {"create", "split", "merge", "annihilate"}, 0, 0},
+                        Case{0.925, 0.2, {"create", "split", "merge"}, 1, 1}}) {
+    Tracker tracker(sc.torus(), sc.plane(), c.t0, c.t1);
+    const TrackResult res = tracker.run(tracker.evenTimes(11));
+    std::vector<std::string> kinds;
+    for (const Event& e : res.events) kinds.push_back(e.kind);
+    EXPECT_EQ(kinds, c.kinds) << c.t0 << " -> " << c.t1;
+    EXPECT_EQ(res.frames.front().loops.size(), c.firstLoops);
+    EXPECT_EQ(res.frames.back().loops.size(), c.lastLoops);
+    for (const Frame& f : res.frames) {
+      const scenarios::Torus torus = sc.torusAt(f.sampleTime);
+      for (const Loop& l : f.loops)
+        for (const Sample& q : l.samples) ASSERT_LE(torus.distance(q.p), 1e-7);
+    }
+  }
+}
+
 TEST(TrackEvents, SmallTiltSplitsIntoConcentricLoops) {
   // Tilt 5 degrees: R sin a = 0.1743 < r, so between the saddles the section is two loops, one
   // inside the other. Critical heights -R sin a - r, R sin a - r, -R sin a + r, R sin a + r.
