@@ -20,4 +20,6 @@ from .errors import (  # noqa: F401
     GeometryKernelError,
 )
 
+from .features import makeTrack, events_of  # noqa: F401,E402
+
 __version__ = "0.1.0"

@@ -53,9 +53,18 @@ class Translation(Field):
 
 
 class Morph(Field):
-    """Morph the face into `target` (a face): U = y(s) - x(s) on normalised parameter boxes."""
+    """Morph the face into `target`: U = y(s) - x(s) on normalised parameter boxes.
+
+    `target` is a face, or (document object, 'FaceN'), which a Track keeps as a link."""
 
     def __init__(self, target):
+        self.link = None
+        if isinstance(target, tuple) and len(target) == 2:
+            self.link = target
+            obj, sub = target
+            if obj is None or not hasattr(obj, "Shape"):
+                raise InvalidInputError("Morph target: expected (object with a Shape, 'FaceN')")
+            target = obj.Shape.getElement(sub) if sub else obj.Shape
         self.target = target
         self._target_surface = surface_of(target, "Morph target")
 

@@ -1,0 +1,368 @@
+"""The parametric Track feature: two linked faces, their deformations and times in; frame
+sketches, 3D curves, an event sheet and a timeline plot out.
+
+Macro equivalent of the Track command::
+
+    track = Tracer.makeTrack(doc, faces=[(torus, 'Face1'), (plane, 'Face1')],
+                             fields=[Tracer.Translation(FreeCAD.Vector(0, 0, -4)), Tracer.Static()],
+                             t0=0.0, t1=1.0, frames=21, tolerance=1e-7)
+    track.Frames, track.Events, track.Time
+"""
+
+import math
+import os
+import tempfile
+
+import FreeCAD
+
+from . import fields as F
+from .errors import InvalidInputError, TracerError
+from .tracking import Tracker
+
+FIELD_KINDS = ["Static", "Translation", "Morph", "NormalOffset"]
+EVOLUTIONS = ["zeta", "eta", "chi"]
+EVENT_COLUMNS = ["Time", "Kind", "X", "Y", "Z", "uA", "vA", "uB", "vB"]
+
+
+def _linked_face(link, what):
+    """The face a PropertyLinkSub value (obj, ['FaceN']) points to."""
+    if not link or link[0] is None:
+        raise InvalidInputError(f"{what}: no face is linked")
+    obj, subs = link
+    subs = [s for s in (subs or []) if s]
+    if not hasattr(obj, "Shape") or obj.Shape.isNull():
+        raise InvalidInputError(f"{what}: {obj.Label} has no shape")
+    if not subs:
+        faces = obj.Shape.Faces
+        if len(faces) != 1:
+            raise InvalidInputError(f"{what}: {obj.Label} has {len(faces)} faces; link one face ('FaceN')")
+        return faces[0]
+    if len(subs) != 1 or not subs[0].startswith("Face"):
+        raise InvalidInputError(f"{what}: link exactly one face of {obj.Label}, not {subs}")
+    try:
+        return obj.Shape.getElement(subs[0])
+    except Exception:
+        raise InvalidInputError(f"{what}: {obj.Label} has no {subs[0]}") from None
+
+
+def _time_decimals(t0, t1, frames):
+    spacing = abs(t1 - t0) / max(frames - 1, 1)
+    return max(3, int(math.ceil(-math.log10(spacing))) + 1) if spacing > 0 else 3
+
+
+class TrackFeature:
+    """Proxy of a Part::FeaturePython Track. execute() reads the properties and runs the core."""
+
+    def __init__(self, obj):
+        self._add_properties(obj)
+        obj.Proxy = self
+
+    @staticmethod
+    def _add_properties(obj):
+        def add(kind, name, group, doc, value=None):
+            if name not in obj.PropertiesList:
+                obj.addProperty(kind, name, group, doc)
+                if value is not None:
+                    setattr(obj, name, value)
+
+        for side in ("A", "B"):
+            group = f"Surface {side}"
+            add("App::PropertyLinkSub", f"Face{side}", group, f"Face {side}: (object, 'FaceN')")
+            add("App::PropertyEnumeration", f"Field{side}", group, "How the face deforms")
+            setattr(obj, f"Field{side}", FIELD_KINDS)
+            add("App::PropertyVector", f"Vector{side}", group, "Translation over [T0, T1]",
+                FreeCAD.Vector(0, 0, 0))
+            add("App::PropertyLinkSub", f"Target{side}", group, "Morph target face")
+            add("App::PropertyFloat", f"Distance{side}", group, "Normal offset distance over [T0, T1]", 0.0)
+        add("App::PropertyFloat", "T0", "Time", "Start time", 0.0)
+        add("App::PropertyFloat", "T1", "Time", "End time", 1.0)
+        add("App::PropertyInteger", "FrameCount", "Time", "Frames from T0 to T1 inclusive", 21)
+        add("App::PropertyFloat", "Time", "Time", "Show the curves at exactly this time", 0.0)
+        add("App::PropertyFloat", "Tolerance", "Tracking", "Largest distance of a sample from either surface", 1e-7)
+        add("App::PropertyEnumeration", "Evolution", "Tracking", "Evolution vector field (paper section 2)")
+        obj.Evolution = EVOLUTIONS
+        add("App::PropertyLinkList", "Frames", "Results", "Frame sketches, in time order")
+        add("App::PropertyLinkList", "Curves", "Results", "3D curves of each frame")
+        add("App::PropertyLink", "EventSheet", "Results", "Spreadsheet of the events")
+        add("App::PropertyStringList", "Events", "Results", "kind;time;x;y;z;uA;vA;uB;vB per event")
+        add("App::PropertyString", "Timeline", "Results", "Timeline plot (PNG)")
+        for name in ("Frames", "Curves", "EventSheet", "Events", "Timeline"):
+            obj.setEditorMode(name, 1)  # read-only in the property editor
+
+    # --- inputs ---------------------------------------------------------------------------
+
+    @staticmethod
+    def field_of(obj, side):
+        kind = getattr(obj, f"Field{side}")
+        if kind == "Static":
+            return F.Static()
+        if kind == "Translation":
+            return F.Translation(getattr(obj, f"Vector{side}"))
+        if kind == "NormalOffset":
+            return F.NormalOffset(getattr(obj, f"Distance{side}"))
+        target = getattr(obj, f"Target{side}")
+        return F.Morph(_linked_face(target, f"Morph target of face {side}"))
+
+    def tracker(self, obj):
+        faceA = _linked_face(obj.FaceA, "Face A")
+        faceB = _linked_face(obj.FaceB, "Face B")
+        return Tracker(faceA, faceB, fieldA=self.field_of(obj, "A"), fieldB=self.field_of(obj, "B"),
+                       t0=obj.T0, t1=obj.T1, tolerance=obj.Tolerance, evolution=obj.Evolution)
+
+    # --- recompute -------------------------------------------------------------------------
+
+    def execute(self, obj):
+        self.last_error = None
+        try:
+            tracker = self.tracker(obj)
+            res = tracker.run(frames=obj.FrameCount, progress=_Progress(obj.FrameCount))
+        except Exception as e:  # kept for makeTrack, which re-raises it; FreeCAD marks obj invalid
+            self.last_error = e
+            raise
+        self._store(obj, res)
+        self._show_time(obj, tracker)
+
+    def _store(self, obj, res):
+        import Part
+
+        doc = obj.Document
+        decimals = _time_decimals(obj.T0, obj.T1, obj.FrameCount)
+        sketches, curves = list(obj.Frames), list(obj.Curves)
+        while len(sketches) > len(res.frames):
+            doc.removeObject(sketches.pop().Name)
+        while len(curves) > len(res.frames):
+            doc.removeObject(curves.pop().Name)
+        for i, frame in enumerate(res.frames):
+            shape = res.shape(i) if frame.loops else Part.Compound([])
+            if i >= len(sketches):
+                sketches.append(doc.addObject("Sketcher::SketchObject", f"{obj.Name}Frame"))
+            if i >= len(curves):
+                curves.append(doc.addObject("Part::Feature", f"{obj.Name}Curves"))
+            space = _fill_sketch(sketches[i], frame, shape)
+            sketches[i].Label = f"{obj.Label} t={frame.time:.{decimals}f}" + ("" if space == "3D" else " (uv of A)")
+            _set_info(sketches[i], frame.time, space)
+            curves[i].Shape = shape
+            curves[i].Label = f"{obj.Label} curves t={frame.time:.{decimals}f}"
+        obj.Frames, obj.Curves = sketches, curves
+        obj.Events = [";".join([e.kind, repr(e.time), repr(e.point.x), repr(e.point.y), repr(e.point.z),
+                                repr(e.uv_a[0]), repr(e.uv_a[1]), repr(e.uv_b[0]), repr(e.uv_b[1])])
+                      for e in res.events]
+        obj.EventSheet = _fill_event_sheet(obj, res)
+        obj.Timeline = _plot(obj, res)
+        for child in sketches + curves + [obj.EventSheet]:
+            child.recompute()
+            child.purgeTouched()
+
+    def _show_time(self, obj, tracker=None):
+        """Puts the curves at exactly obj.Time into the Track's Shape (evolved on demand)."""
+        import Part
+
+        lo, hi = min(obj.T0, obj.T1), max(obj.T0, obj.T1)
+        t = min(max(obj.Time, lo), hi)
+        tracker = tracker or self.tracker(obj)
+        res = tracker.run(times=[t])
+        obj.Shape = res.shape(0) if res.frames[0].loops else Part.Compound([])
+
+    def onChanged(self, obj, prop):
+        if prop == "Time" and "Restore" not in obj.State and obj.Frames:
+            try:
+                self._show_time(obj)
+            except TracerError as e:
+                FreeCAD.Console.PrintError(f"Tracer: cannot show t={obj.Time}: {e}\n")
+
+    def onDocumentRestored(self, obj):
+        self._add_properties(obj)  # properties added by newer versions
+        if FreeCAD.GuiUp:
+            _attach_view_provider(obj)
+
+    # FreeCAD 0.20 serialises proxies through both of these pairs.
+    def __getstate__(self):
+        return None
+
+    def __setstate__(self, state):
+        return None
+
+    def dumps(self):
+        return None
+
+    def loads(self, state):
+        return None
+
+
+class _Progress:
+    """Progress callback: a FreeCAD progress indicator (cancellable in the GUI) and console lines."""
+
+    def __init__(self, total):
+        self.total = total
+        self.indicator = None
+        try:
+            self.indicator = FreeCAD.Base.ProgressIndicator()
+            self.indicator.start("Tracer: tracking", total)
+        except Exception:
+            self.indicator = None
+
+    def __call__(self, done, total, t):
+        if done == total or done % max(1, total // 10) == 0:
+            FreeCAD.Console.PrintMessage(f"Tracer: frame {done}/{total}, t={t:.6g}\n")
+        if self.indicator is not None:
+            try:
+                self.indicator.next(True)
+            except Exception:  # the user pressed cancel
+                self.indicator.stop()
+                self.indicator = None
+                return False
+            if done == total:
+                self.indicator.stop()
+                self.indicator = None
+        return True
+
+
+def _set_info(sketch, time, space):
+    if "TracerTime" not in sketch.PropertiesList:
+        sketch.addProperty("App::PropertyFloat", "TracerTime", "Tracer", "Time of this frame")
+        sketch.addProperty("App::PropertyString", "TracerSpace", "Tracer",
+                           "'3D': the sketch lies in the loops' plane; 'uv A': in face A's (u, v) plane")
+    sketch.TracerTime = time
+    sketch.TracerSpace = "3D" if space == "3D" else "uv A"
+
+
+def _fill_sketch(sketch, frame, shape):
+    """Loops as B-spline geometry: in their plane when planar, else in face A's (u, v) plane.
+    Returns '3D' or 'uv'."""
+    import Part
+
+    sketch.deleteAllGeometry()
+    if not frame.loops:
+        sketch.Placement = FreeCAD.Placement()
+        return "3D"
+    plane = None
+    try:
+        plane = shape.findPlane(1e-7)
+    except Exception:
+        plane = None
+    if plane is not None:
+        normal = plane.Axis
+        origin = plane.projectPoint(frame.loops[0].points[0])
+        placement = FreeCAD.Placement(origin, FreeCAD.Rotation(FreeCAD.Vector(0, 0, 1), normal))
+        sketch.Placement = placement
+        inverse = placement.inverse().toMatrix()
+        for edge in shape.Edges:
+            curve = edge.Curve.copy()
+            curve.transform(inverse)
+            for k, p in enumerate(curve.getPoles(), start=1):
+                curve.setPole(k, FreeCAD.Vector(p.x, p.y, 0), curve.getWeight(k))
+            sketch.addGeometry(curve, False)
+        return "3D"
+    sketch.Placement = FreeCAD.Placement()
+    for loop in frame.loops:
+        pts = [FreeCAD.Vector(u, v, 0) for (u, v) in loop.uv_a]
+        curve = Part.BSplineCurve()
+        curve.interpolate(pts, PeriodicFlag=loop.closed)
+        sketch.addGeometry(curve, False)
+    return "uv"
+
+
+def _fill_event_sheet(obj, res):
+    doc = obj.Document
+    sheet = obj.EventSheet
+    if sheet is None:
+        sheet = doc.addObject("Spreadsheet::Sheet", f"{obj.Name}Events")
+    sheet.Label = f"{obj.Label} events"
+    sheet.clearAll()
+    for col, title in zip("ABCDEFGHI", EVENT_COLUMNS):
+        sheet.set(f"{col}1", title)
+    for row, e in enumerate(res.events, start=2):
+        values = [repr(e.time), f"'{e.kind}", repr(e.point.x), repr(e.point.y), repr(e.point.z),
+                  repr(e.uv_a[0]), repr(e.uv_a[1]), repr(e.uv_b[0]), repr(e.uv_b[1])]
+        for col, value in zip("ABCDEFGHI", values):
+            sheet.set(f"{col}{row}", value)
+    return sheet
+
+
+def _plot(obj, res):
+    from .demo import plot_timeline
+
+    doc = obj.Document
+    folder = os.path.dirname(doc.FileName) if doc.FileName else tempfile.gettempdir()
+    path = os.path.join(folder, f"{doc.Name}_{obj.Name}_timeline.png")
+    try:
+        return plot_timeline(res, path)
+    except Exception as e:  # a missing matplotlib must not break tracking
+        FreeCAD.Console.PrintWarning(f"Tracer: no timeline plot: {e}\n")
+        return ""
+
+
+def _attach_view_provider(obj):
+    try:
+        from .gui.view_provider import ViewProviderTrack
+    except ImportError:
+        return
+    ViewProviderTrack(obj.ViewObject)
+
+
+def events_of(track):
+    """The Track's events as dicts (kind, time, point, uv_a, uv_b)."""
+    out = []
+    for line in track.Events:
+        kind, *numbers = line.split(";")
+        t, x, y, z, ua, va, ub, vb = (float(v) for v in numbers)
+        out.append({"kind": kind, "time": t, "point": FreeCAD.Vector(x, y, z), "uv_a": (ua, va), "uv_b": (ub, vb)})
+    return out
+
+
+def makeTrack(doc, faces, fields, t0=0.0, t1=1.0, frames=21, tolerance=1e-7, evolution="zeta", name="Track"):
+    """Creates and recomputes a Track in `doc` (one undo step); returns it. On failure the
+    document is left as it was and the error is raised."""
+    if doc is None:
+        raise InvalidInputError("makeTrack: no document")
+    if not faces or len(faces) != 2:
+        raise InvalidInputError(f"makeTrack: select exactly two faces, got {len(faces or [])}")
+    if not fields or len(fields) != 2:
+        raise InvalidInputError("makeTrack: give one field per face")
+    for k, (o, sub) in enumerate(faces):
+        if o is None or o.Document != doc:
+            raise InvalidInputError(f"makeTrack: face {k + 1} is not in the document")
+        _linked_face((o, [sub] if sub else []), f"face {k + 1}")
+    if evolution not in EVOLUTIONS:
+        raise InvalidInputError(f"makeTrack: evolution must be one of {EVOLUTIONS}")
+    before = set(o.Name for o in doc.Objects)
+    doc.openTransaction("Track")
+    try:
+        obj = doc.addObject("Part::FeaturePython", name)
+        TrackFeature(obj)
+        for side, (o, sub), field in zip("AB", faces, fields):
+            setattr(obj, f"Face{side}", (o, [sub]))
+            kind = type(field).__name__
+            if kind not in FIELD_KINDS:
+                raise InvalidInputError(f"makeTrack: a Track cannot hold a {kind} field yet")
+            setattr(obj, f"Field{side}", kind)
+            if kind == "Translation":
+                setattr(obj, f"Vector{side}", FreeCAD.Vector(*field.vector))
+            elif kind == "NormalOffset":
+                setattr(obj, f"Distance{side}", field.distance)
+            elif kind == "Morph":
+                if field.link is None:
+                    raise InvalidInputError("makeTrack: give the Morph target as (object, 'FaceN')")
+                setattr(obj, f"Target{side}", (field.link[0], [field.link[1]]))
+        obj.T0, obj.T1, obj.FrameCount = float(t0), float(t1), int(frames)
+        obj.Tolerance, obj.Evolution = float(tolerance), evolution
+        obj.Time = float(t0)
+        if FreeCAD.GuiUp:
+            _attach_view_provider(obj)
+        obj.recompute()
+        error = getattr(obj.Proxy, "last_error", None)
+        if error is not None:
+            raise error
+        if not obj.isValid():
+            raise TracerError(f"makeTrack: the Track did not recompute: {obj.State}")
+        doc.commitTransaction()
+        return obj
+    except BaseException:
+        doc.abortTransaction()
+        for o in list(doc.Objects):  # without undo, abort keeps the objects: remove them
+            if o.Name not in before:
+                try:
+                    doc.removeObject(o.Name)
+                except Exception:
+                    pass
+        raise

@@ -1,0 +1,156 @@
+"""Document tests of the Track feature (Tracer.makeTrack): frame sketches, 3D curves, the
+event sheet, recompute on a changed source, save and reopen, undo, and failure."""
+
+import math
+import os
+import tempfile
+import unittest
+
+import FreeCAD
+import Part
+
+import Tracer
+
+R, r = 2.0, 0.7
+AXIS = FreeCAD.Vector(0, -math.sin(math.radians(30)), math.cos(math.radians(30)))
+EXACT = [(0.075, "create"), (0.425, "split"), (0.575, "merge"), (0.925, "annihilate")]
+
+
+def torus_distance(p, t):
+    q = p - FreeCAD.Vector(0, 0, 2 - 4 * t)
+    h = q.dot(AXIS)
+    return abs(math.hypot((q - AXIS * h).Length - R, h) - r)
+
+
+def exact_loops(t, lift=0.0):
+    """Loops of the scenario with the plane raised by `lift` (events move by -lift / 4)."""
+    s = t + lift / 4
+    if s < 0.075 or s > 0.925:
+        return 0
+    return 2 if 0.425 < s < 0.575 else 1
+
+
+class TrackDocument(unittest.TestCase):
+    def setUp(self):
+        self.doc = FreeCAD.newDocument("TracerTrackTest")
+        self.doc.UndoMode = 1
+        self.torus = self.doc.addObject("Part::Torus", "Torus")
+        self.torus.Radius1, self.torus.Radius2 = R, r
+        self.torus.Placement = FreeCAD.Placement(FreeCAD.Vector(0, 0, 2), FreeCAD.Rotation(FreeCAD.Vector(0, 0, 1), AXIS))
+        self.plane = self.doc.addObject("Part::Plane", "Plane")
+        self.plane.Length = self.plane.Width = 8
+        self.plane.Placement.Base = FreeCAD.Vector(-4, -4, 0)
+        self.doc.recompute()
+
+    def tearDown(self):
+        FreeCAD.closeDocument(self.doc.Name)
+
+    def make(self, frames=21, **kw):
+        return Tracer.makeTrack(self.doc, faces=[(self.torus, "Face1"), (self.plane, "Face1")],
+                                fields=[Tracer.Translation(FreeCAD.Vector(0, 0, -4)), Tracer.Static()],
+                                t0=0.0, t1=1.0, frames=frames, tolerance=1e-7, **kw)
+
+    def check_frames(self, track, lift=0.0):
+        self.assertEqual(len(track.Frames), track.FrameCount)
+        for i, sketch in enumerate(track.Frames):
+            t = i / (track.FrameCount - 1)
+            self.assertTrue(sketch.Label.startswith(f"{track.Label} t={t:.3f}"), sketch.Label)
+            self.assertAlmostEqual(sketch.TracerTime, t, places=12)
+            if min(abs(t + lift / 4 - e) for e, _ in EXACT) < 1e-9:
+                continue  # the curves at an event's time are degenerate
+            self.assertEqual(len(sketch.Geometry), exact_loops(t, lift), f"t={t}")
+            if not sketch.Geometry:
+                continue
+            # Plane sections: the sketch lies in the plane z = lift.
+            self.assertEqual(sketch.TracerSpace, "3D")
+            normal = sketch.Placement.Rotation.multVec(FreeCAD.Vector(0, 0, 1))
+            self.assertAlmostEqual(abs(normal.z), 1.0, places=9)
+            self.assertAlmostEqual(sketch.Placement.Base.z, lift, places=7)
+            for g in sketch.Geometry:
+                self.assertIsInstance(g, Part.BSplineCurve)
+                a, b = g.FirstParameter, g.LastParameter
+                for k in range(60):
+                    p = sketch.Placement.multVec(g.value(a + (b - a) * (k + 0.5) / 60))
+                    self.assertLessEqual(torus_distance(p, t), 1e-7, f"t={t}")
+                    self.assertAlmostEqual(p.z, lift, delta=1e-7)
+        for i, curves in enumerate(track.Curves):
+            self.assertEqual(len(curves.Shape.Edges), len(track.Frames[i].Geometry))
+
+    def test_frames_events_and_sheet(self):
+        track = self.make()
+        self.check_frames(track)
+        events = Tracer.events_of(track)
+        self.assertEqual([e["kind"] for e in events], [k for _, k in EXACT])
+        for e, (t, _) in zip(events, EXACT):
+            self.assertAlmostEqual(e["time"], t, delta=1e-9)
+        sheet = track.EventSheet
+        self.assertEqual(sheet.get("A1"), "Time")
+        for row, (t, kind) in enumerate(EXACT, start=2):
+            self.assertAlmostEqual(float(sheet.get(f"A{row}")), t, delta=1e-9)
+            self.assertEqual(sheet.get(f"B{row}"), kind)
+            self.assertAlmostEqual(float(sheet.get(f"E{row}")), 0.0, delta=1e-9)  # on the plane
+        self.assertTrue(track.Timeline == "" or os.path.exists(track.Timeline))
+
+    def test_time_shows_the_curves_at_that_time(self):
+        track = self.make(frames=5)
+        track.Time = 0.5
+        self.assertEqual(len(track.Shape.Edges), 2)
+        for edge in track.Shape.Edges:
+            for k in range(50):
+                p = edge.valueAt(edge.FirstParameter + (edge.LastParameter - edge.FirstParameter) * k / 50)
+                self.assertLessEqual(torus_distance(p, 0.5), 1e-7)
+        track.Time = 0.3
+        self.assertEqual(len(track.Shape.Edges), 1)
+
+    def test_changing_a_source_face_recomputes(self):
+        track = self.make(frames=11)
+        self.plane.Placement.Base = FreeCAD.Vector(-4, -4, 0.1)
+        self.doc.recompute()
+        self.check_frames(track, lift=0.1)
+        events = Tracer.events_of(track)
+        self.assertAlmostEqual(events[0]["time"], 0.075 - 0.1 / 4, delta=1e-9)
+
+    def test_save_close_reopen(self):
+        track = self.make(frames=11)
+        path = os.path.join(os.environ.get("TRACER_TEST_OUT", tempfile.gettempdir()), "track_reopen.FCStd")
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        labels = [s.Label for s in track.Frames]
+        events = list(track.Events)
+        self.doc.saveAs(path)
+        FreeCAD.closeDocument(self.doc.Name)
+        self.doc = FreeCAD.openDocument(path)
+        track = self.doc.getObject("Track")
+        self.assertEqual([s.Label for s in track.Frames], labels)
+        self.assertEqual(list(track.Events), events)
+        self.assertEqual(track.FieldA, "Translation")
+        self.assertEqual(track.VectorA, FreeCAD.Vector(0, 0, -4))
+        self.assertEqual(track.FaceA[0].Name, "Torus")
+        self.torus, self.plane = self.doc.getObject("Torus"), self.doc.getObject("Plane")
+        track.touch()
+        self.doc.recompute()
+        self.assertTrue(track.isValid())
+        self.check_frames(track)
+
+    def test_undo_restores_the_document(self):
+        before = sorted(o.Name for o in self.doc.Objects)
+        self.make(frames=5)
+        self.assertGreater(len(self.doc.Objects), len(before))
+        self.doc.undo()
+        self.assertEqual(sorted(o.Name for o in self.doc.Objects), before)
+
+    def test_failure_leaves_the_document_unchanged(self):
+        before = sorted(o.Name for o in self.doc.Objects)
+        with self.assertRaises(Tracer.DegenerateGeometryError):
+            Tracer.makeTrack(self.doc, faces=[(self.torus, "Face1"), (self.plane, "Face1")],
+                             fields=[Tracer.Static(), Tracer.Translation(FreeCAD.Vector(1, 0, 0))])
+        self.assertEqual(sorted(o.Name for o in self.doc.Objects), before)
+        with self.assertRaises(Tracer.InvalidInputError):
+            Tracer.makeTrack(self.doc, faces=[(self.torus, "Face1")], fields=[Tracer.Static()])
+        with self.assertRaises(Tracer.InvalidInputError):
+            Tracer.makeTrack(self.doc, faces=[(self.torus, "Face9"), (self.plane, "Face1")],
+                             fields=[Tracer.Static(), Tracer.Static()])
+        self.assertEqual(sorted(o.Name for o in self.doc.Objects), before)
+
+
+if __name__ == "__main__":
+    unittest.main()
