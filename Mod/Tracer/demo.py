@@ -51,6 +51,9 @@ def plot_timeline(res, path, exact=None):
     for e in res.events:
         ax.axvline(e.time, color="r", alpha=0.5)
         ax.annotate(e.kind, (e.time, 0.1), rotation=90, fontsize=8, color="r")
+    from matplotlib.ticker import MaxNLocator
+
+    ax.yaxis.set_major_locator(MaxNLocator(integer=True))
     ax.set_xlabel("time t")
     ax.set_ylabel("loops")
     ax.set_title("Tracer: loops over time")
@@ -77,44 +80,52 @@ EXACT_EVENTS = [(0.075, "create"), (0.425, "split"), (0.575, "merge"), (0.925, "
 
 
 def run(out_dir, t0=0.0, t1=1.0, frames=41, tolerance=1e-7, log=print):
-    """Tracks the scenario, prints the loop count per frame, writes the document and JSON.
+    """Tracks the scenario: prints the loop count of every frame beside the exact one and the
+    event table; writes TracerDemo.FCStd (scenario, Track with its frame sketches, 3D curves and
+    event sheet), TracerDemo.json (all samples) and TracerDemo_timeline.png into out_dir.
 
     Returns (document path, TrackResult)."""
+    import shutil
+
     import FreeCAD
     import Tracer
 
     os.makedirs(out_dir, exist_ok=True)
+    path = os.path.join(out_dir, "TracerDemo.FCStd")
     doc = FreeCAD.newDocument("TracerDemo")
     torus, plane = make_scenario(doc)
-    tracker = Tracer.Tracker(torus.Shape.Faces[0], plane.Shape.Faces[0],
-                             fieldA=Tracer.Translation(FreeCAD.Vector(*MOTION)),
-                             fieldB=Tracer.Static(), t0=t0, t1=t1, tolerance=tolerance)
+    doc.saveAs(path)  # first, so that the Track's timeline plot lands beside the document
+    motion = Tracer.Translation(FreeCAD.Vector(*MOTION))
     log(f"Tracer demo: torus through plane, t in [{t0:g}, {t1:g}], {frames} frames, tolerance {tolerance:g}")
+
+    # The macro API: samples of every frame, checked against the exact torus and plane.
+    tracker = Tracer.Tracker(torus.Shape.Faces[0], plane.Shape.Faces[0], fieldA=motion,
+                             fieldB=Tracer.Static(), t0=t0, t1=t1, tolerance=tolerance)
     start = _time.process_time()
-    res = tracker.run(frames=frames, progress=lambda done, total, t: log(f"  frame {done}/{total}") if done % 10 == 0 else None)
+    res = tracker.run(frames=frames)
     cpu = _time.process_time() - start
     worst = 0.0
-    group = doc.addObject("App::DocumentObjectGroup", "Frames")
-    for i, f in enumerate(res.frames):
+    for f in res.frames:
         dev = max((max(torus_distance(p, f.sample_time), abs(p.z)) for l in f.loops for p in l.points), default=0.0)
         worst = max(worst, dev)
-        log(f"  t={f.time:.4f}  loops={len(f.loops)}  (exact {exact_loop_count(f.time) if exact_loop_count(f.time) is not None else 'event: shown just after'})  "
+        exact = exact_loop_count(f.time)
+        log(f"  t={f.time:.4f}  loops={len(f.loops)}  (exact {exact if exact is not None else 'event: shown just after'})  "
             f"samples={sum(len(l) for l in f.loops)}  max deviation {dev:.2e}")
-        if f.loops:
-            feature = doc.addObject("Part::Feature", f"Curves{i:03d}")
-            feature.Label = f"Curves t={f.time:.4f}"
-            feature.Shape = res.shape(i)
-            group.addObject(feature)
-    path = os.path.join(out_dir, "TracerDemo.FCStd")
     log("events (exact times in brackets):")
     for e in res.events:
         exact = min(EXACT_EVENTS, key=lambda x: abs(x[0] - e.time))
         log(f"  {e.kind:<11} t={e.time:.12f}  [{exact[1]} at {exact[0]}]  at ({e.point.x:+.6f}, "
             f"{e.point.y:+.6f}, {e.point.z:+.6f})  uv_a=({e.uv_a[0]:.6f}, {e.uv_a[1]:.6f})")
-    doc.saveAs(path)
-    res.to_json(os.path.join(out_dir, "TracerDemo.json"))
-    plot = plot_timeline(res, os.path.join(out_dir, "TracerDemo_timeline.png"), exact=exact_loop_count)
-    log(f"wrote {plot}")
     log(f"tracking CPU {cpu * 1e3 / len(res.frames):.3f} ms per frame; worst sample deviation {worst:.2e}")
-    log(f"wrote {path}")
+    res.to_json(os.path.join(out_dir, "TracerDemo.json"))
+
+    # The document: the same run as a parametric Track (the workbench's Track command).
+    track = Tracer.makeTrack(doc, faces=[(torus, "Face1"), (plane, "Face1")], fields=[motion, Tracer.Static()],
+                             t0=t0, t1=t1, frames=frames, tolerance=tolerance)
+    doc.save()
+    timeline = os.path.join(out_dir, "TracerDemo_timeline.png")
+    if track.Timeline and os.path.exists(track.Timeline) and os.path.abspath(track.Timeline) != timeline:
+        shutil.copyfile(track.Timeline, timeline)
+    log(f"wrote {path} ({len(track.Frames)} frame sketches, event sheet '{track.EventSheet.Label}')")
+    log(f"wrote {timeline}")
     return path, res
