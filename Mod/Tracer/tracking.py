@@ -23,14 +23,15 @@ def _vector(t):
 
 
 class Loop:
-    """One intersection curve at one time: ordered samples, closed or open."""
+    """One intersection curve at one time: ordered samples, closed or open. uv_a and uv_b are
+    the samples' parameters on each face's own surface (as Part.Face.valueAt takes them)."""
 
     __slots__ = ("points", "uv_a", "uv_b", "closed")
 
-    def __init__(self, core_loop):
+    def __init__(self, core_loop, uv_a, uv_b):
         self.points = [_vector(p) for p in core_loop.points]
-        self.uv_a = list(core_loop.uv_a)
-        self.uv_b = list(core_loop.uv_b)
+        self.uv_a = list(uv_a)
+        self.uv_b = list(uv_b)
         self.closed = core_loop.closed
 
     def __len__(self):
@@ -52,10 +53,10 @@ class Frame:
 
     __slots__ = ("time", "sample_time", "loops")
 
-    def __init__(self, core_frame):
+    def __init__(self, core_frame, face_parameters):
         self.time = core_frame.time
         self.sample_time = core_frame.sample_time
-        self.loops = [Loop(l) for l in core_frame.loops]
+        self.loops = [Loop(l, ua, ub) for l, (ua, ub) in zip(core_frame.loops, face_parameters)]
 
     def __repr__(self):
         return f"<Tracer.Frame t={self.time:.6g}, {len(self.loops)} loops>"
@@ -66,13 +67,13 @@ class Event:
 
     __slots__ = ("kind", "time", "point", "uv_a", "uv_b", "offset")
 
-    def __init__(self, core_event):
+    def __init__(self, core_event, uv_a, uv_b):
         self.kind = core_event.kind
         self.time = core_event.time
         self.offset = core_event.offset
         self.point = _vector(core_event.point)
-        self.uv_a = core_event.uv_a
-        self.uv_b = core_event.uv_b
+        self.uv_a = uv_a
+        self.uv_b = uv_b
 
     def __repr__(self):
         p = self.point
@@ -85,8 +86,8 @@ class TrackResult:
     def __init__(self, core_result, tolerance):
         self._core = core_result
         self.tolerance = tolerance
-        self.frames = [Frame(f) for f in core_result.frames]
-        self.events = [Event(e) for e in core_result.events]
+        self.frames = [Frame(f, core_result.face_parameters(i)) for i, f in enumerate(core_result.frames)]
+        self.events = [Event(e, ua, ub) for e, (ua, ub) in zip(core_result.events, core_result.event_face_parameters())]
         # Every transition point in [t0, t1]: (time, type, point) with type 'minimum',
         # 'maximum', 'saddle' or 'degenerate'.
         self.transitions = [(p.time, p.type, _vector(p.point)) for p in core_result.transitions]

@@ -224,6 +224,26 @@ PYBIND11_MODULE(_core, m) {
         d["seed_marched"] = s.seed.marched;
         return d;
       })
+      .def("face_parameters", [](const PyTrackResult& r, size_t i) {
+        if (i >= r.result.frames.size()) throw py::index_error("frame index out of range");
+        // Per loop: the samples' (u, v) on face A's and face B's own surfaces.
+        std::vector<std::pair<std::vector<Tuple2>, std::vector<Tuple2>>> out;
+        for (const Loop& l : r.result.frames[i].loops) {
+          out.emplace_back();
+          for (const Sample& q : l.samples) {
+            out.back().first.push_back(toTuple(r.pair->a().base().faceParameters(q.s)));
+            out.back().second.push_back(toTuple(r.pair->b().base().faceParameters(q.sh)));
+          }
+        }
+        return out;
+      }, py::arg("index"), "Per loop, the samples' (u, v) on each face's own (FreeCAD) surface.")
+      .def("event_face_parameters", [](const PyTrackResult& r) {
+        std::vector<std::pair<Tuple2, Tuple2>> out;
+        for (const Event& e : r.result.events)
+          out.emplace_back(toTuple(r.pair->a().base().faceParameters(e.uvA)),
+                           toTuple(r.pair->b().base().faceParameters(e.uvB)));
+        return out;
+      }, "Per event, its (u, v) on each face's own surface.")
       .def("frame_brep", [](const PyTrackResult& r, size_t i, double tolerance) {
         if (i >= r.result.frames.size()) throw py::index_error("frame index out of range");
         const Frame& f = r.result.frames[i];

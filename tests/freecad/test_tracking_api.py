@@ -61,6 +61,11 @@ class TorusThroughPlane(unittest.TestCase):
             pts = loop.points + loop.points[:1]
             gaps = [(b - a).Length for a, b in zip(pts, pts[1:])]
             self.assertLessEqual(max(gaps), 0.3 + 1e-12)
+            # uv_a are the torus face's own parameters: the face maps them to the point before
+            # the deformation, X(s, t) = x(s) + t U with U = (0, 0, -4).
+            for p, (u, v) in list(zip(loop.points, loop.uv_a))[::7]:
+                moved = self.faceA.valueAt(u, v) + FreeCAD.Vector(0, 0, -4 * f.time)
+                self.assertLessEqual((moved - p).Length, 1e-7)
             # uv on the plane face maps to the point itself: x = u - 4, y = v - 4.
             for p, (u, v) in zip(loop.points, loop.uv_b):
                 self.assertAlmostEqual(p.x, u - 4, delta=1e-7)

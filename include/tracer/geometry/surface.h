@@ -8,6 +8,7 @@
 #pragma once
 
 #include <Geom_BSplineSurface.hxx>
+#include <Geom_Surface.hxx>
 #include <TopoDS_Face.hxx>
 
 #include <memory>
@@ -65,6 +66,17 @@ class Surface {
   SurfaceD1 d1(const Vec2& s) const;
   SurfaceD2 d2(const Vec2& s) const;
 
+  // The parameters of the face's own surface (FreeCAD's u, v) at the point of s. They equal s
+  // for B-spline faces; analytic faces were converted, and their rational parametrisation
+  // differs from the angles, so the point is located on the original surface.
+  Vec2 faceParameters(const Vec2& s) const;
+  // The surface the face had before conversion (null when it was a B-spline already).
+  const Handle(Geom_Surface)& original() const { return original_; }
+  void setOriginal(const Handle(Geom_Surface)& s, const ParamBox& faceBox) {
+    original_ = s;
+    faceBox_ = faceBox;
+  }
+
   // Largest |x_u| and |x_v| over a sample grid: a scale for parameter-space tolerances.
   double speed(int dir) const { return speed_[dir]; }
   // Diameter of the sample grid's bounding box: a length scale.
@@ -72,6 +84,8 @@ class Surface {
 
  private:
   Handle(Geom_BSplineSurface) bspline_;
+  Handle(Geom_Surface) original_;  // null: the face's surface is bspline_ itself
+  ParamBox faceBox_;               // the face's UV bounds on original_
   std::shared_ptr<const BezierPatches> patches_;
   ParamBox box_;
   bool periodic_[2] = {false, false};

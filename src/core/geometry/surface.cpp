@@ -4,6 +4,7 @@
 #include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
 #include <GeomConvert.hxx>
+#include <GeomLib_Tool.hxx>
 #include <Geom_RectangularTrimmedSurface.hxx>
 #include <Precision.hxx>
 #include <TopExp_Explorer.hxx>
@@ -126,8 +127,11 @@ Surface Surface::fromFace(const TopoDS_Face& face) {
     if (Precision::IsInfinite(b) || !std::isfinite(b))
       throw InvalidInput("Surface: the face is unbounded; bound it first");
   }
+  const ParamBox faceBox = box;
   Handle(Geom_BSplineSurface) bspline = toBSpline(surface, box);
-  return Surface(bspline, box);
+  Surface result(bspline, box);
+  if (Handle(Geom_BSplineSurface)::DownCast(surface).IsNull()) result.setOriginal(surface, faceBox);
+  return result;
 }
 
 Surface Surface::fromBrep(const std::string& brep) {
@@ -187,6 +191,24 @@ bool Surface::contains(const Vec2& s, double slack) const {
     if (s[dir] < box_.lower(dir) - slack || s[dir] > box_.upper(dir) + slack) return false;
   }
   return true;
+}
+
+Vec2 Surface::faceParameters(const Vec2& s) const {
+  if (original_.IsNull()) return wrap(s);
+  const Vec3 p = point(s);
+  double u = 0, v = 0;
+  if (!GeomLib_Tool::Parameters(original_, gp_Pnt(p.x(), p.y(), p.z()), 1e-6 * size_ + 1e-9, u, v))
+    return Vec2(std::nan(""), std::nan(""));
+  // Periodic parameters into the face's range.
+  const double lo[2] = {faceBox_.u0, faceBox_.v0};
+  double r[2] = {u, v};
+  for (int dir = 0; dir < 2; ++dir) {
+    const bool per = dir == 0 ? original_->IsUPeriodic() : original_->IsVPeriodic();
+    if (!per) continue;
+    const double period = dir == 0 ? original_->UPeriod() : original_->VPeriod();
+    r[dir] = lo[dir] + std::fmod(std::fmod(r[dir] - lo[dir], period) + period, period);
+  }
+  return Vec2(r[0], r[1]);
 }
 
 Vec3 Surface::point(const Vec2& s) const {
