@@ -131,6 +131,33 @@ class TrackDocument(unittest.TestCase):
         self.assertTrue(track.isValid())
         self.check_frames(track)
 
+    def test_non_planar_loops_go_into_the_uv_plane_of_face_a(self):
+        # A sphere of radius 0.8 sinks onto the static torus's top: the loops are not planar.
+        sphere = self.doc.addObject("Part::Sphere", "Sphere")
+        sphere.Radius = 0.8
+        torus = self.doc.addObject("Part::Torus", "Flat")
+        torus.Radius1, torus.Radius2 = R, r
+        sphere.Placement.Base = FreeCAD.Vector(R, 0, 1.6)
+        self.doc.recompute()
+        track = Tracer.makeTrack(self.doc, faces=[(torus, "Face1"), (sphere, "Face1")],
+                                 fields=[Tracer.Static(), Tracer.Translation(FreeCAD.Vector(0, 0, -1))],
+                                 t0=0.0, t1=0.5, frames=6, tolerance=1e-7)
+        face = torus.Shape.Faces[0]
+        seen = 0
+        for sketch in track.Frames:
+            if not sketch.Geometry:
+                continue
+            seen += 1
+            self.assertEqual(sketch.TracerSpace, "uv A")
+            self.assertIn("(uv of A)", sketch.Label)
+            centre = FreeCAD.Vector(R, 0, 1.6 - sketch.TracerTime)
+            for g in sketch.Geometry:
+                for k in range(40):
+                    uv = g.value(g.FirstParameter + (g.LastParameter - g.FirstParameter) * k / 40)
+                    # Between samples the uv interpolant is only close to the true curve.
+                    self.assertAlmostEqual((face.valueAt(uv.x, uv.y) - centre).Length, 0.8, delta=5e-3)
+        self.assertGreater(seen, 2)
+
     def test_undo_restores_the_document(self):
         before = sorted(o.Name for o in self.doc.Objects)
         self.make(frames=5)
