@@ -1,11 +1,64 @@
-"""Workbench commands. Imported lazily by InitGui.Initialize."""
+"""Workbench commands. Imported lazily by InitGui.Initialize; the GUI modules and the C++ core
+are imported only when a command runs."""
 
 import os
 
 import FreeCAD
 import FreeCADGui
 
-ICONS = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "Resources", "icons")
+from .gui import icon, selected_faces, selected_tracks, tracks
+
+ICONS = os.path.dirname(icon("Tracer"))
+
+
+class TrackCommand:
+    """Opens the task panel that tracks the intersection of the two selected faces."""
+
+    def GetResources(self):
+        return {
+            "Pixmap": icon("Tracer_Track"),
+            "MenuText": "Track intersection",
+            "ToolTip": "Track the intersection curves of two deforming faces through time.\n"
+                       "Select exactly two faces (in the 3D view, or two single-face objects), "
+                       "then choose how each face moves.",
+        }
+
+    def IsActive(self):
+        if FreeCAD.ActiveDocument is None or FreeCADGui.Control.activeDialog():
+            return False
+        return len(selected_faces()) == 2
+
+    def Activated(self):
+        from .gui.task_track import TaskTrack
+
+        faces = selected_faces()
+        if len(faces) != 2:
+            FreeCAD.Console.PrintError("Tracer: select exactly two faces\n")
+            return
+        FreeCADGui.Control.showDialog(TaskTrack(faces=faces))
+
+
+class TimeSliderCommand:
+    """Shows the dock that moves a Track through time."""
+
+    def GetResources(self):
+        return {
+            "Pixmap": icon("Tracer_TimeSlider"),
+            "MenuText": "Time slider",
+            "ToolTip": "Show a slider that moves the selected Track (or the document's first "
+                       "Track) through its time range",
+        }
+
+    def IsActive(self):
+        if FreeCAD.ActiveDocument is None:
+            return False
+        return bool(selected_tracks()) or bool(tracks(FreeCAD.ActiveDocument))
+
+    def Activated(self):
+        from .gui import time_slider
+
+        chosen = selected_tracks()
+        time_slider.show(chosen[0] if chosen else None)
 
 
 class DemoCommand:
@@ -13,7 +66,7 @@ class DemoCommand:
 
     def GetResources(self):
         return {
-            "Pixmap": os.path.join(ICONS, "Tracer.svg"),
+            "Pixmap": icon("Tracer"),
             "MenuText": "Torus-through-plane demo",
             "ToolTip": "Track the intersection of a moving torus with a plane and add the curves "
                        "of every frame to a new document",
@@ -36,6 +89,8 @@ class DemoCommand:
             QtGui.QMessageBox.critical(None, "Tracer", str(e))
 
 
+FreeCADGui.addCommand("Tracer_Track", TrackCommand())
+FreeCADGui.addCommand("Tracer_TimeSlider", TimeSliderCommand())
 FreeCADGui.addCommand("Tracer_Demo", DemoCommand())
-TOOLBAR = ["Tracer_Demo"]
-MENU = ["Tracer_Demo"]
+TOOLBAR = ["Tracer_Track", "Tracer_TimeSlider", "Separator", "Tracer_Demo"]
+MENU = ["Tracer_Track", "Tracer_TimeSlider", "Separator", "Tracer_Demo"]

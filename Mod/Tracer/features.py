@@ -118,6 +118,10 @@ class TrackFeature:
             res = tracker.run(frames=obj.FrameCount, progress=_Progress(obj.FrameCount))
         except Exception as e:  # kept for makeTrack, which re-raises it; FreeCAD marks obj invalid
             self.last_error = e
+            if isinstance(e, NotImplementedError):
+                # FreeCAD 0.20 takes a NotImplementedError from execute() for "no execute" and
+                # would swallow it: raise it as a plain error so that the Track shows invalid.
+                raise RuntimeError(str(e)) from e
             raise
         self._store(obj, res)
         self._show_time(obj, tracker)
@@ -127,6 +131,9 @@ class TrackFeature:
 
         doc = obj.Document
         decimals = _time_decimals(obj.T0, obj.T1, obj.FrameCount)
+        surface = _linked_face(obj.FaceA, "Face A").Surface
+        periods = (surface.UPeriod() if surface.isUPeriodic() else 0.0,
+                   surface.VPeriod() if surface.isVPeriodic() else 0.0)
         sketches, curves = list(obj.Frames), list(obj.Curves)
         while len(sketches) > len(res.frames):
             doc.removeObject(sketches.pop().Name)
@@ -138,7 +145,7 @@ class TrackFeature:
                 sketches.append(doc.addObject("Sketcher::SketchObject", f"{obj.Name}Frame"))
             if i >= len(curves):
                 curves.append(doc.addObject("Part::Feature", f"{obj.Name}Curves"))
-            space = _fill_sketch(sketches[i], frame, shape)
+            space = _fill_sketch(sketches[i], frame, shape, periods)
             sketches[i].Label = f"{obj.Label} t={frame.time:.{decimals}f}" + ("" if space == "3D" else " (uv of A)")
             _set_info(sketches[i], frame.time, space)
             curves[i].Shape = shape
@@ -226,7 +233,7 @@ def _set_info(sketch, time, space):
     sketch.TracerSpace = "3D" if space == "3D" else "uv A"
 
 
-def _fill_sketch(sketch, frame, shape):
+def _fill_sketch(sketch, frame, shape, periods=(0.0, 0.0)):
     """Loops as B-spline geometry: in their plane when planar, else in face A's (u, v) plane.
     Returns '3D' or 'uv'."""
     import Part
@@ -255,11 +262,40 @@ def _fill_sketch(sketch, frame, shape):
         return "3D"
     sketch.Placement = FreeCAD.Placement()
     for loop in frame.loops:
-        pts = [FreeCAD.Vector(u, v, 0) for (u, v) in loop.uv_a]
+        uv = _unwrapped(loop.uv_a, periods)
+        pts = [FreeCAD.Vector(u, v, 0) for (u, v) in uv]
         curve = Part.BSplineCurve()
-        curve.interpolate(pts, PeriodicFlag=loop.closed)
+        if loop.closed and _winds(loop.uv_a, periods):
+            # A loop round a periodic direction is an open curve in the parameter plane, from a
+            # point to its copy one period on.
+            first = _unwrapped(loop.uv_a + loop.uv_a[:1], periods)[-1]
+            pts.append(FreeCAD.Vector(first[0], first[1], 0))
+            curve.interpolate(pts)
+        else:
+            curve.interpolate(pts, PeriodicFlag=loop.closed)
         sketch.addGeometry(curve, False)
     return "uv"
+
+
+def _unwrapped(uv, periods):
+    """The (u, v) sequence made continuous across periodic seams."""
+    out = []
+    for u, v in uv:
+        if out:
+            pu, pv = out[-1]
+            if periods[0]:
+                u += periods[0] * round((pu - u) / periods[0])
+            if periods[1]:
+                v += periods[1] * round((pv - v) / periods[1])
+        out.append((u, v))
+    return out
+
+
+def _winds(uv, periods):
+    """True if the closed sequence goes round a periodic direction."""
+    closed = _unwrapped(list(uv) + list(uv[:1]), periods)
+    du, dv = closed[-1][0] - closed[0][0], closed[-1][1] - closed[0][1]
+    return abs(du) > 1e-9 or abs(dv) > 1e-9
 
 
 def _fill_event_sheet(obj, res):
@@ -350,6 +386,7 @@ def makeTrack(doc, faces, fields, t0=0.0, t1=1.0, frames=21, tolerance=1e-7, evo
         if FreeCAD.GuiUp:
             _attach_view_provider(obj)
         obj.recompute()
+        obj.purgeTouched()  # recomputed: the next document recompute need not run it again
         error = getattr(obj.Proxy, "last_error", None)
         if error is not None:
             raise error

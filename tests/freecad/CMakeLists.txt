@@ -19,5 +19,5 @@ foreach(test ${TRACER_FREECAD_TESTS})
                    TRACER_RUN=${CMAKE_CURRENT_SOURCE_DIR}/run_unittest.py TRACER_TEST_MODULE=${test}
                    TRACER_TEST_OUT=${CMAKE_CURRENT_BINARY_DIR}/out
                    ${FREECADCMD} ${PROJECT_SOURCE_DIR}/scripts/fcrun.py)
-  set_tests_properties(freecad.${name} PROPERTIES LABELS freecad TIMEOUT 900)
+  set_tests_properties(freecad.${name} PROPERTIES LABELS freecad TIMEOUT 900 RESOURCE_LOCK tracer_freecad_home)
 endforeach()

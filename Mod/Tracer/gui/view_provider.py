@@ -1,0 +1,122 @@
+"""View provider of the Track feature: icon, tree children, editing through the task panel."""
+
+import FreeCAD
+import FreeCADGui
+
+from . import icon
+
+
+class ViewProviderTrack:
+    """Set by features.py on a Track's view object: ViewProviderTrack(obj.ViewObject)."""
+
+    LINE_COLOR = (0.80, 0.11, 0.16)  # the curves at the Track's Time, in red
+    LINE_WIDTH = 3.0
+
+    def __init__(self, vobj):
+        vobj.Proxy = self
+        self.attach(vobj)
+        # A new Track (no frames yet) draws its curves thick and red; a restored one keeps its
+        # own colours (features.py builds a new view provider on every document restore).
+        try:
+            if not getattr(vobj.Object, "Frames", None):
+                vobj.LineColor = self.LINE_COLOR
+                vobj.PointColor = self.LINE_COLOR
+                vobj.LineWidth = self.LINE_WIDTH
+        except Exception:
+            pass
+
+    def attach(self, vobj):
+        self.ViewObject = vobj
+        self.Object = vobj.Object
+
+    def getIcon(self):
+        return icon("Tracer_Track")
+
+    def claimChildren(self):
+        obj = getattr(self, "Object", None)
+        if obj is None:
+            return []
+        children = []
+        for name in ("Frames", "Curves"):
+            children += [o for o in (getattr(obj, name, None) or []) if o is not None]
+        sheet = getattr(obj, "EventSheet", None)
+        if sheet is not None:
+            children.append(sheet)
+        return children
+
+    def updateData(self, obj, prop):
+        pass
+
+    def onChanged(self, vobj, prop):
+        pass
+
+    # --- editing: double click or "Edit Track" opens the task panel on this Track -----------
+    def setEdit(self, vobj, mode=0):
+        if mode != 0:
+            return None  # let FreeCAD handle the other modes (transform, colour)
+        from .task_track import TaskTrack
+
+        if FreeCADGui.Control.activeDialog():
+            FreeCAD.Console.PrintWarning("Tracer: close the open task dialog before editing the Track\n")
+            return False
+        FreeCADGui.Control.showDialog(TaskTrack(track=vobj.Object))
+        return True
+
+    def unsetEdit(self, vobj, mode=0):
+        if mode != 0:
+            return None
+        FreeCADGui.Control.closeDialog()
+        return True
+
+    def doubleClicked(self, vobj):
+        guidoc = FreeCADGui.getDocument(vobj.Object.Document.Name)
+        if guidoc.getInEdit() is None and not FreeCADGui.Control.activeDialog():
+            guidoc.setEdit(vobj.Object.Name, 0)
+        else:
+            FreeCAD.Console.PrintWarning("Tracer: close the open task dialog before editing the Track\n")
+        return True
+
+    def setupContextMenu(self, vobj, menu):
+        from PySide import QtGui
+
+        edit = QtGui.QAction(QtGui.QIcon(icon("Tracer_Track")), "Edit Track...", menu)
+        edit.triggered.connect(lambda: self.doubleClicked(vobj))
+        menu.addAction(edit)
+        slider = QtGui.QAction(QtGui.QIcon(icon("Tracer_TimeSlider")), "Time slider", menu)
+        obj = vobj.Object
+
+        def show_slider():
+            from . import time_slider
+
+            time_slider.show(obj)
+
+        slider.triggered.connect(show_slider)
+        menu.addAction(slider)
+
+    def onDelete(self, vobj, subelements):
+        """Deleting the Track also deletes what it generated (frames, curves, event sheet)
+        unless something else uses them; in the same undo transaction as the Track."""
+        doc = vobj.Object.Document
+        for child in self.claimChildren():
+            try:
+                if doc.getObject(child.Name) is None or FreeCADGui.Selection.isSelected(child):
+                    continue  # gone already, or deleted by the same command
+                users = [o for o in child.InList if o is not vobj.Object]
+                if not users:
+                    doc.removeObject(child.Name)
+            except Exception as e:  # never block the deletion of the Track itself
+                FreeCAD.Console.PrintWarning(f"Tracer: could not delete {child.Name}: {e}\n")
+        return True
+
+    # --- persistence: nothing to store (FreeCAD 0.20 calls __getstate__, later dumps) -------
+    def __getstate__(self):
+        return None
+
+    def __setstate__(self, state):
+        return None
+
+    def dumps(self):
+        return None
+
+    def loads(self, state):
+        return None

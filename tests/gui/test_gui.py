@@ -1,0 +1,406 @@
+# GUI test of the Tracer workbench, run by the FreeCAD GUI under Xvfb (see CMakeLists.txt):
+#     TRACER_TEST_OUT=<dir> xvfb-run -a freecad tests/gui/test_gui.py
+# FreeCAD runs this file during start-up, so the test itself runs from the event loop once the
+# main window is up. It drives the commands, the task panel and the time slider as a user would
+# (through their widgets), prints one line per check and 'N passed, N failed', saves screenshots
+# into TRACER_TEST_OUT, closes the documents without saving and exits non-zero on any failure
+# or on a Python traceback in the report view.
+import os
+import sys
+import tempfile
+import traceback
+
+import FreeCAD
+import FreeCADGui
+from PySide import QtCore, QtGui
+
+OUT = os.environ.get("TRACER_TEST_OUT") or os.path.join(tempfile.gettempdir(), "tracer_gui_test")
+TORUS_MOTION = FreeCAD.Vector(0, 0, -4)
+
+passed, failed = [], []
+expected_failures = []  # (start, end) of report view text written by intentionally failing recomputes
+
+
+def check(name, condition, detail=""):
+    (passed if condition else failed).append(name)
+    print(f"{'PASS' if condition else 'FAIL'}: {name}{'' if condition or not detail else ' -- ' + str(detail)}")
+    sys.stdout.flush()
+    return condition
+
+
+def report_view():
+    mw = FreeCADGui.getMainWindow()
+    view = mw.findChild(QtGui.QTextEdit, "Report view")
+    return view.toPlainText() if view is not None else ""
+
+
+def pump(ms=50):
+    """Lets the GUI process its events for about `ms` milliseconds."""
+    loop = QtCore.QEventLoop()
+    QtCore.QTimer.singleShot(ms, loop.quit)
+    loop.exec_()
+
+
+class ModalCloser:
+    """Closes the next modal message box (an error shown by the panel), keeping its text."""
+
+    def __init__(self):
+        self.text = None
+        self.tries = 0
+        QtCore.QTimer.singleShot(100, self.poll)
+
+    def poll(self):
+        w = QtGui.QApplication.activeModalWidget()
+        if isinstance(w, QtGui.QMessageBox):
+            self.text = w.text()
+            w.done(0)
+        elif self.tries < 100:
+            self.tries += 1
+            QtCore.QTimer.singleShot(100, self.poll)
+
+
+def command_active(name):
+    cmd = FreeCADGui.Command.get(name)
+    return cmd is not None and cmd.isActive()
+
+
+def select_faces(doc, *objects):
+    FreeCADGui.Selection.clearSelection()
+    for obj in objects:
+        FreeCADGui.Selection.addSelection(doc.Name, obj.Name, "Face1")
+    pump()
+
+
+def run():
+    mw = FreeCADGui.getMainWindow()
+    mw.resize(1500, 950)
+    FreeCADGui.activateWorkbench("TracerWorkbench")
+    pump()
+    check("Tracer workbench active", FreeCADGui.activeWorkbench().name() == "TracerWorkbench",
+          FreeCADGui.activeWorkbench().name())
+    commands = FreeCADGui.listCommands()
+    for name in ("Tracer_Track", "Tracer_TimeSlider", "Tracer_Demo"):
+        check(f"{name} registered", name in commands)
+
+    from Tracer import demo
+    from Tracer.gui import is_track, task_track, time_slider
+    from Tracer.gui.view_provider import ViewProviderTrack
+
+    doc = FreeCAD.newDocument("TracerGuiTest")
+    torus, plane = demo.make_scenario(doc)
+    doc.recompute()
+    FreeCADGui.SendMsgToActiveView("ViewFit")
+    pump()
+
+    FreeCADGui.Selection.clearSelection()
+    check("Tracer_Track inactive without a selection", not command_active("Tracer_Track"))
+    FreeCADGui.Selection.addSelection(doc.Name, torus.Name, "Face1")
+    check("Tracer_Track inactive with one face", not command_active("Tracer_Track"))
+    select_faces(doc, torus, plane)
+    check("Tracer_Track active with two faces", command_active("Tracer_Track"))
+    check("Tracer_TimeSlider inactive without a Track", not command_active("Tracer_TimeSlider"))
+
+    # --- the task panel, filled in through its widgets ---------------------------------------
+    FreeCADGui.runCommand("Tracer_Track")
+    pump(200)
+    panel = task_track.TaskTrack.current
+    if not check("task panel open", panel is not None and FreeCADGui.Control.activeDialog()):
+        return
+    form = panel.form
+    check("face A is the torus", "Torus" in form.faceA.text(), form.faceA.text())
+    check("face B is the plane", "Plane" in form.faceB.text(), form.faceB.text())
+    form.fieldA.setCurrentIndex(form.fieldA.findData("Translation"))
+    check("translation page shown", form.stackA.currentWidget() is form.pageTranslationA)
+    form.vectorAx.setValue(TORUS_MOTION.x)
+    form.vectorAy.setValue(TORUS_MOTION.y)
+    form.vectorAz.setValue(TORUS_MOTION.z)
+    form.fieldB.setCurrentIndex(form.fieldB.findData("Static"))
+    form.frames.setValue(11)
+    form.t0.setValue(0.1)
+    form.t1.setValue(0.4)
+    form.tolerance.setText("1e-7")
+    form.evolution.setCurrentIndex(form.evolution.findData("zeta"))
+    pump(200)
+    form.grab().save(os.path.join(OUT, "panel.png"))
+
+    # A bad input: an error message, the panel stays open, the document is unchanged.
+    names = sorted(o.Name for o in doc.Objects)
+    form.vectorAz.setValue(0.0)
+    closer = ModalCloser()
+    ok = panel.accept()
+    check("accept with a zero translation fails", ok is False)
+    check("the error is shown in a message box", closer.text and "zero" in closer.text, closer.text)
+    check("the panel stays open after an error",
+          FreeCADGui.Control.activeDialog() and task_track.TaskTrack.current is panel)
+    check("the document is unchanged after an error", sorted(o.Name for o in doc.Objects) == names)
+    form.vectorAz.setValue(TORUS_MOTION.z)
+
+    ok = panel.accept()
+    pump(200)
+    check("accept succeeds", ok is True)
+    check("the panel is closed", not FreeCADGui.Control.activeDialog())
+    found = [o for o in doc.Objects if is_track(o)]
+    if not check("one Track in the document", len(found) == 1, [o.Name for o in doc.Objects]):
+        return
+    track = found[0]
+    check("Track has 11 frames", len(track.Frames) == 11, len(track.Frames))
+    check("new Track is up to date (no recompute pending)", "Touched" not in track.State, track.State)
+    check("Track fields", (track.FieldA, track.FieldB) == ("Translation", "Static"), (track.FieldA, track.FieldB))
+    check("Track vector", (track.VectorA - TORUS_MOTION).Length < 1e-12, track.VectorA)
+    check("Track time range", (track.T0, track.T1, track.FrameCount) == (0.1, 0.4, 11),
+          (track.T0, track.T1, track.FrameCount))
+    check("Track faces", track.FaceA[0] == torus and track.FaceB[0] == plane)
+    check("one loop in every frame", all(len(c.Shape.Edges) == 1 for c in track.Curves),
+          [len(c.Shape.Edges) for c in track.Curves])
+    vp = track.ViewObject.Proxy
+    check("view provider is ViewProviderTrack", isinstance(vp, ViewProviderTrack), type(vp).__name__)
+    children = vp.claimChildren()
+    check("tree children: frames, curves, event sheet",
+          children[:11] == list(track.Frames) and track.EventSheet in children and
+          all(c in children for c in track.Curves), [c.Name for c in children])
+    check("Track icon exists", os.path.isfile(vp.getIcon()), vp.getIcon())
+    check("view provider state is None", vp.__getstate__() is None and vp.dumps() is None)
+    menu = QtGui.QMenu()
+    vp.setupContextMenu(track.ViewObject, menu)
+    check("context menu: Edit Track, Time slider", [a.text() for a in menu.actions()] == ["Edit Track...", "Time slider"],
+          [a.text() for a in menu.actions()])
+
+    # --- the time slider ---------------------------------------------------------------------
+    FreeCADGui.Selection.clearSelection()
+    FreeCADGui.Selection.addSelection(track)
+    check("Tracer_TimeSlider active with a Track", command_active("Tracer_TimeSlider"))
+    FreeCADGui.runCommand("Tracer_TimeSlider")
+    pump(200)
+    dock = time_slider.instance()
+    if not check("time slider open", dock is not None and dock.isVisible()):
+        return
+    check("time slider shows the Track", dock.track() == track)
+    before = track.Time
+    touched_before = "Touched" in track.State
+    dock.slider.setValue(500)
+    pump(100)
+    check("slider moved: Time changed", track.Time != before, (before, track.Time))
+    check("slider at the middle: Time = 0.25", abs(track.Time - 0.25) < 1e-12, track.Time)
+    edges = track.Shape.Edges
+    check("Track shape: one curve at t = 0.25", len(edges) == 1, len(edges))
+    if edges:
+        pts = edges[0].discretize(50)
+        worst = max(max(demo.torus_distance(p, track.Time), abs(p.z)) for p in pts)
+        check("curve at t = 0.25 on both surfaces", worst < 1e-6, worst)
+    check("setting Time leaves the Track up to date", touched_before or "Touched" not in track.State,
+          track.State)
+    dock.snap.setChecked(True)
+    dock.slider.setValue(520)  # 0.256: snaps to the frame at 0.25
+    check("snap to frames", abs(track.Time - 0.25) < 1e-12, track.Time)
+    dock.snap.setChecked(False)
+    dock.slider.setValue(1000)
+    check("slider at the end: Time = T1", abs(track.Time - 0.4) < 1e-12, track.Time)
+    dock.slider.setValue(700)
+    pump(100)
+
+    # --- editing the Track (double click / setEdit) --------------------------------------------
+    guidoc = FreeCADGui.getDocument(doc.Name)
+    guidoc.setEdit(track.Name, 0)
+    pump(200)
+    panel = task_track.TaskTrack.current
+    if check("edit panel open", panel is not None and panel.track == track):
+        check("edit panel shows the Track", panel.form.frames.value() == 11 and
+              panel.form.fieldA.itemData(panel.form.fieldA.currentIndex()) == "Translation" and
+              abs(panel.form.vectorAz.value() + 4) < 1e-12)
+        panel.form.frames.setValue(6)
+        ok = panel.accept()
+        pump(200)
+        check("edit accepted", ok is True)
+        check("edited Track has 6 frames", len(track.Frames) == 6 and track.FrameCount == 6, len(track.Frames))
+        check("edit mode left", guidoc.getInEdit() is None and not FreeCADGui.Control.activeDialog())
+        check("edited Track is valid", track.isValid(), track.State)
+    # A failing edit: the message is shown, the panel stays open, the Track is as it was.
+    guidoc.setEdit(track.Name, 0)
+    pump(200)
+    panel = task_track.TaskTrack.current
+    if check("edit panel open again", panel is not None and panel.track == track):
+        panel.form.t1.setValue(panel.form.t0.value())
+        closer = ModalCloser()
+        ok = panel.accept()
+        pump(200)
+        check("edit with t1 = t0 fails", ok is False)
+        check("the edit error is shown", closer.text and "empty" in closer.text, closer.text)
+        check("the edit panel stays open", FreeCADGui.Control.activeDialog() and task_track.TaskTrack.current is panel)
+        check("the Track is unchanged", track.T1 == 0.4 and track.isValid() and len(track.Frames) == 6,
+              (track.T1, track.State, len(track.Frames)))
+        # A failure during the tracking itself: the loop runs off the plane's edge. FreeCAD
+        # reports the failed recompute (with its traceback) in the report view: that part of
+        # the report is not counted as a traceback of the GUI.
+        panel.form.t1.setValue(0.4)
+        panel.form.vectorAx.setValue(12.0)
+        closer = ModalCloser()
+        start = len(report_view())
+        ok = panel.accept()
+        pump(200)
+        expected_failures.append((start, len(report_view())))
+        check("edit that runs off the face fails", ok is False)
+        check("the tracking error is shown", closer.text and "UnsupportedError" in closer.text, closer.text)
+        check("the Track is restored", track.T1 == 0.4 and (track.VectorA - TORUS_MOTION).Length < 1e-12
+              and track.isValid() and len(track.Frames) == 6 and len(track.Curves) == 6,
+              (track.VectorA, track.State, len(track.Frames)))
+        check("the edit panel is still open", FreeCADGui.Control.activeDialog() and task_track.TaskTrack.current is panel)
+        panel.reject()
+        pump(100)
+        check("reject leaves edit mode", guidoc.getInEdit() is None and not FreeCADGui.Control.activeDialog())
+    vp.doubleClicked(track.ViewObject)
+    pump(200)
+    panel = task_track.TaskTrack.current
+    if check("double click opens the edit panel", panel is not None and panel.track == track):
+        panel.reject()
+        pump(100)
+        check("reject closes it", not FreeCADGui.Control.activeDialog() and guidoc.getInEdit() is None)
+
+    # --- a morph: the plane morphs into a plane 4 higher (the same motion relative to the torus)
+    import Part
+
+    top = doc.addObject("Part::Feature", "Top")
+    top.Shape = Part.makePlane(8, 8, FreeCAD.Vector(-4, -4, 4))
+    top.ViewObject.Visibility = False
+    doc.recompute()
+    select_faces(doc, torus, plane)
+    FreeCADGui.runCommand("Tracer_Track")
+    pump(200)
+    panel = task_track.TaskTrack.current
+    if check("task panel open for the morph", panel is not None):
+        form = panel.form
+        form.fieldB.setCurrentIndex(form.fieldB.findData("Morph"))
+        check("morph page shown", form.stackB.currentWidget() is form.pageMorphB)
+        targets = [form.targetB.itemText(i) for i in range(form.targetB.count())]
+        check("morph targets: the document's other faces, not Tracer's outputs",
+              "Top: Face1" in targets and "Torus: Face1" in targets and "Plane: Face1" not in targets
+              and not any("curves" in t or "Frame" in t for t in targets), targets)
+        form.targetB.setCurrentIndex(form.targetB.findData(f"{top.Name}.Face1"))
+        form.frames.setValue(4)
+        form.t0.setValue(0.1)
+        form.t1.setValue(0.4)
+        ok = panel.accept()
+        pump(200)
+        check("morph accepted", ok is True)
+        morphs = [o for o in doc.Objects if is_track(o) and o != track]
+        if check("a second Track", len(morphs) == 1, [o.Name for o in doc.Objects]):
+            morph = morphs[0]
+            check("morph Track fields", (morph.FieldA, morph.FieldB) == ("Static", "Morph"),
+                  (morph.FieldA, morph.FieldB))
+            check("morph Track links its target", morph.TargetB and morph.TargetB[0] == top, morph.TargetB)
+            check("morph Track has 4 frames, one loop each",
+                  len(morph.Frames) == 4 and all(len(c.Shape.Edges) == 1 for c in morph.Curves),
+                  [len(c.Shape.Edges) for c in morph.Curves])
+            pump(100)
+            check("time slider lists both Tracks", dock.combo.count() == 2, dock.combo.count())
+            # Deleting the Track (Std_Delete, as the Delete key) deletes what it generated.
+            generated = [c.Name for c in morph.ViewObject.Proxy.claimChildren()]
+            morph_name = morph.Name
+            FreeCADGui.Selection.clearSelection()
+            FreeCADGui.Selection.addSelection(morph)
+            closer = ModalCloser()  # in case FreeCAD asks about dependencies
+            FreeCADGui.runCommand("Std_Delete")
+            pump(300)
+            check("Std_Delete asks nothing", closer.text is None, closer.text)
+            check("deleting the Track deletes its frames, curves and event sheet",
+                  doc.getObject(morph_name) is None and all(doc.getObject(n) is None for n in generated),
+                  [n for n in generated if doc.getObject(n) is not None])
+            FreeCADGui.runCommand("Std_Undo")
+            pump(300)
+            check("undo brings the Track and its children back",
+                  doc.getObject(morph_name) is not None and all(doc.getObject(n) is not None for n in generated),
+                  [n for n in [morph_name] + generated if doc.getObject(n) is None])
+            check("time slider lists the restored Track", dock.combo.count() == 2, dock.combo.count())
+            for name in [morph_name] + generated:  # keep the screenshot simple
+                if doc.getObject(name) is not None:
+                    doc.removeObject(name)
+            pump(100)
+            check("time slider follows the deletion", dock.combo.count() == 1 and dock.track() == track,
+                  dock.combo.count())
+            dock.refresh(track)
+
+    # --- screenshots -----------------------------------------------------------------------
+    torus.ViewObject.Transparency = 60
+    for frame in track.Frames:
+        frame.ViewObject.Visibility = False
+    dock.slider.setValue(700)
+    FreeCADGui.Selection.clearSelection()
+    view = guidoc.ActiveView
+    view.viewIsometric()
+    view.fitAll()
+    pump(300)
+    shot = os.path.join(OUT, "screenshot.png")
+    view.saveImage(shot, 1200, 800, "Current")
+    check("screenshot saved", os.path.isfile(shot) and os.path.getsize(shot) > 1000, shot)
+    select_faces(doc, torus, plane)
+    FreeCADGui.runCommand("Tracer_Track")  # the panel beside the slider, for the window shot
+    pump(300)
+    mw.grab().save(os.path.join(OUT, "window.png"))
+    if task_track.TaskTrack.current is not None:
+        task_track.TaskTrack.current.reject()
+    pump(100)
+
+    # --- save and reopen: the view provider comes back ----------------------------------------
+    path = os.path.join(OUT, "TracerGuiTest.FCStd")
+    doc.saveAs(path)
+    track_name, frame_count = track.Name, len(track.Frames)
+    FreeCAD.closeDocument(doc.Name)
+    pump(200)
+    check("time slider empty without a document", dock.track() is None)
+    doc = FreeCAD.openDocument(path)
+    pump(300)
+    track = doc.getObject(track_name)
+    if check("reopened Track", track is not None and len(track.Frames) == frame_count):
+        vp = track.ViewObject.Proxy
+        check("reopened view provider is ViewProviderTrack", isinstance(vp, ViewProviderTrack), type(vp).__name__)
+        check("reopened tree children", vp.claimChildren() ==
+              list(track.Frames) + list(track.Curves) + [track.EventSheet], [c.Name for c in vp.claimChildren()])
+        check("reopened Track keeps its line width", abs(track.ViewObject.LineWidth - 3) < 1e-9,
+              track.ViewObject.LineWidth)
+        dock = time_slider.show()
+        pump(100)
+        check("time slider on the reopened Track", dock.track() == track)
+        dock.slider.setValue(250)
+        check("time slider moves the reopened Track", abs(track.Time - 0.175) < 1e-12, track.Time)
+
+
+def main():
+    os.makedirs(OUT, exist_ok=True)
+    try:
+        run()
+    except Exception:
+        traceback.print_exc()
+        check("test ran without an exception", False, traceback.format_exc())
+    text = report_view()
+    checked = text
+    for start, end in reversed(expected_failures):
+        checked = checked[:start] + checked[end:]
+    check("no traceback in the report view", "Traceback" not in checked, checked[-3000:])
+    with open(os.path.join(OUT, "report_view.txt"), "w") as f:
+        f.write(text)
+    print(f"{len(passed)} passed, {len(failed)} failed")
+    if failed:
+        print("failed: " + ", ".join(failed))
+    sys.stdout.flush()
+    try:
+        if FreeCADGui.Control.activeDialog():
+            FreeCADGui.Control.closeDialog()
+        for name in list(FreeCAD.listDocuments()):
+            FreeCAD.closeDocument(name)
+        FreeCADGui.getMainWindow().close()
+    except Exception:
+        traceback.print_exc()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(1 if failed else 0)
+
+
+def watchdog():
+    print(f"TIMEOUT: the GUI test did not finish in {WATCHDOG_S} s")
+    print(f"{len(passed)} passed, {len(failed) + 1} failed")
+    sys.stdout.flush()
+    os._exit(2)
+
+
+WATCHDOG_S = 240
+QtCore.QTimer.singleShot(WATCHDOG_S * 1000, watchdog)
+QtCore.QTimer.singleShot(500, main)
