@@ -133,11 +133,13 @@ class TrackDocument(unittest.TestCase):
 
     def test_non_planar_loops_go_into_the_uv_plane_of_face_a(self):
         # A sphere of radius 0.8 sinks onto the static torus's top: the loops are not planar.
+        # (Its axis is horizontal, so that the first contact is not at one of its poles, where
+        # a transition is not found: a documented limit.)
         sphere = self.doc.addObject("Part::Sphere", "Sphere")
         sphere.Radius = 0.8
         torus = self.doc.addObject("Part::Torus", "Flat")
         torus.Radius1, torus.Radius2 = R, r
-        sphere.Placement.Base = FreeCAD.Vector(R, 0, 1.6)
+        sphere.Placement = FreeCAD.Placement(FreeCAD.Vector(R, 0, 1.6), FreeCAD.Rotation(FreeCAD.Vector(0, 1, 0), 90))
         self.doc.recompute()
         track = Tracer.makeTrack(self.doc, faces=[(torus, "Face1"), (sphere, "Face1")],
                                  fields=[Tracer.Static(), Tracer.Translation(FreeCAD.Vector(0, 0, -1))],
@@ -157,6 +159,10 @@ class TrackDocument(unittest.TestCase):
                     # Between samples the uv interpolant is only close to the true curve.
                     self.assertAlmostEqual((face.valueAt(uv.x, uv.y) - centre).Length, 0.8, delta=5e-3)
         self.assertGreater(seen, 2)
+        # The first contact, at t = 0.1 (sphere bottom 1.6 - 0.8 - t = torus top 0.7), creates a loop.
+        events = Tracer.events_of(track)
+        self.assertEqual(events[0]["kind"], "create")
+        self.assertAlmostEqual(events[0]["time"], 0.1, delta=1e-9)
 
     def test_undo_restores_the_document(self):
         before = sorted(o.Name for o in self.doc.Objects)

@@ -11,7 +11,8 @@
 // split it. Roots found from neighbouring boxes (a root on a split plane) are merged.
 //
 // Limits: a multiple root, or a root set of positive dimension, is reported as uncertified
-// candidates at the resolution `minWidth`, not as one certified root.
+// candidates (at the resolution `stallWidth` where the Jacobian is singular, else `minWidth`),
+// not as one certified root.
 #pragma once
 
 #include <Eigen/Core>
@@ -23,6 +24,7 @@ namespace tracer {
 
 struct SolverOptions {
   double minWidth = 1e-10;    // boxes narrower than this (relative to the domain) stop splitting
+  double stallWidth = 1e-6;   // ... and from this width on, boxes whose Jacobian is singular
   double newtonTolerance = 1e-13;  // |f| of a polished root (relative to the coefficient scale)
   double mergeDistance = 1e-8;     // roots closer than this (relative) are one root
   long maxBoxes = 2000000;         // a guard: NotConverged beyond this many boxes

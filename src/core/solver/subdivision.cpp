@@ -211,7 +211,11 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
         continue;
       }
     }
-    if (boxWidth <= o.minWidth) {
+    // A small box whose Jacobian is (nearly) singular holds a multiple root or a piece of a
+    // root set of positive dimension (a curve through a pole, a tangency along a line):
+    // splitting on would only follow it box by box. Report a candidate and stop here.
+    const bool stalled = boxWidth <= o.stallWidth && (!preconditioned || lu.rcond() < 1e-9);
+    if (boxWidth <= o.minWidth || stalled) {
       SolverRoot r;
       r.certified = false;
       if (polish(box.lo + 0.5 * (box.hi - box.lo), r)) addRoot(r);

@@ -76,13 +76,24 @@ std::vector<TransitionPoint> findTransitionPoints(const IntersectionPair& pair, 
       dhi << a.box.u1, a.box.v1, b.box.u1, b.box.v1, hi;
       // A root on a cell boundary (a knot, often where symmetric geometry puts it) is decided by
       // rounding in the boundary coefficients: solve on the box grown by a sliver, and merge.
+      // A side on a pole row is shrunk instead: there the equations hold along the whole row
+      // (its u is arbitrary), a root set of positive dimension that is no transition (limit: a
+      // transition exactly at a pole is not found).
       std::vector<Bernstein> f = transitionSystem(a, b);
+      const Surface* owner[5] = {&pair.a().base(), &pair.a().base(), &pair.b().base(), &pair.b().base(), nullptr};
       for (int k = 0; k < 5; ++k) {
-        const double grow = kCellGrowth;
-        for (Bernstein& p : f) p = p.restricted(k, -grow, 1 + grow);
         const double w = dhi(k) - dlo(k);
-        dlo(k) -= grow * w;
-        dhi(k) += grow * w;
+        double lower = -kCellGrowth, upper = 1 + kCellGrowth;
+        if (owner[k]) {
+          const int dir = k % 2;
+          const ParamBox& box = owner[k]->box();
+          if (owner[k]->pole(dir, 0) && std::abs(dlo(k) - box.lower(dir)) <= 1e-12 * w) lower = kCellGrowth;
+          if (owner[k]->pole(dir, 1) && std::abs(dhi(k) - box.upper(dir)) <= 1e-12 * w) upper = 1 - kCellGrowth;
+        }
+        for (Bernstein& p : f) p = p.restricted(k, lower, upper);
+        const double lo0 = dlo(k);
+        dlo(k) = lo0 + lower * w;
+        dhi(k) = lo0 + upper * w;
       }
       SolverStats ss;
       const std::vector<SolverRoot> roots = solvePolynomialSystem(f, dlo, dhi, o.solver, &ss);
