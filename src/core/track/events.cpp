@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "tracer/core/error.h"
+#include "tracer/core/segment_distance.h"
 
 namespace tracer {
 namespace {
@@ -74,14 +75,6 @@ bool removeLoopAround(std::vector<Loop>& loops, const Vec3& centre, double radiu
   return false;
 }
 
-namespace {
-double segmentDistance(const Vec3& a, const Vec3& b, const Vec3& q) {
-  const Vec3 ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double u = len2 > 0 ? std::clamp((q - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + u * ab - q).norm();
-}
-}  // namespace
 
 std::vector<Piece> cutAround(std::vector<Loop>& loops, const Vec3& centre, double radius) {
   std::vector<Piece> pieces;

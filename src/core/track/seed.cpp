@@ -10,16 +10,10 @@
 #include <cmath>
 
 #include "tracer/core/error.h"
+#include "tracer/core/segment_distance.h"
 
 namespace tracer {
 namespace {
-
-double segmentDistance(const Vec3& a, const Vec3& b, const Vec3& q) {
-  const Vec3 ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double u = len2 > 0 ? std::clamp((q - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + u * ab - q).norm();
-}
 
 bool project(const Handle(Geom_BSplineSurface)& s, const gp_Pnt& p, Vec2& uv) {
   GeomAPI_ProjectPointOnSurf proj(p, s);
