@@ -92,5 +92,8 @@ class DemoCommand:
 FreeCADGui.addCommand("Tracer_Track", TrackCommand())
 FreeCADGui.addCommand("Tracer_TimeSlider", TimeSliderCommand())
 FreeCADGui.addCommand("Tracer_Demo", DemoCommand())
-TOOLBAR = ["Tracer_Track", "Tracer_TimeSlider", "Separator", "Tracer_Demo"]
-MENU = ["Tracer_Track", "Tracer_TimeSlider", "Separator", "Tracer_Demo"]
+
+from . import curve_commands  # noqa: E402  (registers the curve commands)
+
+TOOLBAR = ["Tracer_Track", "Tracer_TimeSlider", "Separator", *curve_commands.TOOLBAR, "Separator", "Tracer_Demo"]
+MENU = ["Tracer_Track", "Tracer_TimeSlider", "Separator", *curve_commands.MENU, "Separator", "Tracer_Demo"]

@@ -1,4 +1,6 @@
-# The Tracer core: geometry, tracking. No Python, no FreeCAD.
+# The Tracer core: geometry, tracking, tracing. No Python, no FreeCAD.
+# trace/ (curves on surfaces by ODEs) lists its sources in trace/sources.cmake.
+include(${CMAKE_CURRENT_SOURCE_DIR}/trace/sources.cmake)
 add_library(tracer_core STATIC
   geometry/bezier_patches.cpp
   geometry/surface.cpp
@@ -16,6 +18,7 @@ add_library(tracer_core STATIC
   track/events.cpp
   track/tracker.cpp
   track/curve_fit.cpp
+  ${TRACER_TRACE_SOURCES}
 )
 target_include_directories(tracer_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_include_directories(tracer_core SYSTEM PUBLIC ${OpenCASCADE_INCLUDE_DIR})

@@ -49,6 +49,9 @@ struct PyTrackResult {
 
 }  // namespace
 
+// bind_trace.cpp: curves on surfaces by ODEs.
+void bindTrace(py::module_& m);
+
 PYBIND11_MODULE(_core, m) {
   m.doc() = "Tracer C++ core: deforming-surface intersection tracking (conversions only).";
 
@@ -283,4 +286,6 @@ PYBIND11_MODULE(_core, m) {
         return out;
       }, py::arg("times"), py::arg("progress") = py::none(),
          "Frames at `times`; progress(done, total, t) may return False to cancel.");
+
+  bindTrace(m);
 }
