@@ -61,6 +61,30 @@ class TimeSliderCommand:
         time_slider.show(chosen[0] if chosen else None)
 
 
+class TimelineCommand:
+    """Shows the timeline plot of the selected Track (or of the document's first Track)."""
+
+    def GetResources(self):
+        return {
+            "Pixmap": icon("Tracer_Timeline"),
+            "MenuText": "Timeline plot",
+            "ToolTip": "Show the loop count over time, with the events marked, of the selected "
+                       "Track (or the document's first Track); the plot is the PNG saved beside "
+                       "the document",
+        }
+
+    def IsActive(self):
+        if FreeCAD.ActiveDocument is None:
+            return False
+        return bool(selected_tracks()) or bool(tracks(FreeCAD.ActiveDocument))
+
+    def Activated(self):
+        from .gui import timeline_view
+
+        chosen = selected_tracks() or tracks(FreeCAD.ActiveDocument)
+        timeline_view.show(chosen[0])
+
+
 class DemoCommand:
     """Builds and tracks the torus-through-plane demo in a new document."""
 
@@ -91,9 +115,10 @@ class DemoCommand:
 
 FreeCADGui.addCommand("Tracer_Track", TrackCommand())
 FreeCADGui.addCommand("Tracer_TimeSlider", TimeSliderCommand())
+FreeCADGui.addCommand("Tracer_Timeline", TimelineCommand())
 FreeCADGui.addCommand("Tracer_Demo", DemoCommand())
 
 from . import curve_commands  # noqa: E402  (registers the curve commands)
 
-TOOLBAR = ["Tracer_Track", "Tracer_TimeSlider", "Separator", *curve_commands.TOOLBAR, "Separator", "Tracer_Demo"]
-MENU = ["Tracer_Track", "Tracer_TimeSlider", "Separator", *curve_commands.MENU, "Separator", "Tracer_Demo"]
+TOOLBAR = ["Tracer_Track", "Tracer_TimeSlider", "Tracer_Timeline", "Separator", *curve_commands.TOOLBAR, "Separator", "Tracer_Demo"]
+MENU = ["Tracer_Track", "Tracer_TimeSlider", "Tracer_Timeline", "Separator", *curve_commands.MENU, "Separator", "Tracer_Demo"]

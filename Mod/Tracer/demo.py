@@ -54,6 +54,8 @@ def plot_timeline(res, path, exact=None):
     from matplotlib.ticker import MaxNLocator
 
     ax.yaxis.set_major_locator(MaxNLocator(integer=True))
+    counts = res.loop_counts()
+    ax.set_ylim(-0.3, max(counts or [0]) + 1.0)  # whole loop counts, 0 always in view
     ax.set_xlabel("time t")
     ax.set_ylabel("loops")
     ax.set_title("Tracer: loops over time")

@@ -89,7 +89,7 @@ class TrackDocument(unittest.TestCase):
             self.assertAlmostEqual(float(sheet.get(f"A{row}")), t, delta=1e-9)
             self.assertEqual(sheet.get(f"B{row}"), kind)
             self.assertAlmostEqual(float(sheet.get(f"E{row}")), 0.0, delta=1e-9)  # on the plane
-        self.assertTrue(track.Timeline == "" or os.path.exists(track.Timeline))
+        self.assertTrue(os.path.exists(track.Timeline), track.Timeline)  # matplotlib ships with FreeCAD
 
     def test_time_shows_the_curves_at_that_time(self):
         track = self.make(frames=5)

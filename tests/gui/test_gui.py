@@ -59,6 +59,29 @@ class ModalCloser:
             QtCore.QTimer.singleShot(100, self.poll)
 
 
+class ModalAnswerer:
+    """Answers every modal message box until stopped: Yes to a question (the progress bar's
+    'abort?'), OK to the rest; keeps their texts."""
+
+    def __init__(self):
+        self.texts = []
+        self.running = True
+        QtCore.QTimer.singleShot(50, self.poll)
+
+    def poll(self):
+        if not self.running:
+            return
+        w = QtGui.QApplication.activeModalWidget()
+        if isinstance(w, QtGui.QMessageBox):
+            self.texts.append(w.text())
+            yes = w.button(QtGui.QMessageBox.Yes)
+            (yes.click() if yes is not None else w.done(0))
+        QtCore.QTimer.singleShot(50, self.poll)
+
+    def stop(self):
+        self.running = False
+
+
 def command_active(name):
     cmd = FreeCADGui.Command.get(name)
     return cmd is not None and cmd.isActive()
@@ -79,7 +102,7 @@ def run():
     check("Tracer workbench active", FreeCADGui.activeWorkbench().name() == "TracerWorkbench",
           FreeCADGui.activeWorkbench().name())
     commands = FreeCADGui.listCommands()
-    for name in ("Tracer_Track", "Tracer_TimeSlider", "Tracer_Demo"):
+    for name in ("Tracer_Track", "Tracer_TimeSlider", "Tracer_Timeline", "Tracer_Demo"):
         check(f"{name} registered", name in commands)
 
     from Tracer import demo
@@ -135,6 +158,30 @@ def run():
     check("the document is unchanged after an error", sorted(o.Name for o in doc.Objects) == names)
     form.vectorAz.setValue(TORUS_MOTION.z)
 
+    # Cancel a long run with Escape in the progress bar: confirm, then the document is unchanged.
+    form.frames.setValue(20000)
+    answers = ModalAnswerer()
+
+    def press_escape():  # once the run is under way (the progress bar's event filter is in)
+        if answers.running and not answers.texts:
+            QtGui.QApplication.postEvent(
+                mw, QtGui.QKeyEvent(QtCore.QEvent.KeyPress, QtCore.Qt.Key_Escape, QtCore.Qt.NoModifier))
+            QtCore.QTimer.singleShot(300, press_escape)
+
+    QtCore.QTimer.singleShot(400, press_escape)
+    start = len(report_view())
+    ok = panel.accept()
+    pump(200)
+    expected_failures.append((start, len(report_view())))  # the cancelled recompute's traceback
+    check("a cancelled run fails", ok is False)
+    check("the abort was asked and confirmed", answers.texts and "abort" in answers.texts[0], answers.texts)
+    check("the cancel is reported", any("Cancel" in t for t in answers.texts), answers.texts)
+    check("the document is unchanged after a cancel", sorted(o.Name for o in doc.Objects) == names,
+          sorted(o.Name for o in doc.Objects))
+    check("the panel stays open after a cancel", task_track.TaskTrack.current is panel)
+    answers.stop()
+    form.frames.setValue(11)
+
     ok = panel.accept()
     pump(200)
     check("accept succeeds", ok is True)
@@ -162,7 +209,8 @@ def run():
     check("view provider state is None", vp.__getstate__() is None and vp.dumps() is None)
     menu = QtGui.QMenu()
     vp.setupContextMenu(track.ViewObject, menu)
-    check("context menu: Edit Track, Time slider", [a.text() for a in menu.actions()] == ["Edit Track...", "Time slider"],
+    check("context menu: Edit Track, Time slider, Timeline plot",
+          [a.text() for a in menu.actions()] == ["Edit Track...", "Time slider", "Timeline plot"],
           [a.text() for a in menu.actions()])
 
     # --- the time slider ---------------------------------------------------------------------
@@ -197,6 +245,19 @@ def run():
     check("slider at the end: Time = T1", abs(track.Time - 0.4) < 1e-12, track.Time)
     dock.slider.setValue(700)
     pump(100)
+
+    # --- the timeline plot -------------------------------------------------------------------
+    check("Tracer_Timeline active with a Track", command_active("Tracer_Timeline"))
+    FreeCADGui.runCommand("Tracer_Timeline")
+    pump(200)
+    from Tracer.gui import timeline_view
+
+    plot = timeline_view.instance()
+    if check("timeline dock open", plot is not None and plot.isVisible()):
+        check("timeline shows the Track's PNG", plot.track == track and plot.pixmap is not None
+              and not plot.pixmap.isNull() and os.path.exists(track.Timeline), track.Timeline)
+        check("timeline image is drawn", plot.image.pixmap() is not None and plot.image.pixmap().width() > 100)
+        plot.grab().save(os.path.join(OUT, "timeline_dock.png"))
 
     # --- editing the Track (double click / setEdit) --------------------------------------------
     guidoc = FreeCADGui.getDocument(doc.Name)

@@ -30,6 +30,16 @@ def ui_file(name):
     return os.path.join(resources_dir(), "ui", name + ".ui")
 
 
+def alive(widget):
+    """True if the Qt widget exists and its C++ side was not deleted (a closed dock, say)."""
+    try:
+        import shiboken2
+
+        return widget is not None and shiboken2.isValid(widget)
+    except ImportError:
+        return widget is not None
+
+
 TRACK_PROPERTIES = ("FaceA", "FaceB", "T0", "T1", "Time", "FrameCount")
 
 

@@ -13,22 +13,13 @@ import FreeCAD
 import FreeCADGui
 from PySide import QtCore, QtGui
 
-from . import icon, is_track, selected_tracks, tracks
+from . import alive as _alive, icon, is_track, selected_tracks, tracks
 
 SLIDER_STEPS = 1000
 PLAY_INTERVAL_MS = 40
 PLAY_STEP = 5
 
 _dock = None
-
-
-def _alive(widget):
-    try:
-        import shiboken2
-
-        return widget is not None and shiboken2.isValid(widget)
-    except ImportError:
-        return widget is not None
 
 
 def instance():

@@ -92,6 +92,15 @@ class ViewProviderTrack:
 
         slider.triggered.connect(show_slider)
         menu.addAction(slider)
+        timeline = QtGui.QAction(QtGui.QIcon(icon("Tracer_Timeline")), "Timeline plot", menu)
+
+        def show_timeline():
+            from . import timeline_view
+
+            timeline_view.show(obj)
+
+        timeline.triggered.connect(show_timeline)
+        menu.addAction(timeline)
 
     def onDelete(self, vobj, subelements):
         """Deleting the Track also deletes what it generated (frames, curves, event sheet)
