@@ -399,7 +399,12 @@ class TaskTrack:
             for prop, value in changes.items():
                 setattr(track, prop, value)
             with busy("Tracer: tracking intersection curves..."):
-                doc.recompute()
+                # The Track on its own first: inside a document recompute FreeCAD's own
+                # "Recompute..." progress would hide the Track's (and its cancel).
+                track.recompute()
+                if track.isValid():
+                    track.purgeTouched()
+                    doc.recompute()  # whatever uses the Track
             # The Track keeps the exception of a failed execute: FreeCAD 0.20 treats one that is
             # a NotImplementedError (Tracer.UnsupportedError) as "no execute" and reports nothing.
             error = getattr(track.Proxy, "last_error", None)
