@@ -1,0 +1,279 @@
+#include "tracer/trace/integrator.h"
+
+#include <algorithm>
+#include <boost/math/tools/roots.hpp>
+#include <boost/numeric/odeint.hpp>
+#include <cmath>
+
+#include "tracer/core/error.h"
+
+namespace tracer {
+namespace {
+
+namespace odeint = boost::numeric::odeint;
+using State = std::vector<double>;
+
+VecX toVec(const State& s) { return Eigen::Map<const VecX>(s.data(), Eigen::Index(s.size())); }
+State toState(const VecX& v) { return State(v.data(), v.data() + v.size()); }
+
+enum class Kind { Bound, CurveStop, User, Close, Length };
+
+// The zero of fn in [a, b] where fa and fb differ in sign (toms748, a Brent-like bracketing
+// method, to full precision in t).
+template <class Fn>
+double locate(Fn fn, double a, double b, double fa, double fb) {
+  if (fa == 0) return a;
+  if (fb == 0) return b;
+  boost::uintmax_t iterations = 100;
+  const auto r = boost::math::tools::toms748_solve(
+      fn, a, b, fa, fb, boost::math::tools::eps_tolerance<double>(50), iterations);
+  return 0.5 * (r.first + r.second);
+}
+
+}  // namespace
+
+OdePath integrate(const OdeCurve& curve, const VecX& x0, double sign, const TraceOptions& o,
+                  bool detectClosing) {
+  const int n = curve.dim();
+  const double size = curve.size();
+  const double maxStep = o.maxStep > 0 ? o.maxStep : size / 32;
+  if (!x0.allFinite()) throw InvalidInput("trace: the start has NaN coordinates");
+  double orient = sign;
+  bool singular = false;
+  auto rhs = [&](const State& x, State& dx, double) {
+    VecX v(n);
+    if (!curve.velocity(toVec(x), v) || !v.allFinite()) {
+      singular = true;
+      v.setZero();
+    }
+    for (int i = 0; i < n; ++i) dx[i] = orient * v[i];
+  };
+  auto stepper =
+      odeint::make_dense_output(o.absTol, o.relTol, maxStep, odeint::runge_kutta_dopri5<State>());
+
+  OdePath path;
+  path.states.push_back(x0);
+  path.s.push_back(0);
+
+  const std::vector<DomainBound> bounds = curve.bounds();
+  auto boundValue = [&](const DomainBound& b, const VecX& x) {
+    return b.side * (x[b.coord] - b.value);
+  };
+  // The closing test: the plane through the start normal to the start tangent.
+  const Vec3 p0 = curve.point(x0);
+  Vec3 t0 = Vec3::Zero();
+  {
+    VecX v(n);
+    if (curve.velocity(x0, v) && v.allFinite() && v.norm() > 0) {
+      const double h = 1e-6 * std::max(1.0, size) / v.norm();
+      t0 = (curve.point(x0 + h * orient * v) - curve.point(x0 - h * orient * v)).normalized();
+    } else {
+      path.stop = StopReason::Singular;
+      return path;
+    }
+  }
+  auto closeValue = [&](const VecX& x) { return (curve.point(x) - p0).dot(t0); };
+  auto userValue = [&](const VecX& x) { return o.stop(curve.point(x)); };
+
+  const double dt0 = std::min(maxStep, 1e-3 * size);
+  State x = toState(x0);
+  stepper.initialize(x, 0.0, dt0);
+  VecX prev = x0;
+  double prevClose = 0, prevUser = o.stop ? userValue(x0) : 0;
+  double rhoMax = curve.regularity(x0), rhoPrev = rhoMax;
+
+  for (int step = 0; step < o.maxSteps; ++step) {
+    const auto interval = stepper.do_step(rhs);
+    const double ta = interval.first, tb = interval.second;
+    if (singular) {
+      path.stop = StopReason::Singular;
+      return path;
+    }
+    const VecX x1 = toVec(stepper.current_state());
+    if (!x1.allFinite()) {
+      path.stop = StopReason::Singular;
+      return path;
+    }
+    auto at = [&](double t) {
+      State s(n);
+      stepper.calc_state(t, s);
+      return toVec(s);
+    };
+
+    // Events in this step: the earliest wins.
+    Kind kind = Kind::Length;
+    int index = -1;
+    double tEvent = std::numeric_limits<double>::infinity();
+    auto consider = [&](Kind k, int i, double t) {
+      if (t < tEvent) {
+        tEvent = t;
+        kind = k;
+        index = i;
+      }
+    };
+    for (size_t i = 0; i < bounds.size(); ++i) {
+      const double fb = boundValue(bounds[i], x1);
+      if (fb >= 0) continue;
+      const double fa = boundValue(bounds[i], prev);
+      consider(Kind::Bound, int(i),
+               locate([&](double t) { return boundValue(bounds[i], at(t)); }, ta, tb, fa, fb));
+    }
+    for (int k = 0; k < curve.stopCount(); ++k) {
+      const double fb = curve.stopValue(k, x1);
+      if (fb > 0) continue;
+      const double fa = curve.stopValue(k, prev);
+      consider(Kind::CurveStop, k,
+               locate([&](double t) { return curve.stopValue(k, at(t)); }, ta, tb, fa, fb));
+    }
+    double user = 0;
+    if (o.stop) {
+      user = userValue(x1);
+      if (prevUser != 0 && (user == 0 || (user > 0) != (prevUser > 0)))
+        consider(Kind::User, 0,
+                 locate([&](double t) { return userValue(at(t)); }, ta, tb, prevUser, user));
+    }
+    const double close = closeValue(x1);
+    if (detectClosing && prevClose < 0 && close >= 0) {
+      const double t =
+          locate([&](double t) { return closeValue(at(t)); }, ta, tb, prevClose, close);
+      const double chord = (curve.point(x1) - curve.point(prev)).norm();
+      if ((curve.point(at(t)) - p0).norm() < o.closeTol * size + 1e-3 * chord)
+        consider(Kind::Close, 0, t);
+    }
+    if (tb >= o.maxLength) consider(Kind::Length, 0, o.maxLength);
+
+    if (std::isfinite(tEvent)) {
+      VecX xe = at(tEvent);
+      switch (kind) {
+        case Kind::Bound:
+          curve.projectOnBound(xe, bounds[index]);
+          path.stop = StopReason::Boundary;
+          break;
+        case Kind::CurveStop:
+          curve.project(xe);
+          path.stop = curve.stopReason(index);
+          break;
+        case Kind::User:
+          curve.project(xe);
+          path.stop = StopReason::Event;
+          break;
+        case Kind::Close:
+          xe = x0;  // a closed curve ends exactly at its start
+          path.stop = StopReason::Closed;
+          path.closed = true;
+          break;
+        case Kind::Length:
+          curve.project(xe);
+          path.stop = StopReason::Length;
+          break;
+      }
+      if (kind != Kind::Close) curve.wrap(xe);
+      path.states.push_back(xe);
+      path.s.push_back(tEvent);
+      return path;
+    }
+
+    VecX x1p = x1;
+    if (!curve.project(x1p)) {
+      path.stop = StopReason::Singular;
+      return path;
+    }
+    double t = tb;
+    const double dt = stepper.current_time_step();
+    // A simple singular point (node) ahead: the regularity falls linearly towards 0 there and
+    // the direction field flips across it, so the stepper would stall. Extrapolate the
+    // distance to it and jump across along the chord, then continue on the same branch.
+    const double rho = curve.regularity(x1p);
+    bool jumped = false;
+    double jumpLength = 0;
+    VecX dir;
+    if (std::isfinite(rho)) {
+      rhoMax = std::max(rhoMax, rho);
+      const double rel = rho / rhoMax, relPrev = rhoPrev / rhoMax;
+      const double chord = (x1p - prev).norm();
+      if (rel < 0.05 && rel < relPrev && chord > 0) {
+        const double delta = chord * rel / (relPrev - rel);
+        if (delta < 2 * chord) {
+          dir = (x1p - prev) / chord;
+          jumpLength = delta + std::max(delta, 0.05 * chord);
+          VecX xJump = x1p + jumpLength * dir;
+          bool inside = true;
+          for (const DomainBound& b : bounds) inside = inside && boundValue(b, xJump) > 0;
+          VecX v(n);
+          if (inside && curve.project(xJump) && curve.velocity(xJump, v) && v.allFinite() &&
+              v.norm() > 0) {
+            if (orient * v.dot(dir) < 0) orient = -orient;
+            jumped = true;
+          }
+        }
+      }
+      rhoPrev = rho;
+    }
+    const VecX start = x1p;
+    curve.wrap(x1p);
+    path.states.push_back(x1p);
+    path.s.push_back(t);
+    prev = x1p;
+    if (jumped) {
+      // Points along the jump, projected (those that fail to project, at the node itself, are
+      // left out), so that the polyline and its length stay accurate across the node.
+      constexpr int kJumpPoints = 16;
+      Vec3 last = curve.point(start);
+      for (int i = 1; i <= kJumpPoints; ++i) {
+        VecX y = start + (jumpLength * i / kJumpPoints) * dir;
+        if (!curve.project(y)) continue;
+        t += (curve.point(y) - last).norm();
+        last = curve.point(y);
+        curve.wrap(y);
+        path.states.push_back(y);
+        path.s.push_back(t);
+        prev = y;
+      }
+      rhoPrev = curve.regularity(prev);
+    }
+    prevClose = closeValue(prev);
+    if (o.stop) prevUser = userValue(prev);
+    x = toState(prev);
+    stepper.initialize(x, t, dt);
+  }
+  path.stop = StopReason::MaxSteps;
+  return path;
+}
+
+TracedCurve toTracedCurve(const OdeCurve& curve, const OdePath& path) {
+  TracedCurve c;
+  for (const VecX& x : path.states) {
+    c.points.push_back(curve.point(x));
+    if (curve.uvCount() > 0) c.uv.push_back(curve.uv(x, 0));
+    if (curve.uvCount() > 1) c.uvB.push_back(curve.uv(x, 1));
+  }
+  if (curve.arcLength()) {
+    c.length = path.s.empty() ? 0 : path.s.back() - path.s.front();
+  } else {
+    // Arc length in the state space: the 3D length is the polyline's (an approximation).
+    for (size_t i = 1; i < c.points.size(); ++i) c.length += (c.points[i] - c.points[i - 1]).norm();
+  }
+  c.stop = c.startStop = path.stop;
+  c.closed = path.closed;
+  return c;
+}
+
+TracedCurve traceCurve(const OdeCurve& curve, const VecX& x0, const TraceOptions& options,
+                       double sign) {
+  const OdePath forward = integrate(curve, x0, sign, options, true);
+  if (forward.closed || !options.bothDirections) return toTracedCurve(curve, forward);
+  const OdePath backward = integrate(curve, x0, -sign, options, false);
+  OdePath joined;
+  for (size_t i = backward.states.size(); i-- > 1;) {
+    joined.states.push_back(backward.states[i]);
+    joined.s.push_back(-backward.s[i]);
+  }
+  joined.states.insert(joined.states.end(), forward.states.begin(), forward.states.end());
+  joined.s.insert(joined.s.end(), forward.s.begin(), forward.s.end());
+  joined.stop = forward.stop;
+  TracedCurve c = toTracedCurve(curve, joined);
+  c.startStop = backward.stop;
+  return c;
+}
+
+}  // namespace tracer
