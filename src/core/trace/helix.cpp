@@ -42,7 +42,10 @@ class ParametricHelix : public SurfaceOdeCurve {
   bool velocity(const VecX& x, VecX& v) const override {
     const SurfaceD1 d = s_.d1(x.head<2>());
     Vec3 T;
-    if (helixTangent(d.normal().normalized(), D_, c_, sigma_, T) < -1e-9) return false;
+    // Past the zero of the discriminant (in a trial stage) T is clamped to a e: the step's end
+    // then has a negative discriminant and the event locates the zero.
+    helixTangent(d.normal().normalized(), D_, c_, sigma_, T);
+    if (T.isZero()) return false;
     v = tangentialUv(d, T);
     return v.allFinite();
   }
@@ -67,7 +70,8 @@ class ImplicitHelix : public OdeCurve {
   int dim() const override { return 3; }
   bool velocity(const VecX& x, VecX& v) const override {
     Vec3 T;
-    if (helixTangent(normal(x), D_, c_, sigma_, T) < -1e-9) return false;
+    helixTangent(normal(x), D_, c_, sigma_, T);
+    if (T.isZero()) return false;
     v = T;
     return true;
   }

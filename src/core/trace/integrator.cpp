@@ -22,7 +22,7 @@ enum class Kind { Bound, CurveStop, User, Close, Length };
 // method, to full precision in t).
 template <class Fn>
 double locate(Fn fn, double a, double b, double fa, double fb) {
-  if (fa == 0) return a;
+  if (fa == 0 || (fa > 0) == (fb > 0)) return a;  // no bracket: the event is at the step's start
   if (fb == 0) return b;
   boost::uintmax_t iterations = 100;
   const auto r = boost::math::tools::toms748_solve(
@@ -75,6 +75,13 @@ OdePath integrate(const OdeCurve& curve, const VecX& x0, double sign, const Trac
   auto closeValue = [&](const VecX& x) { return (curve.point(x) - p0).dot(t0); };
   auto userValue = [&](const VecX& x) { return o.stop(curve.point(x)); };
 
+  // A curve stop that holds at the start already (a flow started at its target).
+  for (int k = 0; k < curve.stopCount(); ++k) {
+    if (curve.stopValue(k, x0) <= 0) {
+      path.stop = curve.stopReason(k);
+      return path;
+    }
+  }
   const double dt0 = std::min(maxStep, 1e-3 * size);
   State x = toState(x0);
   stepper.initialize(x, 0.0, dt0);

@@ -64,10 +64,20 @@ TracedCurve parallelCurve(const Surface& surface, const std::vector<Vec2>& baseU
   TracedCurve result;
   result.stop = result.startStop = StopReason::Length;
   for (size_t i = 0; i < n; ++i) {
-    // C0's tangent by central differences of its points (one-sided at open ends).
-    const size_t prev = i > 0 ? i - 1 : (closed ? n - 2 : 0);
-    const size_t next = i + 1 < n ? i + 1 : (closed ? 1 : n - 1);
-    const Vec3 t = (base[next] - base[prev]).normalized();
+    // C0's tangent by central differences of its points (exact for evenly spaced points of a
+    // circle), second-order one-sided differences at open ends.
+    Vec3 t;
+    if (closed || (i > 0 && i + 1 < n)) {
+      const size_t prev = i > 0 ? i - 1 : n - 2;
+      const size_t next = i + 1 < n ? i + 1 : 1;
+      t = (base[next] - base[prev]).normalized();
+    } else if (n == 2) {
+      t = (base[1] - base[0]).normalized();
+    } else if (i == 0) {
+      t = (4 * base[1] - 3 * base[0] - base[2]).normalized();
+    } else {
+      t = (3 * base[n - 1] - 4 * base[n - 2] + base[n - 3]).normalized();
+    }
     const SurfaceD1 d = surface.d1(baseUv[i]);
     const Vec3 nrm = d.normal().normalized();
     Vec3 dir = nrm.cross(t);
