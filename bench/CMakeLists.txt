@@ -22,3 +22,9 @@ target_compile_definitions(track_vs_intss PRIVATE TRACER_BENCH_BUILD_TYPE="$<CON
 add_executable(transitions_vs_intss transitions_vs_intss.cpp)
 target_link_libraries(transitions_vs_intss PRIVATE ${TRACER_BENCH_SCENARIOS})
 target_compile_options(transitions_vs_intss PRIVATE -Wall -Wextra -Wno-deprecated-declarations)
+
+# Plane sections and closest points by ODE vs GeomAPI_IntSS and GeomAPI_ProjectPointOnSurf.
+add_executable(sections_vs_occt sections_vs_occt.cpp)
+target_link_libraries(sections_vs_occt PRIVATE ${TRACER_BENCH_SCENARIOS})
+target_compile_options(sections_vs_occt PRIVATE -Wall -Wextra -Wno-deprecated-declarations)
+target_compile_definitions(sections_vs_occt PRIVATE TRACER_BENCH_BUILD_TYPE="$<CONFIG>")

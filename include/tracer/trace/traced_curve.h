@@ -37,11 +37,10 @@ struct TraceOptions {
   double relTol = 1e-10;  // ... and relative
   double maxStep = 0;     // largest step (arc length); 0: the surface size / 32
   double maxLength = std::numeric_limits<double>::infinity();  // stop after this length
-  int maxSteps = 20000;          // guard: at most this many steps per direction
-  double projectionTol = 1e-13;  // Newton back onto the constraint, relative to the size
-  double closeTol = 1e-7;        // closing on the start: distance relative to the size
-  bool bothDirections = true;    // an open curve is traced backward from its start too
-  int grid = 32;                 // seed grid per parameter direction (components without a start)
+  int maxSteps = 20000;        // guard: at most this many steps per direction
+  double closeTol = 1e-7;      // closing on the start: distance relative to the size
+  bool bothDirections = true;  // an open curve is traced backward from its start too
+  int grid = 32;               // seed grid per parameter direction (components without a start)
   // The user's stopping function of the 3D point: the curve stops where it changes sign.
   std::function<double(const Vec3&)> stop;
   // A box for curves of implicit surfaces only (unbounded planes, cylinders, cones); unused
