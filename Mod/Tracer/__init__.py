@@ -21,5 +21,16 @@ from .errors import (  # noqa: F401
 )
 
 from .features import makeTrack, events_of  # noqa: F401,E402
+from . import curves  # noqa: F401,E402  (curves on surfaces by ODEs: Tracer.curves.section, ...)
+from .curve_features import (  # noqa: F401,E402
+    makeSection,
+    makeGradient,
+    makeClosestPoint,
+    makeIntersection,
+    makeParallel,
+    makeIsoDistance,
+    makeHelix,
+    makeSilhouette,
+)
 
 __version__ = "0.1.0"

@@ -16,6 +16,7 @@ import tempfile
 import FreeCAD
 
 from . import fields as F
+from .document import NoState, linked_shape, recompute_new, transaction
 from .errors import InvalidInputError, TracerError
 from .tracking import Tracker
 
@@ -26,23 +27,7 @@ EVENT_COLUMNS = ["Time", "Kind", "X", "Y", "Z", "uA", "vA", "uB", "vB"]
 
 def _linked_face(link, what):
     """The face a PropertyLinkSub value (obj, ['FaceN']) points to."""
-    if not link or link[0] is None:
-        raise InvalidInputError(f"{what}: no face is linked")
-    obj, subs = link
-    subs = [s for s in (subs or []) if s]
-    if not hasattr(obj, "Shape") or obj.Shape.isNull():
-        raise InvalidInputError(f"{what}: {obj.Label} has no shape")
-    if not subs:
-        faces = obj.Shape.Faces
-        if len(faces) != 1:
-            raise InvalidInputError(f"{what}: {obj.Label} has {len(faces)} faces; link one face ('FaceN')")
-        return faces[0]
-    if len(subs) != 1 or not subs[0].startswith("Face"):
-        raise InvalidInputError(f"{what}: link exactly one face of {obj.Label}, not {subs}")
-    try:
-        return obj.Shape.getElement(subs[0])
-    except Exception:
-        raise InvalidInputError(f"{what}: {obj.Label} has no {subs[0]}") from None
+    return linked_shape(link, what)
 
 
 def _time_decimals(t0, t1, frames):
@@ -50,7 +35,7 @@ def _time_decimals(t0, t1, frames):
     return max(3, int(math.ceil(-math.log10(spacing))) + 1) if spacing > 0 else 3
 
 
-class TrackFeature:
+class TrackFeature(NoState):
     """Proxy of a Part::FeaturePython Track. execute() reads the properties and runs the core."""
 
     def __init__(self, obj):
@@ -183,17 +168,6 @@ class TrackFeature:
             _attach_view_provider(obj)
 
     # FreeCAD 0.20 serialises proxies through both of these pairs.
-    def __getstate__(self):
-        return None
-
-    def __setstate__(self, state):
-        return None
-
-    def dumps(self):
-        return None
-
-    def loads(self, state):
-        return None
 
 
 class _Progress:
@@ -361,9 +335,7 @@ def makeTrack(doc, faces, fields, t0=0.0, t1=1.0, frames=21, tolerance=1e-7, evo
         _linked_face((o, [sub] if sub else []), f"face {k + 1}")
     if evolution not in EVOLUTIONS:
         raise InvalidInputError(f"makeTrack: evolution must be one of {EVOLUTIONS}")
-    before = set(o.Name for o in doc.Objects)
-    doc.openTransaction("Track")
-    try:
+    with transaction(doc, "Track"):
         obj = doc.addObject("Part::FeaturePython", name)
         TrackFeature(obj)
         for side, (o, sub), field in zip("AB", faces, fields):
@@ -385,21 +357,5 @@ def makeTrack(doc, faces, fields, t0=0.0, t1=1.0, frames=21, tolerance=1e-7, evo
         obj.Time = float(t0)
         if FreeCAD.GuiUp:
             _attach_view_provider(obj)
-        obj.recompute()
-        obj.purgeTouched()  # recomputed: the next document recompute need not run it again
-        error = getattr(obj.Proxy, "last_error", None)
-        if error is not None:
-            raise error
-        if not obj.isValid():
-            raise TracerError(f"makeTrack: the Track did not recompute: {obj.State}")
-        doc.commitTransaction()
-        return obj
-    except BaseException:
-        doc.abortTransaction()
-        for o in list(doc.Objects):  # without undo, abort keeps the objects: remove them
-            if o.Name not in before:
-                try:
-                    doc.removeObject(o.Name)
-                except Exception:
-                    pass
-        raise
+        recompute_new(obj, "makeTrack")
+    return obj

@@ -5,6 +5,7 @@
 # (through their widgets), prints one line per check and 'N passed, N failed', saves screenshots
 # into TRACER_TEST_OUT, closes the documents without saving and exits non-zero on any failure
 # or on a Python traceback in the report view.
+import math
 import os
 import sys
 import tempfile
@@ -424,10 +425,66 @@ def run():
         check("time slider moves the reopened Track", abs(track.Time - 0.175) < 1e-12, track.Time)
 
 
+def run_curves():
+    """The curve commands on a prepared selection: each makes its feature, with a sketch where
+    the curve is planar; a screenshot of the curves on the model."""
+    import Part
+
+    for name in ("Tracer_Section", "Tracer_Gradient", "Tracer_ClosestPoint", "Tracer_Intersection",
+                 "Tracer_Parallel", "Tracer_IsoDistance", "Tracer_Helix", "Tracer_Silhouette"):
+        check(f"{name} registered", name in FreeCADGui.listCommands())
+    doc = FreeCAD.newDocument("TracerCurvesGui")
+    sphere = doc.addObject("Part::Sphere", "Sphere")
+    sphere.Radius = 2.0
+    plane = doc.addObject("Part::Plane", "Plane")
+    plane.Length = plane.Width = 6
+    plane.Placement.Base = FreeCAD.Vector(-3, -3, 1)
+    doc.recompute()
+    guidoc = FreeCADGui.getDocument(doc.Name)
+    guidoc.ActiveView.viewIsometric()
+    guidoc.ActiveView.fitAll()
+    pump(200)
+
+    def curve_features():
+        return [o for o in doc.Objects if "Kind" in o.PropertiesList]
+
+    FreeCADGui.Selection.clearSelection()
+    check("Tracer_Section inactive without a selection", not command_active("Tracer_Section"))
+    FreeCADGui.Selection.addSelection(doc.Name, sphere.Name, "Face1", 0.0, 0.0, 1.0)
+    check("Tracer_Section active with one face", command_active("Tracer_Section"))
+    check("Tracer_Intersection inactive with one face", not command_active("Tracer_Intersection"))
+    FreeCADGui.runCommand("Tracer_Silhouette")
+    pump(100)
+    made = curve_features()
+    if check("silhouette feature made", len(made) == 1 and made[0].Kind == "Silhouette", [o.Name for o in made]):
+        check("silhouette: one closed curve on the sphere", made[0].Components == 1 and made[0].Stops == ["closed"],
+              (made[0].Components, made[0].Stops))
+        check("silhouette has a sketch", made[0].Sketch is not None)
+    select_faces(doc, sphere, plane)
+    check("Tracer_Intersection active with two faces", command_active("Tracer_Intersection"))
+    FreeCADGui.runCommand("Tracer_Intersection")
+    pump(100)
+    made = [o for o in curve_features() if o.Kind == "Intersection"]
+    if check("intersection feature made", len(made) == 1):
+        check("intersection: the circle of radius sqrt(3)",
+              made[0].Components == 1 and abs(made[0].Lengths[0] - 2 * math.pi * math.sqrt(3)) < 1e-6,
+              list(made[0].Lengths))
+    count = len(doc.Objects)
+    doc.undo()
+    check("undo removes the last curve feature", len(doc.Objects) < count)
+    doc.redo()
+    sphere.ViewObject.Transparency = 60
+    pump(200)
+    guidoc.ActiveView.saveImage(os.path.join(OUT, "curves.png"), 1000, 700, "Current")
+    check("curves screenshot saved", os.path.isfile(os.path.join(OUT, "curves.png")))
+    FreeCAD.closeDocument(doc.Name)
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
     try:
         run()
+        run_curves()
     except Exception:
         traceback.print_exc()
         check("test ran without an exception", False, traceback.format_exc())

@@ -3,10 +3,11 @@
 import FreeCAD
 import FreeCADGui
 
+from ..document import NoState
 from . import icon
 
 
-class ViewProviderTrack:
+class ViewProviderTrack(NoState):
     """Set by features.py on a Track's view object: ViewProviderTrack(obj.ViewObject)."""
 
     LINE_COLOR = (0.80, 0.11, 0.16)  # the curves at the Track's Time, in red
@@ -117,15 +118,3 @@ class ViewProviderTrack:
                 FreeCAD.Console.PrintWarning(f"Tracer: could not delete {child.Name}: {e}\n")
         return True
 
-    # --- persistence: nothing to store (FreeCAD 0.20 calls __getstate__, later dumps) -------
-    def __getstate__(self):
-        return None
-
-    def __setstate__(self, state):
-        return None
-
-    def dumps(self):
-        return None
-
-    def loads(self, state):
-        return None
