@@ -67,11 +67,17 @@ class Implicit:
                         f"torus {major} x {minor}")
 
     @staticmethod
-    def function(fn):
-        """`fn(x, y, z) -> (value, (gx, gy, gz))`, the gradient exact (it drives the ODEs)."""
+    def function(fn, box=None, scale=1.0):
+        """`fn(x, y, z) -> (value, (gx, gy, gz))`, the gradient exact (it drives the ODEs).
+        `box` = (min corner, max corner) bounds the surface for curves that need every
+        component (sections, silhouettes, intersections without a start); `scale` is its
+        length scale for the tolerances."""
         if not callable(fn):
             raise InvalidInputError(f"Implicit.function: expected a callable f(x, y, z), got {type(fn).__name__}")
-        return Implicit(_core.implicit_function(fn), getattr(fn, "__name__", "function"))
+        if box is not None:
+            box = (vector3(box[0], "box min"), vector3(box[1], "box max"))
+        return Implicit(_core.implicit_function(fn, _positive(scale, "scale"), box),
+                        getattr(fn, "__name__", "function"))
 
     @staticmethod
     def of_face(face):

@@ -182,6 +182,50 @@ class CurvesApi(unittest.TestCase):
             self.assertLess(abs(p.x - 2.0 * math.cos(0.5)), TOL * 2)
             self.assertLess(abs(p.Length - 2.0), TOL * 2)
 
+    def test_a_curve_that_leaves_the_face_ends_exactly_on_its_boundary(self):
+        # The plane x = 0.5 cuts the cylinder x^2 + y^2 = 1, z in [0, 2], in two vertical lines.
+        cylinder = Part.makeCylinder(1.0, 2.0).Faces[0]
+        found = curves.section(cylinder, V(0.5, 0, 0), V(1, 0, 0))
+        self.assertEqual(len(found), 2)
+        for c in found:
+            self.assertFalse(c.closed)
+            self.assertEqual((c.stop, c.start_stop), ("boundary", "boundary"))
+            self.assertEqual(sorted(round(p.z, 9) for p in (c.points[0], c.points[-1])), [0.0, 2.0])
+            for p in (c.points[0], c.points[-1]):
+                self.assertLess(min(abs(p.z), abs(p.z - 2.0)), 1e-12, p)
+            for p in c.points:
+                self.assertLess(abs(p.x - 0.5), 1e-12)
+                self.assertLess(abs(abs(p.y) - math.sqrt(0.75)), TOL)
+            self.assertAlmostEqual(c.length, 2.0, delta=2.0 * TOL)
+
+    def test_implicit_surface_from_a_python_callable(self):
+        # The sphere of radius 2 as a callable f = (|x|^2 - 4) / 4 with its exact gradient.
+        def sphere(x, y, z):
+            return (x * x + y * y + z * z - 4.0) / 4.0, (x / 2.0, y / 2.0, z / 2.0)
+
+        surface = curves.Implicit.function(sphere, box=(V(-3, -3, -3), V(3, 3, 3)), scale=2.0)
+        found = curves.section(surface, V(0, 0, 1), V(0, 0, 1))
+        self.assertEqual(len(found), 1)
+        self.assert_circle(found[0], 1.0, math.sqrt(3.0))
+        plane = Part.makePlane(6, 6, V(-3, -3, 1)).Faces[0]
+        found = curves.intersect(plane, surface)
+        self.assertEqual(len(found), 1)
+        self.assert_circle(found[0], 1.0, math.sqrt(3.0))
+
+    def test_intersection_from_a_start_point_finds_its_component(self):
+        # From a start away from both surfaces, the gradient flow of the squared distance walks
+        # to the intersection; the one component through it is traced.
+        plane = Part.makePlane(6, 6, V(-3, -3, 1)).Faces[0]
+        found = curves.intersect(self.sphere, plane, start=V(2.5, 0.3, 1.8))
+        self.assertEqual(len(found), 1)
+        self.assert_circle(found[0], 1.0, math.sqrt(3.0))
+
+    def test_disjoint_surfaces_have_no_intersection(self):
+        far = Part.makePlane(6, 6, V(-3, -3, 5)).Faces[0]
+        self.assertEqual(curves.intersect(self.sphere, far), [])
+        with self.assertRaises((Tracer.NotConvergedError, Tracer.InvalidInputError)):
+            curves.intersect(self.sphere, far, start=V(0, 0, 3))
+
     def test_bad_input_names_the_problem(self):
         with self.assertRaisesRegex(Tracer.InvalidInputError, "normal"):
             curves.section(self.sphere, V(0, 0, 1), V(0, 0, 0))
