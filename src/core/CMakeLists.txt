@@ -1,6 +1,8 @@
 # The Tracer core: geometry, tracking, tracing. No Python, no FreeCAD.
 # trace/ (curves on surfaces by ODEs) lists its sources in trace/sources.cmake.
 include(${CMAKE_CURRENT_SOURCE_DIR}/trace/sources.cmake)
+# triple/ (triple points of three surfaces) lists its sources in triple/sources.cmake.
+include(${CMAKE_CURRENT_SOURCE_DIR}/triple/sources.cmake)
 add_library(tracer_core STATIC
   geometry/bezier_patches.cpp
   geometry/surface.cpp
@@ -19,6 +21,7 @@ add_library(tracer_core STATIC
   track/tracker.cpp
   track/curve_fit.cpp
   ${TRACER_TRACE_SOURCES}
+  ${TRACER_TRIPLE_SOURCES}
 )
 target_include_directories(tracer_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_include_directories(tracer_core SYSTEM PUBLIC ${OpenCASCADE_INCLUDE_DIR})

@@ -51,6 +51,8 @@ struct PyTrackResult {
 
 // bind_trace.cpp: curves on surfaces by ODEs.
 void bindTrace(py::module_& m);
+// bind_triple.cpp: triple points of three surfaces.
+void bindTriple(py::module_& m);
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "Tracer C++ core: deforming-surface intersection tracking (conversions only).";
@@ -288,4 +290,5 @@ PYBIND11_MODULE(_core, m) {
          "Frames at `times`; progress(done, total, t) may return False to cancel.");
 
   bindTrace(m);
+  bindTriple(m);
 }
