@@ -126,6 +126,19 @@ class CurvesApi(unittest.TestCase):
             self.assertLess(abs(p.z - z), TOL * 10, (p, th))
         self.assertEqual(c.stop, "boundary")  # it runs to the top or bottom rim
 
+    def test_helix_stops_where_no_helix_exists(self):
+        # On a sphere, a curve at angle a to Z exists where the tangent plane holds such a
+        # direction: |Z's tangential part| = cos(latitude) >= cos(a). From the equator at
+        # a = 60 degrees it climbs to latitude 60 degrees, where the discriminant turns negative.
+        found = curves.helix(self.sphere, (0.0, 0.0), V(0, 0, 1), math.radians(60), both_directions=False)
+        c = found[0]
+        self.assertEqual(c.stop, "no_helix")
+        self.assertLess(abs(abs(c.points[-1].z) - 2.0 * math.sin(math.radians(60))), 1e-7, c.points[-1])
+        for p, q in zip(c.points, c.points[1:]):  # the angle to Z holds all the way
+            d = q - p
+            if d.Length > 1e-3:
+                self.assertLess(abs(abs(d.z) / d.Length - 0.5), 1e-3)
+
     def test_geodesic_parallel_on_a_sphere_lies_on_its_small_circle(self):
         sphere = Part.makeSphere(1.0).Faces[0]
         equator = [(2 * math.pi * k / 64, 0.0) for k in range(65)]
