@@ -168,12 +168,14 @@ int main() {
     const Vec3 c = R * Vec3(q.x(), q.y(), 0).normalized();
     return Vec3(c + r * (q - c).normalized());
   };
-  double errTracer = 0, errOcct = 0, errOcctInit = 0;
+  double errTracer = 0, errOcct = 0, errOcctInit = 0, errTracerOcctEval = 0;
   size_t i = 0;
   const double tTracer = timePerCall([&] {
     const Vec3& q = qs[i++ % qs.size()];
     const tracer::ClosestPoint cp = tracer::closestPoint(torus, q);
     errTracer = std::max(errTracer, (cp.point - exact(q)).norm());
+    const gp_Pnt o = torus.bspline()->Value(cp.uv.x(), cp.uv.y());
+    errTracerOcctEval = std::max(errTracerOcctEval, (Vec3(o.X(), o.Y(), o.Z()) - exact(q)).norm());
   });
   i = 0;
   const double tOcct = timePerCall([&] {
@@ -199,5 +201,6 @@ int main() {
               1e3 * tOcct, tTracer / tOcct, errTracer, errOcct);
   std::printf("%-28s %9.4f %9.4f %7.2f   %9.2e %9.2e\n", "torus, OCCT grid reused", 1e3 * tTracer,
               1e3 * tOcctInit, tTracer / tOcctInit, errTracer, errOcctInit);
+  std::printf("(Tracer's feet evaluated by OCCT at its uv: %.2e)\n", errTracerOcctEval);
   return 0;
 }

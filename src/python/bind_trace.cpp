@@ -71,6 +71,13 @@ std::vector<double> floats(const py::object& o, const char* what) {
 
 TraceOptions optionsOr(const std::optional<TraceOptions>& o) { return o ? *o : TraceOptions{}; }
 
+DistanceMethod distanceMethod(const std::string& method, const char* what) {
+  if (method == "geodesic") return DistanceMethod::Geodesic;
+  if (method == "normal_section") return DistanceMethod::NormalSection;
+  throw InvalidInput(std::string(what) + ": method must be 'geodesic' or 'normal_section', not '" +
+                     method + "'");
+}
+
 }  // namespace
 
 void bindTrace(py::module_& m) {
@@ -319,15 +326,7 @@ void bindTrace(py::module_& m) {
          const std::string& method, std::optional<TraceOptions> options) {
         DistanceOptions o;
         o.trace = optionsOr(options);
-        if (method == "geodesic") {
-          o.method = DistanceMethod::Geodesic;
-        } else if (method == "normal_section") {
-          o.method = DistanceMethod::NormalSection;
-        } else {
-          throw InvalidInput(
-              "trace_parallel: method must be 'geodesic' or 'normal_section', not '" + method +
-              "'");
-        }
+        o.method = distanceMethod(method, "trace_parallel");
         std::vector<Vec2> base;
         for (const Tuple2& t : curveUv) base.push_back(vec2(t));
         py::gil_scoped_release nogil;
@@ -347,13 +346,7 @@ void bindTrace(py::module_& m) {
         DistanceOptions o;
         o.trace = optionsOr(options);
         o.samples = samples;
-        if (method == "geodesic") {
-          o.method = DistanceMethod::Geodesic;
-        } else if (method == "normal_section") {
-          o.method = DistanceMethod::NormalSection;
-        } else {
-          throw InvalidInput("trace_isodistance: method must be 'geodesic' or 'normal_section'");
-        }
+        o.method = distanceMethod(method, "trace_isodistance");
         py::gil_scoped_release nogil;
         return std::vector<TracedCurve>{isoDistanceCurve(surface, vec2(poleUv), distance, o)};
       },

@@ -125,8 +125,11 @@ ClosestPoint closestPoint(const Surface& surface, const Vec3& q, std::optional<V
   }
   // Newton on grad (|S - Q|^2 / 2) = (S_u . w, S_v . w) = 0, w = S - Q, with the Hessian
   // [S_u.S_u + w.S_uu, S_u.S_v + w.S_uv; ., S_v.S_v + w.S_vv].
-  bool converged = false;
-  for (int it = 0; it < 50 && !converged; ++it) {
+  // One more step after the step criterion holds: it costs one evaluation and takes the foot
+  // to rounding level.
+  bool converged = false, polished = false;
+  for (int it = 0; it < 50 && !polished; ++it) {
+    polished = converged;
     const SurfaceD2 d = surface.d2(s);
     const Vec3 w = d.p - q;
     Vec2 g(d.du.dot(w), d.dv.dot(w));
@@ -157,7 +160,7 @@ ClosestPoint closestPoint(const Surface& surface, const Vec3& q, std::optional<V
       s[dir] = c;
     }
     s = surface.wrap(s);
-    converged = step.norm() <= options.tol * (1 + s.lpNorm<Eigen::Infinity>()) ||
+    converged = converged || step.norm() <= options.tol * (1 + s.lpNorm<Eigen::Infinity>()) ||
                 (d.du * step.x() + d.dv * step.y()).norm() <= options.tol * size;
   }
   if (!converged) throw NotConverged("closest point: Newton did not converge");
