@@ -3,7 +3,10 @@
 //   2. the transition points of two bicubic B-spline sheets (4x4 patches each), one translated
 //      through the other, checked against the surfaces themselves;
 //   3. a 1001-frame tracked run of torus-through-plane on [0,1] with its four events, vs
-//      GeomAPI_IntSS recomputed at every frame: CPU time per frame and wrong loop counts.
+//      GeomAPI_IntSS recomputed at every frame: CPU time per frame and wrong loop counts;
+//   4. the same for an open face: plane-through-cylinder (a bounded cylinder patch, six
+//      boundary events: segments born at corners, merged on an edge, ends jumping corners, a
+//      segment dying on an edge), segment counts against the exact ones.
 // All times are single-thread process CPU time (TBB limited to one thread).
 //
 // Usage: transitions_vs_intss
@@ -40,6 +43,7 @@
 namespace {
 
 using tracer::Vec3;
+using tracer::scenarios::PlaneThroughCylinder;
 using tracer::scenarios::TorusThroughPlane;
 
 constexpr double kExactTimes[4] = {0.075, 0.425, 0.575, 0.925};
@@ -130,6 +134,63 @@ void chainLines(const std::vector<std::pair<Vec3, Vec3>>& ends, int& components,
   open = static_cast<int>(openRoots.size());
 }
 
+// The minimum CPU time of 3 whole tracked runs on [0, 1] (Tracker built inside); `out` gets the
+// last result (the previous result's destruction is inside the timing, negligible).
+double timedRun(const std::shared_ptr<const tracer::DeformingSurface>& a,
+                const std::shared_ptr<const tracer::DeformingSurface>& b, const tracer::TrackOptions& options,
+                const std::vector<double>& times, tracer::TrackResult& out) {
+  return minTime(3, [&] {
+    const tracer::Tracker tr(a, b, 0, 1, options);
+    tracer::TrackResult r = tr.run(times);
+    out = std::move(r);
+  });
+}
+
+// GeomAPI_IntSS on both surfaces frozen at each time: the frozen snapshots are made outside
+// the timing; returns the CPU time of the intersections alone.
+struct IntssFrame {
+  bool failed = false;
+  int lines = 0, infinite = 0;              // lines returned; of them with infinite range
+  std::vector<std::pair<Vec3, Vec3>> ends;  // end points of each finite line
+};
+double intssFrames(const tracer::DeformingSurface& a, const tracer::DeformingSurface& b,
+                   const std::vector<double>& times, std::vector<IntssFrame>& out) {
+  const size_t n = times.size();
+  std::vector<Handle(Geom_Surface)> snapA(n), snapB(n);
+  for (size_t i = 0; i < n; ++i) {
+    snapA[i] = a.snapshot(times[i], 1e-9);
+    snapB[i] = b.snapshot(times[i], 1e-9);
+  }
+  out.assign(n, {});
+  double total = 0;
+  for (size_t i = 0; i < n; ++i) {
+    IntssFrame& f = out[i];
+    const double c = cpuSeconds();
+    try {
+      GeomAPI_IntSS inter(snapA[i], snapB[i], kTolerance);
+      total += cpuSeconds() - c;
+      if (!inter.IsDone()) {
+        f.failed = true;
+        continue;
+      }
+      f.lines = inter.NbLines();
+      for (int k = 1; k <= f.lines; ++k) {
+        const Handle(Geom_Curve) cv = inter.Line(k);
+        const double lo = cv->FirstParameter(), hi = cv->LastParameter();
+        if (Precision::IsInfinite(lo) || Precision::IsInfinite(hi)) {
+          ++f.infinite;
+          continue;
+        }
+        f.ends.emplace_back(toVec(cv->Value(lo)), toVec(cv->Value(hi)));
+      }
+    } catch (const Standard_Failure&) {
+      total += cpuSeconds() - c;
+      f.failed = true;
+    }
+  }
+  return total;
+}
+
 std::string timesList(const std::vector<double>& times) {
   std::string s;
   char buf[32];
@@ -159,6 +220,84 @@ TopoDS_Face makeSheet(const std::function<double(double, double)>& z) {
   }
   Handle(Geom_BSplineSurface) s = new Geom_BSplineSurface(poles, knots, knots, mults, mults, 3, 3);
   return BRepBuilderAPI_MakeFace(s, 1e-7).Face();
+}
+
+// --- 4. An open face: tracking vs IntSS per frame, segment counts against the exact ones. ----
+void openSurfaceCase(const tracer::TrackOptions& options) {
+  const double ms = 1e3;
+  const PlaneThroughCylinder sc;
+  const auto cylinder = sc.cylinder();
+  const auto plane = sc.plane();
+  const std::vector<double> exact = PlaneThroughCylinder::eventTimes();
+  const std::vector<std::string> kinds = PlaneThroughCylinder::eventKinds();
+  auto atEvent = [&](double t) {
+    return std::any_of(exact.begin(), exact.end(),
+                       [&](double e) { return std::abs(t - e) <= kEventSkip; });
+  };
+  const tracer::Tracker tracker(cylinder, plane, 0, 1, options);
+  const std::vector<double> times = tracker.evenTimes(kFrames);
+  tracer::TrackResult tracked;
+  const double trackTime = timedRun(cylinder, plane, options, times, tracked);
+  std::vector<double> trackWrong;
+  double worstEnd = 0;
+  for (const tracer::Frame& f : tracked.frames) {
+    for (const tracer::Loop& l : f.loops) {
+      if (l.closed) continue;
+      for (const tracer::Sample* q : {&l.samples.front(), &l.samples.back()})
+        worstEnd = std::max(worstEnd, tracker.pair().residual(*q, f.sampleTime).norm());
+    }
+    if (atEvent(f.time)) continue;
+    bool wrong = static_cast<int>(f.loops.size()) != PlaneThroughCylinder::segments(f.time);
+    for (const tracer::Loop& l : f.loops) wrong |= l.closed;
+    if (wrong) trackWrong.push_back(f.time);
+  }
+  std::vector<IntssFrame> frames;
+  const double intssTime = intssFrames(*cylinder, *plane, times, frames);
+  std::vector<double> intssWrong;
+  int intssFailed = 0;
+  for (int i = 0; i < kFrames; ++i) {
+    if (atEvent(times[i])) continue;
+    if (frames[i].failed) {
+      ++intssFailed;
+      intssWrong.push_back(times[i]);
+      continue;
+    }
+    int components = 0, open = 0;
+    double gap = 0;
+    chainLines(frames[i].ends, components, open, gap);
+    // Segments are open components: the count must match, and every component must be open.
+    if (components != PlaneThroughCylinder::segments(times[i]) || open != components)
+      intssWrong.push_back(times[i]);
+  }
+  const double trackPerFrame = trackTime / kFrames, intssPerFrame = intssTime / kFrames;
+  const double ratio = intssPerFrame / trackPerFrame;
+  std::printf(
+      "4. Open face: plane through a bounded cylinder patch, t in [0,1], %d frames (tolerance "
+      "%.0e)\n",
+      kFrames, kTolerance);
+  std::printf("  tracking, whole run (min of 3)   %10.3f ms total   %10.5f ms per frame\n",
+              trackTime * ms, trackPerFrame * ms);
+  std::printf("  IntSS at every frame (1 run)     %10.3f ms total   %10.5f ms per frame\n",
+              intssTime * ms, intssPerFrame * ms);
+  std::printf("  ratio IntSS / tracking per frame: %.1f   target >= 100: %s\n", ratio,
+              ratio >= 100 ? "PASS" : "FAIL");
+  std::printf("  events reported by the tracker: %zu (exact: %zu); boundary points found: %zu\n",
+              tracked.events.size(), exact.size(), tracked.boundaryPoints.size());
+  for (size_t k = 0; k < tracked.events.size(); ++k) {
+    const tracer::Event& e = tracked.events[k];
+    const double err =
+        k < exact.size() ? e.time - exact[k] : std::numeric_limits<double>::quiet_NaN();
+    std::printf("    %-20s %-5s t = %.15f  error %+.3e  %s\n", e.kind.c_str(), e.boundary.c_str(),
+                e.time, err, k < kinds.size() && kinds[k] == e.kind ? "ok" : "WRONG KIND");
+  }
+  std::printf("  segment end points: largest |X^ - X| %.2e\n", worstEnd);
+  std::printf("  frames with a wrong segment count (frames within %.0e of an event skipped)\n",
+              kEventSkip);
+  std::printf("    tracking %3zu of %d: %s\n", trackWrong.size(), kFrames,
+              timesList(trackWrong).c_str());
+  std::printf("    IntSS    %3zu of %d: %s  (failed: %d)\n", intssWrong.size(), kFrames,
+              timesList(intssWrong).c_str(), intssFailed);
+  std::printf("  tracking: zero wrong frames (target): %s\n", trackWrong.empty() ? "PASS" : "FAIL");
 }
 
 int run() {
@@ -235,11 +374,7 @@ int run() {
   const std::vector<double> times = tracker.evenTimes(kFrames);
 
   tracer::TrackResult tracked;
-  const double trackTime = minTime(3, [&] {
-    const tracer::Tracker tr(torus, plane, 0, 1, options);
-    tracer::TrackResult r = tr.run(times);
-    tracked = std::move(r);  // the previous result's destruction is inside, negligible
-  });
+  const double trackTime = timedRun(torus, plane, options, times, tracked);
   std::vector<double> trackWrong;
   int openLoops = 0;
   for (const tracer::Frame& f : tracked.frames) {
@@ -249,56 +384,29 @@ int run() {
   }
 
   // IntSS: snapshots outside the timing; each frame's intersection timed, then analysed.
-  std::vector<Handle(Geom_Surface)> snapA(kFrames), snapB(kFrames);
-  for (int i = 0; i < kFrames; ++i) {
-    snapA[i] = torus->snapshot(times[i], 1e-9);
-    snapB[i] = plane->snapshot(times[i], 1e-9);
-  }
-  double intssTime = 0;
+  std::vector<IntssFrame> frames;
+  const double intssTime = intssFrames(*torus, *plane, times, frames);
   std::vector<double> intssWrong;
   int intssFailed = 0, intssOpenFrames = 0, infiniteLines = 0;
   double minGap = std::numeric_limits<double>::infinity(), maxGap = 0;  // over open frames
   int minLines = std::numeric_limits<int>::max(), maxLines = 0;
   for (int i = 0; i < kFrames; ++i) {
     const double t = times[i];
-    std::vector<std::pair<Vec3, Vec3>> ends;
-    bool failed = false;
-    int lines = 0;
-    const double c = cpuSeconds();
-    try {
-      GeomAPI_IntSS inter(snapA[i], snapB[i], kTolerance);
-      intssTime += cpuSeconds() - c;
-      if (!inter.IsDone()) {
-        failed = true;
-      } else {
-        lines = inter.NbLines();
-        for (int k = 1; k <= lines; ++k) {
-          const Handle(Geom_Curve) cv = inter.Line(k);
-          const double f = cv->FirstParameter(), l = cv->LastParameter();
-          if (Precision::IsInfinite(f) || Precision::IsInfinite(l)) {
-            ++infiniteLines;
-            continue;
-          }
-          ends.emplace_back(toVec(cv->Value(f)), toVec(cv->Value(l)));
-        }
-      }
-    } catch (const Standard_Failure&) {
-      intssTime += cpuSeconds() - c;
-      failed = true;
-    }
-    minLines = std::min(minLines, lines);
-    maxLines = std::max(maxLines, lines);
+    const IntssFrame& fr = frames[i];
+    infiniteLines += fr.infinite;
+    minLines = std::min(minLines, fr.lines);
+    maxLines = std::max(maxLines, fr.lines);
     if (nearEvent(t)) continue;
     const int expected = TorusThroughPlane::loopCount(t);
-    if (failed) {
+    if (fr.failed) {
       ++intssFailed;
       intssWrong.push_back(t);
       continue;
     }
-    if (expected == 0 && lines == 0) continue;
+    if (expected == 0 && fr.lines == 0) continue;
     int components = 0, open = 0;
     double gap = 0;
-    chainLines(ends, components, open, gap);
+    chainLines(fr.ends, components, open, gap);
     if (open > 0) {
       ++intssOpenFrames;
       minGap = std::min(minGap, gap);
@@ -334,7 +442,9 @@ int run() {
               intssFailed, intssOpenFrames, infiniteLines, minLines, maxLines, kJoinDistance);
   if (intssOpenFrames > 0)
     std::printf("      gap at an unmatched end, to the nearest other end: %.3e to %.3e\n", minGap, maxGap);
-  std::printf("  tracking: zero wrong frames (target): %s\n", trackWrong.empty() ? "PASS" : "FAIL");
+  std::printf("  tracking: zero wrong frames (target): %s\n\n",
+              trackWrong.empty() ? "PASS" : "FAIL");
+  openSurfaceCase(options);
   return 0;
 }
 

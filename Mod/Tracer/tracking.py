@@ -23,16 +23,21 @@ def _vector(t):
 
 
 class Loop:
-    """One intersection curve at one time: ordered samples, closed or open. uv_a and uv_b are
-    the samples' parameters on each face's own surface (as Part.Face.valueAt takes them)."""
+    """One intersection curve at one time: ordered samples, a closed loop or an open segment.
+    uv_a and uv_b are the samples' parameters on each face's own surface (as Part.Face.valueAt
+    takes them). For a segment, `ends` holds two (surface, boundary) pairs, for its first and
+    last sample: the face whose boundary the end lies on ('A' or 'B') and which iso-line of that
+    face's UV box ('u0', 'u1', 'v0', 'v1': u = umin, u = umax, v = vmin, v = vmax). A closed
+    loop has `ends == []`."""
 
-    __slots__ = ("points", "uv_a", "uv_b", "closed")
+    __slots__ = ("points", "uv_a", "uv_b", "closed", "ends")
 
     def __init__(self, core_loop, uv_a, uv_b):
         self.points = [_vector(p) for p in core_loop.points]
         self.uv_a = list(uv_a)
         self.uv_b = list(uv_b)
         self.closed = core_loop.closed
+        self.ends = [tuple(e) for e in core_loop.ends]
 
     def __len__(self):
         return len(self.points)
@@ -43,7 +48,7 @@ class Loop:
         return sum((b - a).Length for a, b in zip(pts, pts[1:]))
 
     def __repr__(self):
-        kind = "closed" if self.closed else "open"
+        kind = "closed" if self.closed else "open " + "-".join(f"{s}.{b}" for s, b in self.ends)
         return f"<Tracer.Loop {kind}, {len(self.points)} samples, length {self.length():.6g}>"
 
 
@@ -63,21 +68,37 @@ class Frame:
 
 
 class Event:
-    """A topological event: kind in 'create', 'annihilate', 'split', 'merge'."""
+    """A topological event, in the direction the run goes. `kind`:
 
-    __slots__ = ("kind", "time", "point", "uv_a", "uv_b", "offset")
+    - interior transitions: 'create', 'annihilate' (a closed loop appears or vanishes),
+      'split', 'merge' (two arcs exchange partners: one curve becomes two, or two become one);
+    - boundary tangencies (a curve touches a face's boundary): 'boundary_create',
+      'boundary_annihilate' (a short segment appears or vanishes there), 'boundary_split'
+      (an arc touching the boundary parts into two segment ends), 'boundary_merge' (two ends
+      meet and join), 'loop_opens' (a closed loop reaches the boundary and becomes a
+      segment), 'segment_closes' (a segment's two ends meet: it becomes a loop);
+    - corners of a face: 'vertex_create', 'vertex_annihilate' (a segment across the corner is
+      born or dies), 'vertex_jump' (an end passes from one boundary curve to the next).
+
+    For boundary events `surface` is 'A' or 'B' (whose boundary) and `boundary` the curve
+    ('u0', ...) or corner ('u0v1', ...); both are '' for interior events."""
+
+    __slots__ = ("kind", "time", "point", "uv_a", "uv_b", "offset", "surface", "boundary")
 
     def __init__(self, core_event, uv_a, uv_b):
         self.kind = core_event.kind
         self.time = core_event.time
         self.offset = core_event.offset
+        self.surface = core_event.surface
+        self.boundary = core_event.boundary
         self.point = _vector(core_event.point)
         self.uv_a = uv_a
         self.uv_b = uv_b
 
     def __repr__(self):
         p = self.point
-        return f"<Tracer.Event {self.kind} t={self.time:.9g} at ({p.x:.6g}, {p.y:.6g}, {p.z:.6g})>"
+        where = f" on {self.surface}.{self.boundary}" if self.boundary else ""
+        return f"<Tracer.Event {self.kind}{where} t={self.time:.9g} at ({p.x:.6g}, {p.y:.6g}, {p.z:.6g})>"
 
 
 class TrackResult:
@@ -91,6 +112,9 @@ class TrackResult:
         # Every transition point in [t0, t1]: (time, type, point) with type 'minimum',
         # 'maximum', 'saddle' or 'degenerate'.
         self.transitions = [(p.time, p.type, _vector(p.point)) for p in core_result.transitions]
+        # Every boundary point in [t0, t1]: (time, 'tangency' or 'corner', surface, boundary, point).
+        self.boundary_points = [(p["time"], p["kind"], p["surface"], p["boundary"], _vector(p["point"]))
+                                for p in core_result.boundary_points]
         self.stats = core_result.stats
 
     @property
@@ -119,6 +143,7 @@ class TrackResult:
                     "loops": [
                         {
                             "closed": l.closed,
+                            "ends": [list(e) for e in l.ends],
                             "points": [[p.x, p.y, p.z] for p in l.points],
                             "uv_a": [list(uv) for uv in l.uv_a],
                             "uv_b": [list(uv) for uv in l.uv_b],
@@ -130,7 +155,8 @@ class TrackResult:
             ],
             "events": [
                 {"kind": e.kind, "time": e.time, "point": [e.point.x, e.point.y, e.point.z],
-                 "uv_a": list(e.uv_a), "uv_b": list(e.uv_b)}
+                 "uv_a": list(e.uv_a), "uv_b": list(e.uv_b), "surface": e.surface,
+                 "boundary": e.boundary}
                 for e in self.events
             ],
             "stats": dict(self.stats),

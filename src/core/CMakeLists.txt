@@ -9,6 +9,7 @@ add_library(tracer_core STATIC
   geometry/fit_surface.cpp
   geometry/offset_field.cpp
   geometry/deforming_surface.cpp
+  geometry/boundary.cpp
   solver/bernstein.cpp
   solver/subdivision.cpp
   track/intersection_pair.cpp
@@ -18,6 +19,8 @@ add_library(tracer_core STATIC
   track/transition_system.cpp
   track/transition.cpp
   track/events.cpp
+  track/boundary_end.cpp
+  track/boundary_transition.cpp
   track/tracker.cpp
   track/curve_fit.cpp
   ${TRACER_TRACE_SOURCES}

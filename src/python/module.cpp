@@ -163,6 +163,7 @@ PYBIND11_MODULE(_core, m) {
       .def_readwrite("max_refine_iterations", &TrackOptions::maxRefineIterations)
       .def_readwrite("parallel_threshold", &TrackOptions::parallelThreshold)
       .def_readwrite("events", &TrackOptions::events)
+      .def_readwrite("boundaries", &TrackOptions::boundaries)
       .def_readwrite("event_radius", &TrackOptions::eventRadius);
 
   py::class_<Loop>(m, "Loop")
@@ -187,6 +188,16 @@ PYBIND11_MODULE(_core, m) {
         return r;
       })
       .def_readonly("closed", &Loop::closed)
+      .def_property_readonly("ends", [](const Loop& l) {
+        // An open segment's two ends (at its first and last sample): the face whose boundary
+        // each lies on ('A' or 'B') and the boundary curve ('u0', 'u1', 'v0', 'v1'); a closed
+        // loop has none.
+        std::vector<std::pair<std::string, std::string>> r;
+        if (!l.closed)
+          for (const CurveEnd& e : l.ends)
+            r.emplace_back(e.side == 0 ? "A" : e.side == 1 ? "B" : "", e.onBoundary() ? boundaryName(e.curve) : "");
+        return r;
+      })
       .def("__len__", [](const Loop& l) { return l.samples.size(); });
 
   py::class_<Frame>(m, "Frame")
@@ -208,12 +219,28 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("point", [](const Event& e) { return toTuple(e.point); })
       .def_property_readonly("uv_a", [](const Event& e) { return toTuple(e.uvA); })
       .def_property_readonly("uv_b", [](const Event& e) { return toTuple(e.uvB); })
-      .def_readonly("offset", &Event::offset);
+      .def_readonly("offset", &Event::offset)
+      .def_property_readonly("surface", [](const Event& e) { return e.side == 0 ? "A" : e.side == 1 ? "B" : ""; })
+      .def_readonly("boundary", &Event::boundary);
 
   py::class_<PyTrackResult>(m, "TrackResult")
       .def_property_readonly("frames", [](const PyTrackResult& r) { return r.result.frames; })
       .def_property_readonly("events", [](const PyTrackResult& r) { return r.result.events; })
       .def_property_readonly("transitions", [](const PyTrackResult& r) { return r.result.transitions; })
+      .def_property_readonly("boundary_points", [](const PyTrackResult& r) {
+        // Boundary tangency and corner points found in [t0, t1] (dicts).
+        py::list out;
+        for (const BoundaryPoint& p : r.result.boundaryPoints) {
+          py::dict d;
+          d["kind"] = p.kind == BoundaryPointKind::Corner ? "corner" : "tangency";
+          d["surface"] = p.side == 0 ? "A" : "B";
+          d["boundary"] = p.name;
+          d["time"] = p.t;
+          d["point"] = toTuple(p.point);
+          out.append(d);
+        }
+        return out;
+      })
       .def_property_readonly("stats", [](const PyTrackResult& r) {
         const TrackStats& s = r.result.stats;
         py::dict d;

@@ -1,13 +1,21 @@
 #include "scenarios.h"
 
 #include <BRepBuilderAPI_MakeFace.hxx>
+#include <BRepPrimAPI_MakeSphere.hxx>
 #include <BRepPrimAPI_MakeTorus.hxx>
+#include <Geom_BSplineSurface.hxx>
+#include <Geom_CylindricalSurface.hxx>
+#include <Geom_Plane.hxx>
+#include <TColStd_Array1OfInteger.hxx>
+#include <TColStd_Array1OfReal.hxx>
+#include <TColgp_Array2OfPnt.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
+#include <cmath>
+#include <functional>
 #include <gp_Ax2.hxx>
 #include <gp_Pln.hxx>
-
-#include <cmath>
+#include <random>
 
 namespace tracer::scenarios {
 
@@ -55,6 +63,119 @@ int TorusThroughPlane::loopCount(double t) {
   if (t < 0.075 || t > 0.925) return 0;
   if (t > 0.425 && t < 0.575) return 2;
   return 1;
+}
+
+std::shared_ptr<const DeformingSurface> PlaneThroughCylinder::cylinder() const {
+  Handle(Geom_CylindricalSurface) s =
+      new Geom_CylindricalSurface(gp_Ax3(gp::Origin(), gp::DZ(), gp::DX()), 1.0);
+  const TopoDS_Face f = BRepBuilderAPI_MakeFace(s, th0, th1, 0, 2, 1e-9).Face();
+  return std::make_shared<DeformingSurface>(Surface::fromFace(f), makeStaticField());
+}
+
+std::shared_ptr<const DeformingSurface> PlaneThroughCylinder::plane() const {
+  // Through (c(0), 0, 0), normal (1, 0, 1)/sqrt 2; u along (1, 0, -1)/sqrt 2, v along y. Large
+  // enough that its own edges never meet the cylinder patch.
+  const gp_Ax3 ax(gp_Pnt(c(0), 0, 0), gp_Dir(1, 0, 1), gp_Dir(1, 0, -1));
+  Handle(Geom_Plane) s = new Geom_Plane(ax);
+  const TopoDS_Face f = BRepBuilderAPI_MakeFace(s, -3.5, 0.7, -1.5, 1.5, 1e-9).Face();
+  return std::make_shared<DeformingSurface>(Surface::fromFace(f),
+                                            makeTranslationField(Vec3(3, 0, 0)));
+}
+
+int PlaneThroughCylinder::segments(double t) {
+  const double x = c(t);
+  if (x < 0.5 || x > 3) return 0;
+  if (x > std::cos(M_PI / 4) && x < 1) return 2;
+  return 1;
+}
+
+std::vector<double> PlaneThroughCylinder::eventTimes() {
+  const double r2 = std::cos(M_PI / 4);
+  return {timeOf(0.5), timeOf(r2), timeOf(1), timeOf(2.5), timeOf(2 + r2), timeOf(3)};
+}
+
+std::vector<std::string> PlaneThroughCylinder::eventKinds() {
+  return {"vertex_create", "vertex_create", "boundary_merge",
+          "vertex_jump",   "vertex_jump",   "boundary_annihilate"};
+}
+
+TopoDS_Face makeBumpySheetFace(double half, double amplitude, unsigned seed) {
+  constexpr int n = 7;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> height(-amplitude, amplitude);
+  TColgp_Array2OfPnt poles(1, n, 1, n);
+  for (int i = 1; i <= n; ++i)
+    for (int j = 1; j <= n; ++j)
+      poles(i, j) = gp_Pnt(-half + 2 * half * (i - 1) / (n - 1),
+                           -half + 2 * half * (j - 1) / (n - 1), height(rng));
+  TColStd_Array1OfReal knots(1, 5);
+  TColStd_Array1OfInteger mults(1, 5);
+  for (int k = 1; k <= 5; ++k) {
+    knots(k) = (k - 1) / 4.0;
+    mults(k) = (k == 1 || k == 5) ? 4 : 1;
+  }
+  Handle(Geom_BSplineSurface) s = new Geom_BSplineSurface(poles, knots, knots, mults, mults, 3, 3);
+  return BRepBuilderAPI_MakeFace(s, 1e-9).Face();
+}
+
+TopoDS_Face makeSphereFace(const Vec3& centre, double radius) {
+  BRepPrimAPI_MakeSphere mk(gp_Pnt(centre.x(), centre.y(), centre.z()), radius);
+  TopExp_Explorer it(mk.Shape(), TopAbs_FACE);
+  return TopoDS::Face(it.Current());
+}
+
+SphereSectionGrid::SphereSectionGrid(const Surface& face, int n) : n_(n) {
+  const ParamBox& b = face.box();
+  points_.reserve(static_cast<size_t>(n) * n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      points_.push_back(
+          face.point(Vec2(b.u0 + b.extent(0) * i / (n - 1), b.v0 + b.extent(1) * j / (n - 1))));
+}
+
+GridCount SphereSectionGrid::count(const Vec3& centre, double radius) const {
+  const int n = n_;
+  std::vector<int> sign(points_.size()), label(points_.size(), -1);
+  for (size_t k = 0; k < points_.size(); ++k)
+    sign[k] = (points_[k] - centre).squaredNorm() < radius * radius ? 1 : 0;
+  // 4-connected components of each sign, by flood fill.
+  int regions = 0;
+  std::vector<int> stack;
+  for (size_t k = 0; k < points_.size(); ++k) {
+    if (label[k] >= 0) continue;
+    label[k] = regions;
+    stack.assign(1, static_cast<int>(k));
+    while (!stack.empty()) {
+      const int c = stack.back();
+      stack.pop_back();
+      const int i = c / n, j = c % n;
+      const int nb[4][2] = {{i - 1, j}, {i + 1, j}, {i, j - 1}, {i, j + 1}};
+      for (const auto& q : nb) {
+        if (q[0] < 0 || q[0] >= n || q[1] < 0 || q[1] >= n) continue;
+        const int d = q[0] * n + q[1];
+        if (label[d] < 0 && sign[d] == sign[c]) {
+          label[d] = regions;
+          stack.push_back(d);
+        }
+      }
+    }
+    ++regions;
+  }
+  // Sign changes round the perimeter.
+  std::vector<int> ring;
+  for (int j = 0; j < n; ++j) ring.push_back(sign[j]);                     // i = 0
+  for (int i = 1; i < n; ++i) ring.push_back(sign[i * n + n - 1]);         // j = n - 1
+  for (int j = n - 2; j >= 0; --j) ring.push_back(sign[(n - 1) * n + j]);  // i = n - 1
+  for (int i = n - 2; i >= 1; --i) ring.push_back(sign[i * n]);            // j = 0
+  int changes = 0;
+  for (size_t k = 0; k < ring.size(); ++k)
+    changes += ring[k] != ring[(k + 1) % ring.size()] ? 1 : 0;
+  GridCount r;
+  r.ok = changes % 2 == 0;
+  r.segments = changes / 2;
+  r.loops = regions - 1 - r.segments;
+  if (r.loops < 0) r.ok = false;
+  return r;
 }
 
 }  // namespace tracer::scenarios

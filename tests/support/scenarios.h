@@ -5,8 +5,10 @@
 #pragma once
 
 #include <TopoDS_Face.hxx>
-
+#include <cmath>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "tracer/geometry/deforming_surface.h"
 
@@ -35,5 +37,52 @@ struct TorusThroughPlane {
 // A torus face with any centre, axis and radii, and a square plane face z = height.
 TopoDS_Face makeTorusFace(const Vec3& centre, const Vec3& axis, double R, double r);
 TopoDS_Face makeSquarePlaneFace(double half, double height);
+
+// plane-through-cylinder (open faces): the cylinder x^2 + y^2 = 1, theta in [-pi/3, pi/4],
+// z in [0, 2] (static, surface A), and the plane x + z = c(t), c = 0.3 + 3 t (moving along x,
+// surface B). On the cylinder the curve is z(theta) = c - cos(theta): it enters at the corner
+// (-pi/3, 0) when c = 1/2 and at (pi/4, 0) when c = cos(pi/4); its two segments meet on z = 0
+// at theta = 0 when c = 1; their ends reach the corners (-pi/3, 2) at c = 5/2 and (pi/4, 2) at
+// c = 2 + cos(pi/4); the last segment dies on z = 2 at c = 3.
+struct PlaneThroughCylinder {
+  static constexpr double th0 = -M_PI / 3, th1 = M_PI / 4;
+  static double c(double t) { return 0.3 + 3 * t; }
+  static double timeOf(double c) { return (c - 0.3) / 3; }
+  std::shared_ptr<const DeformingSurface> cylinder() const;
+  std::shared_ptr<const DeformingSurface> plane() const;
+  // Exact segment count at time t (not at an event time).
+  static int segments(double t);
+  // The six event times and kinds, in order.
+  static std::vector<double> eventTimes();
+  static std::vector<std::string> eventKinds();
+};
+
+// A bicubic B-spline sheet over [-half, half]^2 (7 x 7 poles on a uniform grid, clamped
+// uniform knots) whose pole heights are uniform in [-amplitude, amplitude] from mt19937(seed).
+TopoDS_Face makeBumpySheetFace(double half, double amplitude, unsigned seed);
+
+// The (first) face of a sphere.
+TopoDS_Face makeSphereFace(const Vec3& centre, double radius);
+
+// Brute-force count of the intersection curves of a static face A with the zero set of
+// f(p) = |p - centre|^2 - radius^2 (a sphere), on an n x n grid over A's parameter box, made
+// without the tracker: the grid's sign regions (4-connected components of f < 0 and f >= 0)
+// number curves + 1 on a simply connected domain (each loop or segment adds a region), and the
+// segments are half the sign changes along the box's perimeter. Periodic directions are not
+// supported (the domain must be a disk). `ok` is false if the count is ambiguous (a sign-
+// change count that is odd).
+struct GridCount {
+  int loops = 0, segments = 0;
+  bool ok = true;
+};
+class SphereSectionGrid {
+ public:
+  SphereSectionGrid(const Surface& face, int n);  // evaluates the face once
+  GridCount count(const Vec3& centre, double radius) const;
+
+ private:
+  int n_;
+  std::vector<Vec3> points_;  // row-major over (u, v)
+};
 
 }  // namespace tracer::scenarios

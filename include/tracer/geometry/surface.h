@@ -4,7 +4,9 @@
 // Analytic faces (plane, sphere, cylinder, cone, torus, revolution, extrusion) are converted to
 // their exact rational B-spline form by OCCT, so that every later stage (evaluation, Bernstein
 // forms, fitting) works on one representation. The face's natural bounds (its UV box) are kept;
-// trimming curves inside that box are not yet used.
+// its domain is that box. A face whose wires are not iso-lines of the box (a plane with a hole,
+// the end face of a filleted edge) is flagged by trimmedInside(): trimming curves inside the
+// box are not used, and the tracker refuses such faces.
 #pragma once
 
 #include <Geom_BSplineSurface.hxx>
@@ -77,6 +79,11 @@ class Surface {
     faceBox_ = faceBox;
   }
 
+  // True for a face (fromFace) with an edge whose pcurve is not an iso-line on the boundary of
+  // the UV box: its true domain is smaller than the box.
+  bool trimmedInside() const { return trimmedInside_; }
+  void setTrimmedInside(bool t) { trimmedInside_ = t; }
+
   // Largest |x_u| and |x_v| over a sample grid: a scale for parameter-space tolerances.
   double speed(int dir) const { return speed_[dir]; }
   // Diameter of the sample grid's bounding box: a length scale.
@@ -92,6 +99,7 @@ class Surface {
   bool pole_[2][2] = {{false, false}, {false, false}};
   double speed_[2] = {1, 1};
   double size_ = 1;
+  bool trimmedInside_ = false;
 };
 
 }  // namespace tracer

@@ -31,17 +31,26 @@ bool removeLoopAround(std::vector<Loop>& loops, const Vec3& centre, double radiu
 
 // An open piece of a loop left by cutting, with the index of the loop it came from.
 struct Piece {
-  Loop curve;  // open; its two ends are cut ends
+  Loop curve;  // open; its ends are cut ends (side -1) or the boundary ends of the segment it came
+               // from
   int origin = -1;
 };
 
-// Removes every sample within `radius` of centre and breaks every chord that crosses that disk.
+// Removes every sample within `radius` of centre and breaks every chord that crosses that disk
+// (a boundary end inside the disk goes too: the piece then ends in a cut end).
 // Loops that do not come near stay in `loops`; the others become pieces. Returns the pieces.
 std::vector<Piece> cutAround(std::vector<Loop>& loops, const Vec3& centre, double radius);
+// The same around several disks at once (simultaneous events).
+struct Disk {
+  Vec3 centre = Vec3::Zero();
+  double radius = 0;
+};
+std::vector<Piece> cutAround(std::vector<Loop>& loops, const std::vector<Disk>& disks);
 
 // Joins the pieces' cut ends through the region around centre by marching the exact curves at
-// time t from each end to the end it meets, and assembles closed loops. Throws NotConverged
-// when an end meets no other end.
+// time t from each end to the end it meets, or out of a face to an exact end point on its
+// boundary; assembles closed loops and open segments (a piece's own boundary ends stay).
+// Throws NotConverged when a march fails.
 std::vector<Loop> reconnect(const IntersectionPair& pair, double t, std::vector<Piece> pieces,
                             const MarchOptions& march);
 

@@ -8,9 +8,20 @@
 
 namespace tracer {
 
+// Where an end of an open curve lies: on boundary curve `curve` (boundary.h: 2 dir + end) of
+// surface `side` (0: A, 1: B), or nowhere (side -1: a cut end, only inside event surgery).
+struct CurveEnd {
+  int side = -1;
+  int curve = -1;
+  bool onBoundary() const { return side >= 0; }
+};
+
 struct Loop {
   std::vector<Sample> samples;  // in order along the curve; a closed loop does not repeat its first
   bool closed = true;
+  // For an open segment: ends[0] is at samples.front(), ends[1] at samples.back(). Unused
+  // for a closed loop.
+  CurveEnd ends[2];
   // 3D length of the sample polygon (closing chord included for a closed loop).
   double polygonLength() const;
 };

@@ -15,17 +15,19 @@ struct MarchOptions {
 };
 
 // Traces the whole curve through `start`: a closed loop, or an open segment that runs from
-// one boundary to another (its ends are the last points inside both parameter boxes).
+// one boundary to another (its ends are the exact end points on the boundary curves, with
+// `Loop::ends` saying which).
 // Throws NotConverged if the corrector fails even with tiny steps.
 Loop marchCurve(const IntersectionPair& pair, double t, const Sample& start,
                 const MarchOptions& options);
 
 // Marches from `start` along sign * tangent until one of `targets` lies just ahead on a curve
 // running along (returns its index; the start itself counts once two steps are made), or
-// until the curve leaves a face (returns -1). Appends the samples after `start` and before the
-// target to `path`.
+// until the curve leaves a face (returns -1; the last sample of `path` is then the exact end
+// point on the boundary, and `exit`, if given, says which boundary). Appends the samples after
+// `start` and before the target to `path`. Throws NotConverged if the end point cannot be solved.
 int marchToTargets(const IntersectionPair& pair, double t, const Sample& start, double sign,
                    const std::vector<Sample>& targets, const MarchOptions& options,
-                   std::vector<Sample>& path);
+                   std::vector<Sample>& path, CurveEnd* exit = nullptr);
 
 }  // namespace tracer

@@ -2,7 +2,9 @@
 // gives seed points, each refined onto the exact intersection; from every seed that no loop
 // covers yet, the whole curve is marched (march.h). IntSS may return a loop with a piece
 // missing, or one loop in several pieces across the seams; marching makes every seeded curve
-// close on itself or end on a boundary regardless.
+// close on itself or end on a boundary regardless. The boundary curves of both faces are
+// intersected with the other face too (GeomAPI_IntCS), and those points seed first: every
+// open segment ends there, however short it is (a segment across a corner).
 #pragma once
 
 #include <vector>

@@ -10,8 +10,16 @@
 // arcs are cut out and the exact curves re-marched across the saddle), and goes on from just
 // after it. The offset dt_p from the event shrinks so that no frame falls inside.
 //
+// Open faces (paper §5.1): segments end on the faces' boundary curves (boundary.h); their end
+// points evolve along I's boundary (boundary_end.h), and the boundary events (tangency points
+// and corners, boundary_transition.h) are applied like the interior ones: evolve to just
+// before, cut the curves around the point, evolve across, and re-join the cut ends by marching
+// the exact curves, into another cut end or out to an exact end point on the boundary; a
+// segment born at the boundary is marched from its new end points.
+//
 // Limits: degenerate transition points (parabolic and worse) are passed as if no event
-// happened; a loop that reaches a face boundary raises Unsupported.
+// happened; an end point of A's boundary that reaches B's boundary (the two faces' boundaries
+// cross) raises Unsupported; only iso-line boundaries (boundary.h).
 #pragma once
 
 #include <functional>
@@ -20,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "tracer/track/boundary_transition.h"
 #include "tracer/track/loop.h"
 #include "tracer/track/seed.h"
 #include "tracer/track/transition.h"
@@ -38,15 +47,27 @@ struct TrackOptions {
   bool events = true;                  // find and apply transition events
   TransitionOptions transitions;       // options of the transition-point solver
   double eventRadius = 0.02;           // surgery radius around an event, relative to the size
+  bool boundaries = true;              // find and apply boundary events (open faces)
 };
 
-// A topological event, in the direction the run goes.
+// A topological event, in the direction the run goes. Kinds:
+//   interior transitions: 'create', 'annihilate', 'split', 'merge' (of closed loops; 'switch'
+//     where two arcs exchange partners without changing the count);
+//   boundary tangencies: 'boundary_create' (a short segment appears at a boundary curve),
+//     'boundary_annihilate' (one vanishes there), 'boundary_split' (an arc touching the
+//     boundary parts into two segment ends), 'boundary_merge' (two ends meet and join),
+//     'loop_opens' (the split of a closed loop: it becomes a segment), 'segment_closes' (the
+//     merge of a segment's own two ends: it becomes a loop);
+//   corners: 'vertex_create', 'vertex_annihilate' (a segment born or dying at an extreme
+//     corner), 'vertex_jump' (an end passes from one boundary curve to the next).
 struct Event {
-  std::string kind;  // 'create', 'annihilate', 'split', 'merge'
+  std::string kind;
   double time = 0;
   Vec3 point = Vec3::Zero();
   Vec2 uvA = Vec2::Zero(), uvB = Vec2::Zero();
   double offset = 0;  // dt_p: the loops were cut or built at time +-offset from the event
+  int side = -1;      // boundary events: the surface whose boundary (0: A, 1: B); -1 interior
+  std::string boundary;  // boundary events: the curve ("u0", ...) or corner ("u0v1") name
 };
 
 struct Frame {
@@ -74,6 +95,8 @@ struct TrackResult {
   std::vector<Frame> frames;
   std::vector<Event> events;
   std::vector<TransitionPoint> transitions;  // every transition point in [t0, t1]
+  std::vector<BoundaryPoint>
+      boundaryPoints;  // every boundary tangency and corner point in [t0, t1]
   TrackStats stats;
 };
 
@@ -102,14 +125,24 @@ class Tracker {
  private:
   // Advances `loops` from t to target; updates the adaptive step h. Steps never exceed half the
   // time to the nearest transition point, where sample velocities grow without bound, except
-  // `crossing`: the event being applied, whose singular part has been cut out of the loops.
+  // `crossing` (to `crossingLast` for a group): the events being applied, whose singular parts
+  // have been cut out of the loops.
   void evolve(std::vector<Loop>& loops, double& t, double target, double& h, TrackStats& st,
-              double crossing = std::numeric_limits<double>::quiet_NaN()) const;
+              double crossing = std::numeric_limits<double>::quiet_NaN(),
+              double crossingLast = std::numeric_limits<double>::quiet_NaN()) const;
   // One step of every sample from t to t + dt; false if any sample fails.
   bool stepAll(std::vector<Loop>& loops, double t, double dt, long& iterations) const;
   // Applies the event at p: loops at t = p.t - dir offset on entry, at p.t + dir offset on exit.
   Event applyEvent(const TransitionPoint& p, double offset, std::vector<Loop>& loops, double& t,
                    double& h, TrackStats& st) const;
+  // Applies boundary events at (nearly) one time together; loops at group.front()->t - dir
+  // offset on entry, at group.back()->t + dir offset on exit. One event per point.
+  std::vector<Event> applyBoundaryEvents(const std::vector<const BoundaryPoint*>& group,
+                                         double offset, std::vector<Loop>& loops, double& t,
+                                         double& h, TrackStats& st) const;
+  // Drops the samples of open curves that left the faces after a step (beyond a moving end);
+  // throws where a curve left them elsewhere (a missed event).
+  void trimToDomains(std::vector<Loop>& loops, double t) const;
 
   std::shared_ptr<const IntersectionPair> pair_;
   double t0_, t1_;

@@ -36,6 +36,17 @@ std::vector<DeformedCell> deformedCells(const DeformingSurface& s, double t0, do
 // The five polynomials of the transition system on the cell pair (a, b), 5 variables.
 std::vector<Bernstein> transitionSystem(const DeformedCell& a, const DeformedCell& b);
 
+// Divides the vector polynomial v (its components together) by x_k or (1 - x_k) as long as it
+// vanishes on the face x_k = 0 or x_k = 1 of the box. A singular row of a parametrisation
+// (a sphere's pole: all poles of the row coincide) makes the tangent numerators vanish there
+// for every value of the other variables, a root set of positive dimension that is no
+// transition; the factor is positive inside the box, so the division keeps every real root.
+// Uses x B^{d-1}_j = (j+1)/d B^d_{j+1} and (1 - x) B^{d-1}_j = (d-j)/d B^d_j.
+void divideBoundaryFactors(std::vector<Bernstein>& v, int k);
+
+// The restriction of p to the face x_k = end (0 or 1) of its box: one variable fewer.
+Bernstein sliceVariable(const Bernstein& p, int k, int end);
+
 // Embeds a polynomial in `map.size()` variables into `vars` variables: variable k goes to map[k].
 Bernstein liftVariables(const Bernstein& p, int vars, const std::vector<int>& map);
 

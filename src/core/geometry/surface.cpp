@@ -3,17 +3,18 @@
 #include <BRepTools.hxx>
 #include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
+#include <Geom2d_Curve.hxx>
 #include <GeomConvert.hxx>
 #include <GeomLib_Tool.hxx>
 #include <Geom_RectangularTrimmedSurface.hxx>
 #include <Precision.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
+#include <TopoDS_Edge.hxx>
 #include <TopoDS_Shape.hxx>
+#include <cmath>
 #include <gp_Pnt.hxx>
 #include <gp_Vec.hxx>
-
-#include <cmath>
 #include <sstream>
 
 #include "tracer/core/error.h"
@@ -57,6 +58,28 @@ Handle(Geom_BSplineSurface) toBSpline(const Handle(Geom_Surface)& surface, Param
   // B-spline's own bounds are the box from now on.
   result->Bounds(box.u0, box.u1, box.v0, box.v1);
   return result;
+}
+
+// True if every edge of the face lies, in the face's parameter plane, on one side of its UV box
+// (checked at a few points of each pcurve): the face is then exactly its box.
+bool edgesOnBox(const TopoDS_Face& face, const ParamBox& box) {
+  for (TopExp_Explorer it(face, TopAbs_EDGE); it.More(); it.Next()) {
+    const TopoDS_Edge edge = TopoDS::Edge(it.Current());
+    double f = 0, l = 0;
+    const Handle(Geom2d_Curve) pc = BRep_Tool::CurveOnSurface(edge, face, f, l);
+    if (pc.IsNull()) return false;
+    bool side[4] = {true, true, true, true};  // u = u0, u = u1, v = v0, v = v1
+    for (int k = 0; k <= 4; ++k) {
+      const gp_Pnt2d q = pc->Value(f + (l - f) * k / 4);
+      const double eu = 1e-9 * box.extent(0), ev = 1e-9 * box.extent(1);
+      side[0] &= std::abs(q.X() - box.u0) <= eu;
+      side[1] &= std::abs(q.X() - box.u1) <= eu;
+      side[2] &= std::abs(q.Y() - box.v0) <= ev;
+      side[3] &= std::abs(q.Y() - box.v1) <= ev;
+    }
+    if (!(side[0] || side[1] || side[2] || side[3])) return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -131,6 +154,7 @@ Surface Surface::fromFace(const TopoDS_Face& face) {
   Handle(Geom_BSplineSurface) bspline = toBSpline(surface, box);
   Surface result(bspline, box);
   if (Handle(Geom_BSplineSurface)::DownCast(surface).IsNull()) result.setOriginal(surface, faceBox);
+  result.setTrimmedInside(!edgesOnBox(face, faceBox));
   return result;
 }
 

@@ -77,6 +77,18 @@ bool removeLoopAround(std::vector<Loop>& loops, const Vec3& centre, double radiu
 
 
 std::vector<Piece> cutAround(std::vector<Loop>& loops, const Vec3& centre, double radius) {
+  return cutAround(loops, std::vector<Disk>{{centre, radius}});
+}
+
+std::vector<Piece> cutAround(std::vector<Loop>& loops, const std::vector<Disk>& disks) {
+  auto within = [&](const Vec3& p) {
+    return std::any_of(disks.begin(), disks.end(),
+                       [&](const Disk& d) { return (p - d.centre).norm() <= d.radius; });
+  };
+  auto crossing = [&](const Vec3& a, const Vec3& b) {
+    return std::any_of(disks.begin(), disks.end(),
+                       [&](const Disk& d) { return segmentDistance(a, b, d.centre) <= d.radius; });
+  };
   std::vector<Piece> pieces;
   std::vector<Loop> kept;
   for (size_t li = 0; li < loops.size(); ++li) {
@@ -88,9 +100,9 @@ std::vector<Piece> cutAround(std::vector<Loop>& loops, const Vec3& centre, doubl
     // other branch).
     std::vector<bool> inside(n), breakAfter(n, false);
     bool any = false;
-    for (size_t i = 0; i < n; ++i) any |= inside[i] = (l.samples[i].p - centre).norm() <= radius;
+    for (size_t i = 0; i < n; ++i) any |= inside[i] = within(l.samples[i].p);
     for (size_t i = 0; i < gaps; ++i) {
-      const bool crosses = segmentDistance(l.samples[i].p, l.samples[(i + 1) % n].p, centre) <= radius;
+      const bool crosses = crossing(l.samples[i].p, l.samples[(i + 1) % n].p);
       breakAfter[i] = crosses;
       any |= crosses;
     }
@@ -111,9 +123,17 @@ std::vector<Piece> cutAround(std::vector<Loop>& loops, const Vec3& centre, doubl
     }
     Loop cur;
     cur.closed = false;
+    // A piece of an open segment keeps the segment's boundary end where it starts or ends at
+    // one; every other end of a piece is a cut end.
+    size_t first = 0, last = 0;
     auto flush = [&] {
-      if (!cur.samples.empty()) pieces.push_back({cur, static_cast<int>(li)});
+      if (!cur.samples.empty()) {
+        if (!l.closed && first == 0) cur.ends[0] = l.ends[0];
+        if (!l.closed && last == n - 1) cur.ends[1] = l.ends[1];
+        pieces.push_back({cur, static_cast<int>(li)});
+      }
       cur.samples.clear();
+      cur.ends[0] = cur.ends[1] = CurveEnd{};
     };
     for (size_t k = 0; k < n; ++k) {
       const size_t i = (start + k) % n;
@@ -121,6 +141,8 @@ std::vector<Piece> cutAround(std::vector<Loop>& loops, const Vec3& centre, doubl
         flush();
         continue;
       }
+      if (cur.samples.empty()) first = i;
+      last = i;
       cur.samples.push_back(l.samples[i]);
       if (breakAfter[i]) flush();
     }
@@ -132,49 +154,65 @@ std::vector<Piece> cutAround(std::vector<Loop>& loops, const Vec3& centre, doubl
 
 std::vector<Loop> reconnect(const IntersectionPair& pair, double t, std::vector<Piece> pieces,
                             const MarchOptions& march) {
-  // Ends: (piece, 0 = first sample, 1 = last sample). March outwards from each unmatched end.
+  // Ends: node 2 i + e is piece i's first (e = 0) or last (e = 1) sample. A node is a boundary
+  // end (the piece's own, or reached by marching out of a face) or is joined to a partner node
+  // by a bridge of marched samples. March outwards from each unmatched cut end.
   const int np = static_cast<int>(pieces.size());
-  std::vector<Sample> ends;
-  std::vector<double> outward;  // sign of the tangent that points away from the piece
+  struct Node {
+    Sample sample;
+    double outward = 1;  // sign of the tangent that points away from the piece
+    int partner = -1;
+    bool boundary = false;
+    CurveEnd where;
+    std::vector<Sample> bridge;  // from the node outwards (to the partner, or to the boundary)
+  };
+  std::vector<Node> nodes;
   for (const Piece& p : pieces) {
     const auto& q = p.curve.samples;
     for (int e = 0; e < 2; ++e) {
-      const Sample& s = e == 0 ? q.front() : q.back();
-      Vec3 away = q.size() >= 2 ? (e == 0 ? q[0].p - q[1].p : q[q.size() - 1].p - q[q.size() - 2].p) : s.tangent;
-      ends.push_back(s);
-      outward.push_back(s.tangent.dot(away) >= 0 ? 1.0 : -1.0);
+      Node n;
+      n.sample = e == 0 ? q.front() : q.back();
+      const Vec3 away = q.size() >= 2
+                            ? (e == 0 ? q[0].p - q[1].p : q[q.size() - 1].p - q[q.size() - 2].p)
+                            : n.sample.tangent;
+      n.outward = n.sample.tangent.dot(away) >= 0 ? 1.0 : -1.0;
+      n.boundary = p.curve.ends[e].onBoundary();
+      n.where = p.curve.ends[e];
+      nodes.push_back(n);
     }
   }
-  std::vector<int> partner(ends.size(), -1);
-  std::vector<std::vector<Sample>> bridge(ends.size());
-  for (size_t e = 0; e < ends.size(); ++e) {
-    if (partner[e] >= 0) continue;
+  for (size_t e = 0; e < nodes.size(); ++e) {
+    if (nodes[e].partner >= 0 || nodes[e].boundary) continue;
     std::vector<Sample> targets;
     std::vector<size_t> index;
-    for (size_t f = 0; f < ends.size(); ++f) {
-      if (f != e && partner[f] < 0) {
-        targets.push_back(ends[f]);
+    for (size_t f = 0; f < nodes.size(); ++f) {
+      if (f != e && nodes[f].partner < 0 && !nodes[f].boundary) {
+        targets.push_back(nodes[f].sample);
         index.push_back(f);
       }
     }
     std::vector<Sample> path;
-    const int hit = marchToTargets(pair, t, ends[e], outward[e], targets, march, path);
-    if (hit < 0) throw NotConverged("reconnect: a cut end leads to no other end");
+    CurveEnd exit;
+    const int hit =
+        marchToTargets(pair, t, nodes[e].sample, nodes[e].outward, targets, march, path, &exit);
+    if (hit < 0) {
+      if (!exit.onBoundary()) throw NotConverged("reconnect: a cut end leads to no other end");
+      nodes[e].boundary = true;
+      nodes[e].where = exit;
+      nodes[e].bridge = path;
+      continue;
+    }
     const size_t f = index[hit];
-    partner[e] = static_cast<int>(f);
-    partner[f] = static_cast<int>(e);
-    bridge[e] = path;
-    bridge[f].assign(path.rbegin(), path.rend());
+    nodes[e].partner = static_cast<int>(f);
+    nodes[f].partner = static_cast<int>(e);
+    nodes[e].bridge = path;
+    nodes[f].bridge.assign(path.rbegin(), path.rend());
   }
   // Walk: along a piece from one end to its other end, across the bridge to the partner end,
-  // along that piece, ... until back at the start.
+  // along that piece, ... until a boundary (an open segment) or back at the start (a loop).
   std::vector<bool> used(np, false);
   std::vector<Loop> loops;
-  for (int start = 0; start < np; ++start) {
-    if (used[start]) continue;
-    Loop loop;
-    loop.closed = true;
-    int piece = start, entry = 0;  // enter the piece at its first sample
+  auto walk = [&](int piece, int entry, Loop& loop) {
     while (!used[piece]) {
       used[piece] = true;
       const auto& q = pieces[piece].curve.samples;
@@ -182,13 +220,32 @@ std::vector<Loop> reconnect(const IntersectionPair& pair, double t, std::vector<
         loop.samples.insert(loop.samples.end(), q.begin(), q.end());
       else
         loop.samples.insert(loop.samples.end(), q.rbegin(), q.rend());
-      const int exitEnd = 2 * piece + (1 - entry);
-      const auto& b = bridge[exitEnd];
-      loop.samples.insert(loop.samples.end(), b.begin(), b.end());
-      const int next = partner[exitEnd];
-      piece = next / 2;
-      entry = next % 2;
+      const Node& out = nodes[2 * piece + (1 - entry)];
+      loop.samples.insert(loop.samples.end(), out.bridge.begin(), out.bridge.end());
+      if (out.boundary) {
+        loop.ends[1] = out.where;
+        return;
+      }
+      piece = out.partner / 2;
+      entry = out.partner % 2;
     }
+  };
+  // Open segments first: from every boundary node of an unused piece.
+  for (size_t n = 0; n < nodes.size(); ++n) {
+    const int piece = static_cast<int>(n / 2);
+    if (used[piece] || !nodes[n].boundary) continue;
+    Loop loop;
+    loop.closed = false;
+    loop.ends[0] = nodes[n].where;
+    loop.samples.assign(nodes[n].bridge.rbegin(), nodes[n].bridge.rend());
+    walk(piece, static_cast<int>(n % 2), loop);
+    loops.push_back(std::move(loop));
+  }
+  for (int start = 0; start < np; ++start) {
+    if (used[start]) continue;
+    Loop loop;
+    loop.closed = true;
+    walk(start, 0, loop);
     loops.push_back(std::move(loop));
   }
   return loops;

@@ -5,6 +5,7 @@
 
 #include "tracer/core/error.h"
 #include "tracer/core/tangent_coordinates.h"
+#include "tracer/track/boundary_end.h"
 
 namespace tracer {
 namespace {
@@ -31,7 +32,8 @@ bool inside(const IntersectionPair& pair, const Sample& q) {
 }  // namespace
 
 int marchToTargets(const IntersectionPair& pair, double t, const Sample& start, double sign,
-                   const std::vector<Sample>& targets, const MarchOptions& o, std::vector<Sample>& out) {
+                   const std::vector<Sample>& targets, const MarchOptions& o,
+                   std::vector<Sample>& out, CurveEnd* exit) {
   const SpacingOptions& sp = o.spacing;
   const double hMin = 1e-9 * pair.size();
   Sample cur = start;
@@ -66,20 +68,20 @@ int marchToTargets(const IntersectionPair& pair, double t, const Sample& start, 
       continue;
     }
     if (!inside(pair, next)) {
-      // Bisect the step length down to the boundary; keep the last inside point.
-      double lo = 0, hi = h;
-      Sample last = cur;
-      for (int k = 0; k < 50 && hi - lo > 1e-12 * pair.size(); ++k) {
-        const double mid = 0.5 * (lo + hi);
-        Sample trial;
-        if (step(pair, t, cur, T, mid, o.tolerance, trial) && inside(pair, trial)) {
-          lo = mid;
-          last = trial;
-        } else {
-          hi = mid;
-        }
+      // The exact end point on the boundary curve the step crosses.
+      Sample end;
+      CurveEnd where;
+      if (!exitPoint(pair, t, cur, next, o.tolerance, end, where)) {
+        std::ostringstream msg;
+        msg << "march: the end point where the curve leaves the face near (" << cur.p.x() << ", "
+            << cur.p.y() << ", " << cur.p.z() << ") at t=" << t
+            << " cannot be solved on the boundary";
+        throw NotConverged(msg.str());
       }
-      if (lo > 0) out.push_back(last);
+      // A last sample closer to the end than a tiny gap is dropped (the end replaces it).
+      if (!out.empty() && (out.back().p - end.p).norm() < 1e-3 * sp.minSpacing) out.pop_back();
+      out.push_back(end);
+      if (exit) *exit = where;
       return -1;
     }
     out.push_back(next);
@@ -92,18 +94,25 @@ int marchToTargets(const IntersectionPair& pair, double t, const Sample& start, 
 Loop marchCurve(const IntersectionPair& pair, double t, const Sample& start, const MarchOptions& o) {
   Loop loop;
   std::vector<Sample> forward;
-  if (marchToTargets(pair, t, start, +1, {start}, o, forward) == 0) {
+  CurveEnd forwardEnd;
+  if (marchToTargets(pair, t, start, +1, {start}, o, forward, &forwardEnd) == 0) {
     loop.closed = true;
     loop.samples.push_back(start);
     loop.samples.insert(loop.samples.end(), forward.begin(), forward.end());
     return loop;
   }
   std::vector<Sample> backward;
-  marchToTargets(pair, t, start, -1, {}, o, backward);
+  marchToTargets(pair, t, start, -1, {}, o, backward, &loop.ends[0]);
   loop.closed = false;
+  // A start on the boundary itself (a seed from a boundary curve) gives an end point within a
+  // rounding gap of it: keep only the end.
+  const double tiny = 1e-3 * o.spacing.minSpacing;
   loop.samples.assign(backward.rbegin(), backward.rend());
-  loop.samples.push_back(start);
+  const bool startIsEnd = (!backward.empty() && (backward.back().p - start.p).norm() < tiny) ||
+                          (!forward.empty() && (forward.back().p - start.p).norm() < tiny);
+  if (!startIsEnd) loop.samples.push_back(start);
   loop.samples.insert(loop.samples.end(), forward.begin(), forward.end());
+  loop.ends[1] = forwardEnd;
   return loop;
 }
 

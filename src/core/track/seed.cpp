@@ -1,16 +1,18 @@
 #include "tracer/track/seed.h"
 
-#include <GeomInt_IntSS.hxx>
 #include <Geom2d_Curve.hxx>
+#include <GeomAPI_IntCS.hxx>
 #include <GeomAPI_ProjectPointOnSurf.hxx>
+#include <GeomInt_IntSS.hxx>
 #include <Geom_Curve.hxx>
+#include <Geom_TrimmedCurve.hxx>
 #include <Precision.hxx>
-
 #include <algorithm>
 #include <cmath>
 
 #include "tracer/core/error.h"
 #include "tracer/core/segment_distance.h"
+#include "tracer/track/boundary_end.h"
 
 namespace tracer {
 namespace {
@@ -22,6 +24,36 @@ bool project(const Handle(Geom_BSplineSurface)& s, const gp_Pnt& p, Vec2& uv) {
   proj.LowerDistanceParameters(u, v);
   uv = Vec2(u, v);
   return true;
+}
+
+// Points where each boundary curve of either surface meets the other surface at t (OCCT's
+// GeomAPI_IntCS on the frozen surfaces), solved exactly onto the boundary. Every segment has
+// its ends there, so a short segment across a corner is seeded however small it is.
+std::vector<Sample> boundarySeeds(const IntersectionPair& pair, double t,
+                                  const Handle(Geom_BSplineSurface) snap[2], double tolerance) {
+  std::vector<Sample> out;
+  for (int side = 0; side < 2; ++side) {
+    const Surface& own = sideSurface(pair, side).base();
+    for (const BoundaryCurve& c : boundaryCurves(own)) {
+      const Handle(Geom_Curve) iso =
+          c.dir == 0 ? snap[side]->UIso(c.value) : snap[side]->VIso(c.value);
+      Handle(Geom_Curve) piece = iso;
+      if (!own.periodic(c.running())) piece = new Geom_TrimmedCurve(iso, c.w0, c.w1);
+      GeomAPI_IntCS cs(piece, snap[1 - side]);
+      if (!cs.IsDone()) continue;
+      for (int k = 1; k <= cs.NbPoints(); ++k) {
+        double u, v, w;
+        cs.Parameters(k, u, v, w);
+        Sample q;
+        sideParameters(q, side) = c.point(w);
+        sideParameters(q, 1 - side) = sideSurface(pair, 1 - side).base().wrap(Vec2(u, v));
+        if (!solveEnd(pair, t, {side, c.index}, q, tolerance, 20) || !insideDomains(pair, q, 1e-9))
+          continue;
+        out.push_back(q);
+      }
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -53,7 +85,8 @@ std::vector<Loop> seedLoops(const IntersectionPair& pair, double t, const MarchO
   if (!intss.IsDone()) throw NotConverged("seed: OCCT's GeomAPI_IntSS failed at t=" + std::to_string(t));
   rep.intssLines = intss.NbLines();
 
-  std::vector<Sample> seeds;
+  const Handle(Geom_BSplineSurface) snap[2] = {sa, sb};
+  std::vector<Sample> seeds = boundarySeeds(pair, t, snap, march.tolerance);
   for (int i = 1; i <= intss.NbLines(); ++i) {
     const Handle(Geom_Curve) c = intss.Line(i);
     double f = c->FirstParameter(), l = c->LastParameter();

@@ -8,6 +8,9 @@
 #include <sstream>
 
 #include "tracer/core/error.h"
+#include "tracer/core/segment_distance.h"
+#include "tracer/core/tangent_coordinates.h"
+#include "tracer/track/boundary_end.h"
 #include "tracer/track/events.h"
 
 namespace tracer {
@@ -22,6 +25,13 @@ Tracker::Tracker(std::shared_ptr<const DeformingSurface> a, std::shared_ptr<cons
   if (t0 == t1) throw InvalidInput("Tracker: t1 == t0; the time range is empty");
   if (!(options_.tolerance > 0) || !std::isfinite(options_.tolerance))
     throw InvalidInput("Tracker: the tolerance must be positive");
+  for (int side = 0; side < 2; ++side) {
+    if ((side == 0 ? pair_->a() : pair_->b()).base().trimmedInside())
+      throw Unsupported(
+          std::string("Tracker: face ") + (side == 0 ? "A" : "B") +
+          " is trimmed by curves that are not iso-lines of its UV box (a hole, or a corner cut "
+          "by a fillet); trimmed faces of that kind are not handled in this version");
+  }
   if (pair_->a().isStatic() && pair_->b().isStatic())
     throw InvalidInput("Tracker: both fields are static, so nothing deforms; give one a motion");
   SpacingOptions& sp = options_.spacing;
@@ -44,8 +54,16 @@ std::vector<double> Tracker::evenTimes(int frames) const {
 
 bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& iterations) const {
   std::vector<Sample*> all;
-  for (Loop& l : loops)
-    for (Sample& q : l.samples) all.push_back(&q);
+  std::vector<CurveEnd> endOf;  // the boundary a sample is the end point on (side -1: none)
+  for (Loop& l : loops) {
+    for (size_t i = 0; i < l.samples.size(); ++i) {
+      all.push_back(&l.samples[i]);
+      CurveEnd e;
+      if (!l.closed && i == 0) e = l.ends[0];
+      if (!l.closed && i + 1 == l.samples.size() && l.ends[1].onBoundary()) e = l.ends[1];
+      endOf.push_back(e);
+    }
+  }
   std::atomic<bool> failed{false};
   std::atomic<long> iters{0};
   const double tol = 0.1 * options_.tolerance;  // margin: the midpoint is within |d|/2 of both
@@ -56,8 +74,43 @@ bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& itera
     return d.normal().norm() / (m * m + 1e-300);
   };
   constexpr double kNearPole = 0.05;
+  // An end point moves along I's boundary curve (boundary_end.h): Euler predictor, then Newton
+  // on the 3x3 end system at the new time keeps it exactly on the boundary curve.
+  auto updateEnd = [&](Sample& q, const CurveEnd& e) {
+    double dw;
+    Vec2 dso;
+    if (!endVelocity(*pair_, t, e, q, dw, dso)) {
+      failed = true;
+      return;
+    }
+    const BoundaryCurve c = endCurve(*pair_, e);
+    const Surface& own = sideSurface(*pair_, e.side).base();
+    const Surface& other = sideSurface(*pair_, 1 - e.side).base();
+    const Vec3 before = q.p;
+    Vec2& so = sideParameters(q, e.side);
+    so[c.running()] += dt * dw;
+    so = own.wrap(so);
+    sideParameters(q, 1 - e.side) = other.wrap(sideParameters(q, 1 - e.side) + dt * dso);
+    const Vec3 predicted = sideSurface(*pair_, e.side).point(so, t + dt);
+    if (!solveEnd(*pair_, t + dt, e, q, tol, options_.maxRefineIterations)) {
+      failed = true;
+      return;
+    }
+    // Past the curve's ends (a corner not applied as an event) the step is too long.
+    const double w = so[c.running()];
+    if (!own.periodic(c.running()) && (w < c.w0 || w > c.w1)) failed = true;
+    // As for interior samples: a correction large against the step means the prediction left
+    // the curve.
+    if ((q.p - predicted).norm() > 0.25 * (predicted - before).norm() + 10 * tol) failed = true;
+    q.lastStep = 0;
+    iters += 1;
+  };
   auto update = [&](size_t i) {
     Sample& q = *all[i];
+    if (endOf[i].onBoundary()) {
+      updateEnd(q, endOf[i]);
+      return;
+    }
     if (q.jetTime != t) {  // samples made by marching or bisection carry no jet yet
       q.jetA = pair_->a().d1(q.s, t);
       q.jetB = pair_->b().d1(q.sh, t);
@@ -121,7 +174,8 @@ namespace {
 // True if no sample overtook a neighbour: every chord keeps its direction along the tangent.
 // Near a transition point samples move fast against their spacing, and a step that is too
 // long can fold the sample polygon even though every sample lies on the curve.
-bool orderKept(const std::vector<Loop>& before, const std::vector<Loop>& after) {
+bool orderKept(const IntersectionPair& pair, const std::vector<Loop>& before,
+               const std::vector<Loop>& after) {
   for (size_t k = 0; k < before.size(); ++k) {
     const auto& a = before[k].samples;
     const auto& b = after[k].samples;
@@ -129,6 +183,8 @@ bool orderKept(const std::vector<Loop>& before, const std::vector<Loop>& after) 
     const size_t gaps = before[k].closed ? n : n - 1;
     for (size_t i = 0; i < gaps; ++i) {
       const size_t j = (i + 1) % n;
+      // Samples that left the faces beyond a moving end are dropped after the step.
+      if (!before[k].closed && (!insideDomains(pair, b[i]) || !insideDomains(pair, b[j]))) continue;
       const double da = (a[j].p - a[i].p).dot(a[i].tangent), db = (b[j].p - b[i].p).dot(b[i].tangent);
       if (da * db <= 0) return false;
     }
@@ -136,10 +192,71 @@ bool orderKept(const std::vector<Loop>& before, const std::vector<Loop>& after) 
   return true;
 }
 
+// An event record without its kind.
+Event eventAt(double t, const Vec3& point, const Vec2& s, const Vec2& sh, double offset) {
+  Event e;
+  e.time = t;
+  e.point = point;
+  e.uvA = s;
+  e.uvB = sh;
+  e.offset = offset;
+  return e;
+}
+
 }  // namespace
 
+void Tracker::trimToDomains(std::vector<Loop>& loops, double t) const {
+  for (Loop& l : loops) {
+    auto& q = l.samples;
+    std::vector<bool> in(q.size());
+    for (size_t i = 0; i < q.size(); ++i) in[i] = insideDomains(*pair_, q[i]);
+    // A boundary end itself stays (it is solved on its curve); the samples just inside it that
+    // it overtook, now outside, go. At a cut end the outside samples at the end go.
+    std::vector<bool> drop(q.size(), false);
+    if (!l.closed) {
+      for (int e = 0; e < 2; ++e) {
+        const bool boundary = l.ends[e].onBoundary();
+        if (boundary && !in[e == 0 ? 0 : q.size() - 1]) {
+          std::ostringstream msg;
+          msg << "Tracker: at t=" << t << " an end point on " << (l.ends[e].side == 0 ? "A" : "B")
+              << "'s boundary reached the other face's boundary (the faces' boundaries cross); not "
+                 "handled in "
+                 "this version";
+          throw Unsupported(msg.str());
+        }
+        for (size_t k = boundary ? 1 : 0; k < q.size(); ++k) {
+          const size_t i = e == 0 ? k : q.size() - 1 - k;
+          if (in[i]) break;
+          drop[i] = true;
+        }
+      }
+    }
+    size_t left = 0;
+    bool outside = false;
+    for (size_t i = 0; i < q.size(); ++i) {
+      outside |= !in[i] && !drop[i];
+      left += drop[i] ? 0 : 1;
+    }
+    if (outside || (left < 2 && left < q.size())) {
+      std::ostringstream msg;
+      msg << "Tracker: a " << (l.closed ? "loop" : "segment")
+          << " crossed a face boundary at t=" << t << " where no boundary event was found";
+      throw Unsupported(msg.str());
+    }
+    if (left < q.size()) {
+      std::vector<Sample> kept;
+      for (size_t i = 0; i < q.size(); ++i)
+        if (!drop[i]) kept.push_back(q[i]);
+      q.swap(kept);
+    }
+  }
+}
+
 void Tracker::evolve(std::vector<Loop>& loops, double& t, double target, double& h, TrackStats& st,
-                     double crossing) const {
+                     double crossing, double crossingLast) const {
+  if (std::isnan(crossingLast)) crossingLast = crossing;
+  const double crossLo = std::min(crossing, crossingLast),
+               crossHi = std::max(crossing, crossingLast);
   const double dir = t1_ > t0_ ? 1 : -1;
   const double tol = 0.1 * options_.tolerance;
   while (dir * (target - t) > 0) {
@@ -150,30 +267,19 @@ void Tracker::evolve(std::vector<Loop>& loops, double& t, double target, double&
     const double remaining = dir * (target - t);
     double hNow = h;
     for (double te : transitionTimes_)
-      if (te != crossing) hNow = std::min(hNow, 0.5 * std::abs(te - t));
+      if (!(te >= crossLo && te <= crossHi)) hNow = std::min(hNow, 0.5 * std::abs(te - t));
     // Land exactly on target; avoid a sliver step just before it.
     const double dt = dir * (remaining <= 1.1 * hNow ? remaining : hNow);
     std::vector<Loop> trial = loops;
     long iterations = 0;
-    bool ok = stepAll(trial, t, dt, iterations) && orderKept(loops, trial);
+    bool ok = stepAll(trial, t, dt, iterations) && orderKept(*pair_, loops, trial);
     ResampleStats rs;
+    if (ok) trimToDomains(trial, t + dt);
     if (ok) {
       for (Loop& l : trial) {
         if (!resampleLoop(*pair_, t + dt, options_.spacing, tol, l, &rs)) {
           ok = false;
           break;
-        }
-      }
-    }
-    if (ok) {
-      for (const Loop& l : trial) {
-        for (const Sample& q : l.samples) {
-          if (!pair_->a().base().contains(q.s, 1e-12) || !pair_->b().base().contains(q.sh, 1e-12)) {
-            std::ostringstream msg;
-            msg << "Tracker: a loop reached a face boundary at t=" << t + dt
-                << "; open segments on boundaries are not handled in this version";
-            throw Unsupported(msg.str());
-          }
         }
       }
     }
@@ -229,31 +335,52 @@ TrackResult Tracker::run(const std::vector<double>& times, const ProgressCallbac
   const double range = std::abs(t1_ - t0_);
   const double atEvent = 1e-12 * range;  // frames this close to an event show the state after it
 
-  // Events strictly inside the run, in its direction.
-  std::vector<TransitionPoint> events;
+  // Events strictly inside the run, in its direction: interior transitions and boundary points.
+  struct Scheduled {
+    double t = 0;
+    bool boundary = false;
+    size_t index = 0;  // into result.transitions or result.boundaryPoints
+  };
+  std::vector<Scheduled> events;
   transitionTimes_.clear();
   if (options_.events) {
     result.transitions = findTransitionPoints(*pair_, t0_, t1_, options_.transitions);
     // Steps slow down near the events that are applied; a degenerate point (parabolic) has no
     // event and is passed without slowing (limit: samples very near it may need small steps).
-    for (const TransitionPoint& p : result.transitions)
-      if (p.type != TransitionType::Degenerate) transitionTimes_.push_back(p.t);
-    for (const TransitionPoint& p : result.transitions) {
-      if (p.type != TransitionType::Degenerate) events.push_back(p);
+    for (size_t k = 0; k < result.transitions.size(); ++k) {
+      const TransitionPoint& p = result.transitions[k];
+      if (p.type == TransitionType::Degenerate) continue;
+      transitionTimes_.push_back(p.t);
+      events.push_back({p.t, false, k});
     }
+    if (options_.boundaries) {
+      result.boundaryPoints = findBoundaryPoints(*pair_, t0_, t1_, options_.transitions.solver);
+      for (size_t k = 0; k < result.boundaryPoints.size(); ++k) {
+        transitionTimes_.push_back(result.boundaryPoints[k].t);
+        events.push_back({result.boundaryPoints[k].t, true, k});
+      }
+    }
+    std::stable_sort(events.begin(), events.end(),
+                     [](const Scheduled& x, const Scheduled& y) { return x.t < y.t; });
     if (dir < 0) std::reverse(events.begin(), events.end());
   }
   // The offset dt_p of each event: from the surgery radius, then small enough that no frame,
   // no other event and no end of the run falls within it.
-  auto offsetFor = [&](size_t k) {
-    const TransitionPoint& p = events[k];
-    double d = timeOffsetForRadius(*pair_, p, options_.eventRadius * pair_->size());
+  const double radius = options_.eventRadius * pair_->size();
+  // Events within this fraction of the range of each other are simultaneous.
+  constexpr double kSimultaneous = 1e-8;
+  // (Events first..last form the group being applied: they do not limit each other.)
+  auto offsetFor = [&](size_t k, size_t first, size_t last) {
+    const Scheduled& e = events[k];
+    double d = e.boundary ? boundaryOffsetForRadius(result.boundaryPoints[e.index], radius)
+                          : timeOffsetForRadius(*pair_, result.transitions[e.index], radius);
     auto limit = [&](double other, double fraction) {
-      const double gap = std::abs(other - p.t);
+      const double gap = std::abs(other - e.t);
       if (gap > atEvent) d = std::min(d, fraction * gap);
     };
     for (double f : times) limit(f, 0.5);
-    for (const TransitionPoint& q : events) limit(q.t, 0.4);
+    for (size_t q = 0; q < events.size(); ++q)
+      if (q < first || q > last) limit(events[q].t, 0.4);
     limit(t0_, 0.5);
     limit(t1_, 0.5);
     return d;
@@ -262,17 +389,34 @@ TrackResult Tracker::run(const std::vector<double>& times, const ProgressCallbac
   // Seeding at an event's time is ill-posed (the curves are degenerate there): seed just
   // before it instead, and apply the event as the run's first step.
   double t = t0_;
-  if (!events.empty() && std::abs(events.front().t - t0_) <= atEvent) t = t0_ - dir * offsetFor(0);
+  if (!events.empty() && std::abs(events.front().t - t0_) <= atEvent)
+    t = t0_ - dir * offsetFor(0, 0, 0);
   std::vector<Loop> loops = seedLoops(*pair_, t, march, options_.seed, &result.stats.seed);
   double h = options_.maxStep;
   const int total = static_cast<int>(times.size());
   size_t next = 0;
   for (int i = 0; i < total; ++i) {
     while (next < events.size() && dir * (events[next].t - times[i]) <= atEvent) {
-      const double offset = offsetFor(next);
+      // Boundary events at (nearly) the same time, as symmetric faces give, are applied as one
+      // group: one cut around all points, one evolution across, one re-join.
+      size_t last = next;
+      while (events[next].boundary && last + 1 < events.size() && events[last + 1].boundary &&
+             std::abs(events[last + 1].t - events[next].t) <= kSimultaneous * range)
+        ++last;
+      double offset = 1e300;
+      for (size_t k = next; k <= last; ++k) offset = std::min(offset, offsetFor(k, next, last));
       evolve(loops, t, events[next].t - dir * offset, h, result.stats);
-      result.events.push_back(applyEvent(events[next], offset, loops, t, h, result.stats));
-      ++next;
+      if (!events[next].boundary) {
+        result.events.push_back(
+            applyEvent(result.transitions[events[next].index], offset, loops, t, h, result.stats));
+      } else {
+        std::vector<const BoundaryPoint*> group;
+        for (size_t k = next; k <= last; ++k)
+          group.push_back(&result.boundaryPoints[events[k].index]);
+        for (Event& e : applyBoundaryEvents(group, offset, loops, t, h, result.stats))
+          result.events.push_back(e);
+      }
+      next = last + 1;
     }
     if (dir * (times[i] - t) > 0) evolve(loops, t, times[i], h, result.stats);
     result.frames.push_back({times[i], loops, t});
@@ -290,12 +434,7 @@ Event Tracker::applyEvent(const TransitionPoint& p, double offset, std::vector<L
   march.spacing = options_.spacing;
   march.tolerance = tol;
   const LocalScale scale = localScale(*pair_, p, offset);
-  Event e;
-  e.time = p.t;
-  e.point = p.point;
-  e.uvA = p.s;
-  e.uvB = p.sh;
-  e.offset = offset;
+  Event e = eventAt(p.t, p.point, p.s, p.sh, offset);
   auto fail = [&](const std::string& what) {
     std::ostringstream msg;
     msg << "Tracker: the " << toString(p.type) << " transition at t=" << p.t << " near (" << p.point.x()
@@ -359,6 +498,147 @@ Event Tracker::applyEvent(const TransitionPoint& p, double offset, std::vector<L
   const int now = static_cast<int>(joined.size());
   e.kind = now > origins ? "split" : now < origins ? "merge" : "switch";
   return e;
+}
+
+std::vector<Event> Tracker::applyBoundaryEvents(const std::vector<const BoundaryPoint*>& group,
+                                                double offset, std::vector<Loop>& loops, double& t,
+                                                double& h, TrackStats& st) const {
+  const double dir = t1_ > t0_ ? 1 : -1;
+  const double after = group.back()->t + dir * offset;
+  const double tol = 0.1 * options_.tolerance;
+  auto fail = [&](const BoundaryPoint& p, const std::string& what) {
+    std::ostringstream msg;
+    msg << "Tracker: the boundary " << (p.kind == BoundaryPointKind::Corner ? "corner" : "tangency")
+        << " point on " << (p.side == 0 ? "A" : "B") << "'s " << p.name << " at t=" << p.t
+        << " near (" << p.point.x() << ", " << p.point.y() << ", " << p.point.z() << "): " << what;
+    throw NotConverged(msg.str());
+  };
+  // Per point: the curves near it at +-offset lie within `reach`: the new or vanishing ends
+  // along the boundary, and (at a tangency) the arc's depth into the domain.
+  std::vector<Disk> disks;
+  double smallest = 1e300;
+  for (const BoundaryPoint* p : group) {
+    double reach = boundaryRadius(*p, offset);
+    if (p->kind == BoundaryPointKind::Tangency)
+      reach = std::max(reach, p->inwardSpeed * offset / std::max(std::abs(p->inwardSlope), 1e-300));
+    disks.push_back({p->point, 2.5 * reach});
+    smallest = std::min(smallest, reach);
+  }
+  // Cut every curve around the points, evolve the rest across, re-join the cut ends.
+  std::vector<bool> wasClosed;
+  std::vector<std::vector<bool>> touches(group.size());  // [point][loop]: the loop enters its disk
+  for (const Loop& l : loops) {
+    wasClosed.push_back(l.closed);
+    for (size_t k = 0; k < group.size(); ++k) {
+      bool in = false;
+      const size_t n = l.samples.size(), gaps = l.closed ? n : n - 1;
+      for (size_t i = 0; i < gaps && !in; ++i)
+        in = segmentDistance(l.samples[i].p, l.samples[(i + 1) % n].p, disks[k].centre) <=
+             disks[k].radius;
+      touches[k].push_back(
+          in || (n == 1 && (l.samples[0].p - disks[k].centre).norm() <= disks[k].radius));
+    }
+  }
+  std::vector<Piece> pieces = cutAround(loops, disks);
+  // The origins of the pieces cut at each point (for the kind of a split or merge).
+  std::vector<std::vector<int>> originsNear(group.size());
+  for (size_t k = 0; k < group.size(); ++k) {
+    for (const Piece& q : pieces) {
+      auto& o = originsNear[k];
+      if (std::find(o.begin(), o.end(), q.origin) == o.end() && touches[k][q.origin])
+        o.push_back(q.origin);
+    }
+  }
+  const size_t kept = loops.size();
+  for (const Piece& q : pieces) loops.push_back(q.curve);
+  evolve(loops, t, after, h, st, group.front()->t, group.back()->t);
+  for (size_t k = 0; k < pieces.size(); ++k) pieces[k].curve = loops[kept + k];
+  loops.resize(kept);
+  MarchOptions local;
+  local.spacing = options_.spacing;
+  local.tolerance = tol;
+  local.spacing.maxSpacing = std::min(options_.spacing.maxSpacing, smallest / 3);
+  local.spacing.minSpacing = std::min(options_.spacing.minSpacing, local.spacing.maxSpacing / 10);
+  std::vector<Loop> joined;
+  try {
+    joined = reconnect(*pair_, after, pieces, local);
+  } catch (const NotConverged& ex) {
+    fail(*group.front(), ex.what());
+  }
+  std::vector<Event> events;
+  for (size_t k = 0; k < group.size(); ++k) {
+    const BoundaryPoint& p = *group[k];
+    Event e = eventAt(p.t, p.point, p.s, p.sh, offset);
+    e.side = p.side;
+    e.boundary = p.name;
+    const int endsAfter = endsNear(p, after - p.t);
+    const bool extreme = p.kind == BoundaryPointKind::Tangency ? p.curvature * p.inwardSlope > 0
+                                                               : p.slopes[0] * p.slopes[1] > 0;
+    const bool born = extreme && endsAfter == 2;
+    if (born) {
+      // A segment born at the boundary: march it from one of its new end points.
+      const Surface& own = sideSurface(*pair_, p.side).base();
+      const Vec2 so = p.side == 0 ? p.s : p.sh;
+      Sample q;
+      Vec2& sH = sideParameters(q, 1 - p.side);
+      sH = p.side == 0 ? p.sh : p.s;
+      CurveEnd where{p.side, -1};
+      if (p.kind == BoundaryPointKind::Tangency) {
+        const BoundaryCurve c = endCurve(*pair_, {p.side, p.curve});
+        const double dw = std::sqrt(2 * std::abs(after - p.t) / std::abs(p.curvature));
+        sideParameters(q, p.side) = c.point(so[c.running()] + dw);
+        where.curve = p.curve;
+        // The other side to first order along I's boundary curve (X_H,a s_H,a' = X_O,w): the
+        // end system is singular at p itself, so the start must leave it.
+        const DeformedD1 x = sideSurface(*pair_, p.side).d1(so, p.t);
+        const DeformedD1 y = sideSurface(*pair_, 1 - p.side).d1(sH, p.t);
+        Vec2 a;
+        if (tangentCoordinates(y.X0, y.X1, c.running() == 0 ? x.X0 : x.X1, a))
+          sH = sideSurface(*pair_, 1 - p.side).base().wrap(sH + dw * a);
+      } else {
+        const BoundaryVertex v = boundaryVertices(own)[p.vertex];
+        sideParameters(q, p.side) = v.s + ((after - p.t) / p.slopes[0]) * v.along[0];
+        where.curve = v.curves[0];
+      }
+      if (!solveEnd(*pair_, after, where, q, tol, 20) || !insideDomains(*pair_, q, 1e-9))
+        fail(p, "the new segment's end point cannot be solved on the boundary");
+      try {
+        Loop seg = marchCurve(*pair_, after, q, local);
+        if (seg.closed) fail(p, "the new curve at the boundary is closed");
+        joined.push_back(std::move(seg));
+      } catch (const NotConverged& ex) {
+        fail(p, ex.what());
+      }
+    }
+    const auto& near = originsNear[k];
+    const bool fromLoop =
+        std::any_of(near.begin(), near.end(), [&](int o) { return wasClosed[o]; });
+    if (p.kind == BoundaryPointKind::Corner) {
+      e.kind = !extreme ? "vertex_jump" : born ? "vertex_create" : "vertex_annihilate";
+    } else if (extreme) {
+      e.kind = born ? "boundary_create" : "boundary_annihilate";
+    } else if (endsAfter == 2) {
+      e.kind = fromLoop ? "loop_opens" : "boundary_split";
+    } else {
+      // A merge closes a segment when the two ends were one segment's and the curve through
+      // the point is now closed.
+      bool closes = near.size() == 1 && !fromLoop;
+      if (closes) {
+        closes = false;
+        for (const Loop& l : joined)
+          for (const Sample& q : l.samples)
+            if ((q.p - p.point).norm() <= disks[k].radius) closes = l.closed;
+      }
+      e.kind = closes ? "segment_closes" : "boundary_merge";
+    }
+    events.push_back(e);
+  }
+  for (Loop& l : joined) {
+    if (!resampleLoop(*pair_, after, options_.spacing, tol, l))
+      fail(*group.front(), "a re-joined curve cannot be resampled");
+    loops.push_back(std::move(l));
+  }
+  return events;
 }
 
 TrackResult track(std::shared_ptr<const DeformingSurface> a, std::shared_ptr<const DeformingSurface> b,

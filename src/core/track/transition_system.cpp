@@ -43,12 +43,8 @@ std::vector<double> finish(std::set<double> b, double lo, double hi) {
   return r;
 }
 
-// Divides the vector polynomial v (its components together) by x_k or (1 - x_k) as long as it
-// vanishes on the face x_k = 0 or x_k = 1 of the box. A singular row of a parametrisation
-// (a sphere's pole: all poles of the row coincide) makes the tangent numerators vanish there
-// for every value of the other variables, a root set of positive dimension that is no
-// transition; the factor is positive inside the box, so the division keeps every real root.
-// Uses x B^{d-1}_j = (j+1)/d B^d_{j+1} and (1 - x) B^{d-1}_j = (d-j)/d B^d_j.
+}  // namespace
+
 void divideBoundaryFactors(std::vector<Bernstein>& v, int k) {
   for (int guard = 0; guard < 4; ++guard) {
     const int d = v[0].degree(k);
@@ -87,7 +83,21 @@ void divideBoundaryFactors(std::vector<Bernstein>& v, int k) {
   }
 }
 
-}  // namespace
+Bernstein sliceVariable(const Bernstein& p, int k, int end) {
+  // The coefficients of the layer idx_k = 0 (end 0) or idx_k = degree (end 1): the
+  // polynomial's restriction to the face x_k = end of the box.
+  std::vector<int> deg;
+  for (int j = 0; j < p.vars(); ++j)
+    if (j != k) deg.push_back(p.degree(j));
+  Bernstein r(deg);
+  const int layer = end == 0 ? 0 : p.degree(k);
+  const size_t sk = p.stride(k), dk = static_cast<size_t>(p.degree(k)) + 1;
+  for (size_t f = 0; f < r.size(); ++f) {
+    const size_t outer = f / sk, inner = f % sk;  // r's strides below k equal p's
+    r.coeffs()[f] = p.coeffs()[outer * sk * dk + layer * sk + inner];
+  }
+  return r;
+}
 
 Bernstein liftVariables(const Bernstein& p, int vars, const std::vector<int>& map) {
   std::vector<int> deg(vars, 0);

@@ -1,0 +1,84 @@
+// Boundary events of two deforming surfaces (paper §5.1, FORMULATION §6): the points of the
+// boundary of I where the topology of the segments changes.
+//
+// Tangency points: an intersection curve touches a boundary curve s = c(w) of surface O (the
+// boundary's side; H is the other): t has a critical point on I's boundary curve. Unknowns
+// (w, s_H, t), four equations:
+//     X_H(s_H, t) - X_O(c(w), t) = 0,     [X_O,w  X_H,0  X_H,1] = 0,
+// solved, like the interior transitions, by the subdivision solver on Bernstein forms (the
+// homogeneous numerators of transition_system.h, sliced at the iso-line: this is the paper's
+// 5x5 system with s1 = c1 substituted).
+// Corner points: an intersection curve passes through a corner of O's domain: X_O(corner, t) =
+// X_H(s_H, t), three equations in (s_H, t).
+//
+// Local shape (checked against finite differences in the tests). At a tangency point, with
+// N_H = X_H,0 x X_H,1, dU = U_H - U_O, c' the curve's tangent and s_H' = ds_H/dw (X_H,a s_H,a' =
+// X_O,s c'):
+//     curvature   k = d2t/dw2 = ( N_H.(X_O,ss(c',c') + X_O,s c'') - N_H.X_H,ab s_H,a' s_H,b' ) /
+//     N_H.dU inward slope g = dt/dn = N_H.(X_O,s n) / N_H.dU    (n: the inward normal in O's
+//     parameters)
+// Near the point, the curves at t_p + dt meet the boundary at w = w_p +- sqrt(2 dt / k) when
+// dt / k > 0 and not at all otherwise; g k > 0: a short segment is created or annihilated there;
+// g k < 0: an arc touches the boundary and splits into two ends (or two ends merge into an arc).
+// At a corner, with slopes g_i = dt/d(delta) along each boundary curve into the domain, the
+// curve at t_p + dt has an end on curve i at delta_i = dt / g_i where that is positive: g_0 g_1
+// > 0 is an extreme vertex (a segment born or dying at the corner), g_0 g_1 < 0 a jump of an
+// end from one curve to the other.
+//
+// Limits: only iso-line boundaries (boundary.h); a boundary of A crossing a boundary of B
+// (an end point on both at once) is not searched; tangency exactly at a corner is not handled.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "tracer/geometry/boundary.h"
+#include "tracer/solver/subdivision.h"
+#include "tracer/track/intersection_pair.h"
+
+namespace tracer {
+
+enum class BoundaryPointKind { Tangency, Corner };
+
+struct BoundaryPoint {
+  BoundaryPointKind kind = BoundaryPointKind::Tangency;
+  int side = 0;      // the surface whose boundary it is: 0 A, 1 B
+  int curve = -1;    // Tangency: boundary curve index (boundary.h)
+  int vertex = -1;   // Corner: index into boundaryVertices() of that surface
+  std::string name;  // the curve's or the corner's name ("u0", "u1v0", ...)
+  Vec2 s = Vec2::Zero(), sh = Vec2::Zero();  // parameters on A and B
+  double t = 0;
+  Vec3 point = Vec3::Zero();
+  // Tangency: k and g above; speed = |X_O,s c'|, the 3D length per unit w; inwardSpeed =
+  // |X_O,s n|, the 3D length per unit parameter step into the domain.
+  double curvature = 0, inwardSlope = 0, speed = 0, inwardSpeed = 0;
+  // Corner: the slopes g_i and speeds |X_O,s along_i| along the corner's two curves.
+  double slopes[2] = {0, 0}, speeds[2] = {0, 0};
+  bool certified = false;
+};
+
+struct BoundaryStats {
+  long systems = 0;  // cell systems given to the solver
+  long roots = 0;    // roots before merging
+};
+
+// Every tangency and corner point of either surface's boundary with t in [min(t0,t1),
+// max(t0,t1)], sorted by time, classified.
+std::vector<BoundaryPoint> findBoundaryPoints(const IntersectionPair& pair, double t0, double t1,
+                                              const SolverOptions& options = {},
+                                              BoundaryStats* stats = nullptr);
+
+// Fills curvature, inwardSlope, speed (tangency) or slopes, speeds (corner) and point.
+// Throws DegenerateGeometry where N_H.dU = 0 (the relative motion is tangent to H).
+void classifyBoundaryPoint(const IntersectionPair& pair, BoundaryPoint& p);
+
+// The number of end points near p on the boundary at time p.t + dt (dt != 0): 0 or 2 at a
+// tangency, 0, 1 or 2 at a corner.
+int endsNear(const BoundaryPoint& p, double dt);
+
+// The time offset at which the ends near p are `radius` (3D) away from it.
+double boundaryOffsetForRadius(const BoundaryPoint& p, double radius);
+// The 3D distance of the ends from p at offset dt (the inverse of the above).
+double boundaryRadius(const BoundaryPoint& p, double dt);
+
+}  // namespace tracer

@@ -1,0 +1,229 @@
+"""Open and trimmed faces of real solids: segments with end points on a face's boundary.
+
+A sphere moves across the top face of Part.makeBox (exact event times from the circle of
+section) and across the fillet face of a box with one filleted edge (counts of loops and
+segments against a brute-force count of sign regions on a (u, v) grid of the face, made here);
+the workbench's Track on such faces gives frame sketches that show the segments."""
+
+import math
+import unittest
+
+import FreeCAD
+import Part
+
+import Tracer
+
+RHO = math.sqrt(0.55)  # the section circle of the sphere r = 0.8 at height 0.3 above the face
+BOX_EVENTS = [((1 - RHO) / 4, "boundary_create"), ((1 + RHO) / 4, "segment_closes"),
+              ((3 - RHO) / 4, "loop_opens"), ((3 + RHO) / 4, "boundary_annihilate")]
+
+
+def box_top(shape):
+    """The face z = 2 of a 2 x 2 x 2 box, and its name."""
+    for i, f in enumerate(shape.Faces):
+        if isinstance(f.Surface, Part.Plane) and abs(f.CenterOfMass.z - 2) < 1e-9:
+            return f, f"Face{i + 1}"
+    raise AssertionError("no top face")
+
+
+def fillet_face(shape):
+    for i, f in enumerate(shape.Faces):
+        if not isinstance(f.Surface, Part.Plane):
+            return f, f"Face{i + 1}"
+    raise AssertionError("no fillet face")
+
+
+def grid_count(points, n, centre, radius):
+    """(loops, segments) of the sphere's section of a face sampled on an n x n (u, v) grid:
+    4-connected sign regions number curves + 1 on a disk-like domain, and the segments are half
+    the sign changes round the perimeter. None if the count is ambiguous."""
+    inside = [(p - centre).Length < radius for p in points]
+    label = [-1] * len(inside)
+    regions = 0
+    for k in range(len(inside)):
+        if label[k] >= 0:
+            continue
+        label[k] = regions
+        stack = [k]
+        while stack:
+            c = stack.pop()
+            i, j = divmod(c, n)
+            for a, b in ((i - 1, j), (i + 1, j), (i, j - 1), (i, j + 1)):
+                if 0 <= a < n and 0 <= b < n:
+                    d = a * n + b
+                    if label[d] < 0 and inside[d] == inside[c]:
+                        label[d] = regions
+                        stack.append(d)
+        regions += 1
+    ring = ([inside[j] for j in range(n)] + [inside[i * n + n - 1] for i in range(1, n)] +
+            [inside[(n - 1) * n + j] for j in range(n - 2, -1, -1)] + [inside[i * n] for i in range(n - 2, 0, -1)])
+    changes = sum(1 for k in range(len(ring)) if ring[k] != ring[(k + 1) % len(ring)])
+    if changes % 2:
+        return None
+    segments = changes // 2
+    loops = regions - 1 - segments
+    return (loops, segments) if loops >= 0 else None
+
+
+def face_grid(face, n):
+    u0, u1, v0, v1 = face.ParameterRange
+    return [face.valueAt(u0 + (u1 - u0) * i / (n - 1), v0 + (v1 - v0) * j / (n - 1))
+            for i in range(n) for j in range(n)]
+
+
+def on_boundary(face, p, tol=1e-6):
+    v = Part.Vertex(p)
+    return min(e.distToShape(v)[0] for e in face.Edges) <= tol
+
+
+class BoxFace(unittest.TestCase):
+    def setUp(self):
+        self.box = Part.makeBox(2, 2, 2)
+        self.top, _ = box_top(self.box)
+        self.sphere = Part.makeSphere(0.8, FreeCAD.Vector(-1, 1, 2.3)).Faces[0]
+
+    def test_events_segments_and_ends(self):
+        tr = Tracer.Tracker(self.top, self.sphere, Tracer.Static(), Tracer.Translation(FreeCAD.Vector(4, 0, 0)))
+        res = tr.run(frames=41)
+        self.assertEqual([e.kind for e in res.events], [k for _, k in BOX_EVENTS])
+        for e, (t, _) in zip(res.events, BOX_EVENTS):
+            self.assertAlmostEqual(e.time, t, delta=1e-9)
+            self.assertEqual(e.surface, "A")
+            self.assertIn(e.boundary, ("u0", "u1", "v0", "v1"))
+        segments = 0
+        for f in res.frames:
+            xc = -1 + 4 * f.time
+            if min(abs(f.time - t) for t, _ in BOX_EVENTS) < 1e-9:
+                continue
+            meets = -RHO < xc < 2 + RHO
+            self.assertEqual(len(f.loops), 1 if meets else 0, f"t={f.time}")
+            for loop in f.loops:
+                self.assertEqual(loop.closed, not (abs(xc) < RHO or abs(xc - 2) < RHO), f"t={f.time}")
+                if loop.closed:
+                    self.assertEqual(loop.ends, [])
+                    continue
+                segments += 1
+                self.assertEqual(len(loop.ends), 2)
+                for (surface, name), p in zip(loop.ends, (loop.points[0], loop.points[-1])):
+                    self.assertEqual(surface, "A")
+                    self.assertIn(name, ("u0", "u1", "v0", "v1"))
+                    self.assertTrue(on_boundary(self.top, p), (f.time, p))
+                    self.assertAlmostEqual(p.x, 0.0 if xc < 1 else 2.0, delta=1e-7)
+                centre = FreeCAD.Vector(xc, 1, 2.3)
+                for p in loop.points:
+                    self.assertAlmostEqual((p - centre).Length, 0.8, delta=1e-7)
+                    self.assertAlmostEqual(p.z, 2.0, delta=1e-7)
+        self.assertGreater(segments, 10)
+        d = res.to_dict()
+        self.assertIn("ends", d["frames"][5]["loops"][0])
+        self.assertEqual(d["events"][0]["boundary"], res.events[0].boundary)
+
+    def test_a_face_trimmed_inside_its_box_is_refused(self):
+        # The end face of a filleted edge has an arc in its wire: not an iso-line of its box.
+        shape = self.box.makeFillet(0.5, [self.box.Edges[1]])
+        arc_face = next(f for f in shape.Faces if any(isinstance(e.Curve, Part.Circle) for e in f.Edges)
+                        and isinstance(f.Surface, Part.Plane))
+        with self.assertRaises(Tracer.UnsupportedError) as ctx:
+            Tracer.Tracker(arc_face, self.sphere, Tracer.Static(), Tracer.Translation(FreeCAD.Vector(4, 0, 0)))
+        self.assertIn("trimmed", str(ctx.exception))
+
+
+class FilletFace(unittest.TestCase):
+    def test_sphere_across_the_fillet_against_a_grid(self):
+        box = Part.makeBox(2, 2, 2)
+        shape = box.makeFillet(0.5, [box.Edges[1]])  # the edge x = 0, z = 2 along y
+        face, _ = fillet_face(shape)
+        c0, v, r = FreeCAD.Vector(0.25, -0.8, 1.75), FreeCAD.Vector(0, 3.6, 0), 0.6
+        sphere = Part.makeSphere(r, c0).Faces[0]
+        tr = Tracer.Tracker(face, sphere, Tracer.Static(), Tracer.Translation(v))
+        res = tr.run(frames=21)
+        coarse, fine = face_grid(face, 101), face_grid(face, 181)
+        compared = with_segments = 0
+        for f in res.frames:
+            centre = c0 + v * f.sample_time
+            a, b = grid_count(coarse, 101, centre, r), grid_count(fine, 181, centre, r)
+            loops = sum(1 for l in f.loops if l.closed)
+            segs = sum(1 for l in f.loops if not l.closed)
+            for l in f.loops:
+                for p in l.points:
+                    self.assertAlmostEqual((p - centre).Length, r, delta=1e-7)
+                if not l.closed:
+                    for p in (l.points[0], l.points[-1]):
+                        self.assertTrue(on_boundary(face, p), (f.time, p))
+            if a is None or a != b:
+                continue  # a curve finer than the grid
+            compared += 1
+            with_segments += segs > 0
+            self.assertEqual((loops, segs), b, f"t={f.time}")
+        self.assertGreaterEqual(compared, 18)
+        self.assertGreaterEqual(with_segments, 5)
+        self.assertTrue(any(e.kind.startswith(("boundary", "vertex", "loop", "segment")) for e in res.events),
+                        [e.kind for e in res.events])
+
+
+class TrackOnSolidFaces(unittest.TestCase):
+    def setUp(self):
+        self.doc = FreeCAD.newDocument("TracerBoundaryTest")
+
+    def tearDown(self):
+        FreeCAD.closeDocument(self.doc.Name)
+
+    def test_sketches_show_segments(self):
+        box = self.doc.addObject("Part::Box", "Box")
+        box.Length = box.Width = box.Height = 2
+        sphere = self.doc.addObject("Part::Sphere", "Sphere")
+        sphere.Radius = 0.8
+        sphere.Placement.Base = FreeCAD.Vector(-1, 1, 2.3)
+        self.doc.recompute()
+        _, name = box_top(box.Shape)
+        track = Tracer.makeTrack(self.doc, faces=[(box, name), (sphere, "Face1")],
+                                 fields=[Tracer.Static(), Tracer.Translation(FreeCAD.Vector(4, 0, 0))],
+                                 t0=0.0, t1=1.0, frames=21, tolerance=1e-7)
+        self.assertEqual([e["kind"] for e in Tracer.events_of(track)], [k for _, k in BOX_EVENTS])
+        open_seen = 0
+        for sketch in track.Frames:
+            t = sketch.TracerTime
+            xc = -1 + 4 * t
+            self.assertEqual(len(sketch.Geometry), 1 if -RHO < xc < 2 + RHO else 0, f"t={t}")
+            for g in sketch.Geometry:
+                self.assertIsInstance(g, Part.BSplineCurve)
+                is_segment = abs(xc) < RHO or abs(xc - 2) < RHO
+                self.assertEqual(g.isPeriodic(), not is_segment, f"t={t}")
+                if is_segment:
+                    open_seen += 1
+                    for p in (g.value(g.FirstParameter), g.value(g.LastParameter)):
+                        q = sketch.Placement.multVec(p)
+                        self.assertAlmostEqual(q.x, 0.0 if xc < 1 else 2.0, delta=1e-7)
+                        self.assertAlmostEqual(q.z, 2.0, delta=1e-7)
+        self.assertGreater(open_seen, 4)
+
+    def test_fillet_face_sketches_in_uv(self):
+        box = self.doc.addObject("Part::Box", "Box")
+        box.Length = box.Width = box.Height = 2
+        self.doc.recompute()
+        filleted = self.doc.addObject("Part::Feature", "Filleted")
+        filleted.Shape = box.Shape.makeFillet(0.5, [box.Shape.Edges[1]])
+        sphere = self.doc.addObject("Part::Sphere", "Sphere")
+        sphere.Radius = 0.6
+        sphere.Placement.Base = FreeCAD.Vector(0.25, -0.8, 1.75)
+        self.doc.recompute()
+        face, name = fillet_face(filleted.Shape)
+        track = Tracer.makeTrack(self.doc, faces=[(filleted, name), (sphere, "Face1")],
+                                 fields=[Tracer.Static(), Tracer.Translation(FreeCAD.Vector(0, 3.6, 0))],
+                                 t0=0.0, t1=1.0, frames=11, tolerance=1e-7)
+        u0, u1, v0, v1 = face.ParameterRange
+        open_seen = 0
+        for sketch in track.Frames:
+            for g in sketch.Geometry:
+                if g.isPeriodic():
+                    continue
+                self.assertEqual(sketch.TracerSpace, "uv A")
+                open_seen += 1
+                for p in (g.value(g.FirstParameter), g.value(g.LastParameter)):
+                    gap = min(abs(p.x - u0), abs(p.x - u1), abs(p.y - v0), abs(p.y - v1))
+                    self.assertLess(gap, 1e-6, (sketch.TracerTime, p))
+        self.assertGreater(open_seen, 2)
+
+
+if __name__ == "__main__":
+    unittest.main()
