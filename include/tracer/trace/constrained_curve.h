@@ -16,6 +16,7 @@
 #include "tracer/geometry/surface.h"
 #include "tracer/trace/implicit_surface.h"
 #include "tracer/trace/integrator.h"
+#include "tracer/trace/tangent_uv.h"
 
 namespace tracer {
 
@@ -44,7 +45,7 @@ class ConstrainedCurve : public OdeCurve {
   void setStateArcLength(bool on) { stateArc_ = on; }
   bool arcLength() const override { return !stateArc_; }
   // |F(x)|, for start checks.
-  double residual(const VecX& x) const;
+  double residual(const VecX& x) const override;
 
  private:
   bool stateArc_ = false;
@@ -64,7 +65,7 @@ class UvCurve : public ConstrainedCurve {
   void equations(const VecX& x, VecX& F, MatX& J) const override;
   MatX pointJacobian(const VecX& x) const override;
   Vec3 point(const VecX& x) const override { return surface_.point(x.head<2>()); }
-  void wrap(VecX& x) const override { x.head<2>() = surface_.wrap(x.head<2>()); }
+  void wrap(VecX& x) const override { x.head<2>() = wrapUv(surface_, x.head<2>()); }
   int uvCount() const override { return 1; }
   std::vector<DomainBound> bounds() const override;
   double size() const override { return surface_.size(); }
@@ -129,7 +130,7 @@ class SurfaceOdeCurve : public OdeCurve {
  public:
   explicit SurfaceOdeCurve(const Surface& s) : s_(s) {}
   Vec3 point(const VecX& x) const override { return s_.point(x.head<2>()); }
-  void wrap(VecX& x) const override { x.head<2>() = s_.wrap(x.head<2>()); }
+  void wrap(VecX& x) const override { x.head<2>() = wrapUv(s_, x.head<2>()); }
   int uvCount() const override { return 1; }
   std::vector<DomainBound> bounds() const override {
     std::vector<DomainBound> b;

@@ -37,6 +37,11 @@ class OdeCurve {
     (void)x;
     return true;
   }
+  // |F(x)| for curves with defining equations (0 for the others).
+  virtual double residual(const VecX& x) const {
+    (void)x;
+    return 0;
+  }
   // Onto bound b exactly (x[b.coord] = b.value) and onto the constraint.
   virtual void projectOnBound(VecX& x, const DomainBound& b) const { x[b.coord] = b.value; }
   // Periodic coordinates into their period.

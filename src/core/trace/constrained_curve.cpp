@@ -6,6 +6,7 @@
 
 #include "tracer/core/error.h"
 #include "tracer/core/segment_distance.h"
+#include "tracer/trace/tangent_uv.h"
 
 namespace tracer {
 
@@ -48,8 +49,12 @@ bool ConstrainedCurve::velocity(const VecX& x, VecX& v) const {
   MatX J;
   equations(x, F, J);
   const VecX t = nullVector(J);
-  const double norm = stateArc_ ? t.norm() : (pointJacobian(x) * t).norm();
-  if (!(norm > 1e-300) || !std::isfinite(norm)) return false;
+  const MatX P = pointJacobian(x);
+  const double speed = (P * t).norm();
+  // A tangent that the parametrisation maps to (almost) nothing, as along a pole's row of a
+  // sphere's uv box, is no curve tangent.
+  if (!(speed > 1e-10 * P.norm() * t.norm()) || !std::isfinite(speed)) return false;
+  const double norm = stateArc_ ? t.norm() : speed;
   v = t / norm;
   return true;
 }
@@ -174,8 +179,8 @@ MatX PairCurve::pointJacobian(const VecX& x) const {
 }
 
 void PairCurve::wrap(VecX& x) const {
-  x.segment<2>(0) = a_.wrap(x.segment<2>(0));
-  x.segment<2>(2) = b_.wrap(x.segment<2>(2));
+  x.segment<2>(0) = wrapUv(a_, x.segment<2>(0));
+  x.segment<2>(2) = wrapUv(b_, x.segment<2>(2));
 }
 
 std::vector<DomainBound> PairCurve::bounds() const {

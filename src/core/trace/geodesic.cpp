@@ -34,7 +34,7 @@ void GeodesicCurve::wrap(VecX& x) const {
         (surface_.pole(dir, 1) && x[dir] > b.upper(dir)))
       x[2 + dir] = -x[2 + dir];
   }
-  x.head<2>() = surface_.wrap(x.head<2>());
+  x.head<2>() = wrapUv(surface_, x.head<2>());
 }
 
 std::vector<DomainBound> GeodesicCurve::bounds() const {

@@ -88,7 +88,7 @@ ClosestPoint closestPoint(const Surface& surface, const Vec3& q, std::optional<V
   Vec2 s;
   if (startUv) {
     if (!startUv->allFinite()) throw InvalidInput("closest point: the start has NaN parameters");
-    s = surface.wrap(*startUv);
+    s = wrapUv(surface, *startUv);
   } else {
     // The nearest sample of a grid: the flow then finds the minimum of its basin.
     const int n = std::max(options.grid, 2);
@@ -159,7 +159,7 @@ ClosestPoint closestPoint(const Surface& surface, const Vec3& q, std::optional<V
       }
       s[dir] = c;
     }
-    s = surface.wrap(s);
+    s = wrapUv(surface, s);
     converged = converged || step.norm() <= options.tol * (1 + s.lpNorm<Eigen::Infinity>()) ||
                 (d.du * step.x() + d.dv * step.y()).norm() <= options.tol * size;
   }

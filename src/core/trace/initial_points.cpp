@@ -5,6 +5,7 @@
 
 #include "tracer/core/error.h"
 #include "tracer/trace/constrained_curve.h"
+#include "tracer/trace/tangent_uv.h"
 
 namespace tracer {
 namespace {
@@ -128,7 +129,7 @@ Vec2 surfaceImplicitInitialPoint(const Surface& surface, const ImplicitSurface& 
       2, phi, [&](const VecX& x) { return surface.point(x.head<2>()); }, size,
       1e-4 * std::max(f.scale(), 1e-3 * size),
       100 * (surface.box().extent(0) + surface.box().extent(1)));
-  flow.wrapFn = [&](VecX& x) { x.head<2>() = surface.wrap(x.head<2>()); };
+  flow.wrapFn = [&](VecX& x) { x.head<2>() = wrapUv(surface, x.head<2>()); };
   appendSurfaceBounds(surface, 0, flow.bounds_);
   VecX x = runFlow(flow, startUv, options, "surface/implicit initial point");
   UvEquation eq;
@@ -141,7 +142,7 @@ Vec2 surfaceImplicitInitialPoint(const Surface& surface, const ImplicitSurface& 
   UvCurve curve(surface, eq);
   if (!curve.project(x))
     throw NotConverged("surface/implicit initial point: Newton did not converge");
-  return surface.wrap(x.head<2>());
+  return wrapUv(surface, x.head<2>());
 }
 
 Vec3 implicitInitialPoint(const ImplicitSurface& f, const ImplicitSurface& g, const Vec3& start,

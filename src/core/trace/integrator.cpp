@@ -22,7 +22,8 @@ enum class Kind { Bound, CurveStop, User, Close, Length };
 // method, to full precision in t).
 template <class Fn>
 double locate(Fn fn, double a, double b, double fa, double fb) {
-  if (fa == 0 || (fa > 0) == (fb > 0)) return a;  // no bracket: the event is at the step's start
+  if (fa == 0 || (fa > 0) == (fb > 0) || !(a < b))
+    return a;  // no bracket: the event is at the step's start
   if (fb == 0) return b;
   boost::uintmax_t iterations = 100;
   const auto r = boost::math::tools::toms748_solve(
@@ -73,6 +74,16 @@ OdePath integrate(const OdeCurve& curve, const VecX& x0, double sign, const Trac
     }
   }
   auto closeValue = [&](const VecX& x) { return (curve.point(x) - p0).dot(t0); };
+  // Projected onto the curve, to within rounding.
+  auto onCurve = [&](VecX& x) { return curve.project(x) && curve.residual(x) <= 1e-9 * size; };
+  // The 3D direction of +V at x (by a central difference of points along it).
+  auto direction3 = [&](const VecX& x, Vec3& d) {
+    VecX v(n);
+    if (!curve.velocity(x, v) || !v.allFinite() || !(v.norm() > 0)) return false;
+    const double h = 1e-7 * std::max(1.0, size) / v.norm();
+    d = curve.point(x + h * v) - curve.point(x - h * v);
+    return d.norm() > 0;
+  };
   auto userValue = [&](const VecX& x) { return o.stop(curve.point(x)); };
 
   // A curve stop that holds at the start already (a flow started at its target).
@@ -193,7 +204,7 @@ OdePath integrate(const OdeCurve& curve, const VecX& x0, double sign, const Trac
     const double rho = curve.regularity(x1p);
     bool jumped = false;
     double jumpLength = 0;
-    VecX dir;
+    VecX dir, landing;
     if (std::isfinite(rho)) {
       rhoMax = std::max(rhoMax, rho);
       const double rel = rho / rhoMax, relPrev = rhoPrev / rhoMax;
@@ -203,14 +214,22 @@ OdePath integrate(const OdeCurve& curve, const VecX& x0, double sign, const Trac
         if (delta < 2 * chord) {
           dir = (x1p - prev) / chord;
           jumpLength = delta + std::max(delta, 0.05 * chord);
-          VecX xJump = x1p + jumpLength * dir;
-          bool inside = true;
-          for (const DomainBound& b : bounds) inside = inside && boundValue(b, xJump) > 0;
-          VecX v(n);
-          if (inside && curve.project(xJump) && curve.velocity(xJump, v) && v.allFinite() &&
-              v.norm() > 0) {
-            if (orient * v.dot(dir) < 0) orient = -orient;
-            jumped = true;
+          // Land on a regular point of the curve past the node; further if the landing
+          // projects onto the singular set (a pole's row of a sphere's uv box).
+          for (int attempt = 0; attempt < 4 && !jumped; ++attempt) {
+            if (attempt > 0) jumpLength *= 2;
+            VecX xJump = x1p + jumpLength * dir;
+            bool inside = true;
+            for (const DomainBound& b : bounds) inside = inside && boundValue(b, xJump) > 0;
+            if (!inside) break;
+            // Wrapped before projecting: past a pole the unwrapped coordinates mean nothing.
+            curve.wrap(xJump);
+            Vec3 d3;
+            if (onCurve(xJump) && direction3(xJump, d3)) {
+              if (orient * d3.dot(curve.point(xJump) - curve.point(x1p)) < 0) orient = -orient;
+              jumped = true;
+              landing = xJump;
+            }
           }
         }
       }
@@ -218,6 +237,11 @@ OdePath integrate(const OdeCurve& curve, const VecX& x0, double sign, const Trac
     }
     const VecX start = x1p;
     curve.wrap(x1p);
+    // Over a pole the wrap reflects a coordinate, and with it the field: keep the 3D direction.
+    if (!jumped && x1p != start) {
+      Vec3 a, b;
+      if (direction3(start, a) && direction3(x1p, b) && a.dot(b) < 0) orient = -orient;
+    }
     path.states.push_back(x1p);
     path.s.push_back(t);
     prev = x1p;
@@ -228,7 +252,13 @@ OdePath integrate(const OdeCurve& curve, const VecX& x0, double sign, const Trac
       Vec3 last = curve.point(start);
       for (int i = 1; i <= kJumpPoints; ++i) {
         VecX y = start + (jumpLength * i / kJumpPoints) * dir;
-        if (!curve.project(y)) continue;
+        curve.wrap(y);
+        Vec3 d3;
+        if (i == kJumpPoints) {
+          y = landing;
+        } else if (!onCurve(y) || !direction3(y, d3)) {
+          continue;
+        }
         t += (curve.point(y) - last).norm();
         last = curve.point(y);
         curve.wrap(y);
