@@ -1,0 +1,212 @@
+#include "tracer/triple/triple_system.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "tracer/core/error.h"
+
+namespace tracer {
+namespace {
+
+constexpr double kCellGrowth = 1e-6;  // relative growth of each cell triple's box
+
+// The layer idx_k = 0 of p: its restriction to x_k = 0, one variable fewer (for a polynomial
+// that is constant in x_k, the polynomial itself).
+Bernstein firstLayer(const Bernstein& p, int k) {
+  std::vector<int> deg;
+  for (int j = 0; j < p.vars(); ++j)
+    if (j != k) deg.push_back(p.degree(j));
+  Bernstein r(deg);
+  const size_t sk = p.stride(k), dk = static_cast<size_t>(p.degree(k)) + 1;
+  for (size_t f = 0; f < r.size(); ++f) r.coeffs()[f] = p.coeffs()[(f / sk) * sk * dk + f % sk];
+  return r;
+}
+
+using Vec3B = std::vector<Bernstein>;  // a vector polynomial: 3 components
+
+Vec3B cross(const Vec3B& a, const Vec3B& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+
+Vec3B lifted(const Vec3B& v, int vars, const std::vector<int>& map) {
+  Vec3B r;
+  for (const Bernstein& p : v) r.push_back(liftVariables(p, vars, map));
+  return r;
+}
+
+// X^ = X with D^ D cancelled: N^ D - N D^ (3 polynomials), both cells already lifted.
+void appendCoincidence(const Vec3B& Na, const Bernstein& Da, const Vec3B& Nb, const Bernstein& Db,
+                       std::vector<Bernstein>& f) {
+  for (int k = 0; k < 3; ++k) f.push_back(Nb[k] * Da - Na[k] * Db);
+}
+
+std::vector<Bernstein> eventSystem(const DeformedCell& a, const DeformedCell& b, const DeformedCell& c,
+                                   const Vec3B& na, const Vec3B& nb, const Vec3B& nc) {
+  const std::vector<int> mapA = {0, 1, 6}, mapB = {2, 3, 6}, mapC = {4, 5, 6};
+  const Vec3B Na = lifted({a.N[0], a.N[1], a.N[2]}, 7, mapA);
+  const Bernstein Da = liftVariables(a.D, 7, mapA);
+  std::vector<Bernstein> f;
+  appendCoincidence(Na, Da, lifted({b.N[0], b.N[1], b.N[2]}, 7, mapB), liftVariables(b.D, 7, mapB), f);
+  appendCoincidence(Na, Da, lifted({c.N[0], c.N[1], c.N[2]}, 7, mapC), liftVariables(c.D, 7, mapC), f);
+  // n^ x n~ first in B's and C's variables only (5 of them), then the dot product with n: the
+  // big 7-variable products are formed once.
+  const Vec3B bc = cross(lifted(nb, 5, {0, 1, 4}), lifted(nc, 5, {2, 3, 4}));
+  Bernstein triple;
+  for (int k = 0; k < 3; ++k) {
+    const Bernstein term = liftVariables(na[k], 7, mapA) * liftVariables(bc[k], 7, {2, 3, 4, 5, 6});
+    triple = k == 0 ? term : triple + term;
+  }
+  f.push_back(std::move(triple));
+  return f;
+}
+
+}  // namespace
+
+Bernstein lowerDegree(const Bernstein& p, int k, double tolerance) {
+  double scale = 0;
+  for (double c : p.coeffs()) scale = std::max(scale, std::abs(c));
+  Bernstein cur = p;
+  while (cur.degree(k) > 0) {
+    const int d = cur.degree(k);
+    std::vector<int> deg = cur.degrees();
+    deg[k] = d - 1;
+    Bernstein q(deg);
+    const size_t sk = cur.stride(k);
+    bool exact = true;
+    for (size_t m = 0; m < q.size() / d && exact; ++m) {
+      const size_t outer = m / sk, inner = m % sk;
+      const double* b = &cur.coeffs()[outer * sk * (d + 1) + inner];
+      double* c = &q.coeffs()[outer * sk * d + inner];
+      // Elevation: b_j = (j/d) c_{j-1} + (1 - j/d) c_j; solved from the left, checked at b_d.
+      c[0] = b[0];
+      for (int j = 1; j < d; ++j) c[j * sk] = (b[j * sk] - double(j) / d * c[(j - 1) * sk]) / (1 - double(j) / d);
+      exact = std::abs(b[d * sk] - c[(d - 1) * sk]) <= tolerance * scale;
+    }
+    if (!exact) break;
+    cur = std::move(q);
+  }
+  return cur;
+}
+
+std::vector<Bernstein> normalNumerator(const DeformedCell& c) {
+  const Vec3B N = {c.N[0], c.N[1], c.N[2]};
+  Vec3B N0, N1;
+  for (const Bernstein& p : N) {
+    N0.push_back(p.derivative(0));
+    N1.push_back(p.derivative(1));
+  }
+  const Bernstein D0 = c.D.derivative(0), D1 = c.D.derivative(1);
+  // (N_0 D - N D_0) x (N_1 D - N D_1) = D [D (N_0 x N_1) - D_1 (N_0 x N) - D_0 (N x N_1)].
+  const Vec3B a = cross(N0, N1), b = cross(N0, N), e = cross(N, N1);
+  Vec3B n;
+  for (int k = 0; k < 3; ++k) n.push_back(lowerDegree(c.D * a[k] - D1 * b[k] - D0 * e[k], 2));
+  // One t-degree for the three components (the cross product needs equal shapes only per
+  // product, but the solver elevates anyway; keep them consistent).
+  std::vector<int> deg = n[0].degrees();
+  for (const Bernstein& p : n)
+    for (int k = 0; k < 3; ++k) deg[k] = std::max(deg[k], p.degree(k));
+  for (Bernstein& p : n) p = p.elevated(deg);
+  return n;
+}
+
+std::vector<Bernstein> tripleSystemAtTime(const DeformedCell& a, const DeformedCell& b,
+                                          const DeformedCell& c) {
+  // The cells' t variable (index 2) is constant at a single time: drop it.
+  auto at = [](const DeformedCell& x, const std::vector<int>& map, Vec3B& N, Bernstein& D) {
+    N.clear();
+    for (const Bernstein& p : x.N) N.push_back(liftVariables(firstLayer(p, 2), 6, map));
+    D = liftVariables(firstLayer(x.D, 2), 6, map);
+  };
+  Vec3B Na, Nb, Nc;
+  Bernstein Da, Db, Dc;
+  at(a, {0, 1}, Na, Da);
+  at(b, {2, 3}, Nb, Db);
+  at(c, {4, 5}, Nc, Dc);
+  std::vector<Bernstein> f;
+  appendCoincidence(Na, Da, Nb, Db, f);
+  appendCoincidence(Na, Da, Nc, Dc, f);
+  return f;
+}
+
+std::vector<Bernstein> tripleEventSystem(const DeformedCell& a, const DeformedCell& b,
+                                         const DeformedCell& c) {
+  return eventSystem(a, b, c, normalNumerator(a), normalNumerator(b), normalNumerator(c));
+}
+
+std::vector<TripleVector> solveTripleSystems(const TripleSurfaces& s, double t0, double t1,
+                                             bool withTime, const SolverOptions& options,
+                                             TripleSolveStats* statsOut) {
+  const double lo = withTime ? std::min(t0, t1) : t0, hi = withTime ? std::max(t0, t1) : t0;
+  const std::vector<DeformedCell> cells[3] = {deformedCells(s.a(), lo, hi), deformedCells(s.b(), lo, hi),
+                                              deformedCells(s.c(), lo, hi)};
+  std::vector<Vec3B> normals[3];
+  if (withTime)
+    for (int k = 0; k < 3; ++k)
+      for (const DeformedCell& c : cells[k]) normals[k].push_back(normalNumerator(c));
+  const int n = withTime ? 7 : 6;
+  const double slack = 1e-9 * s.size();
+  TripleSolveStats st;
+  std::vector<TripleVector> out;
+  for (size_t i = 0; i < cells[0].size(); ++i) {
+    const DeformedCell& a = cells[0][i];
+    for (size_t j = 0; j < cells[1].size(); ++j) {
+      const DeformedCell& b = cells[1][j];
+      const Vec3 abLo = a.lo.cwiseMax(b.lo), abHi = a.hi.cwiseMin(b.hi);
+      if (((abLo.array() - slack) > abHi.array()).any()) {
+        st.cellTriples += static_cast<long>(cells[2].size());
+        continue;
+      }
+      for (size_t k = 0; k < cells[2].size(); ++k) {
+        const DeformedCell& c = cells[2][k];
+        ++st.cellTriples;
+        // The three bounding boxes (over the time interval) must have a common point.
+        if (((abLo.cwiseMax(c.lo).array() - slack) > abHi.cwiseMin(c.hi).array()).any()) continue;
+        ++st.triplesSolved;
+        std::vector<Bernstein> f = withTime ? eventSystem(a, b, c, normals[0][i], normals[1][j], normals[2][k])
+                                            : tripleSystemAtTime(a, b, c);
+        Eigen::VectorXd dlo(n), dhi(n);
+        const ParamBox* boxes[3] = {&a.box, &b.box, &c.box};
+        for (int q = 0; q < 3; ++q) {
+          dlo(2 * q) = boxes[q]->u0, dlo(2 * q + 1) = boxes[q]->v0;
+          dhi(2 * q) = boxes[q]->u1, dhi(2 * q + 1) = boxes[q]->v1;
+        }
+        if (withTime) dlo(6) = lo, dhi(6) = hi;
+        for (int v = 0; v < n; ++v) {
+          const double w = dhi(v) - dlo(v);
+          if (!(w > 0)) continue;
+          double lower = -kCellGrowth, upper = 1 + kCellGrowth;
+          if (v < 6) {
+            const Surface& base = s.owner(v).base();
+            const int dir = v % 2;
+            if (base.pole(dir, 0) && std::abs(dlo(v) - base.box().lower(dir)) <= 1e-12 * w) lower = kCellGrowth;
+            if (base.pole(dir, 1) && std::abs(dhi(v) - base.box().upper(dir)) <= 1e-12 * w) upper = 1 - kCellGrowth;
+          }
+          for (Bernstein& p : f) p = p.restricted(v, lower, upper);
+          const double lo0 = dlo(v);
+          dlo(v) = lo0 + lower * w;
+          dhi(v) = lo0 + upper * w;
+        }
+        SolverStats ss;
+        const std::vector<SolverRoot> roots = solvePolynomialSystem(f, dlo, dhi, options, &ss);
+        st.solver.boxes += ss.boxes;
+        st.solver.discarded += ss.discarded;
+        st.solver.reductions += ss.reductions;
+        st.solver.certified += ss.certified;
+        st.solver.maxDepth = std::max(st.solver.maxDepth, ss.maxDepth);
+        for (const SolverRoot& r : roots) {
+          ++st.roots;
+          TripleVector y;
+          y.head<6>() = r.x.head<6>();
+          y(6) = withTime ? r.x(6) : t0;
+          if (withTime && (y(6) < lo - 1e-12 * (hi - lo) || y(6) > hi + 1e-12 * (hi - lo))) continue;
+          if (!s.inside(y, 1e-12)) continue;
+          out.push_back(s.wrap(y));
+        }
+      }
+    }
+  }
+  if (statsOut) *statsOut = st;
+  return out;
+}
+
+}  // namespace tracer
