@@ -67,6 +67,9 @@ class OdeCurve {
     (void)k;
     return StopReason::Event;
   }
+  // True for flows towards a stationary point (gradient curves): where the velocity turns back
+  // (V(x) . V(step start) changes sign) the curve passed the point and stops there (Stationary).
+  virtual bool stopsOnReversal() const { return false; }
   // A regularity measure that goes to 0 linearly at a simple singular point (a node, where
   // two branches cross); infinity when the curve has none. The integrator jumps across nodes.
   virtual double regularity(const VecX& x) const {

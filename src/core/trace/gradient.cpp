@@ -28,6 +28,8 @@ class GradientCurve : public SurfaceOdeCurve {
   // |D_t| / |D| falls to 1e-6: a stationary point of the height.
   double stopValue(int, const VecX& x) const override { return tangential(x) - 1e-6; }
   StopReason stopReason(int) const override { return StopReason::Stationary; }
+  // At unit speed the flow overshoots a minimum of the height and turns back: stop there.
+  bool stopsOnReversal() const override { return true; }
   double tangential(const VecX& x) const {
     const SurfaceD1 d = s_.d1(x.head<2>());
     const Vec3 n = d.normal().normalized();

@@ -16,7 +16,7 @@ using State = std::vector<double>;
 VecX toVec(const State& s) { return Eigen::Map<const VecX>(s.data(), Eigen::Index(s.size())); }
 State toState(const VecX& v) { return State(v.data(), v.data() + v.size()); }
 
-enum class Kind { Bound, CurveStop, User, Close, Length };
+enum class Kind { Bound, CurveStop, Reversal, User, Close, Length };
 
 // The zero of fn in [a, b] where fa and fb differ in sign (toms748, a Brent-like bracketing
 // method, to full precision in t).
@@ -143,6 +143,13 @@ OdePath integrate(const OdeCurve& curve, const VecX& x0, double sign, const Trac
       consider(Kind::CurveStop, k,
                locate([&](double t) { return curve.stopValue(k, at(t)); }, ta, tb, fa, fb));
     }
+    if (curve.stopsOnReversal()) {
+      VecX v0(n), v1(n), vt(n);
+      if (curve.velocity(prev, v0) && curve.velocity(x1, v1) && v0.dot(v1) < 0) {
+        auto turn = [&](double t) { return curve.velocity(at(t), vt) ? vt.dot(v0) : -1.0; };
+        consider(Kind::Reversal, 0, locate(turn, ta, tb, v0.dot(v0), v0.dot(v1)));
+      }
+    }
     double user = 0;
     if (o.stop) {
       user = userValue(x1);
@@ -170,6 +177,10 @@ OdePath integrate(const OdeCurve& curve, const VecX& x0, double sign, const Trac
         case Kind::CurveStop:
           curve.project(xe);
           path.stop = curve.stopReason(index);
+          break;
+        case Kind::Reversal:
+          curve.project(xe);
+          path.stop = StopReason::Stationary;
           break;
         case Kind::User:
           curve.project(xe);
