@@ -11,6 +11,7 @@
 // Newton projection (minimum-norm steps) keeps the traced points on F = 0.
 #pragma once
 
+#include <cmath>
 #include <functional>
 
 #include "tracer/geometry/surface.h"
@@ -69,6 +70,9 @@ class UvCurve : public ConstrainedCurve {
   int uvCount() const override { return 1; }
   std::vector<DomainBound> bounds() const override;
   double size() const override { return surface_.size(); }
+  double stepScale() const override {
+    return arcLength() ? size() : std::hypot(surface_.box().extent(0), surface_.box().extent(1));
+  }
   double g(const Vec2& s, Vec2* grad = nullptr) const;
   const Surface& surface() const { return surface_; }
 

@@ -78,6 +78,9 @@ class OdeCurve {
   }
   // Length scale (for tolerances and the default largest step).
   virtual double size() const = 0;
+  // Scale of the independent variable, for the default largest and first steps: size() for
+  // 3D arc length, the uv box for arc length in the uv plane.
+  virtual double stepScale() const { return size(); }
   // True if the state space distance is the arc length (velocity of unit 3D speed).
   virtual bool arcLength() const { return true; }
 };

@@ -36,7 +36,8 @@ struct TraceOptions {
   double absTol = 1e-10;  // Dormand-Prince absolute error tolerance per step
   double relTol = 1e-10;  // ... and relative
   double maxStep = 0;     // largest step (arc length); 0: the surface size / 32
-  double maxLength = std::numeric_limits<double>::infinity();  // stop after this length
+  // Stop after this length, per direction of a two-sided trace.
+  double maxLength = std::numeric_limits<double>::infinity();
   int maxSteps = 20000;        // guard: at most this many steps per direction
   double closeTol = 1e-7;      // closing on the start: distance relative to the size
   bool bothDirections = true;  // an open curve is traced backward from its start too

@@ -37,7 +37,7 @@ OdePath integrate(const OdeCurve& curve, const VecX& x0, double sign, const Trac
                   bool detectClosing) {
   const int n = curve.dim();
   const double size = curve.size();
-  const double maxStep = o.maxStep > 0 ? o.maxStep : size / 32;
+  const double maxStep = o.maxStep > 0 ? o.maxStep : curve.stepScale() / 32;
   if (!x0.allFinite()) throw InvalidInput("trace: the start has NaN coordinates");
   double orient = sign;
   bool singular = false;
@@ -93,7 +93,7 @@ OdePath integrate(const OdeCurve& curve, const VecX& x0, double sign, const Trac
       return path;
     }
   }
-  const double dt0 = std::min(maxStep, 1e-3 * size);
+  const double dt0 = std::min(maxStep, 1e-3 * curve.stepScale());
   State x = toState(x0);
   stepper.initialize(x, 0.0, dt0);
   VecX prev = x0;
