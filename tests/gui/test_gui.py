@@ -290,21 +290,24 @@ def run():
         check("the edit panel stays open", FreeCADGui.Control.activeDialog() and task_track.TaskTrack.current is panel)
         check("the Track is unchanged", track.T1 == 0.4 and track.isValid() and len(track.Frames) == 6,
               (track.T1, track.State, len(track.Frames)))
-        # A failure during the tracking itself: the loop runs off the plane's edge. FreeCAD
-        # reports the failed recompute (with its traceback) in the report view: that part of
-        # the report is not counted as a traceback of the GUI.
+        # A failure in the Track's recompute: the plane slides within itself (a field tangent
+        # to the face). FreeCAD reports the failed recompute (with its traceback) in the report
+        # view: that part of the report is not counted as a traceback of the GUI.
         panel.form.t1.setValue(0.4)
-        panel.form.vectorAx.setValue(12.0)
+        panel.form.fieldB.setCurrentIndex(panel.form.fieldB.findData("Translation"))
+        for spin, value in zip((panel.form.vectorBx, panel.form.vectorBy, panel.form.vectorBz), (1.0, 0.0, 0.0)):
+            spin.setValue(value)
         closer = ModalCloser()
         start = len(report_view())
         ok = panel.accept()
         pump(200)
         expected_failures.append((start, len(report_view())))
-        check("edit that runs off the face fails", ok is False)
-        check("the tracking error is shown", closer.text and "UnsupportedError" in closer.text, closer.text)
-        check("the Track is restored", track.T1 == 0.4 and (track.VectorA - TORUS_MOTION).Length < 1e-12
+        check("edit with a field tangent to its face fails", ok is False)
+        check("the tracking error is shown", closer.text and "DegenerateGeometryError" in closer.text
+              and "tangent" in closer.text, closer.text)
+        check("the Track is restored", track.T1 == 0.4 and track.FieldB == "Static"
               and track.isValid() and len(track.Frames) == 6 and len(track.Curves) == 6,
-              (track.VectorA, track.State, len(track.Frames)))
+              (track.FieldB, track.State, len(track.Frames)))
         check("the edit panel is still open", FreeCADGui.Control.activeDialog() and task_track.TaskTrack.current is panel)
         panel.reject()
         pump(100)
