@@ -14,7 +14,10 @@
 namespace tracer {
 
 // The curve from startUv along the tangential part of `direction` until it leaves the face,
-// reaches a stationary point (Stationary: the tangential part vanishes) or a stop of options.
+// reaches a stationary point (Stationary: the tangential part vanishes, or the flow turns back
+// past it) or a stop of options. With options.bothDirections (the default) it is traced
+// against the field too, and the downhill part is the end of the curve (points after the
+// start); set it false for the downhill path alone.
 // Throws InvalidInput for a zero or NaN direction, DegenerateGeometry when the direction is
 // parallel to the surface normal at the start.
 TracedCurve gradientCurve(const Surface& surface, const Vec3& direction, const Vec2& startUv,

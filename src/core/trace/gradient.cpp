@@ -78,9 +78,9 @@ TracedCurve gradientCurve(const Surface& surface, const Vec3& direction, const V
   if (curve.tangential(startUv) <= 1e-6)
     throw DegenerateGeometry(
         "gradient curve: the direction is parallel to the surface normal at the start");
-  TraceOptions o = options;
-  o.bothDirections = false;  // the flow runs downhill only
-  return toTracedCurve(curve, integrate(curve, startUv, 1, o, false));
+  // Downhill from the start; with options.bothDirections also uphill (against the field) up to
+  // the start, as one curve.
+  return traceCurve(curve, startUv, options);
 }
 
 ClosestPoint closestPoint(const Surface& surface, const Vec3& q, std::optional<Vec2> startUv,

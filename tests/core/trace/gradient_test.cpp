@@ -53,7 +53,10 @@ TEST(TraceGradient, SteepestDescentOnASphereFollowsTheMeridian) {
   const Surface sphere = tracetest::sphereFace(Vec3::Zero(), 1.0);
   const double lon = 0.7, lat = 0.5;
   const Vec3 p0(std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat));
-  const TracedCurve c = gradientCurve(sphere, Vec3(0, 0, -1), closestPoint(sphere, p0).uv);
+  TraceOptions downhill;
+  downhill.bothDirections = false;
+  const TracedCurve c =
+      gradientCurve(sphere, Vec3(0, 0, -1), closestPoint(sphere, p0).uv, downhill);
   ASSERT_GT(c.points.size(), 5u);
   for (const Vec3& p : c.points) {
     EXPECT_NEAR(p.norm(), 1.0, 1e-9);
@@ -67,7 +70,9 @@ TEST(TraceGradient, SteepestDescentOnASphereFollowsTheMeridian) {
 TEST(TraceGradient, WaterDropOnAParaboloidRunsToTheBottom) {
   const Surface bowl = tracetest::paraboloidFace();
   const Vec3 p0(0.6, -0.3, 0.45);
+  // Two-sided: uphill to the face's boundary, downhill to the bottom.
   const TracedCurve c = gradientCurve(bowl, Vec3(0, 0, -1), closestPoint(bowl, p0).uv);
+  EXPECT_EQ(c.startStop, StopReason::Boundary);
   EXPECT_EQ(c.stop, StopReason::Stationary);
   for (const Vec3& p : c.points) EXPECT_NEAR(p.x() * -0.3 - p.y() * 0.6, 0.0, 1e-8);  // radial
   EXPECT_LT(c.points.back().norm(), 1e-5);
