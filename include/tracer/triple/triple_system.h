@@ -42,7 +42,8 @@ Bernstein lowerDegree(const Bernstein& p, int k, double tolerance = 1e-12);
 
 struct TripleSolveStats {
   long cellTriples = 0;   // triples of cells considered
-  long triplesSolved = 0; // triples whose bounding boxes meet, given to the solver
+  long triplesSolved = 0; // triples whose bounding boxes meet
+  long triplesEvent = 0;  // ... and (events) that the curve of triple points may cross: solved 7x7
   long roots = 0;         // solver roots before merging across cells
   SolverStats solver;     // summed over the triples solved
 };

@@ -9,6 +9,7 @@ namespace tracer {
 namespace {
 
 constexpr double kCellGrowth = 1e-6;  // relative growth of each cell triple's box
+constexpr int kPrefilterSplits = 256;  // subdivisions of the cheap prefilter per cell triple
 
 // The layer idx_k = 0 of p: its restriction to x_k = 0, one variable fewer (for a polynomial
 // that is constant in x_k, the polynomial itself).
@@ -40,14 +41,20 @@ void appendCoincidence(const Vec3B& Na, const Bernstein& Da, const Vec3B& Nb, co
   for (int k = 0; k < 3; ++k) f.push_back(Nb[k] * Da - Na[k] * Db);
 }
 
-std::vector<Bernstein> eventSystem(const DeformedCell& a, const DeformedCell& b, const DeformedCell& c,
-                                   const Vec3B& na, const Vec3B& nb, const Vec3B& nc) {
+// The six coincidence equations in 7 variables (s, s^, s~, t).
+std::vector<Bernstein> coincidenceOverTime(const DeformedCell& a, const DeformedCell& b, const DeformedCell& c) {
   const std::vector<int> mapA = {0, 1, 6}, mapB = {2, 3, 6}, mapC = {4, 5, 6};
   const Vec3B Na = lifted({a.N[0], a.N[1], a.N[2]}, 7, mapA);
   const Bernstein Da = liftVariables(a.D, 7, mapA);
   std::vector<Bernstein> f;
   appendCoincidence(Na, Da, lifted({b.N[0], b.N[1], b.N[2]}, 7, mapB), liftVariables(b.D, 7, mapB), f);
   appendCoincidence(Na, Da, lifted({c.N[0], c.N[1], c.N[2]}, 7, mapC), liftVariables(c.D, 7, mapC), f);
+  return f;
+}
+
+// [n n^ n~] in 7 variables.
+Bernstein eventEquation(const Vec3B& na, const Vec3B& nb, const Vec3B& nc) {
+  const std::vector<int> mapA = {0, 1, 6};
   // n^ x n~ first in B's and C's variables only (5 of them), then the dot product with n: the
   // big 7-variable products are formed once.
   const Vec3B bc = cross(lifted(nb, 5, {0, 1, 4}), lifted(nc, 5, {2, 3, 4}));
@@ -56,8 +63,54 @@ std::vector<Bernstein> eventSystem(const DeformedCell& a, const DeformedCell& b,
     const Bernstein term = liftVariables(na[k], 7, mapA) * liftVariables(bc[k], 7, {2, 3, 4, 5, 6});
     triple = k == 0 ? term : triple + term;
   }
-  f.push_back(std::move(triple));
-  return f;
+  return triple;
+}
+
+struct PreBox {
+  Eigen::VectorXd lo, hi;  // local coordinates of the cell triple's box
+  std::vector<Bernstein> f;
+};
+
+// The bounding box, in local coordinates, of the sub-boxes where every polynomial of f may
+// vanish, after breadth-first subdivision into about `budget` boxes (sign tests only). False if
+// no box survives. The coincidence equations are cheap (low degree); running them first keeps
+// the expensive event system off cell triples that the curve of triple points does not cross
+// and shrinks its domain on the others.
+bool survivingHull(const std::vector<Bernstein>& f, int budget, Eigen::VectorXd& lo, Eigen::VectorXd& hi) {
+  const int n = f[0].vars();
+  std::vector<PreBox> queue{{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Ones(n), f}};
+  std::vector<PreBox> leaves;
+  int splits = 0;
+  for (size_t q = 0; q < queue.size(); ++q) {
+    PreBox b = std::move(queue[q]);
+    bool out = false;
+    for (const Bernstein& p : b.f) out = out || p.excludesZero();
+    if (out) continue;
+    if (splits >= budget) {
+      leaves.push_back(std::move(b));
+      continue;
+    }
+    ++splits;
+    int k = 0;
+    for (int j = 1; j < n; ++j)
+      if (b.hi(j) - b.lo(j) > b.hi(k) - b.lo(k)) k = j;
+    PreBox l = b, r = std::move(b);
+    const double mid = 0.5 * (l.lo(k) + l.hi(k));
+    for (Bernstein& p : l.f) p = p.restricted(k, 0, 0.5);
+    for (Bernstein& p : r.f) p = p.restricted(k, 0.5, 1);
+    l.hi(k) = mid;
+    r.lo(k) = mid;
+    queue.push_back(std::move(l));
+    queue.push_back(std::move(r));
+  }
+  if (leaves.empty()) return false;
+  lo = leaves[0].lo;
+  hi = leaves[0].hi;
+  for (const PreBox& b : leaves) {
+    lo = lo.cwiseMin(b.lo);
+    hi = hi.cwiseMax(b.hi);
+  }
+  return true;
 }
 
 }  // namespace
@@ -99,7 +152,14 @@ std::vector<Bernstein> normalNumerator(const DeformedCell& c) {
   // (N_0 D - N D_0) x (N_1 D - N D_1) = D [D (N_0 x N_1) - D_1 (N_0 x N) - D_0 (N x N_1)].
   const Vec3B a = cross(N0, N1), b = cross(N0, N), e = cross(N, N1);
   Vec3B n;
-  for (int k = 0; k < 3; ++k) n.push_back(lowerDegree(c.D * a[k] - D1 * b[k] - D0 * e[k], 2));
+  // The nominal degrees (3m - 1, 3n - 1) exceed the true ones (3m - 2, 3n - 2) for a rational
+  // patch of degrees (m, n): the leading terms cancel. Lowering them makes the event system's
+  // big product about three times smaller for a sphere.
+  for (int k = 0; k < 3; ++k) {
+    Bernstein p = c.D * a[k] - D1 * b[k] - D0 * e[k];
+    for (int v = 0; v < 3; ++v) p = lowerDegree(p, v);
+    n.push_back(std::move(p));
+  }
   // One t-degree for the three components (the cross product needs equal shapes only per
   // product, but the solver elevates anyway; keep them consistent).
   std::vector<int> deg = n[0].degrees();
@@ -130,7 +190,9 @@ std::vector<Bernstein> tripleSystemAtTime(const DeformedCell& a, const DeformedC
 
 std::vector<Bernstein> tripleEventSystem(const DeformedCell& a, const DeformedCell& b,
                                          const DeformedCell& c) {
-  return eventSystem(a, b, c, normalNumerator(a), normalNumerator(b), normalNumerator(c));
+  std::vector<Bernstein> f = coincidenceOverTime(a, b, c);
+  f.push_back(eventEquation(normalNumerator(a), normalNumerator(b), normalNumerator(c)));
+  return f;
 }
 
 std::vector<TripleVector> solveTripleSystems(const TripleSurfaces& s, double t0, double t1,
@@ -162,8 +224,7 @@ std::vector<TripleVector> solveTripleSystems(const TripleSurfaces& s, double t0,
         // The three bounding boxes (over the time interval) must have a common point.
         if (((abLo.cwiseMax(c.lo).array() - slack) > abHi.cwiseMin(c.hi).array()).any()) continue;
         ++st.triplesSolved;
-        std::vector<Bernstein> f = withTime ? eventSystem(a, b, c, normals[0][i], normals[1][j], normals[2][k])
-                                            : tripleSystemAtTime(a, b, c);
+        std::vector<Bernstein> f = withTime ? coincidenceOverTime(a, b, c) : tripleSystemAtTime(a, b, c);
         Eigen::VectorXd dlo(n), dhi(n);
         const ParamBox* boxes[3] = {&a.box, &b.box, &c.box};
         for (int q = 0; q < 3; ++q) {
@@ -185,6 +246,32 @@ std::vector<TripleVector> solveTripleSystems(const TripleSurfaces& s, double t0,
           const double lo0 = dlo(v);
           dlo(v) = lo0 + lower * w;
           dhi(v) = lo0 + upper * w;
+        }
+        if (withTime) {
+          // Only where the curve of triple points may pass: the event equation on that hull.
+          Eigen::VectorXd hlo, hhi;
+          if (!survivingHull(f, kPrefilterSplits, hlo, hhi)) continue;
+          ++st.triplesEvent;
+          Bernstein g = eventEquation(normals[0][i], normals[1][j], normals[2][k]);
+          for (int v = 0; v < n; ++v) {
+            const double w = dhi(v) - dlo(v);
+            if (!(w > 0)) continue;
+            // Back to the cell triple's own local frame for g (f was restricted above), then
+            // everything onto the hull grown by a sliver (a root on its face is kept).
+            const double a0 = (dlo(v) - (v == 6 ? lo : boxes[v / 2]->lower(v % 2))) /
+                              (v == 6 ? hi - lo : boxes[v / 2]->extent(v % 2));
+            const double a1 = a0 + w / (v == 6 ? hi - lo : boxes[v / 2]->extent(v % 2));
+            g = g.restricted(v, a0, a1);
+            const double l = std::max(0.0, hlo(v) - kCellGrowth), u = std::min(1.0, hhi(v) + kCellGrowth);
+            if (l > 0 || u < 1) {
+              for (Bernstein& p : f) p = p.restricted(v, l, u);
+              g = g.restricted(v, l, u);
+              const double lo0 = dlo(v);
+              dlo(v) = lo0 + l * w;
+              dhi(v) = lo0 + u * w;
+            }
+          }
+          f.push_back(std::move(g));
         }
         SolverStats ss;
         const std::vector<SolverRoot> roots = solvePolynomialSystem(f, dlo, dhi, options, &ss);

@@ -56,14 +56,12 @@ TEST(TripleEvents, ThreeSpheresEventTimesAreExact) {
     // At the event the single triple point lies on the circle, nearest C's centre.
     const auto q = sc.centreC(exact[k]);
     const double beta = std::atan2(q.z(), q.y());
-    const double sgn = (-1.6 + 2.4 * exact[k]) >= 0 ? 1 : -1;
-    (void)sgn;
     const Vec3 p(0.6, ThreeSpheres::rho * std::cos(beta), ThreeSpheres::rho * std::sin(beta));
     EXPECT_LT((events[k].point.point - p).norm(), 1e-8) << "event " << k;
   }
   RecordProperty("seconds", std::to_string(seconds));
-  std::printf("events: %.3f s, %ld of %ld cell triples solved, %ld boxes\n", seconds, st.triplesSolved,
-              st.cellTriples, st.solver.boxes);
+  std::printf("events: %.3f s; cell triples %ld, bounding boxes meet %ld, 7x7 solved %ld; %ld boxes\n", seconds,
+              st.cellTriples, st.triplesSolved, st.triplesEvent, st.solver.boxes);
 }
 
 }  // namespace
