@@ -155,8 +155,10 @@ std::vector<VecX> uvSeeds(const UvCurve& curve, int grid);
 std::vector<VecX> spaceSeeds(const SpaceCurve& curve, const Vec3& lo, const Vec3& hi, int grid);
 
 // Traces every component through the seeds: a seed that lies near an already traced curve
-// (within the local grid spacing `near`, in 3D) is skipped; the others are projected and
-// traced. One curve per component found.
+// (within `near`, about a grid cell, in 3D) is skipped; the others are projected and traced.
+// One curve per component found. Limits: a component that crosses no grid edge (smaller than a
+// cell) is missed, and one that runs within `near` of another along its whole length is taken
+// for it; raise TraceOptions::grid for such cases.
 std::vector<TracedCurve> traceComponents(const ConstrainedCurve& curve,
                                          const std::vector<VecX>& seeds, double near,
                                          const TraceOptions& options);

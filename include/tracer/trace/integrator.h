@@ -4,6 +4,13 @@
 //
 // Written by hand (odeint has none of it): the events (toms748 on the dense output between the
 // two steps where a stopping function changes sign), the projection and the node jump.
+//
+// Limits: the jump assumes a simple node (the regularity falls linearly, two branches cross
+// transversally); a tangency of higher order, or a branch that ends at a cusp, stops the curve
+// as Singular or leaves it at the node. The polyline across a jump is made of projected
+// points, so its length there is a chord length (about 1e-6 relative over a sphere's poles).
+// Events are not looked for inside a jump. Closing is tested against the plane through the
+// start normal to the start tangent, within TraceOptions::closeTol.
 #pragma once
 
 #include <Eigen/Core>

@@ -26,9 +26,13 @@ double locate(Fn fn, double a, double b, double fa, double fb) {
     return a;  // no bracket: the event is at the step's start
   if (fb == 0) return b;
   boost::uintmax_t iterations = 100;
-  const auto r = boost::math::tools::toms748_solve(
-      fn, a, b, fa, fb, boost::math::tools::eps_tolerance<double>(50), iterations);
-  return 0.5 * (r.first + r.second);
+  try {
+    const auto r = boost::math::tools::toms748_solve(
+        fn, a, b, fa, fb, boost::math::tools::eps_tolerance<double>(50), iterations);
+    return 0.5 * (r.first + r.second);
+  } catch (const std::exception&) {
+    return a;  // not continuous across the step (NaN inside): the event is at its start
+  }
 }
 
 }  // namespace
@@ -101,7 +105,13 @@ OdePath integrate(const OdeCurve& curve, const VecX& x0, double sign, const Trac
   double rhoMax = curve.regularity(x0), rhoPrev = rhoMax;
 
   for (int step = 0; step < o.maxSteps; ++step) {
-    const auto interval = stepper.do_step(rhs);
+    std::pair<double, double> interval;
+    try {
+      interval = stepper.do_step(rhs);
+    } catch (const odeint::step_adjustment_error&) {
+      path.stop = StopReason::Singular;  // no step size meets the tolerances here
+      return path;
+    }
     const double ta = interval.first, tb = interval.second;
     if (singular) {
       path.stop = StopReason::Singular;
