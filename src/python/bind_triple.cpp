@@ -1,8 +1,104 @@
 // Binding of the triple module (triple points of three deforming surfaces): conversions only.
+// Surfaces arrive as _core.Surface, fields as _core.OffsetField; points leave as 3-tuples and
+// parameters as 2-tuples, like module.cpp's Tracker binding.
+#include <pybind11/functional.h>
 #include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "tracer/triple/triple_tracker.h"
 
 namespace py = pybind11;
+using namespace tracer;
+
+namespace {
+
+using Tuple3 = std::tuple<double, double, double>;
+using Tuple2 = std::tuple<double, double>;
+
+Tuple3 toTuple(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+Tuple2 toTuple(const Vec2& v) { return {v.x(), v.y()}; }
+
+std::shared_ptr<const DeformingSurface> deforming(const Surface& s, std::shared_ptr<OffsetField> f) {
+  return std::make_shared<DeformingSurface>(s, std::move(f));
+}
+
+}  // namespace
 
 void bindTriple(py::module_& m) {
-  (void)m;  // filled by the triple module's binding
+  py::class_<TripleTrackOptions>(m, "TripleTrackOptions", "Options of TripleTracker.")
+      .def(py::init<>())
+      .def_readwrite("tolerance", &TripleTrackOptions::tolerance,
+                     "Newton residual of every reported point, relative to the surfaces' size.")
+      .def_readwrite("event_radius", &TripleTrackOptions::eventRadius,
+                     "Half-distance of a pair's points below which it is computed from the event.")
+      .def_readwrite("events", &TripleTrackOptions::events, "False: no pair events (points only marched).")
+      .def_property("max_step", [](const TripleTrackOptions& o) { return o.march.maxStep; },
+                    [](TripleTrackOptions& o, double v) { o.march.maxStep = v; })
+      .def_property("step_error", [](const TripleTrackOptions& o) { return o.march.stepError; },
+                    [](TripleTrackOptions& o, double v) { o.march.stepError = v; });
+
+  py::class_<TriplePoint>(m, "TriplePoint", "A point where the three surfaces meet.")
+      .def_property_readonly("point", [](const TriplePoint& p) { return toTuple(p.point); })
+      .def_property_readonly("uv_a", [](const TriplePoint& p) { return toTuple(p.uvA); })
+      .def_property_readonly("uv_b", [](const TriplePoint& p) { return toTuple(p.uvB); })
+      .def_property_readonly("uv_c", [](const TriplePoint& p) { return toTuple(p.uvC); })
+      .def_readonly("time", &TriplePoint::t)
+      .def_readonly("id", &TriplePoint::id, "Stays with the point from frame to frame.")
+      .def("__repr__", [](const TriplePoint& p) {
+        return "TriplePoint(id=" + std::to_string(p.id) + ", point=(" + std::to_string(p.point.x()) + ", " +
+               std::to_string(p.point.y()) + ", " + std::to_string(p.point.z()) + "))";
+      });
+
+  py::class_<TripleFrame>(m, "TripleFrame")
+      .def_readonly("time", &TripleFrame::time)
+      .def_readonly("triple_points", &TripleFrame::points);
+
+  py::class_<TripleTrackEvent>(m, "TripleEvent")
+      .def_readonly("kind", &TripleTrackEvent::kind, "'triple_create', 'triple_annihilate' or 'triple_exit'.")
+      .def_readonly("time", &TripleTrackEvent::time)
+      .def_property_readonly("point", [](const TripleTrackEvent& e) { return toTuple(e.point.point); })
+      .def_property_readonly("uv_a", [](const TripleTrackEvent& e) { return toTuple(e.point.uvA); })
+      .def_property_readonly("uv_b", [](const TripleTrackEvent& e) { return toTuple(e.point.uvB); })
+      .def_property_readonly("uv_c", [](const TripleTrackEvent& e) { return toTuple(e.point.uvC); })
+      .def_property_readonly("ids", [](const TripleTrackEvent& e) { return std::make_tuple(e.ids[0], e.ids[1]); },
+                             "Ids of the two points created or removed (the second -1 for an exit).");
+
+  py::class_<TripleTrackResult>(m, "TripleTrackResult")
+      .def_readonly("frames", &TripleTrackResult::frames)
+      .def_readonly("events", &TripleTrackResult::events)
+      .def_property_readonly("stats", [](const TripleTrackResult& r) {
+        const TripleTrackStats& s = r.stats;
+        py::dict d;
+        d["seeds"] = s.seeds;
+        d["seed_seconds"] = s.seedSeconds;
+        d["event_seconds"] = s.eventSeconds;
+        d["march_seconds"] = s.marchSeconds;
+        d["march_steps"] = s.march.steps;
+        d["march_rejected"] = s.march.rejected;
+        d["event_cell_triples_solved"] = s.eventSolve.triplesEvent;
+        d["event_solver_boxes"] = s.eventSolve.solver.boxes;
+        return d;
+      });
+
+  py::class_<TripleTracker>(m, "TripleTracker", "Triple points of three deforming surfaces over time.")
+      .def(py::init([](const Surface& a, std::shared_ptr<OffsetField> fa, const Surface& b,
+                       std::shared_ptr<OffsetField> fb, const Surface& c, std::shared_ptr<OffsetField> fc,
+                       const TripleTrackOptions& o) {
+             return std::make_unique<TripleTracker>(deforming(a, fa), deforming(b, fb), deforming(c, fc), o);
+           }),
+           py::arg("surface_a"), py::arg("field_a"), py::arg("surface_b"), py::arg("field_b"), py::arg("surface_c"),
+           py::arg("field_c"), py::arg("options") = TripleTrackOptions())
+      .def("run", [](const TripleTracker& t, const std::vector<double>& times, py::object progress) {
+        TripleProgress cb;
+        if (!progress.is_none()) {
+          cb = [progress](int done, int total, double time) {
+            py::gil_scoped_acquire acquire;
+            py::object r = progress(done, total, time);
+            return r.is_none() || r.cast<bool>();
+          };
+        }
+        py::gil_scoped_release release;
+        return t.run(times, cb);
+      }, py::arg("times"), py::arg("progress") = py::none(),
+         "Frames at `times` (monotone); progress(done, total, t) may return False to cancel.");
 }
