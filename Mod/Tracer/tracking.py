@@ -78,10 +78,12 @@ class Event:
       meet and join), 'loop_opens' (a closed loop reaches the boundary and becomes a
       segment), 'segment_closes' (a segment's two ends meet: it becomes a loop);
     - corners of a face: 'vertex_create', 'vertex_annihilate' (a segment across the corner is
-      born or dies), 'vertex_jump' (an end passes from one boundary curve to the next).
+      born or dies), 'vertex_jump' (an end passes from one boundary curve to the next); the
+      same kinds where a boundary curve of A meets one of B on the intersection.
 
     For boundary events `surface` is 'A' or 'B' (whose boundary) and `boundary` the curve
-    ('u0', ...) or corner ('u0v1', ...); both are '' for interior events."""
+    ('u0', ...) or corner ('u0v1', ...); where A's boundary meets B's, `surface` is 'AB' and
+    `boundary` names both curves, A's first ('u1/v0'). Both are '' for interior events."""
 
     __slots__ = ("kind", "time", "point", "uv_a", "uv_b", "offset", "surface", "boundary")
 
@@ -112,7 +114,8 @@ class TrackResult:
         # Every transition point in [t0, t1]: (time, type, point) with type 'minimum',
         # 'maximum', 'saddle' or 'degenerate'.
         self.transitions = [(p.time, p.type, _vector(p.point)) for p in core_result.transitions]
-        # Every boundary point in [t0, t1]: (time, 'tangency' or 'corner', surface, boundary, point).
+        # Every boundary point in [t0, t1]: (time, 'tangency', 'corner' or 'crossing', surface,
+        # boundary, point).
         self.boundary_points = [(p["time"], p["kind"], p["surface"], p["boundary"], _vector(p["point"]))
                                 for p in core_result.boundary_points]
         self.stats = core_result.stats

@@ -220,7 +220,10 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("uv_a", [](const Event& e) { return toTuple(e.uvA); })
       .def_property_readonly("uv_b", [](const Event& e) { return toTuple(e.uvB); })
       .def_readonly("offset", &Event::offset)
-      .def_property_readonly("surface", [](const Event& e) { return e.side == 0 ? "A" : e.side == 1 ? "B" : ""; })
+      .def_property_readonly("surface",
+                             [](const Event& e) {
+                               return e.side == 0 ? "A" : e.side == 1 ? "B" : e.side == 2 ? "AB" : "";
+                             })
       .def_readonly("boundary", &Event::boundary);
 
   py::class_<PyTrackResult>(m, "TrackResult")
@@ -232,8 +235,10 @@ PYBIND11_MODULE(_core, m) {
         py::list out;
         for (const BoundaryPoint& p : r.result.boundaryPoints) {
           py::dict d;
-          d["kind"] = p.kind == BoundaryPointKind::Corner ? "corner" : "tangency";
-          d["surface"] = p.side == 0 ? "A" : "B";
+          d["kind"] = p.kind == BoundaryPointKind::Corner     ? "corner"
+                      : p.kind == BoundaryPointKind::Crossing ? "crossing"
+                                                              : "tangency";
+          d["surface"] = p.kind == BoundaryPointKind::Crossing ? "AB" : p.side == 0 ? "A" : "B";
           d["boundary"] = p.name;
           d["time"] = p.t;
           d["point"] = toTuple(p.point);

@@ -25,8 +25,13 @@
 // > 0 is an extreme vertex (a segment born or dying at the corner), g_0 g_1 < 0 a jump of an
 // end from one curve to the other.
 //
-// Limits: only iso-line boundaries (boundary.h); a boundary of A crossing a boundary of B
-// (an end point on both at once) is not searched; tangency exactly at a corner is not handled.
+// Crossings: a boundary curve of A meets a boundary curve of B on the intersection (an end point
+// lies on both at once): X_A(c_A(w_A), t) = X_B(c_B(w_B), t), three equations in (w_A, w_B, t).
+// There I's boundary has a vertex like a face's corner: along A's edge of I the end moves into
+// B's domain at the rate r_A = n_B . ds^/dt (end_velocity), along B's edge of I into A's domain
+// at r_B = n_A . ds/dt; the slopes are g_i = 1 / r_i, with the corner rules above.
+//
+// Limits: only iso-line boundaries (boundary.h); tangency exactly at a corner is not handled.
 #pragma once
 
 #include <string>
@@ -38,21 +43,25 @@
 
 namespace tracer {
 
-enum class BoundaryPointKind { Tangency, Corner };
+enum class BoundaryPointKind { Tangency, Corner, Crossing };
 
 struct BoundaryPoint {
   BoundaryPointKind kind = BoundaryPointKind::Tangency;
-  int side = 0;      // the surface whose boundary it is: 0 A, 1 B
-  int curve = -1;    // Tangency: boundary curve index (boundary.h)
+  int side = 0;      // the surface whose boundary it is: 0 A, 1 B (Crossing: 0)
+  int curve = -1;    // Tangency: boundary curve index (boundary.h); Crossing: A's curve
+  int curveB = -1;   // Crossing: B's curve
   int vertex = -1;   // Corner: index into boundaryVertices() of that surface
-  std::string name;  // the curve's or the corner's name ("u0", "u1v0", ...)
+  std::string
+      name;  // the curve's or the corner's name ("u0", "u1v0", ...); Crossing: "u0/v1" (A's/B's)
   Vec2 s = Vec2::Zero(), sh = Vec2::Zero();  // parameters on A and B
   double t = 0;
   Vec3 point = Vec3::Zero();
   // Tangency: k and g above; speed = |X_O,s c'|, the 3D length per unit w; inwardSpeed =
   // |X_O,s n|, the 3D length per unit parameter step into the domain.
   double curvature = 0, inwardSlope = 0, speed = 0, inwardSpeed = 0;
-  // Corner: the slopes g_i and speeds |X_O,s along_i| along the corner's two curves.
+  // Corner: the slopes g_i and speeds |X_O,s along_i| along the corner's two curves. Crossing:
+  // g_i along A's (0) and B's (1) edge of I, and speeds such that speeds_i / |g_i| is the 3D
+  // speed of that end point.
   double slopes[2] = {0, 0}, speeds[2] = {0, 0};
   bool certified = false;
 };

@@ -18,8 +18,7 @@
 // segment born at the boundary is marched from its new end points.
 //
 // Limits: degenerate transition points (parabolic and worse) are passed as if no event
-// happened; an end point of A's boundary that reaches B's boundary (the two faces' boundaries
-// cross) raises Unsupported; only iso-line boundaries (boundary.h).
+// happened; only iso-line boundaries (boundary.h).
 #pragma once
 
 #include <functional>
@@ -59,14 +58,16 @@ struct TrackOptions {
 //     'loop_opens' (the split of a closed loop: it becomes a segment), 'segment_closes' (the
 //     merge of a segment's own two ends: it becomes a loop);
 //   corners: 'vertex_create', 'vertex_annihilate' (a segment born or dying at an extreme
-//     corner), 'vertex_jump' (an end passes from one boundary curve to the next).
+//     corner), 'vertex_jump' (an end passes from one boundary curve to the next); the same
+//     kinds where a boundary curve of A crosses one of B on the intersection (side 2).
 struct Event {
   std::string kind;
   double time = 0;
   Vec3 point = Vec3::Zero();
   Vec2 uvA = Vec2::Zero(), uvB = Vec2::Zero();
   double offset = 0;  // dt_p: the loops were cut or built at time +-offset from the event
-  int side = -1;      // boundary events: the surface whose boundary (0: A, 1: B); -1 interior
+  int side =
+      -1;  // boundary events: whose boundary (0: A, 1: B, 2: where A's meets B's); -1 interior
   std::string boundary;  // boundary events: the curve ("u0", ...) or corner ("u0v1") name
 };
 

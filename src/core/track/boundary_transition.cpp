@@ -73,6 +73,27 @@ void classifyBoundaryPoint(const IntersectionPair& pair, BoundaryPoint& p) {
         "boundary: the relative motion is tangent to the other surface at a boundary point");
   p.point = 0.5 * (x.X + y.X);
   auto along = [&](const Vec2& e) { return Vec3(e.x() * x.X0 + e.y() * x.X1); };
+  if (p.kind == BoundaryPointKind::Crossing) {
+    // Each end's velocity along its own edge of I, and its rate into the other face.
+    const CurveEnd ends[2] = {{0, p.curve}, {1, p.curveB}};
+    Sample q;
+    q.s = p.s;
+    q.sh = p.sh;
+    for (int i = 0; i < 2; ++i) {
+      double dw;
+      Vec2 dOther;
+      if (!endVelocity(pair, p.t, ends[i], q, dw, dOther))
+        throw DegenerateGeometry(
+            "boundary: an end point's motion is singular where two faces' boundaries cross");
+      const BoundaryCurve own = endCurve(pair, ends[i]), other = endCurve(pair, ends[1 - i]);
+      const double rate = other.inward().dot(dOther);
+      const DeformedD1 d = sideSurface(pair, i).d1(sideParameters(q, i), p.t);
+      const Vec3 zeta = (own.running() == 0 ? d.X0 : d.X1) * dw + d.U;
+      p.slopes[i] = 1 / rate;
+      p.speeds[i] = zeta.norm() / std::abs(rate);
+    }
+    return;
+  }
   if (p.kind == BoundaryPointKind::Corner) {
     const BoundaryVertex v = boundaryVertices(O.base())[p.vertex];
     for (int i = 0; i < 2; ++i) {
@@ -241,6 +262,49 @@ std::vector<BoundaryPoint> findBoundaryPoints(const IntersectionPair& pair, doub
             p.t = t;
             p.certified = x.certified;
             assign(p, v.s, sH);
+            add(p);
+          }
+        }
+      }
+    }
+  }
+  // Crossings of A's and B's boundary curves on the intersection.
+  for (const BoundaryCurve& ca : boundaryCurves(pair.a().base())) {
+    for (const DeformedCell& a : cells[0]) {
+      if (!onEdge(a.box, ca.dir, ca.end, ca.value)) continue;
+      std::vector<Bernstein> Na;
+      for (int k = 0; k < 3; ++k)
+        Na.push_back(liftVariables(sliceVariable(a.N[k], ca.dir, ca.end), 3, {0, 2}));
+      const Bernstein Da = liftVariables(sliceVariable(a.D, ca.dir, ca.end), 3, {0, 2});
+      for (const BoundaryCurve& cb : boundaryCurves(pair.b().base())) {
+        for (const DeformedCell& b : cells[1]) {
+          if (!onEdge(b.box, cb.dir, cb.end, cb.value) || !overlaps(a, b, slack)) continue;
+          std::vector<Bernstein> f;
+          const Bernstein Db = liftVariables(sliceVariable(b.D, cb.dir, cb.end), 3, {1, 2});
+          for (int k = 0; k < 3; ++k)
+            f.push_back(liftVariables(sliceVariable(b.N[k], cb.dir, cb.end), 3, {1, 2}) * Da -
+                        Na[k] * Db);
+          Eigen::VectorXd dlo(3), dhi(3);
+          dlo << a.box.lower(ca.running()), b.box.lower(cb.running()), lo;
+          dhi << a.box.upper(ca.running()), b.box.upper(cb.running()), hi;
+          ++st.systems;
+          for (const SolverRoot& x : solveGrown(f, dlo, dhi, {{}, {}, {}}, o)) {
+            ++st.roots;
+            const double t = x.x(2);
+            if (t < lo - 1e-12 * (hi - lo) || t > hi + 1e-12 * (hi - lo)) continue;
+            const Vec2 s = ca.point(x.x(0)), sh = cb.point(x.x(1));
+            if (!pair.a().base().contains(s, 1e-12) || !pair.b().base().contains(sh, 1e-12))
+              continue;
+            BoundaryPoint p;
+            p.kind = BoundaryPointKind::Crossing;
+            p.side = 0;
+            p.curve = ca.index;
+            p.curveB = cb.index;
+            p.name = ca.name + "/" + cb.name;
+            p.t = t;
+            p.s = s;
+            p.sh = sh;
+            p.certified = x.certified;
             add(p);
           }
         }

@@ -219,10 +219,9 @@ void Tracker::trimToDomains(std::vector<Loop>& loops, double t) const {
         if (boundary && !in[e == 0 ? 0 : q.size() - 1]) {
           std::ostringstream msg;
           msg << "Tracker: at t=" << t << " an end point on " << (l.ends[e].side == 0 ? "A" : "B")
-              << "'s boundary reached the other face's boundary (the faces' boundaries cross); not "
-                 "handled in "
-                 "this version";
-          throw Unsupported(msg.str());
+              << "'s boundary left the other face where no crossing of the faces' boundaries was "
+                 "found";
+          throw NotConverged(msg.str());
         }
         for (size_t k = boundary ? 1 : 0; k < q.size(); ++k) {
           const size_t i = e == 0 ? k : q.size() - 1 - k;
@@ -508,7 +507,10 @@ std::vector<Event> Tracker::applyBoundaryEvents(const std::vector<const Boundary
   const double tol = 0.1 * options_.tolerance;
   auto fail = [&](const BoundaryPoint& p, const std::string& what) {
     std::ostringstream msg;
-    msg << "Tracker: the boundary " << (p.kind == BoundaryPointKind::Corner ? "corner" : "tangency")
+    msg << "Tracker: the boundary "
+        << (p.kind == BoundaryPointKind::Corner     ? "corner"
+            : p.kind == BoundaryPointKind::Crossing ? "crossing"
+                                                    : "tangency")
         << " point on " << (p.side == 0 ? "A" : "B") << "'s " << p.name << " at t=" << p.t
         << " near (" << p.point.x() << ", " << p.point.y() << ", " << p.point.z() << "): " << what;
     throw NotConverged(msg.str());
@@ -569,7 +571,7 @@ std::vector<Event> Tracker::applyBoundaryEvents(const std::vector<const Boundary
   for (size_t k = 0; k < group.size(); ++k) {
     const BoundaryPoint& p = *group[k];
     Event e = eventAt(p.t, p.point, p.s, p.sh, offset);
-    e.side = p.side;
+    e.side = p.kind == BoundaryPointKind::Crossing ? 2 : p.side;
     e.boundary = p.name;
     const int endsAfter = endsNear(p, after - p.t);
     const bool extreme = p.kind == BoundaryPointKind::Tangency ? p.curvature * p.inwardSlope > 0
@@ -595,10 +597,22 @@ std::vector<Event> Tracker::applyBoundaryEvents(const std::vector<const Boundary
         Vec2 a;
         if (tangentCoordinates(y.X0, y.X1, c.running() == 0 ? x.X0 : x.X1, a))
           sH = sideSurface(*pair_, 1 - p.side).base().wrap(sH + dw * a);
-      } else {
+      } else if (p.kind == BoundaryPointKind::Corner) {
         const BoundaryVertex v = boundaryVertices(own)[p.vertex];
         sideParameters(q, p.side) = v.s + ((after - p.t) / p.slopes[0]) * v.along[0];
         where.curve = v.curves[0];
+      } else {
+        // From the crossing along A's edge of I, by its end velocity.
+        where.curve = p.curve;
+        q.s = p.s;
+        q.sh = p.sh;
+        double dw;
+        Vec2 dsh;
+        if (endVelocity(*pair_, p.t, where, q, dw, dsh)) {
+          const BoundaryCurve c = endCurve(*pair_, where);
+          q.s = c.point(p.s[c.running()] + (after - p.t) * dw);
+          q.sh = pair_->b().base().wrap(p.sh + (after - p.t) * dsh);
+        }
       }
       if (!solveEnd(*pair_, after, where, q, tol, 20) || !insideDomains(*pair_, q, 1e-9))
         fail(p, "the new segment's end point cannot be solved on the boundary");
@@ -613,7 +627,7 @@ std::vector<Event> Tracker::applyBoundaryEvents(const std::vector<const Boundary
     const auto& near = originsNear[k];
     const bool fromLoop =
         std::any_of(near.begin(), near.end(), [&](int o) { return wasClosed[o]; });
-    if (p.kind == BoundaryPointKind::Corner) {
+    if (p.kind != BoundaryPointKind::Tangency) {
       e.kind = !extreme ? "vertex_jump" : born ? "vertex_create" : "vertex_annihilate";
     } else if (extreme) {
       e.kind = born ? "boundary_create" : "boundary_annihilate";

@@ -88,6 +88,24 @@ TEST(Boundary, PlaneThroughCylinderPatch) {
   EXPECT_LE(worstEnd, 1e-7);
 }
 
+// Seeding just after a segment is born across a corner: at t0 = t_e + 1e-6 the segment is a
+// few 1e-5 long, and the boundary curves' own intersections with the other face seed it.
+TEST(Boundary, SeedsAShortSegmentAcrossACorner) {
+  const PlaneThroughCylinder sc;
+  const double te = PlaneThroughCylinder::eventTimes()[0];
+  Tracker tracker(sc.cylinder(), sc.plane(), te + 1e-6, 0.1);
+  const TrackResult res = tracker.run({te + 1e-6, 0.1});
+  ASSERT_EQ(res.frames[0].loops.size(), 1u);
+  const Loop& l = res.frames[0].loops[0];
+  EXPECT_FALSE(l.closed);
+  EXPECT_LT(l.polygonLength(), 1e-3);
+  // One end on u0 (theta = -pi/3), one on v0 (z = 0), meeting at the corner u0v0.
+  std::vector<int> curves = {l.ends[0].curve, l.ends[1].curve};
+  std::sort(curves.begin(), curves.end());
+  EXPECT_EQ(curves, (std::vector<int>{0, 2}));
+  EXPECT_EQ(res.frames[1].loops.size(), 1u);
+}
+
 // The plane z = 0 on [-2, 1] x [-2, 2] (static, A; u = x, v = y) and the unit sphere centred
 // (-0.5 + 3 t, 0, 0.5) (B). The section is the circle of radius rho = sqrt(3)/2 about the
 // centre's foot; it touches the edge x = 1 when the centre is at 1 - rho (the loop opens into
@@ -157,6 +175,64 @@ void checkSphereOffEdge(bool forward) {
 
 TEST(Boundary, SphereOffPlaneEdgeForward) { checkSphereOffEdge(true); }
 TEST(Boundary, SphereOffPlaneEdgeBackward) { checkSphereOffEdge(false); }
+
+// Two plane patches whose boundaries cross: A is z = 0 on [0, 2]^2 (static, u = x, v = y); B
+// is the vertical plane x = c + y / 2, c = -1 + 3 t, bounded to y in [0.5, 1.5] (its u0 and
+// u1) and |z| <= 1. The section is the segment x = c + y / 2, y in [0.5, 1.5], inside A where
+// 0 <= x <= 2: its B-end at y = 1.5 enters A across x = 0 at c = -3/4 (a segment born where
+// A's u0 crosses B's u1), the other B-end follows at c = -1/4 (A's end jumps onto B's u0); at
+// c = 5/4 the first reaches x = 2 (B's end jumps onto A's u1), at c = 7/4 the segment dies.
+TEST(Boundary, TwoFacesWhoseBoundariesCross) {
+  const gp_Pln plnA(gp_Ax3(gp::Origin(), gp::DZ(), gp::DX()));
+  const auto a = std::make_shared<DeformingSurface>(
+      Surface::fromFace(BRepBuilderAPI_MakeFace(plnA, 0, 2, 0, 2).Face()), makeStaticField());
+  const double k = std::sqrt(1.25);  // B's u is arc length along (0.5, 1, 0) / k: y = u / k
+  const gp_Pln plnB(gp_Ax3(gp_Pnt(-1, 0, 0), gp_Dir(1, -0.5, 0), gp_Dir(0.5, 1, 0)));
+  const auto b = std::make_shared<DeformingSurface>(
+      Surface::fromFace(BRepBuilderAPI_MakeFace(plnB, 0.5 * k, 1.5 * k, -1, 1).Face()),
+      makeTranslationField(Vec3(3, 0, 0)));
+  auto timeOf = [](double c) { return (c + 1) / 3; };
+  const std::vector<double> exact = {timeOf(-0.75), timeOf(-0.25), timeOf(1.25), timeOf(1.75)};
+  const std::vector<std::string> kinds = {"vertex_create", "vertex_jump", "vertex_jump",
+                                          "vertex_annihilate"};
+  const std::vector<std::string> names = {"u0/u1", "u0/u0", "u1/u1", "u1/u0"};
+  Tracker tracker(a, b, 0, 1);
+  std::vector<double> times = tracker.evenTimes(61);
+  for (double e : exact)
+    for (double d : {-1e-5, 1e-5}) times.push_back(e + d);
+  std::sort(times.begin(), times.end());
+  const TrackResult res = tracker.run(times);
+  ASSERT_EQ(res.events.size(), 4u);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_NEAR(res.events[i].time, exact[i], 1e-9) << i;
+    EXPECT_EQ(res.events[i].kind, kinds[i]) << i;
+    EXPECT_EQ(res.events[i].boundary, names[i]) << i;
+    EXPECT_EQ(res.events[i].side, 2) << i;
+  }
+  for (const Frame& f : res.frames) {
+    const double c = -1 + 3 * f.sampleTime;
+    if (std::any_of(exact.begin(), exact.end(),
+                    [&](double e) { return std::abs(f.time - e) < 1e-9; }))
+      continue;
+    const bool present = c > -0.75 && c < 1.75;
+    ASSERT_EQ(f.loops.size(), present ? 1u : 0u) << f.time;
+    if (!present) continue;
+    const Loop& l = f.loops[0];
+    ASSERT_FALSE(l.closed);
+    // Which face's boundary each end is on: A's below c = -1/4 and above 5/4 (one end), B's else.
+    int onA = 0;
+    for (const CurveEnd& e : l.ends) onA += e.side == 0;
+    EXPECT_EQ(onA, (c < -0.25 || c > 1.25) ? 1 : 0) << f.time;
+    for (const Sample& q : l.samples) {
+      EXPECT_NEAR(q.p.z(), 0, 1e-7);
+      EXPECT_NEAR(q.p.x(), c + q.p.y() / 2, 1e-7);
+      EXPECT_GE(q.p.y(), 0.5 - 1e-7);
+      EXPECT_LE(q.p.y(), 1.5 + 1e-7);
+      EXPECT_GE(q.p.x(), -1e-7);
+      EXPECT_LE(q.p.x(), 2 + 1e-7);
+    }
+  }
+}
 
 // Solves X_A(c(w), t) = X_B(s^, t) for (s^, t) at fixed w on A's boundary curve (Newton).
 bool pointAtW(const IntersectionPair& pair, const BoundaryCurve& c, double w, Vec2& sh, double& t) {
