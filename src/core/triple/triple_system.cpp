@@ -9,7 +9,7 @@ namespace tracer {
 namespace {
 
 constexpr double kCellGrowth = 1e-6;  // relative growth of each cell triple's box
-constexpr int kPrefilterSplits = 256;  // subdivisions of the cheap prefilter per cell triple
+constexpr int kPrefilterSplits = 1024;  // subdivisions of the cheap prefilter per cell triple
 
 // The layer idx_k = 0 of p: its restriction to x_k = 0, one variable fewer (for a polynomial
 // that is constant in x_k, the polynomial itself).
@@ -71,15 +71,14 @@ struct PreBox {
   std::vector<Bernstein> f;
 };
 
-// The bounding box, in local coordinates, of the sub-boxes where every polynomial of f may
-// vanish, after breadth-first subdivision into about `budget` boxes (sign tests only). False if
-// no box survives. The coincidence equations are cheap (low degree); running them first keeps
-// the expensive event system off cell triples that the curve of triple points does not cross
-// and shrinks its domain on the others.
-bool survivingHull(const std::vector<Bernstein>& f, int budget, Eigen::VectorXd& lo, Eigen::VectorXd& hi) {
+// The sub-boxes (local coordinates) where every polynomial of f may vanish, after breadth-first
+// subdivision with `budget` splits (sign tests only). The coincidence equations are cheap (low
+// degree); running them first keeps the expensive event equation off cell triples that the
+// curve of triple points does not cross, and off most of the others.
+std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> survivingBoxes(const std::vector<Bernstein>& f, int budget) {
   const int n = f[0].vars();
   std::vector<PreBox> queue{{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Ones(n), f}};
-  std::vector<PreBox> leaves;
+  std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> leaves;
   int splits = 0;
   for (size_t q = 0; q < queue.size(); ++q) {
     PreBox b = std::move(queue[q]);
@@ -87,7 +86,7 @@ bool survivingHull(const std::vector<Bernstein>& f, int budget, Eigen::VectorXd&
     for (const Bernstein& p : b.f) out = out || p.excludesZero();
     if (out) continue;
     if (splits >= budget) {
-      leaves.push_back(std::move(b));
+      leaves.emplace_back(b.lo, b.hi);
       continue;
     }
     ++splits;
@@ -103,14 +102,7 @@ bool survivingHull(const std::vector<Bernstein>& f, int budget, Eigen::VectorXd&
     queue.push_back(std::move(l));
     queue.push_back(std::move(r));
   }
-  if (leaves.empty()) return false;
-  lo = leaves[0].lo;
-  hi = leaves[0].hi;
-  for (const PreBox& b : leaves) {
-    lo = lo.cwiseMin(b.lo);
-    hi = hi.cwiseMax(b.hi);
-  }
-  return true;
+  return leaves;
 }
 
 }  // namespace
@@ -248,22 +240,33 @@ std::vector<TripleVector> solveTripleSystems(const TripleSurfaces& s, double t0,
           dhi(v) = lo0 + upper * w;
         }
         if (withTime) {
-          // Only where the curve of triple points may pass: the event equation on that hull.
-          Eigen::VectorXd hlo, hhi;
-          if (!survivingHull(f, kPrefilterSplits, hlo, hhi)) continue;
-          ++st.triplesEvent;
+          // Only where the curve of triple points may pass and the event equation may vanish:
+          // the hull of those sub-boxes.
+          const auto leaves = survivingBoxes(f, kPrefilterSplits);
+          if (leaves.empty()) continue;
           Bernstein g = eventEquation(normals[0][i], normals[1][j], normals[2][k]);
           for (int v = 0; v < n; ++v) {
+            // Onto the grown (or pole-shrunk) cell triple's box, as f above.
+            const double full = v == 6 ? hi - lo : boxes[v / 2]->extent(v % 2);
+            const double a0 = (dlo(v) - (v == 6 ? lo : boxes[v / 2]->lower(v % 2))) / full;
+            if (full > 0) g = g.restricted(v, a0, a0 + (dhi(v) - dlo(v)) / full);
+          }
+          Eigen::VectorXd hlo = Eigen::VectorXd::Constant(n, 2), hhi = Eigen::VectorXd::Constant(n, -1);
+          for (const auto& [llo, lhi] : leaves) {
+            Bernstein gl = g;
+            for (int v = 0; v < n; ++v)
+              gl = gl.restricted(v, std::max(0.0, llo(v) - kCellGrowth), std::min(1.0, lhi(v) + kCellGrowth));
+            if (gl.excludesZero()) continue;
+            hlo = hlo.cwiseMin(llo);
+            hhi = hhi.cwiseMax(lhi);
+          }
+          if ((hlo.array() > hhi.array()).any()) continue;
+          ++st.triplesEvent;
+          for (int v = 0; v < n; ++v) {
             const double w = dhi(v) - dlo(v);
-            if (!(w > 0)) continue;
-            // Back to the cell triple's own local frame for g (f was restricted above), then
-            // everything onto the hull grown by a sliver (a root on its face is kept).
-            const double a0 = (dlo(v) - (v == 6 ? lo : boxes[v / 2]->lower(v % 2))) /
-                              (v == 6 ? hi - lo : boxes[v / 2]->extent(v % 2));
-            const double a1 = a0 + w / (v == 6 ? hi - lo : boxes[v / 2]->extent(v % 2));
-            g = g.restricted(v, a0, a1);
+            // Everything onto the hull grown by a sliver (a root on its face is kept).
             const double l = std::max(0.0, hlo(v) - kCellGrowth), u = std::min(1.0, hhi(v) + kCellGrowth);
-            if (l > 0 || u < 1) {
+            if (w > 0 && (l > 0 || u < 1)) {
               for (Bernstein& p : f) p = p.restricted(v, l, u);
               g = g.restricted(v, l, u);
               const double lo0 = dlo(v);
