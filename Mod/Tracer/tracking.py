@@ -185,11 +185,14 @@ class Tracker:
     NormalOffset or Poles). Options: tolerance (|X^ - X| of every sample), evolution
     ('zeta', 'eta' or 'chi'), max_spacing, min_spacing, max_turning (sampling bounds),
     max_step (largest time step), events (find and apply topological events, default True),
+    boundaries (find and apply the boundary events of open faces, default True),
     event_radius (surgery radius around an event, relative to the surfaces' size).
+    Open faces give segments whose ends lie on the faces' boundaries (Loop.ends); faces trimmed
+    inside their UV box (holes, fillet-cut corners) raise UnsupportedError.
     """
 
     _OPTIONS = ("evolution", "max_spacing", "min_spacing", "max_turning", "max_step",
-                "max_refine_iterations", "parallel_threshold", "events", "event_radius")
+                "max_refine_iterations", "parallel_threshold", "events", "boundaries", "event_radius")
 
     def __init__(self, faceA, faceB, fieldA=None, fieldB=None, t0=0.0, t1=1.0, tolerance=1e-7,
                  **options):

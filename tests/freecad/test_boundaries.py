@@ -114,6 +114,8 @@ class BoxFace(unittest.TestCase):
                     self.assertAlmostEqual((p - centre).Length, 0.8, delta=1e-7)
                     self.assertAlmostEqual(p.z, 2.0, delta=1e-7)
         self.assertGreater(segments, 10)
+        # The boundary points found: the four tangencies of the circle with x = 0 and x = 2.
+        self.assertEqual([(k, s) for _, k, s, _, _ in res.boundary_points], [("tangency", "A")] * 4)
         d = res.to_dict()
         self.assertIn("ends", d["frames"][5]["loops"][0])
         self.assertEqual(d["events"][0]["boundary"], res.events[0].boundary)
