@@ -92,10 +92,10 @@ class OdeCurve {
   virtual bool arcLength() const { return true; }
 };
 
-// States of one integration in order, with the arc length at each.
+// States of one integration in order, with the ODE variable and the 3D arc length at each.
 struct OdePath {
   std::vector<VecX> states;
-  std::vector<double> s;
+  std::vector<double> s, length;
   StopReason stop = StopReason::MaxSteps;
   bool closed = false;
 };

@@ -4,6 +4,7 @@
 #include <boost/math/tools/roots.hpp>
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
+#include <functional>
 
 #include "tracer/core/error.h"
 
@@ -59,6 +60,8 @@ OdePath integrate(const OdeCurve& curve, const VecX& x0, double sign, const Trac
   OdePath path;
   path.states.push_back(x0);
   path.s.push_back(0);
+  path.length.push_back(0);
+  double length = 0;  // on the surface (3D)
 
   const std::vector<DomainBound> bounds = curve.bounds();
   auto boundValue = [&](const DomainBound& b, const VecX& x) {
@@ -126,6 +129,31 @@ OdePath integrate(const OdeCurve& curve, const VecX& x0, double sign, const Trac
       State s(n);
       stepper.calc_state(t, s);
       return toVec(s);
+    };
+    // 3D arc length over [a, b]: the ODE variable itself at unit 3D speed, else 3-point
+    // Gauss-Legendre on the 3D speed of V at the dense output's states.
+    auto arc = [&](double a, double b) {
+      if (curve.arcLength()) return b - a;
+      const double g = std::sqrt(0.6);
+      auto speed = [&](double t) {
+        const VecX y = at(t);
+        VecX v(n);
+        if (!curve.velocity(y, v) || !v.allFinite()) return 0.0;
+        const double e = 1e-7 * std::max(1.0, curve.stepScale());
+        return (curve.point(y + e * v) - curve.point(y - e * v)).norm() / (2 * e);
+      };
+      auto gauss = [&](double a, double b) {
+        const double m = 0.5 * (a + b), h = 0.5 * (b - a);
+        return h * (5 * speed(m - g * h) + 8 * speed(m) + 5 * speed(m + g * h)) / 9;
+      };
+      // Halved until the halves agree: the speed has kinks at the B-spline's knots.
+      std::function<double(double, double, double, int)> adapt = [&](double a, double b,
+                                                                     double whole, int depth) {
+        const double mid = 0.5 * (a + b), l = gauss(a, mid), r = gauss(mid, b);
+        if (depth >= 12 || std::abs(l + r - whole) <= 1e-13 * std::max(1.0, size)) return l + r;
+        return adapt(a, mid, l, depth + 1) + adapt(mid, b, r, depth + 1);
+      };
+      return adapt(a, b, gauss(a, b), 0);
     };
 
     // Events in this step: the earliest wins.
@@ -209,6 +237,7 @@ OdePath integrate(const OdeCurve& curve, const VecX& x0, double sign, const Trac
       if (kind != Kind::Close) curve.wrap(xe);
       path.states.push_back(xe);
       path.s.push_back(tEvent);
+      path.length.push_back(length + arc(ta, tEvent));
       return path;
     }
 
@@ -265,6 +294,8 @@ OdePath integrate(const OdeCurve& curve, const VecX& x0, double sign, const Trac
     }
     path.states.push_back(x1p);
     path.s.push_back(t);
+    length += arc(ta, tb);
+    path.length.push_back(length);
     prev = x1p;
     if (jumped) {
       // Points along the jump, projected (those that fail to project, at the node itself, are
@@ -280,11 +311,15 @@ OdePath integrate(const OdeCurve& curve, const VecX& x0, double sign, const Trac
         } else if (!onCurve(y) || !direction3(y, d3)) {
           continue;
         }
-        t += (curve.point(y) - last).norm();
+        // The chord advances the ODE variable too (exactly for 3D arc length).
+        const double chord = (curve.point(y) - last).norm();
+        t += chord;
+        length += chord;
         last = curve.point(y);
         curve.wrap(y);
         path.states.push_back(y);
         path.s.push_back(t);
+        path.length.push_back(length);
         prev = y;
       }
       rhoPrev = curve.regularity(prev);
@@ -305,12 +340,7 @@ TracedCurve toTracedCurve(const OdeCurve& curve, const OdePath& path) {
     if (curve.uvCount() > 0) c.uv.push_back(curve.uv(x, 0));
     if (curve.uvCount() > 1) c.uvB.push_back(curve.uv(x, 1));
   }
-  if (curve.arcLength()) {
-    c.length = path.s.empty() ? 0 : path.s.back() - path.s.front();
-  } else {
-    // Arc length in the state space: the 3D length is the polyline's (an approximation).
-    for (size_t i = 1; i < c.points.size(); ++i) c.length += (c.points[i] - c.points[i - 1]).norm();
-  }
+  c.length = path.length.empty() ? 0 : path.length.back() - path.length.front();
   c.stop = c.startStop = path.stop;
   c.closed = path.closed;
   return c;
@@ -325,9 +355,11 @@ TracedCurve traceCurve(const OdeCurve& curve, const VecX& x0, const TraceOptions
   for (size_t i = backward.states.size(); i-- > 1;) {
     joined.states.push_back(backward.states[i]);
     joined.s.push_back(-backward.s[i]);
+    joined.length.push_back(-backward.length[i]);
   }
   joined.states.insert(joined.states.end(), forward.states.begin(), forward.states.end());
   joined.s.insert(joined.s.end(), forward.s.begin(), forward.s.end());
+  joined.length.insert(joined.length.end(), forward.length.begin(), forward.length.end());
   joined.stop = forward.stop;
   TracedCurve c = toTracedCurve(curve, joined);
   c.startStop = backward.stop;

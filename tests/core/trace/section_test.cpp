@@ -58,8 +58,8 @@ TEST(TraceSection, ArcLengthInTheUvPlane) {
   const double radius = std::sqrt(1 - 0.16);
   for (const Vec3& p : curves[0].points) EXPECT_NEAR(p.norm(), 1.0, 1e-9);
   for (const Vec3& p : curves[0].points) EXPECT_NEAR(p.z(), 0.4, 1e-9);
-  // The polyline's length approaches the circle's.
-  EXPECT_NEAR(curves[0].length, 2 * M_PI * radius, 2e-2 * radius);
+  // The 3D length comes by quadrature of the dense output.
+  EXPECT_NEAR(curves[0].length, 2 * M_PI * radius, 1e-7 * radius);
 }
 
 // Torus R = 2, r = 0.7, axis z: z = c (|c| < r) and x = c (|c| < R - r) cut 2 loops,
