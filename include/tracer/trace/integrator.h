@@ -90,6 +90,9 @@ class OdeCurve {
   virtual double stepScale() const { return size(); }
   // True if the state space distance is the arc length (velocity of unit 3D speed).
   virtual bool arcLength() const { return true; }
+  // False for flows whose length nobody reads (closest points, initial points): their length
+  // is then the polyline's, without quadrature.
+  virtual bool wantsLength() const { return true; }
 };
 
 // States of one integration in order, with the ODE variable and the 3D arc length at each.

@@ -60,6 +60,7 @@ class DistanceFlow : public SurfaceOdeCurve {
   }
   StopReason stopReason(int) const override { return StopReason::Converged; }
   bool arcLength() const override { return false; }
+  bool wantsLength() const override { return false; }
 
  private:
   Vec3 q_;

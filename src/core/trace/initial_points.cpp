@@ -47,6 +47,7 @@ class PotentialFlow : public OdeCurve {
   StopReason stopReason(int) const override { return StopReason::Converged; }
   double size() const override { return size_; }
   bool arcLength() const override { return false; }
+  bool wantsLength() const override { return false; }
 
   std::function<bool(VecX&)> projectFn;
   std::function<void(VecX&)> wrapFn;

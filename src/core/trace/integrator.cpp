@@ -134,6 +134,7 @@ OdePath integrate(const OdeCurve& curve, const VecX& x0, double sign, const Trac
     // Gauss-Legendre on the 3D speed of V at the dense output's states.
     auto arc = [&](double a, double b) {
       if (curve.arcLength()) return b - a;
+      if (!curve.wantsLength()) return (curve.point(at(b)) - curve.point(at(a))).norm();
       const double g = std::sqrt(0.6);
       auto speed = [&](double t) {
         const VecX y = at(t);
