@@ -92,6 +92,30 @@ TEST(TripleTracker, ThreeSpheresBackwardReportsTheMirrorEvent) {
   EXPECT_NEAR(res.events[0].time, te, 1e-9);
 }
 
+TEST(TripleTracker, ThreeSpheresRunStartingExactlyAtACreation) {
+  // Seeding at an event time is ill-posed (a double root): the pair comes from the event.
+  const ThreeSpheres sc;
+  const double te = ThreeSpheres::eventTimes()[0];
+  std::vector<double> times = {te, te + 1e-7, te + 1e-3};
+  for (double t : evenTimes(te + 0.01, te + 0.05, 5)) times.push_back(t);
+  const TripleTrackResult res = trackTriplePoints(sc.a(), sc.b(), sc.c(), times);
+  ASSERT_GE(res.pairEvents.size(), 1u);
+  EXPECT_NEAR(res.pairEvents[0].point.t, te, 1e-9);
+  ASSERT_EQ(res.events.size(), 1u);
+  EXPECT_EQ(res.events[0].kind, "triple_create");
+  // At the event time itself: the new pair as two coincident points, or none if the computed
+  // event time is a rounding error later than the exact one.
+  const auto& first = res.frames[0].points;
+  ASSERT_TRUE(first.empty() || first.size() == 2u);
+  if (first.size() == 2u) EXPECT_LT((first[0].point - first[1].point).norm(), 1e-12);
+  for (size_t i = 1; i < res.frames.size(); ++i) {
+    const TripleFrame& f = res.frames[i];
+    const auto exact = sc.points(f.time);
+    ASSERT_EQ(f.points.size(), exact.size()) << "t = " << f.time;
+    EXPECT_LT(frameError(f, exact), 1e-7) << "t = " << f.time;
+  }
+}
+
 TEST(TripleTracker, ThreePlanesOnePointOnAStraightPath) {
   const ThreePlanes sc;
   const std::vector<double> times = evenTimes(0, 1, 51);
