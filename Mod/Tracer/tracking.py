@@ -191,11 +191,20 @@ class Tracker:
     inside their UV box (holes, fillet-cut corners) raise UnsupportedError.
     """
 
+    def __new__(cls, faceA, faceB, *args, faceC=None, fieldC=None, **kwargs):
+        """With faceC (and fieldC), the tracker of three faces: the curves of each pair and the
+        triple points (Tracer.three.ThreeTracker)."""
+        if faceC is None:
+            return super().__new__(cls)
+        from .three import ThreeTracker
+
+        return ThreeTracker(faceA, faceB, faceC, *args, fieldC=fieldC, **kwargs)
+
     _OPTIONS = ("evolution", "max_spacing", "min_spacing", "max_turning", "max_step",
                 "max_refine_iterations", "parallel_threshold", "events", "boundaries", "event_radius")
 
     def __init__(self, faceA, faceB, fieldA=None, fieldB=None, t0=0.0, t1=1.0, tolerance=1e-7,
-                 **options):
+                 faceC=None, fieldC=None, **options):
         fieldA = Static() if fieldA is None else fieldA
         fieldB = Static() if fieldB is None else fieldB
         for name, f in (("fieldA", fieldA), ("fieldB", fieldB)):
