@@ -22,7 +22,8 @@ from .tracking import Tracker
 
 FIELD_KINDS = ["Static", "Translation", "Morph", "NormalOffset"]
 EVOLUTIONS = ["zeta", "eta", "chi"]
-EVENT_COLUMNS = ["Time", "Kind", "X", "Y", "Z", "uA", "vA", "uB", "vB"]
+EVENT_COLUMNS = ["Time", "Kind", "X", "Y", "Z", "uA", "vA", "uB", "vB", "Surface", "Boundary"]
+EVENT_CELLS = "ABCDEFGHIJK"
 
 
 def _linked_face(link, what):
@@ -69,7 +70,7 @@ class TrackFeature(NoState):
         add("App::PropertyLinkList", "Frames", "Results", "Frame sketches, in time order")
         add("App::PropertyLinkList", "Curves", "Results", "3D curves of each frame")
         add("App::PropertyLink", "EventSheet", "Results", "Spreadsheet of the events")
-        add("App::PropertyStringList", "Events", "Results", "kind;time;x;y;z;uA;vA;uB;vB per event")
+        add("App::PropertyStringList", "Events", "Results", "kind;time;x;y;z;uA;vA;uB;vB;surface;boundary per event")
         add("App::PropertyString", "Timeline", "Results", "Timeline plot (PNG)")
         for name in ("Frames", "Curves", "EventSheet", "Events", "Timeline"):
             obj.setEditorMode(name, 1)  # read-only in the property editor
@@ -137,7 +138,8 @@ class TrackFeature(NoState):
             curves[i].Label = f"{obj.Label} curves t={frame.time:.{decimals}f}"
         obj.Frames, obj.Curves = sketches, curves
         obj.Events = [";".join([e.kind, repr(e.time), repr(e.point.x), repr(e.point.y), repr(e.point.z),
-                                repr(e.uv_a[0]), repr(e.uv_a[1]), repr(e.uv_b[0]), repr(e.uv_b[1])])
+                                repr(e.uv_a[0]), repr(e.uv_a[1]), repr(e.uv_b[0]), repr(e.uv_b[1]),
+                                e.surface, e.boundary])
                       for e in res.events]
         obj.EventSheet = _fill_event_sheet(obj, res)
         obj.Timeline = _plot(obj, res)
@@ -279,13 +281,15 @@ def _fill_event_sheet(obj, res):
         sheet = doc.addObject("Spreadsheet::Sheet", f"{obj.Name}Events")
     sheet.Label = f"{obj.Label} events"
     sheet.clearAll()
-    for col, title in zip("ABCDEFGHI", EVENT_COLUMNS):
+    for col, title in zip(EVENT_CELLS, EVENT_COLUMNS):
         sheet.set(f"{col}1", title)
     for row, e in enumerate(res.events, start=2):
         values = [repr(e.time), f"'{e.kind}", repr(e.point.x), repr(e.point.y), repr(e.point.z),
-                  repr(e.uv_a[0]), repr(e.uv_a[1]), repr(e.uv_b[0]), repr(e.uv_b[1])]
-        for col, value in zip("ABCDEFGHI", values):
-            sheet.set(f"{col}{row}", value)
+                  repr(e.uv_a[0]), repr(e.uv_a[1]), repr(e.uv_b[0]), repr(e.uv_b[1]),
+                  f"'{e.surface}", f"'{e.boundary}"]  # the boundary's face and curve ('' inside)
+        for col, value in zip(EVENT_CELLS, values):
+            if value != "''":
+                sheet.set(f"{col}{row}", value)
     return sheet
 
 
@@ -311,12 +315,15 @@ def _attach_view_provider(obj):
 
 
 def events_of(track):
-    """The Track's events as dicts (kind, time, point, uv_a, uv_b)."""
+    """The Track's events as dicts (kind, time, point, uv_a, uv_b, surface, boundary: the
+    face and boundary curve of a boundary event, '' for interior ones)."""
     out = []
     for line in track.Events:
-        kind, *numbers = line.split(";")
-        t, x, y, z, ua, va, ub, vb = (float(v) for v in numbers)
-        out.append({"kind": kind, "time": t, "point": FreeCAD.Vector(x, y, z), "uv_a": (ua, va), "uv_b": (ub, vb)})
+        kind, *fields = line.split(";")
+        t, x, y, z, ua, va, ub, vb = (float(v) for v in fields[:8])
+        surface, boundary = (fields[8:10] + ["", ""])[:2]  # documents of older versions have neither
+        out.append({"kind": kind, "time": t, "point": FreeCAD.Vector(x, y, z), "uv_a": (ua, va), "uv_b": (ub, vb),
+                    "surface": surface, "boundary": boundary})
     return out
 
 

@@ -181,7 +181,16 @@ class TrackOnSolidFaces(unittest.TestCase):
         track = Tracer.makeTrack(self.doc, faces=[(box, name), (sphere, "Face1")],
                                  fields=[Tracer.Static(), Tracer.Translation(FreeCAD.Vector(4, 0, 0))],
                                  t0=0.0, t1=1.0, frames=21, tolerance=1e-7)
-        self.assertEqual([e["kind"] for e in Tracer.events_of(track)], [k for _, k in BOX_EVENTS])
+        events = Tracer.events_of(track)
+        self.assertEqual([e["kind"] for e in events], [k for _, k in BOX_EVENTS])
+        # Every one is on the box face's boundary (face A): its x = 0 or x = 2 edge, also in
+        # the event sheet.
+        for row, e in enumerate(events, start=2):
+            self.assertEqual(e["surface"], "A")
+            self.assertIn(e["boundary"], ("u0", "u1", "v0", "v1"))
+            self.assertAlmostEqual(min(abs(e["point"].x), abs(e["point"].x - 2)), 0.0, delta=1e-9)
+            self.assertEqual(track.EventSheet.get(f"J{row}"), "A")
+            self.assertEqual(track.EventSheet.get(f"K{row}"), e["boundary"])
         open_seen = 0
         for sketch in track.Frames:
             t = sketch.TracerTime
