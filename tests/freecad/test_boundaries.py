@@ -130,6 +130,26 @@ class BoxFace(unittest.TestCase):
         self.assertIn("trimmed", str(ctx.exception))
 
 
+class TwoPlanes(unittest.TestCase):
+    def test_a_plane_sliding_across_a_square_with_its_line_parallel_to_an_edge(self):
+        # z = 0 (the square [-4, 4]^2) and the plane y - z = -1 moving by (0, 1, 0.2) t: the line
+        # z = 0, y = -1 + 0.8 t runs parallel to the square's edges y = +-4 at every time (a
+        # non-generic configuration for the boundary systems), one segment from x = -4 to 4.
+        a = Part.makePlane(8, 8, FreeCAD.Vector(-4, -4, 0)).Faces[0]
+        c = Part.Plane(FreeCAD.Vector(0, -1, 0), FreeCAD.Vector(0, 1, -1)).toShape(-6, 6, -6, 6)
+        res = Tracer.Tracker(a, c, fieldB=Tracer.Translation(FreeCAD.Vector(0, 1, 0.2)), t0=0.0, t1=1.0).run(frames=6)
+        self.assertEqual([e.kind for e in res.events], [])
+        for f in res.frames:
+            self.assertEqual(len(f.loops), 1, f.time)
+            loop = f.loops[0]
+            self.assertFalse(loop.closed)
+            self.assertEqual(sorted(loop.ends), [("A", "u0"), ("A", "u1")])
+            self.assertEqual(sorted(round(p.x, 9) for p in (loop.points[0], loop.points[-1])), [-4.0, 4.0])
+            for p in loop.points:
+                self.assertLess(abs(p.z), 1e-9)
+                self.assertLess(abs(p.y - (-1 + 0.8 * f.time)), 1e-7)
+
+
 class FilletFace(unittest.TestCase):
     def test_sphere_across_the_fillet_against_a_grid(self):
         box = Part.makeBox(2, 2, 2)

@@ -69,6 +69,7 @@ struct BoundaryPoint {
 struct BoundaryStats {
   long systems = 0;  // cell systems given to the solver
   long roots = 0;    // roots before merging
+  long parallel = 0; // edge/cell pairs skipped: the curve runs parallel to the edge there
 };
 
 // Every tangency and corner point of either surface's boundary with t in [min(t0,t1),

@@ -11,6 +11,7 @@
 namespace tracer {
 namespace {
 
+constexpr long kBoundaryBoxBudget = 20000;  // boxes per boundary system (see solveGrown)
 constexpr double kCellGrowth = 1e-6;  // relative growth of each system's box, as for transitions
 
 // Tangent numerator N_i D - N D_i of a cell along direction i.
@@ -45,7 +46,23 @@ std::vector<SolverRoot> solveGrown(std::vector<Bernstein> f, Eigen::VectorXd lo,
     lo(k) = l0 + lower * w;
     hi(k) = l0 + upper * w;
   }
-  return solvePolynomialSystem(f, lo, hi, o);
+  // A boundary system of isolated roots needs few boxes; one that keeps splitting has a curve
+  // or surface of roots (an edge of one face lying along the other face at some instant, two
+  // edges that coincide). Such a contact is not generic: it is skipped, not chased down to
+  // the solver's global guard (limit: it is not reported as an event).
+  SolverOptions bounded = o;
+  bounded.maxBoxes = std::min(o.maxBoxes, kBoundaryBoxBudget);
+  try {
+    return solvePolynomialSystem(f, lo, hi, bounded);
+  } catch (const NotConverged&) {
+    return {};
+  }
+}
+
+double maxAbs(const Bernstein& p) {
+  double m = 0;
+  for (double c : p.coeffs()) m = std::max(m, std::abs(c));
+  return m;
 }
 
 bool overlaps(const DeformedCell& a, const DeformedCell& b, double slack) {
@@ -200,6 +217,15 @@ std::vector<BoundaryPoint> findBoundaryPoints(const IntersectionPair& pair, doub
           for (int k = 0; k < 3; ++k)
             f.push_back(liftVariables(cb.N[k], 4, {1, 2, 3}) * Do - No[k] * Dh);
           f.push_back(Nw[0] * n[0] + Nw[1] * n[1] + Nw[2] * n[2]);
+          // The curve runs parallel to this edge wherever it crosses the cells (two planes
+          // with a common edge direction): no isolated tangency, and the solver would chase
+          // a 2-D root set. Limit: a curve that lies along the edge at some instant is not
+          // reported.
+          if (maxAbs(f[3]) <= 1e-12 * std::max(maxAbs(Nw[0]) + maxAbs(Nw[1]) + maxAbs(Nw[2]), 1e-300) *
+                                   std::max(maxAbs(n[0]) + maxAbs(n[1]) + maxAbs(n[2]), 1e-300)) {
+            ++st.parallel;
+            continue;
+          }
           Eigen::VectorXd dlo(4), dhi(4);
           dlo << ca.box.lower(r), cb.box.u0, cb.box.v0, lo;
           dhi << ca.box.upper(r), cb.box.u1, cb.box.v1, hi;
