@@ -289,7 +289,10 @@ def _options(tolerance=None, max_length=None, max_steps=None, max_step=None, bot
 
 
 def _curves(core_curves, surface=None, surface_b=None):
-    return [Curve(c, surface, surface_b) for c in core_curves]
+    # A component that does not leave its start (a seed on a face's corner whose curve runs
+    # straight out of the domain) is no curve: dropped.
+    out = [Curve(c, surface, surface_b) for c in core_curves]
+    return [c for c in out if c.closed or (len(c.points) > 1 and c.length > 1e-6 * max(1.0, c.points[0].Length))]
 
 
 def _direction(v, what):

@@ -4,6 +4,7 @@ Three spheres: A (centre 0, radius 1) and B (centre (1.2, 0, 0), radius 1) are s
 in the circle x = 0.6 of radius 0.8; C (radius 0.5) moves in the plane x = 0.75 along the line
 (0.75, 0, 0) + (-1.6 + 2.4 t) (0, cos 0.5, sin 0.5). Its triple points, the pairs' curve counts
 and the times when pairs of triple points appear and vanish follow from the centres (below).
+Three planes, one moving: one triple point, on a straight line.
 """
 
 import math
@@ -105,6 +106,24 @@ class ThreeSpheres(unittest.TestCase):
         shape = self.res.shape(i)
         self.assertGreaterEqual(len(shape.Vertexes), 2)
         self.assertEqual(len(shape.Edges), len(self.res.frames[i].loops))
+
+
+class ThreePlanes(unittest.TestCase):
+    def test_one_triple_point_on_a_straight_path(self):
+        # z = 0, x = 0.3 + 0.1 y, and y - z = -1 moving by U = (0, 1, 0.2) t: at time t the
+        # third plane is y - z = -1 + 0.8 t, so the triple point is y = -1 + 0.8 t, z = 0,
+        # x = 0.3 + 0.1 y: a straight path. Each pair meets in one segment.
+        a = Part.makePlane(8, 8, V(-4, -4, 0)).Faces[0]
+        b = Part.Plane(V(0.3, 0, 0), V(1, -0.1, 0)).toShape(-4, 4, -4, 4)
+        c = Part.Plane(V(0, -1, 0), V(0, 1, -1)).toShape(-4, 4, -4, 4)
+        res = Tracer.Tracker(a, b, faceC=c, fieldC=Tracer.Translation(V(0, 1, 0.2)), t0=0.0, t1=1.0).run(frames=11)
+        self.assertEqual([e for e in res.events if e.kind.startswith("triple_")], [])
+        for f in res.frames:
+            y = -1 + 0.8 * f.time
+            self.assertEqual(len(f.triple_points), 1, f.time)
+            self.assertLess((f.triple_points[0].point - V(0.3 + 0.1 * y, y, 0)).Length, 1e-7, f.time)
+            self.assertEqual(sorted(l.pair for l in f.loops), [("A", "B"), ("A", "C"), ("B", "C")], f.time)
+            self.assertTrue(all(not l.closed for l in f.loops))
 
 
 if __name__ == "__main__":
