@@ -9,6 +9,7 @@
 
 #include <optional>
 
+#include "conversions.h"
 #include "tracer/core/error.h"
 #include "tracer/trace/gradient.h"
 #include "tracer/trace/helix.h"
@@ -22,13 +23,7 @@ using namespace tracer;
 
 namespace {
 
-using Tuple3 = std::tuple<double, double, double>;
-using Tuple2 = std::tuple<double, double>;
-
-Vec3 vec3(const Tuple3& v) { return {std::get<0>(v), std::get<1>(v), std::get<2>(v)}; }
-Vec2 vec2(const Tuple2& v) { return {std::get<0>(v), std::get<1>(v)}; }
-Tuple3 tuple3(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
-Tuple2 tuple2(const Vec2& v) { return {v.x(), v.y()}; }
+using namespace tracer::python;
 
 using ImplicitHandle = std::shared_ptr<ImplicitSurface>;
 
@@ -92,24 +87,24 @@ void bindTrace(py::module_& m) {
            [](const ImplicitSurface& s, double x, double y, double z) {
              Vec3 g;
              s.evaluate({x, y, z}, g);
-             return tuple3(g);
+             return toTuple(g);
            })
       .def("__repr__",
            [](const ImplicitSurface& s) { return "<ImplicitSurface " + s.describe() + ">"; });
 
   m.def(
       "implicit_plane",
-      [](const Tuple3& o, const Tuple3& n) { return handle(makeImplicitPlane(vec3(o), vec3(n))); },
+      [](const Tuple3& o, const Tuple3& n) { return handle(makeImplicitPlane(toVec3(o), toVec3(n))); },
       py::arg("origin"), py::arg("normal"),
       "The plane (x - origin) . n / |n| = 0 (unbounded: curves need a box).");
   m.def(
       "implicit_sphere",
-      [](const Tuple3& c, double r) { return handle(makeImplicitSphere(vec3(c), r)); },
+      [](const Tuple3& c, double r) { return handle(makeImplicitSphere(toVec3(c), r)); },
       py::arg("center"), py::arg("radius"), "The sphere (|x - c|^2 - r^2) / (2 r) = 0.");
   m.def(
       "implicit_cylinder",
       [](const Tuple3& o, const Tuple3& a, double r) {
-        return handle(makeImplicitCylinder(vec3(o), vec3(a), r));
+        return handle(makeImplicitCylinder(toVec3(o), toVec3(a), r));
       },
       py::arg("origin"), py::arg("axis"), py::arg("radius"),
       "The infinite cylinder of `radius` about the line through `origin` along `axis` (curves need "
@@ -117,7 +112,7 @@ void bindTrace(py::module_& m) {
   m.def(
       "implicit_cone",
       [](const Tuple3& p, const Tuple3& a, double h) {
-        return handle(makeImplicitCone(vec3(p), vec3(a), h));
+        return handle(makeImplicitCone(toVec3(p), toVec3(a), h));
       },
       py::arg("apex"), py::arg("axis"), py::arg("half_angle"),
       "The double cone with `apex`, `axis` and `half_angle` in (0, pi/2), both nappes (curves need "
@@ -125,7 +120,7 @@ void bindTrace(py::module_& m) {
   m.def(
       "implicit_torus",
       [](const Tuple3& c, const Tuple3& a, double R, double r) {
-        return handle(makeImplicitTorus(vec3(c), vec3(a), R, r));
+        return handle(makeImplicitTorus(toVec3(c), toVec3(a), R, r));
       },
       py::arg("center"), py::arg("axis"), py::arg("major"), py::arg("minor"),
       "The ring torus (quartic) with `center`, `axis`, major > minor > 0 radii.");
@@ -136,13 +131,13 @@ void bindTrace(py::module_& m) {
         ImplicitFunction cxx = [f](const Vec3& x, Vec3& grad) {
           py::gil_scoped_acquire gil;
           const auto r = (*f)(x.x(), x.y(), x.z()).cast<std::tuple<double, Tuple3>>();
-          grad = vec3(std::get<1>(r));
+          grad = toVec3(std::get<1>(r));
           return std::get<0>(r);
         };
         Vec3 lo = Vec3::Constant(1), hi = Vec3::Constant(-1);
         if (box) {
-          lo = vec3(box->first);
-          hi = vec3(box->second);
+          lo = toVec3(box->first);
+          hi = toVec3(box->second);
         }
         return handle(makeImplicitFunction(cxx, scale, lo, hi));
       },
@@ -164,12 +159,12 @@ void bindTrace(py::module_& m) {
                      "trace an open curve backward from its start too (True)")
       .def_readwrite("grid", &TraceOptions::grid, "seed grid per direction for components (32)")
       .def_property(
-          "box_min", [](const TraceOptions& o) { return tuple3(o.boxMin); },
-          [](TraceOptions& o, const Tuple3& v) { o.boxMin = vec3(v); },
+          "box_min", [](const TraceOptions& o) { return toTuple(o.boxMin); },
+          [](TraceOptions& o, const Tuple3& v) { o.boxMin = toVec3(v); },
           "box for unbounded implicit surfaces (unset while box_min > box_max)")
       .def_property(
-          "box_max", [](const TraceOptions& o) { return tuple3(o.boxMax); },
-          [](TraceOptions& o, const Tuple3& v) { o.boxMax = vec3(v); })
+          "box_max", [](const TraceOptions& o) { return toTuple(o.boxMax); },
+          [](TraceOptions& o, const Tuple3& v) { o.boxMax = toVec3(v); })
       .def_property(
           "stop", [](const TraceOptions&) { return py::none(); },
           [](TraceOptions& o, py::object fn) {
@@ -191,7 +186,7 @@ void bindTrace(py::module_& m) {
           "points",
           [](const TracedCurve& c) {
             std::vector<Tuple3> r;
-            for (const Vec3& p : c.points) r.push_back(tuple3(p));
+            for (const Vec3& p : c.points) r.push_back(toTuple(p));
             return r;
           },
           "3D points in tracing order")
@@ -199,7 +194,7 @@ void bindTrace(py::module_& m) {
           "uv",
           [](const TracedCurve& c) {
             std::vector<Tuple2> r;
-            for (const Vec2& p : c.uv) r.push_back(tuple2(p));
+            for (const Vec2& p : c.uv) r.push_back(toTuple(p));
             return r;
           },
           "parameters on the (first) parametric surface, as Surface.point takes them; [] if none")
@@ -207,7 +202,7 @@ void bindTrace(py::module_& m) {
           "uv_b",
           [](const TracedCurve& c) {
             std::vector<Tuple2> r;
-            for (const Vec2& p : c.uvB) r.push_back(tuple2(p));
+            for (const Vec2& p : c.uvB) r.push_back(toTuple(p));
             return r;
           },
           "parameters on the second surface of a parametric/parametric intersection; [] otherwise")
@@ -239,15 +234,15 @@ void bindTrace(py::module_& m) {
         o.uvArcLength = arc == "uv";
         if (s.parametric) {
           std::optional<Vec2> st;
-          if (!start.is_none()) st = vec2(start.cast<Tuple2>());
+          if (!start.is_none()) st = toVec2(start.cast<Tuple2>());
           py::gil_scoped_release nogil;
-          return planeSection(*s.parametric, vec3(point), vec3(normal), o, st);
+          return planeSection(*s.parametric, toVec3(point), toVec3(normal), o, st);
         }
         if (o.uvArcLength) throw InvalidInput("trace_section: arc='uv' needs a parametric surface");
         std::optional<Vec3> st;
-        if (!start.is_none()) st = vec3(start.cast<Tuple3>());
+        if (!start.is_none()) st = toVec3(start.cast<Tuple3>());
         py::gil_scoped_release nogil;
-        return planeSection(s.implicit, vec3(point), vec3(normal), o, st);
+        return planeSection(s.implicit, toVec3(point), toVec3(normal), o, st);
       },
       py::arg("surface"), py::arg("point"), py::arg("normal"), py::arg("options") = py::none(),
       py::arg("arc") = "surface", py::arg("start") = py::none(),
@@ -261,7 +256,7 @@ void bindTrace(py::module_& m) {
          std::optional<TraceOptions> options) {
         py::gil_scoped_release nogil;
         return std::vector<TracedCurve>{
-            gradientCurve(surface, vec3(direction), vec2(startUv), optionsOr(options))};
+            gradientCurve(surface, toVec3(direction), toVec2(startUv), optionsOr(options))};
       },
       py::arg("surface"), py::arg("direction"), py::arg("start_uv"),
       py::arg("options") = py::none(),
@@ -273,13 +268,13 @@ void bindTrace(py::module_& m) {
       "closest_point",
       [](const Surface& surface, const Tuple3& point, std::optional<Tuple2> startUv) {
         std::optional<Vec2> st;
-        if (startUv) st = vec2(*startUv);
+        if (startUv) st = toVec2(*startUv);
         ClosestPoint r;
         {
           py::gil_scoped_release nogil;
-          r = closestPoint(surface, vec3(point), st);
+          r = closestPoint(surface, toVec3(point), st);
         }
-        return std::make_tuple(tuple3(r.point), tuple2(r.uv), r.distance);
+        return std::make_tuple(toTuple(r.point), toTuple(r.uv), r.distance);
       },
       py::arg("surface"), py::arg("point"), py::arg("start_uv") = py::none(),
       "The foot of `point` on the face by the gradient flow of |S - Q|^2 (from `start_uv` or\n"
@@ -328,7 +323,7 @@ void bindTrace(py::module_& m) {
         o.trace = optionsOr(options);
         o.method = distanceMethod(method, "trace_parallel");
         std::vector<Vec2> base;
-        for (const Tuple2& t : curveUv) base.push_back(vec2(t));
+        for (const Tuple2& t : curveUv) base.push_back(toVec2(t));
         py::gil_scoped_release nogil;
         return std::vector<TracedCurve>{parallelCurve(surface, base, distance, o)};
       },
@@ -348,7 +343,7 @@ void bindTrace(py::module_& m) {
         o.samples = samples;
         o.method = distanceMethod(method, "trace_isodistance");
         py::gil_scoped_release nogil;
-        return std::vector<TracedCurve>{isoDistanceCurve(surface, vec2(poleUv), distance, o)};
+        return std::vector<TracedCurve>{isoDistanceCurve(surface, toVec2(poleUv), distance, o)};
       },
       py::arg("surface"), py::arg("pole_uv"), py::arg("distance"), py::arg("options") = py::none(),
       py::arg("method") = "normal_section", py::arg("samples") = 64,
@@ -369,13 +364,13 @@ void bindTrace(py::module_& m) {
           if (v.size() != 2) throw InvalidInput("trace_helix: the start on a Surface is (u, v)");
           py::gil_scoped_release nogil;
           return std::vector<TracedCurve>{
-              helix(*s.parametric, Vec2(v[0], v[1]), vec3(direction), angle, o)};
+              helix(*s.parametric, Vec2(v[0], v[1]), toVec3(direction), angle, o)};
         }
         if (v.size() != 3)
           throw InvalidInput("trace_helix: the start on an implicit surface is (x, y, z)");
         py::gil_scoped_release nogil;
         return std::vector<TracedCurve>{
-            helix(s.implicit, Vec3(v[0], v[1], v[2]), vec3(direction), angle, o)};
+            helix(s.implicit, Vec3(v[0], v[1], v[2]), toVec3(direction), angle, o)};
       },
       py::arg("surface"), py::arg("start"), py::arg("direction"), py::arg("angle"),
       py::arg("options") = py::none(), py::arg("sign") = 1,
@@ -390,8 +385,8 @@ void bindTrace(py::module_& m) {
          std::optional<TraceOptions> options) {
         const SurfaceArg s = surfaceArg(surface, "trace_silhouette");
         View view;
-        if (eye) view.eye = vec3(*eye);
-        if (direction) view.direction = vec3(*direction);
+        if (eye) view.eye = toVec3(*eye);
+        if (direction) view.direction = toVec3(*direction);
         const TraceOptions o = optionsOr(options);
         py::gil_scoped_release nogil;
         return s.parametric ? silhouette(*s.parametric, view, o) : silhouette(s.implicit, view, o);

@@ -5,6 +5,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "conversions.h"
 #include "tracer/triple/triple_tracker.h"
 
 namespace py = pybind11;
@@ -12,11 +13,7 @@ using namespace tracer;
 
 namespace {
 
-using Tuple3 = std::tuple<double, double, double>;
-using Tuple2 = std::tuple<double, double>;
-
-Tuple3 toTuple(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
-Tuple2 toTuple(const Vec2& v) { return {v.x(), v.y()}; }
+using namespace tracer::python;
 
 std::shared_ptr<const DeformingSurface> deforming(const Surface& s, std::shared_ptr<OffsetField> f) {
   return std::make_shared<DeformingSurface>(s, std::move(f));

@@ -8,6 +8,7 @@
 
 #include <sstream>
 
+#include "conversions.h"
 #include "tracer/core/error.h"
 #include "tracer/track/curve_fit.h"
 #include "tracer/track/tracker.h"
@@ -17,12 +18,7 @@ using namespace tracer;
 
 namespace {
 
-using Tuple3 = std::tuple<double, double, double>;
-using Tuple2 = std::tuple<double, double>;
-
-Vec3 toVec3(const Tuple3& v) { return {std::get<0>(v), std::get<1>(v), std::get<2>(v)}; }
-Tuple3 toTuple(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
-Tuple2 toTuple(const Vec2& v) { return {v.x(), v.y()}; }
+using namespace tracer::python;
 
 EvolutionField parseField(const std::string& name) {
   if (name == "zeta") return EvolutionField::Zeta;
