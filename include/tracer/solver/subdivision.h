@@ -15,6 +15,7 @@
 // not as one certified root.
 #pragma once
 
+#include <algorithm>
 #include <Eigen/Core>
 #include <vector>
 
@@ -43,6 +44,15 @@ struct SolverStats {
   long reductions = 0;  // projected-polyhedron reductions
   long certified = 0;   // boxes accepted by the Krawczyk test
   int maxDepth = 0;
+  // Adds another solve's counts (the depth: the larger one).
+  SolverStats& operator+=(const SolverStats& o) {
+    boxes += o.boxes;
+    discarded += o.discarded;
+    reductions += o.reductions;
+    certified += o.certified;
+    maxDepth = std::max(maxDepth, o.maxDepth);
+    return *this;
+  }
 };
 
 // Solves f(x) = 0 for x in the box [lo, hi]. Each f_i is a Bernstein polynomial in local

@@ -97,11 +97,7 @@ std::vector<TransitionPoint> findTransitionPoints(const IntersectionPair& pair, 
       }
       SolverStats ss;
       const std::vector<SolverRoot> roots = solvePolynomialSystem(f, dlo, dhi, o.solver, &ss);
-      st.solver.boxes += ss.boxes;
-      st.solver.discarded += ss.discarded;
-      st.solver.reductions += ss.reductions;
-      st.solver.certified += ss.certified;
-      st.solver.maxDepth = std::max(st.solver.maxDepth, ss.maxDepth);
+      st.solver += ss;
       for (const SolverRoot& r : roots) {
         ++st.rootsFound;
         if (r.x(4) < lo - 1e-12 * (hi - lo) || r.x(4) > hi + 1e-12 * (hi - lo)) continue;

@@ -278,11 +278,7 @@ std::vector<TripleVector> solveTripleSystems(const TripleSurfaces& s, double t0,
         }
         SolverStats ss;
         const std::vector<SolverRoot> roots = solvePolynomialSystem(f, dlo, dhi, options, &ss);
-        st.solver.boxes += ss.boxes;
-        st.solver.discarded += ss.discarded;
-        st.solver.reductions += ss.reductions;
-        st.solver.certified += ss.certified;
-        st.solver.maxDepth = std::max(st.solver.maxDepth, ss.maxDepth);
+        st.solver += ss;
         for (const SolverRoot& r : roots) {
           ++st.roots;
           TripleVector y;
