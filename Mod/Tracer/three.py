@@ -11,12 +11,14 @@ three meet, over [t0, t1]. Made by `Tracer.Tracker(faceA, faceB, faceC=..., fiel
 The pairs are tracked by the two-face tracker, each with its own events; the triple points by
 marching the curve T = {X = X^ = X~} in (s, s^, s~, t), with pairs created and annihilated
 where [N N^ N~] = 0 (the curve of two faces touches the third), found by the subdivision
-solver on the 7x7 system. Limits: the pairs' curves are not split at the triple points (the
-triple points are reported beside them, not as vertices of the curves).
+solver on the 7x7 system. The pairs' curves share the triple points as common vertices: each
+curve through a triple point has that exact point among its samples (`loop.vertices`: their
+indices), and `res.shape(i)` splits the fitted edges there, the three pairs' edges meeting in
+one vertex per triple point.
 """
 
 from . import _core
-from .errors import InvalidInputError
+from .errors import GeometryKernelError, InvalidInputError
 from .shapes import face_of, surface_of
 
 PAIRS = (("A", "B"), ("A", "C"), ("B", "C"))
@@ -30,21 +32,126 @@ def _vector(t):
 
 class PairLoop:
     """A curve of one pair of faces: every attribute of the two-face Loop (points, uv_a, uv_b
-    on the pair's first and second face, closed, ends) plus `pair`, e.g. ('A', 'C')."""
+    on the pair's first and second face, closed, ends) plus `pair`, e.g. ('A', 'C'), and
+    `vertices`: (sample index, triple point id) of each triple point on the curve, in sample
+    order. The samples there are the triple points themselves."""
 
-    __slots__ = ("loop", "pair")
+    __slots__ = ("loop", "pair", "points", "uv_a", "uv_b", "vertices")
 
     def __init__(self, loop, pair):
         self.loop, self.pair = loop, pair
+        self.points, self.uv_a, self.uv_b = list(loop.points), list(loop.uv_a), list(loop.uv_b)
+        self.vertices = []
 
     def __getattr__(self, name):
         return getattr(self.loop, name)
 
     def __len__(self):
-        return len(self.loop)
+        return len(self.points)
+
+    def length(self):
+        pts = self.points + (self.points[:1] if self.closed else [])
+        return sum((b - a).Length for a, b in zip(pts, pts[1:]))
+
+    def add_vertex(self, point, uv_first, uv_second, ident, index, replace):
+        """Puts the triple point `point` at sample `index` (in place of that sample if
+        `replace`, else before it) and records it as a vertex."""
+        if replace:
+            self.points[index], self.uv_a[index], self.uv_b[index] = point, uv_first, uv_second
+        else:
+            self.points.insert(index, point)
+            self.uv_a.insert(index, uv_first)
+            self.uv_b.insert(index, uv_second)
+            self.vertices = [(k + 1 if k >= index else k, i) for k, i in self.vertices]
+        self.vertices = sorted(self.vertices + [(index, ident)])
 
     def __repr__(self):
-        return f"<Tracer.PairLoop {self.pair[0]}{self.pair[1]} {self.loop!r}>"
+        return f"<Tracer.PairLoop {self.pair[0]}{self.pair[1]} {self.loop!r}, {len(self.vertices)} triple vertices>"
+
+
+def _nearest_segment(points, closed, p):
+    """(distance, k, tau) of the polyline segment points[k] -> points[k + 1] (the closing one
+    too for a closed loop) nearest to p, tau in [0, 1] along it."""
+    n = len(points)
+    best = (float("inf"), 0, 0.0)
+    for k in range(n if closed else n - 1):
+        a, b = points[k], points[(k + 1) % n]
+        d = b - a
+        l2 = d.dot(d)
+        tau = 0.0 if l2 == 0 else min(max((p - a).dot(d) / l2, 0.0), 1.0)
+        dist = (a + d * tau - p).Length
+        if dist < best[0]:
+            best = (dist, k, tau)
+    return best
+
+
+def attach_triple_vertices(loops, triple_points, same=1e-12):
+    """Inserts each triple point into the nearest curve of each pair (see PairLoop). A curve
+    takes it when the point lies within a quarter of the nearest segment's length of the
+    sample polygon (the polygon's sag there is far smaller); a sample closer than `same`
+    (relative to the segment) is replaced by it."""
+    for tp in triple_points:
+        uvs = {"A": tuple(tp.uv_a), "B": tuple(tp.uv_b), "C": tuple(tp.uv_c)}
+        for pair in PAIRS:
+            best = None
+            for loop in loops:
+                if loop.pair != pair or len(loop.points) < 2:
+                    continue
+                dist, k, tau = _nearest_segment(loop.points, loop.closed, tp.point)
+                if best is None or dist < best[0]:
+                    best = (dist, k, tau, loop)
+            if best is None:
+                continue
+            dist, k, tau, loop = best
+            n = len(loop.points)
+            seg = (loop.points[(k + 1) % n] - loop.points[k]).Length
+            if dist > 0.25 * seg:
+                continue
+            first, second = uvs[pair[0]], uvs[pair[1]]
+            if (tp.point - loop.points[k]).Length <= same * max(seg, 1.0):
+                loop.add_vertex(tp.point, first, second, tp.id, k, True)
+            elif (tp.point - loop.points[(k + 1) % n]).Length <= same * max(seg, 1.0):
+                loop.add_vertex(tp.point, first, second, tp.id, (k + 1) % n, True)
+            else:
+                loop.add_vertex(tp.point, first, second, tp.id, k + 1, False)
+
+
+def split_edge(edge, loop, vertices):
+    """The fitted edge of `loop` cut at its triple vertices: pieces whose ends are moved onto
+    the exact triple points (the end pole of each piece) and share the vertex objects of
+    `vertices` (triple point id -> Part.Vertex). The move is at most the fit's distance from
+    the exact curve."""
+    if not loop.vertices:
+        return [edge]
+    curve = edge.Curve
+    if not hasattr(curve, "segment"):
+        curve = edge.toNurbs().Edges[0].Curve
+    first, last = edge.FirstParameter, edge.LastParameter
+    cuts = sorted((curve.parameter(vertices[i].Point), i) for _, i in loop.vertices)
+    if loop.closed:
+        period = last - first
+        spans = [(cuts[j][0], cuts[j + 1][0] if j + 1 < len(cuts) else cuts[0][0] + period, cuts[j][1],
+                  cuts[(j + 1) % len(cuts)][1]) for j in range(len(cuts))]
+    else:
+        bounds = [(first, None)] + cuts + [(last, None)]
+        spans = [(a, b, ia, ib) for (a, ia), (b, ib) in zip(bounds, bounds[1:]) if b - a > 1e-12 * max(1.0, last - first)]
+    pieces = []
+    for a, b, ia, ib in spans:
+        piece = curve.copy()
+        piece.segment(a, b)
+        n = piece.NbPoles
+        if ia is not None:
+            piece.setPole(1, vertices[ia].Point, piece.getWeight(1))
+        if ib is not None:
+            piece.setPole(n, vertices[ib].Point, piece.getWeight(n))
+        e = piece.toShape()
+        swaps = []
+        if ia is not None:
+            swaps.append((e.Vertexes[0], vertices[ia]))
+        if ib is not None and not (ia is not None and ib == ia and len(e.Vertexes) == 1):
+            swaps.append((e.Vertexes[-1], vertices[ib]))
+        pieces.append(e.replaceShape(swaps) if swaps else e)
+    return pieces
 
 
 class TriplePoint:
@@ -112,7 +219,21 @@ class StaticPair:
         __slots__ = ("points", "uv_a", "uv_b", "closed", "ends")
 
         def __init__(self, curve):
-            self.points, self.uv_a, self.uv_b, self.closed = curve.points, curve.uv, curve.uv_b, curve.closed
+            # The samples that curve.edge() interpolates: not the closing repeat of a closed
+            # curve's start, nor points crowding the last one kept.
+            from .curves import _extent
+
+            gap = 1e-6 * max(1e-300, _extent(curve.points))
+            keep = []
+            for k, p in enumerate(curve.points):
+                if not keep or (p - curve.points[keep[-1]]).Length > gap:
+                    keep.append(k)
+            if curve.closed and len(keep) > 2 and (curve.points[keep[-1]] - curve.points[0]).Length <= gap:
+                keep.pop()
+            self.points = [curve.points[k] for k in keep]
+            self.uv_a = [curve.uv[k] for k in keep] if curve.uv else []
+            self.uv_b = [curve.uv_b[k] for k in keep] if curve.uv_b else []
+            self.closed = curve.closed
             self.ends = []
 
         def __len__(self):
@@ -127,7 +248,21 @@ class StaticPair:
     def __init__(self, face_a, face_b, times, tolerance):
         from . import curves
 
-        self._curves = curves.intersect(face_a, face_b, tolerance=min(tolerance, 1e-10))
+        # The samples are exact; the edges interpolating them are checked against both faces
+        # between the samples, and traced again with shorter steps until within half the
+        # tolerance (the other half is for moving their ends onto the triple points).
+        max_step = None
+        for _ in range(8):
+            self._curves = [c for c in curves.intersect(face_a, face_b, tolerance=min(tolerance, 1e-10),
+                                                        max_step=max_step) if len(c.points) >= 2]
+            worst, longest = 0.0, 0.0
+            for c in self._curves:
+                pts = c.edge().discretize(Number=4 * len(c.points))
+                worst = max([worst] + [_off_faces(p, (face_a, face_b)) for p in pts])
+                longest = max([longest] + [(q - p).Length for p, q in zip(c.points, c.points[1:])])
+            if worst <= 0.5 * tolerance or longest == 0.0:
+                break
+            max_step = 0.5 * (max_step or longest)
         loops = [self.Loop(c) for c in self._curves]
         self.frames = [self.Frame(t, loops) for t in times]
         self.events = []
@@ -135,7 +270,18 @@ class StaticPair:
     def shape(self, i, tolerance=None):
         import Part
 
-        return Part.makeCompound([c.edge() for c in self._curves if len(c.points) >= 2])
+        return Part.makeCompound([c.edge() for c in self._curves])
+
+
+def _off_faces(p, faces):
+    """Largest distance of p from the faces' surfaces (by projection)."""
+    import FreeCAD
+
+    out = 0.0
+    for face in faces:
+        u, v = face.Surface.parameter(p)
+        out = max(out, (FreeCAD.Vector(face.Surface.value(u, v)) - p).Length)
+    return out
 
 
 class ThreeTrackResult:
@@ -149,6 +295,7 @@ class ThreeTrackResult:
         for i, tf in enumerate(triple_result.frames):
             loops = [PairLoop(l, pair) for pair, res in self.pairs.items() for l in res.frames[i].loops]
             points = [TriplePoint(_vector(p.point), self._face_uvs(p), p.id) for p in tf.triple_points]
+            attach_triple_vertices(loops, points)
             self.frames.append(ThreeFrame(tf.time, loops, points))
         events = [PairEvent(e, pair) for pair, res in self.pairs.items() for e in res.events]
         events += [TripleEvent(e.kind, e.time, _vector(e.point), self._face_uvs(e), tuple(e.ids))
@@ -178,13 +325,43 @@ class ThreeTrackResult:
     def triple_counts(self):
         return [len(f.triple_points) for f in self.frames]
 
-    def shape(self, i, tolerance=None):
-        """Part compound of every pair's B-spline edges of frame i, and a vertex per triple
-        point."""
+    def edges(self, i, tolerance=None):
+        """(pair, Part.Edge) of every pair's curves of frame i, cut at the triple points: the
+        edges through a triple point end there, on one Part.Vertex shared by the three pairs'
+        edges (`vertices(i)`). The pairs are fitted within half the tolerance, so that moving a
+        piece's end onto the exact triple point keeps it within the tolerance."""
+        tol = self.tolerance if tolerance is None else float(tolerance)
+        frame = self.frames[i]
+        vertices = self.vertices(i)
+        out = []
+        for pair, res in self.pairs.items():
+            loops = [l for l in frame.loops if l.pair == pair]
+            if not loops:
+                continue
+            edges = res.shape(i, 0.5 * tol).Edges
+            if len(edges) != len(loops):
+                raise GeometryKernelError(f"frame {i}: {len(edges)} edges for {len(loops)} curves of pair {pair}")
+            for loop, edge in zip(loops, edges):
+                out += [(pair, e) for e in split_edge(edge, loop, vertices)]
+        return out
+
+    def vertices(self, i):
+        """Triple point id -> Part.Vertex at the exact point, of frame i (cached: the same
+        objects as the edges' ends)."""
         import Part
 
-        shapes = [res.shape(i, tolerance) for res in self.pairs.values()]
-        shapes += [Part.Vertex(p.point) for p in self.frames[i].triple_points]
+        cache = self.__dict__.setdefault("_vertices", {})
+        if i not in cache:
+            cache[i] = {p.id: Part.Vertex(p.point) for p in self.frames[i].triple_points}
+        return cache[i]
+
+    def shape(self, i, tolerance=None):
+        """Part compound of every pair's B-spline edges of frame i (cut at the triple points,
+        which they share as vertices), and a vertex per triple point."""
+        import Part
+
+        shapes = [e for _, e in self.edges(i, tolerance)]
+        shapes += list(self.vertices(i).values())
         return Part.makeCompound(shapes)
 
     def __len__(self):

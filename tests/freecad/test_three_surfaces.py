@@ -105,7 +105,8 @@ class ThreeSpheres(unittest.TestCase):
         self.assertEqual(len(self.res.frames[i].triple_points), 2)
         shape = self.res.shape(i)
         self.assertGreaterEqual(len(shape.Vertexes), 2)
-        self.assertEqual(len(shape.Edges), len(self.res.frames[i].loops))
+        # The closed curves are cut at their triple points: one edge between two of them.
+        self.assertEqual(len(shape.Edges), sum(max(1, len(l.vertices)) for l in self.res.frames[i].loops))
 
 
 class ThreePlanes(unittest.TestCase):
