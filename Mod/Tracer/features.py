@@ -1,5 +1,8 @@
-"""The parametric Track feature: two linked faces, their deformations and times in; frame
-sketches, 3D curves, an event sheet and a timeline plot out.
+"""The parametric Track feature: two (or three) linked faces, their deformations and times in;
+frame sketches, 3D curves, an event sheet and a timeline plot out. With a third face (FaceC)
+the Track follows the curves of the three pairs (A-B, A-C, B-C) and the triple points where
+all three faces meet: each frame's curves meet there in common vertices, and a point feature
+per frame marks them.
 
 Macro equivalent of the Track command::
 
@@ -7,6 +10,9 @@ Macro equivalent of the Track command::
                              fields=[Tracer.Translation(FreeCAD.Vector(0, 0, -4)), Tracer.Static()],
                              t0=0.0, t1=1.0, frames=21, tolerance=1e-7)
     track.Frames, track.Events, track.Time
+    track3 = Tracer.makeTrack(doc, faces=[(a, 'Face1'), (b, 'Face1'), (c, 'Face1')],
+                              fields=[Tracer.Static(), Tracer.Static(), Tracer.Translation(v)])
+    track3.TriplePoints          # one vertex compound per frame
 """
 
 import math
@@ -24,6 +30,9 @@ FIELD_KINDS = ["Static", "Translation", "Morph", "NormalOffset"]
 EVOLUTIONS = ["zeta", "eta", "chi"]
 EVENT_COLUMNS = ["Time", "Kind", "X", "Y", "Z", "uA", "vA", "uB", "vB", "Surface", "Boundary"]
 EVENT_CELLS = "ABCDEFGHIJK"
+THREE_EVENT_COLUMNS = EVENT_COLUMNS + ["Pair", "uC", "vC"]  # a three-face Track's sheet
+THREE_EVENT_CELLS = "ABCDEFGHIJKLMN"
+NAN = float("nan")
 
 
 def _linked_face(link, what):
@@ -51,9 +60,11 @@ class TrackFeature(NoState):
                 if value is not None:
                     setattr(obj, name, value)
 
-        for side in ("A", "B"):
+        for side in ("A", "B", "C"):
             group = f"Surface {side}"
-            add("App::PropertyLinkSub", f"Face{side}", group, f"Face {side}: (object, 'FaceN')")
+            add("App::PropertyLinkSub", f"Face{side}", group, f"Face {side}: (object, 'FaceN')" +
+                (" (optional: a third face; the Track then follows the three pairs' curves and their"
+                 " triple points)" if side == "C" else ""))
             add("App::PropertyEnumeration", f"Field{side}", group, "How the face deforms")
             setattr(obj, f"Field{side}", FIELD_KINDS)
             add("App::PropertyVector", f"Vector{side}", group, "Translation over [T0, T1]",
@@ -69,10 +80,12 @@ class TrackFeature(NoState):
         obj.Evolution = EVOLUTIONS
         add("App::PropertyLinkList", "Frames", "Results", "Frame sketches, in time order")
         add("App::PropertyLinkList", "Curves", "Results", "3D curves of each frame")
+        add("App::PropertyLinkList", "TriplePoints", "Results",
+            "Triple points of each frame (vertex compounds; three faces only)")
         add("App::PropertyLink", "EventSheet", "Results", "Spreadsheet of the events")
         add("App::PropertyStringList", "Events", "Results", "kind;time;x;y;z;uA;vA;uB;vB;surface;boundary per event")
         add("App::PropertyString", "Timeline", "Results", "Timeline plot (PNG)")
-        for name in ("Frames", "Curves", "EventSheet", "Events", "Timeline"):
+        for name in ("Frames", "Curves", "TriplePoints", "EventSheet", "Events", "Timeline"):
             obj.setEditorMode(name, 1)  # read-only in the property editor
 
     # --- inputs ---------------------------------------------------------------------------
@@ -92,8 +105,11 @@ class TrackFeature(NoState):
     def tracker(self, obj):
         faceA = _linked_face(obj.FaceA, "Face A")
         faceB = _linked_face(obj.FaceB, "Face B")
+        three = {}
+        if is_three(obj):
+            three = {"faceC": _linked_face(obj.FaceC, "Face C"), "fieldC": self.field_of(obj, "C")}
         return Tracker(faceA, faceB, fieldA=self.field_of(obj, "A"), fieldB=self.field_of(obj, "B"),
-                       t0=obj.T0, t1=obj.T1, tolerance=obj.Tolerance, evolution=obj.Evolution)
+                       t0=obj.T0, t1=obj.T1, tolerance=obj.Tolerance, evolution=obj.Evolution, **three)
 
     # --- recompute -------------------------------------------------------------------------
 
@@ -101,7 +117,9 @@ class TrackFeature(NoState):
         self.last_error = None
         try:
             tracker = self.tracker(obj)
-            res = tracker.run(frames=obj.FrameCount, progress=_Progress(obj.FrameCount))
+            # A three-face run reports the three pairs' frames and the triple points' (4 per frame).
+            steps = obj.FrameCount * (4 if is_three(obj) else 1)
+            res = tracker.run(frames=obj.FrameCount, progress=_Progress(steps))
         except Exception as e:  # kept for makeTrack, which re-raises it; FreeCAD marks obj invalid
             self.last_error = e
             if isinstance(e, NotImplementedError):
@@ -110,52 +128,66 @@ class TrackFeature(NoState):
                 raise RuntimeError(str(e)) from e
             raise
         self._store(obj, res)
-        self._show_time(obj, tracker)
+        self._show_time(obj, tracker, res)
 
     def _store(self, obj, res):
         import Part
 
         doc = obj.Document
+        three = is_three(obj)
         decimals = _time_decimals(obj.T0, obj.T1, obj.FrameCount)
         surface = _linked_face(obj.FaceA, "Face A").Surface
         periods = (surface.UPeriod() if surface.isUPeriodic() else 0.0,
                    surface.VPeriod() if surface.isVPeriodic() else 0.0)
-        sketches, curves = list(obj.Frames), list(obj.Curves)
-        while len(sketches) > len(res.frames):
-            doc.removeObject(sketches.pop().Name)
-        while len(curves) > len(res.frames):
-            doc.removeObject(curves.pop().Name)
+        sketches, curves, points = list(obj.Frames), list(obj.Curves), list(obj.TriplePoints)
+        for children, keep in ((sketches, len(res.frames)), (curves, len(res.frames)),
+                               (points, len(res.frames) if three else 0)):
+            while len(children) > keep:
+                doc.removeObject(children.pop().Name)
         for i, frame in enumerate(res.frames):
-            shape = res.shape(i) if frame.loops else Part.Compound([])
+            stamp = f"t={frame.time:.{decimals}f}"
             if i >= len(sketches):
                 sketches.append(doc.addObject("Sketcher::SketchObject", f"{obj.Name}Frame"))
             if i >= len(curves):
                 curves.append(doc.addObject("Part::Feature", f"{obj.Name}Curves"))
-            space = _fill_sketch(sketches[i], frame, shape, periods)
-            sketches[i].Label = f"{obj.Label} t={frame.time:.{decimals}f}" + ("" if space == "3D" else " (uv of A)")
+            if three:
+                edges = res.edges(i) if frame.loops else []
+                shape = Part.makeCompound([e for _, e in edges])
+                space = _fill_three_sketch(sketches[i], frame, periods)
+                _set_pairs(curves[i], "Pair of faces of each edge of Shape", [_pair_name(p) for p, _ in edges])
+                if i >= len(points):
+                    points.append(_new_point_feature(doc, f"{obj.Name}TriplePoints"))
+                points[i].Shape = Part.makeCompound([Part.Vertex(p.point) for p in frame.triple_points])
+                points[i].Label = f"{obj.Label} triple points {stamp}"
+            else:
+                shape = res.shape(i) if frame.loops else Part.Compound([])
+                space = _fill_sketch(sketches[i], frame, shape, periods)
+            sketches[i].Label = f"{obj.Label} {stamp}" + ("" if space == "3D" else " (uv of A)")
             _set_info(sketches[i], frame.time, space)
             curves[i].Shape = shape
-            curves[i].Label = f"{obj.Label} curves t={frame.time:.{decimals}f}"
-        obj.Frames, obj.Curves = sketches, curves
-        obj.Events = [";".join([e.kind, repr(e.time), repr(e.point.x), repr(e.point.y), repr(e.point.z),
-                                repr(e.uv_a[0]), repr(e.uv_a[1]), repr(e.uv_b[0]), repr(e.uv_b[1]),
-                                e.surface, e.boundary])
-                      for e in res.events]
-        obj.EventSheet = _fill_event_sheet(obj, res)
+            curves[i].Label = f"{obj.Label} curves {stamp}"
+        obj.Frames, obj.Curves, obj.TriplePoints = sketches, curves, points
+        obj.Events = [";".join(_event_fields(e, three)) for e in res.events]
+        obj.EventSheet = _fill_event_sheet(obj, res, three)
         obj.Timeline = _plot(obj, res)
-        for child in sketches + curves + [obj.EventSheet]:
+        for child in sketches + curves + points + [obj.EventSheet]:
             child.recompute()
             child.purgeTouched()
 
-    def _show_time(self, obj, tracker=None):
-        """Puts the curves at exactly obj.Time into the Track's Shape (evolved on demand)."""
+    def _show_time(self, obj, tracker=None, res=None):
+        """Puts the curves at exactly obj.Time into the Track's Shape (evolved on demand; a
+        three-face Track takes the frame of `res` at that time when there is one)."""
         import Part
 
         lo, hi = min(obj.T0, obj.T1), max(obj.T0, obj.T1)
         t = min(max(obj.Time, lo), hi)
-        tracker = tracker or self.tracker(obj)
-        res = tracker.run(times=[t])
-        obj.Shape = res.shape(0) if res.frames[0].loops else Part.Compound([])
+        index = 0
+        if res is not None and is_three(obj):
+            index = next((k for k, f in enumerate(res.frames) if f.time == t), None)
+        if res is None or index is None or not is_three(obj):
+            tracker = tracker or self.tracker(obj)
+            res, index = tracker.run(times=[t]), 0
+        obj.Shape = res.shape(index) if res.frames[index].loops else Part.Compound([])
 
     def onChanged(self, obj, prop):
         if prop == "Time" and "Restore" not in obj.State and obj.Frames:
@@ -209,20 +241,104 @@ def _set_info(sketch, time, space):
     sketch.TracerSpace = "3D" if space == "3D" else "uv A"
 
 
+def is_three(obj):
+    """True for a Track with a third face linked (FaceC)."""
+    link = getattr(obj, "FaceC", None)
+    return bool(link) and link[0] is not None
+
+
+def _pair_name(pair):
+    return "-".join(pair)
+
+
+def _set_pairs(child, doc, names):
+    """Per geometry or edge, the pair of faces it belongs to ('A-B', 'A-C', 'B-C'; 'triple'
+    for a triple point), in a TracerPairs property."""
+    if "TracerPairs" not in child.PropertiesList:
+        child.addProperty("App::PropertyStringList", "TracerPairs", "Tracer", doc)
+        child.setEditorMode("TracerPairs", 1)
+    child.TracerPairs = names
+
+
+def _new_point_feature(doc, name):
+    feature = doc.addObject("Part::Feature", name)
+    if FreeCAD.GuiUp and feature.ViewObject is not None:
+        feature.ViewObject.PointSize = 14  # above the Track's own points (10)
+        feature.ViewObject.PointColor = (1.0, 0.85, 0.0)
+    return feature
+
+
+def _pieces(seq, closed, cuts):
+    """Sub-sequences of `seq` from each vertex index in `cuts` (sorted) to the next (round the
+    end of a closed sequence); for an open one also from its start and to its end."""
+    n = len(seq)
+    if not cuts:
+        return [list(seq)]
+    if closed:
+        out = []
+        for j, a in enumerate(cuts):
+            b = cuts[j + 1] if j + 1 < len(cuts) else cuts[0] + n
+            out.append([seq[k % n] for k in range(a, b + 1)])
+        return out
+    bounds = [0] + list(cuts) + [n - 1]
+    return [list(seq[a:b + 1]) for a, b in zip(bounds, bounds[1:]) if b > a]
+
+
+def _fill_three_sketch(sketch, frame, periods):
+    """A three-face frame in face A's (u, v) plane: the A-B and A-C curves (cut at the triple
+    points) and the triple points as construction points. The B-C curves lie off face A: they
+    are in the frame's 3D curves only. (The three pairs' curves are planar together only in
+    degenerate cases, so there is no 3D sketch.) TracerPairs names the pair of each geometry.
+    Returns 'uv', or '3D' for an empty frame."""
+    import Part
+
+    sketch.deleteAllGeometry()
+    sketch.Placement = FreeCAD.Placement()
+    names = []
+    for loop in frame.loops:
+        if loop.pair[0] != "A":
+            continue
+        for piece in _pieces(loop.uv_a, loop.closed, [k for k, _ in loop.vertices]):
+            _add_uv_curve(sketch, piece, loop.closed and not loop.vertices, periods)
+            names.append(_pair_name(loop.pair))
+    for p in frame.triple_points:
+        sketch.addGeometry(Part.Point(FreeCAD.Vector(p.uv_a[0], p.uv_a[1], 0)), True)
+        names.append("triple")
+    _set_pairs(sketch, "Pair of faces of each geometry ('triple': a triple point)", names)
+    return "uv" if frame.loops else "3D"
+
+
+def _plane_of(shape):
+    try:
+        return shape.findPlane(1e-7)
+    except Exception:
+        return None
+
+
+def _add_uv_curve(sketch, uv, closed, periods):
+    """A B-spline through the (u, v) samples: periodic for a closed loop, from a point to its
+    copy one period on for a loop round a periodic direction."""
+    import Part
+
+    pts = [FreeCAD.Vector(u, v, 0) for (u, v) in _unwrapped(uv, periods)]
+    curve = Part.BSplineCurve()
+    if closed and _winds(uv, periods):
+        first = _unwrapped(list(uv) + list(uv[:1]), periods)[-1]
+        pts.append(FreeCAD.Vector(first[0], first[1], 0))
+        curve.interpolate(pts)
+    else:
+        curve.interpolate(pts, PeriodicFlag=closed)
+    sketch.addGeometry(curve, False)
+
+
 def _fill_sketch(sketch, frame, shape, periods=(0.0, 0.0)):
     """Loops as B-spline geometry: in their plane when planar, else in face A's (u, v) plane.
     Returns '3D' or 'uv'."""
-    import Part
-
     sketch.deleteAllGeometry()
     if not frame.loops:
         sketch.Placement = FreeCAD.Placement()
         return "3D"
-    plane = None
-    try:
-        plane = shape.findPlane(1e-7)
-    except Exception:
-        plane = None
+    plane = _plane_of(shape)
     if plane is not None:
         normal = plane.Axis
         origin = plane.projectPoint(frame.loops[0].points[0])
@@ -238,18 +354,7 @@ def _fill_sketch(sketch, frame, shape, periods=(0.0, 0.0)):
         return "3D"
     sketch.Placement = FreeCAD.Placement()
     for loop in frame.loops:
-        uv = _unwrapped(loop.uv_a, periods)
-        pts = [FreeCAD.Vector(u, v, 0) for (u, v) in uv]
-        curve = Part.BSplineCurve()
-        if loop.closed and _winds(loop.uv_a, periods):
-            # A loop round a periodic direction is an open curve in the parameter plane, from a
-            # point to its copy one period on.
-            first = _unwrapped(loop.uv_a + loop.uv_a[:1], periods)[-1]
-            pts.append(FreeCAD.Vector(first[0], first[1], 0))
-            curve.interpolate(pts)
-        else:
-            curve.interpolate(pts, PeriodicFlag=loop.closed)
-        sketch.addGeometry(curve, False)
+        _add_uv_curve(sketch, loop.uv_a, loop.closed, periods)
     return "uv"
 
 
@@ -274,21 +379,43 @@ def _winds(uv, periods):
     return abs(du) > 1e-9 or abs(dv) > 1e-9
 
 
-def _fill_event_sheet(obj, res):
+def _event_fields(e, three=False):
+    """An event as the strings of Track.Events: kind;time;x;y;z;uA;vA;uB;vB;surface;boundary,
+    and for a three-face Track ;pair;uC;vC. There the uv columns are each face's own (nan for a
+    face not in the event's pair) and `surface` names the face(s) by their letters."""
+    if not three:
+        uvs, surface, pair = (e.uv_a, e.uv_b, (NAN, NAN)), e.surface, ""
+    elif len(e.pair) == 3:  # a triple event
+        uvs, surface, pair = (e.uv_a, e.uv_b, e.uv_c), "", "A-B-C"
+    else:
+        by = {e.pair[0]: e.uv_a, e.pair[1]: e.uv_b}
+        uvs = tuple(by.get(k, (NAN, NAN)) for k in "ABC")
+        surface = "".join(e.pair[0] if c == "A" else e.pair[1] for c in e.surface)
+        pair = _pair_name(e.pair)
+    out = [e.kind, repr(e.time), repr(e.point.x), repr(e.point.y), repr(e.point.z),
+           repr(uvs[0][0]), repr(uvs[0][1]), repr(uvs[1][0]), repr(uvs[1][1]), surface, getattr(e, "boundary", "")]
+    if three:
+        out += [pair, repr(uvs[2][0]), repr(uvs[2][1])]
+    return out
+
+
+def _fill_event_sheet(obj, res, three=False):
     doc = obj.Document
     sheet = obj.EventSheet
     if sheet is None:
         sheet = doc.addObject("Spreadsheet::Sheet", f"{obj.Name}Events")
     sheet.Label = f"{obj.Label} events"
     sheet.clearAll()
-    for col, title in zip(EVENT_CELLS, EVENT_COLUMNS):
+    columns, cells = (THREE_EVENT_COLUMNS, THREE_EVENT_CELLS) if three else (EVENT_COLUMNS, EVENT_CELLS)
+    for col, title in zip(cells, columns):
         sheet.set(f"{col}1", title)
     for row, e in enumerate(res.events, start=2):
-        values = [repr(e.time), f"'{e.kind}", repr(e.point.x), repr(e.point.y), repr(e.point.z),
-                  repr(e.uv_a[0]), repr(e.uv_a[1]), repr(e.uv_b[0]), repr(e.uv_b[1]),
-                  f"'{e.surface}", f"'{e.boundary}"]  # the boundary's face and curve ('' inside)
-        for col, value in zip(EVENT_CELLS, values):
-            if value != "''":
+        fields = _event_fields(e, three)
+        values = [fields[1], f"'{fields[0]}"] + fields[2:9] + [f"'{v}" for v in fields[9:11]]
+        if three:
+            values += [f"'{fields[11]}"] + fields[12:14]
+        for col, value in zip(cells, values):
+            if value not in ("''", "nan"):  # the boundary's face and curve ('' inside)
                 sheet.set(f"{col}{row}", value)
     return sheet
 
@@ -316,14 +443,20 @@ def _attach_view_provider(obj):
 
 def events_of(track):
     """The Track's events as dicts (kind, time, point, uv_a, uv_b, surface, boundary: the
-    face and boundary curve of a boundary event, '' for interior ones)."""
+    face and boundary curve of a boundary event, '' for interior ones). A three-face Track's
+    also have pair ('A-C', ...; 'A-B-C' for a triple event) and uv_c; their uv_* are each
+    face's own, (nan, nan) for a face not in the pair."""
     out = []
     for line in track.Events:
         kind, *fields = line.split(";")
         t, x, y, z, ua, va, ub, vb = (float(v) for v in fields[:8])
         surface, boundary = (fields[8:10] + ["", ""])[:2]  # documents of older versions have neither
-        out.append({"kind": kind, "time": t, "point": FreeCAD.Vector(x, y, z), "uv_a": (ua, va), "uv_b": (ub, vb),
-                    "surface": surface, "boundary": boundary})
+        event = {"kind": kind, "time": t, "point": FreeCAD.Vector(x, y, z), "uv_a": (ua, va), "uv_b": (ub, vb),
+                 "surface": surface, "boundary": boundary}
+        if len(fields) >= 13:
+            event["pair"] = fields[10]
+            event["uv_c"] = (float(fields[11]), float(fields[12]))
+        out.append(event)
     return out
 
 
@@ -332,10 +465,11 @@ def makeTrack(doc, faces, fields, t0=0.0, t1=1.0, frames=21, tolerance=1e-7, evo
     document is left as it was and the error is raised."""
     if doc is None:
         raise InvalidInputError("makeTrack: no document")
-    if not faces or len(faces) != 2:
-        raise InvalidInputError(f"makeTrack: select exactly two faces, got {len(faces or [])}")
-    if not fields or len(fields) != 2:
-        raise InvalidInputError("makeTrack: give one field per face")
+    if not faces or len(faces) not in (2, 3):
+        raise InvalidInputError(f"makeTrack: select two or three faces, got {len(faces or [])}")
+    if not fields or len(fields) != len(faces):
+        raise InvalidInputError(f"makeTrack: give one field per face ({len(faces)} faces, "
+                                f"{len(fields or [])} fields)")
     for k, (o, sub) in enumerate(faces):
         if o is None or o.Document != doc:
             raise InvalidInputError(f"makeTrack: face {k + 1} is not in the document")
@@ -345,7 +479,7 @@ def makeTrack(doc, faces, fields, t0=0.0, t1=1.0, frames=21, tolerance=1e-7, evo
     with transaction(doc, "Track"):
         obj = doc.addObject("Part::FeaturePython", name)
         TrackFeature(obj)
-        for side, (o, sub), field in zip("AB", faces, fields):
+        for side, (o, sub), field in zip("ABC", faces, fields):
             setattr(obj, f"Face{side}", (o, [sub]))
             kind = type(field).__name__
             if kind not in FIELD_KINDS:
