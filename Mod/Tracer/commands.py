@@ -12,28 +12,29 @@ ICONS = os.path.dirname(icon("Tracer"))
 
 
 class TrackCommand:
-    """Opens the task panel that tracks the intersection of the two selected faces."""
+    """Opens the task panel that tracks the intersection of the two (or three) selected faces."""
 
     def GetResources(self):
         return {
             "Pixmap": icon("Tracer_Track"),
             "MenuText": "Track intersection",
             "ToolTip": "Track the intersection curves of two deforming faces through time.\n"
-                       "Select exactly two faces (in the 3D view, or two single-face objects), "
-                       "then choose how each face moves.",
+                       "Select two faces (in the 3D view, or two single-face objects), then "
+                       "choose how each face moves.\nWith three faces selected (Ctrl-click), "
+                       "track the curves of each pair and the triple points where all three meet.",
         }
 
     def IsActive(self):
         if FreeCAD.ActiveDocument is None or FreeCADGui.Control.activeDialog():
             return False
-        return len(selected_faces()) == 2
+        return len(selected_faces()) in (2, 3)
 
     def Activated(self):
         from .gui.task_track import TaskTrack
 
         faces = selected_faces()
-        if len(faces) != 2:
-            FreeCAD.Console.PrintError("Tracer: select exactly two faces\n")
+        if len(faces) not in (2, 3):
+            FreeCAD.Console.PrintError(f"Tracer: select two or three faces, not {len(faces)}\n")
             return
         FreeCADGui.Control.showDialog(TaskTrack(faces=faces))
 

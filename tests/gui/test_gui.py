@@ -95,6 +95,18 @@ def select_faces(doc, *objects):
     pump()
 
 
+def screenshot(guidoc, name, width, height):
+    """Saves the isometric, fitted 3D view (nothing selected) as OUT/name."""
+    FreeCADGui.Selection.clearSelection()
+    view = guidoc.ActiveView
+    view.viewIsometric()
+    view.fitAll()
+    pump(300)
+    shot = os.path.join(OUT, name)
+    view.saveImage(shot, width, height, "Current")
+    check(f"screenshot {name} saved", os.path.isfile(shot) and os.path.getsize(shot) > 1000, shot)
+
+
 def run():
     mw = FreeCADGui.getMainWindow()
     mw.resize(1500, 950)
@@ -133,6 +145,7 @@ def run():
     form = panel.form
     check("face A is the torus", "Torus" in form.faceA.text(), form.faceA.text())
     check("face B is the plane", "Plane" in form.faceB.text(), form.faceB.text())
+    check("no face C row for two faces", form.groupC.isHidden() and not form.groupC.isChecked())
     form.fieldA.setCurrentIndex(form.fieldA.findData("Translation"))
     check("translation page shown", form.stackA.currentWidget() is form.pageTranslationA)
     form.vectorAx.setValue(TORUS_MOTION.x)
@@ -388,14 +401,7 @@ def run():
     for frame in track.Frames:
         frame.ViewObject.Visibility = False
     dock.slider.setValue(700)
-    FreeCADGui.Selection.clearSelection()
-    view = guidoc.ActiveView
-    view.viewIsometric()
-    view.fitAll()
-    pump(300)
-    shot = os.path.join(OUT, "screenshot.png")
-    view.saveImage(shot, 1200, 800, "Current")
-    check("screenshot saved", os.path.isfile(shot) and os.path.getsize(shot) > 1000, shot)
+    screenshot(guidoc, "screenshot.png", 1200, 800)
     select_faces(doc, torus, plane)
     FreeCADGui.runCommand("Tracer_Track")  # the panel beside the slider, for the window shot
     pump(300)
@@ -426,6 +432,111 @@ def run():
         check("time slider on the reopened Track", dock.track() == track)
         dock.slider.setValue(250)
         check("time slider moves the reopened Track", abs(track.Time - 0.175) < 1e-12, track.Time)
+
+
+THREE_PLANES = {"A": (FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(0, 0, 1)),
+                "B": (FreeCAD.Vector(0.3, 0, 0), FreeCAD.Vector(1, -0.1, 0)),
+                "C": (FreeCAD.Vector(0, -1, 0), FreeCAD.Vector(0, 1, -1))}
+MOTION_C = FreeCAD.Vector(0, 1, 0.2)  # C at time t: y - z = -1 + 0.8 t
+
+
+def run_three():
+    """Three faces selected (Ctrl-click) through the Track command: the panel's face C row,
+    a three-face Track with the triple points marked, a screenshot, save and reopen."""
+    import Part
+    from Tracer.gui import is_track, task_track
+
+    doc = FreeCAD.newDocument("TracerThreeGui")
+    planes = []
+    for name, (origin, normal) in THREE_PLANES.items():
+        obj = doc.addObject("Part::Feature", f"Plane{name}")
+        obj.Shape = Part.Plane(origin, normal).toShape(-2, 2, -2, 2)
+        obj.ViewObject.Transparency = 70
+        planes.append(obj)
+    doc.recompute()
+    select_faces(doc, *planes)
+    check("Tracer_Track active with three faces", command_active("Tracer_Track"))
+    FreeCADGui.runCommand("Tracer_Track")
+    pump(200)
+    panel = task_track.TaskTrack.current
+    if not check("task panel open for three faces", panel is not None):
+        return
+    form = panel.form
+    check("the face C row shows, checked", not form.groupC.isHidden() and form.groupC.isChecked())
+    check("faces A, B, C in selection order", [f.text().split(":")[0] for f in (form.faceA, form.faceB, form.faceC)]
+          == ["PlaneA", "PlaneB", "PlaneC"], [f.text() for f in (form.faceA, form.faceB, form.faceC)])
+    form.fieldC.setCurrentIndex(form.fieldC.findData("Translation"))
+    check("face C's translation page shown", form.stackC.currentWidget() is form.pageTranslationC)
+    for spin, value in zip((form.vectorCx, form.vectorCy, form.vectorCz), (MOTION_C.x, MOTION_C.y, MOTION_C.z)):
+        spin.setValue(value)
+    form.frames.setValue(3)
+    form.t0.setValue(0.0)
+    form.t1.setValue(1.0)
+    pump(100)
+    form.grab().save(os.path.join(OUT, "panel_three.png"))
+    ok = panel.accept()
+    pump(200)
+    check("three-face accept succeeds", ok is True)
+    found = [o for o in doc.Objects if is_track(o)]
+    if not check("one three-face Track", len(found) == 1 and found[0].FaceC, [o.Name for o in doc.Objects]):
+        return
+    track = found[0]
+    check("three-face Track fields", (track.FieldA, track.FieldB, track.FieldC) == ("Static", "Static", "Translation")
+          and (track.VectorC - MOTION_C).Length < 1e-12, (track.FieldC, track.VectorC))
+    worst = 0.0
+    for k, points in enumerate(track.TriplePoints):
+        y = -1 + 0.8 * k / 2
+        exact = FreeCAD.Vector(0.3 + 0.1 * y, y, 0)
+        worst = max([worst] + [(v.Point - exact).Length for v in points.Shape.Vertexes])
+        check(f"frame {k}: one triple point, six edges (two per pair) meeting there",
+              len(points.Shape.Vertexes) == 1 and sorted(track.Curves[k].TracerPairs) ==
+              ["A-B", "A-B", "A-C", "A-C", "B-C", "B-C"], list(track.Curves[k].TracerPairs))
+    check("triple points at the exact point", worst < 1e-7, worst)
+    children = track.ViewObject.Proxy.claimChildren()
+    check("tree children include the triple points", all(p in children for p in track.TriplePoints))
+    # Re-open the panel on the Track: the face C row is there.
+    guidoc = FreeCADGui.getDocument(doc.Name)
+    guidoc.setEdit(track.Name, 0)
+    pump(200)
+    panel = task_track.TaskTrack.current
+    if check("edit panel of the three-face Track", panel is not None and panel.track == track):
+        check("edit panel shows face C", panel.form.groupC.isChecked() and "PlaneC" in panel.form.faceC.text()
+              and panel.form.fieldC.itemData(panel.form.fieldC.currentIndex()) == "Translation")
+        panel.reject()
+        pump(100)
+    # The screenshot: the three pairs' lines at t = 0.5 (the Track's own shape, red) and the
+    # triple point of that frame (its point feature, a large yellow dot); the rest hidden.
+    for child in list(track.Frames) + list(track.Curves) + list(track.TriplePoints):
+        child.ViewObject.Visibility = False
+    track.TriplePoints[1].ViewObject.Visibility = True
+    track.Time = 0.5
+    check("the Track at t = 0.5: six edges and the triple point",
+          len(track.Shape.Edges) == 6 and len(track.Shape.Vertexes) >= 1, len(track.Shape.Edges))
+    screenshot(guidoc, "three_faces.png", 1000, 700)
+    image = QtGui.QImage(os.path.join(OUT, "three_faces.png"))
+    yellow = 0
+    for x in range(0, image.width(), 2):
+        for y in range(0, image.height(), 2):
+            c = QtGui.QColor(image.pixel(x, y))
+            yellow += c.red() > 200 and c.green() > 160 and c.blue() < 90
+    check("the triple point shows (yellow pixels in the screenshot)", yellow > 4, yellow)
+    # Save and reopen.
+    path = os.path.join(OUT, "TracerThreeGui.FCStd")
+    doc.saveAs(path)
+    name, events = track.Name, list(track.Events)
+    FreeCAD.closeDocument(doc.Name)
+    pump(100)
+    doc = FreeCAD.openDocument(path)
+    pump(200)
+    track = doc.getObject(name)
+    if check("reopened three-face Track", track is not None and track.FaceC and len(track.TriplePoints) == 3):
+        check("reopened: the triple points are its children",
+              all(p in track.ViewObject.Proxy.claimChildren() for p in track.TriplePoints))
+        track.touch()
+        doc.recompute()
+        check("reopened Track recomputes the same", track.isValid() and list(track.Events) == events
+              and len(track.TriplePoints) == 3 and len(track.Curves[1].Shape.Edges) == 6)
+    FreeCAD.closeDocument(doc.Name)
 
 
 def run_curves():
@@ -487,6 +598,7 @@ def main():
     os.makedirs(OUT, exist_ok=True)
     try:
         run()
+        run_three()
         run_curves()
     except Exception:
         traceback.print_exc()

@@ -1,6 +1,7 @@
-"""Task panel that creates a Track from two faces, or edits an existing Track.
+"""Task panel that creates a Track from two or three faces, or edits an existing Track.
 
     FreeCADGui.Control.showDialog(TaskTrack(faces=[(objA, 'Face1'), (objB, 'Face1')]))
+    FreeCADGui.Control.showDialog(TaskTrack(faces=[a, b, c]))  # three faces: the Face C row shows
     FreeCADGui.Control.showDialog(TaskTrack(track=track))     # what setEdit does
 
 The form is Resources/ui/track.ui. accept() runs the tracking (Tracer.makeTrack, or the edited
@@ -91,7 +92,7 @@ def busy(text, steps=None):
 
 
 class FaceControls:
-    """The widgets of one face's group box (suffix 'A' or 'B')."""
+    """The widgets of one face's group box (suffix 'A', 'B' or 'C')."""
 
     def __init__(self, form, key):
         self.key = key
@@ -194,7 +195,8 @@ class FaceControls:
 
 
 class TaskTrack:
-    """Creates a Track from two faces, or edits `track`."""
+    """Creates a Track from two or three faces, or edits `track`. Face C's group shows for
+    three faces (or a three-face Track) only; unchecking it tracks faces A and B alone."""
 
     current = None  # the open panel, for scripts and tests
 
@@ -207,7 +209,7 @@ class TaskTrack:
         # Fit the narrow combo view: spin and combo boxes may shrink below their text's width.
         for w in self.form.findChildren(QtGui.QAbstractSpinBox) + self.form.findChildren(QtGui.QComboBox):
             w.setMinimumWidth(70)
-        self.faces = [FaceControls(self.form, "A"), FaceControls(self.form, "B")]
+        self.faces = [FaceControls(self.form, "A"), FaceControls(self.form, "B"), FaceControls(self.form, "C")]
         for fc in self.faces:
             fc.pick.clicked.connect(lambda checked=False, fc=fc: self.pick_face(fc))
         for value, tip in EVOLUTIONS:
@@ -219,19 +221,38 @@ class TaskTrack:
         if track is not None:
             self._load(track)
         else:
-            faces = list(faces or [])[:2] + [None] * (2 - len(list(faces or [])[:2]))
+            faces = list(faces or [])[:3]
+            three = len(faces) == 3
+            faces += [None] * (3 - len(faces))
             for fc, face in zip(self.faces, faces):
                 fc.set_face(face)
                 fc.set_kind("Static")
                 fc.set_vector(FreeCAD.Vector(0, 0, -1))
-            for fc, other in zip(self.faces, reversed(faces)):
+            for fc, other in zip(self.faces, (faces[1], faces[0], None)):
                 if self.doc is not None:
                     fc.fill_targets(self.doc, preferred=other)
+            self._show_c(three)
         TaskTrack.current = self
+
+    def _show_c(self, three):
+        self.form.groupC.setChecked(three)
+        self.form.groupC.setVisible(three)
+
+    def active_faces(self):
+        """The controls of the faces in use: A and B, and C when its group is checked."""
+        return self.faces if self.form.groupC.isChecked() else self.faces[:2]
 
     # --- form <-> Track --------------------------------------------------------------------
     def _load(self, track):
-        for fc, key in zip(self.faces, "AB"):
+        from ..features import is_three
+
+        self._show_c(is_three(track))
+        for fc, key in zip(self.faces, "ABC"):
+            if key == "C" and not is_three(track):
+                fc.set_face(None)
+                fc.set_kind("Static")
+                fc.set_vector(FreeCAD.Vector(0, 0, -1))
+                continue
             fc.set_face(_link_sub(getattr(track, "Face" + key)))
             fc.set_kind(getattr(track, "Field" + key))
             v = getattr(track, "Vector" + key)
@@ -248,18 +269,18 @@ class TaskTrack:
     def pick_face(self, fc):
         from . import selected_faces
 
-        other = self.faces[1] if fc is self.faces[0] else self.faces[0]
-        candidates = [f for f in selected_faces() if f != other.face] or selected_faces()
+        others = [o for o in self.faces if o is not fc]
+        candidates = [f for f in selected_faces() if f not in [o.face for o in others]] or selected_faces()
         if not candidates:
             QtGui.QMessageBox.information(self.form, "Tracer", "Select a face in the 3D view first.")
             return
         fc.set_face(candidates[0])
-        fc.fill_targets(self.doc)
-        other.fill_targets(self.doc)
+        for c in [fc] + others:
+            c.fill_targets(self.doc)
 
     def values(self):
         """The form's settings; raises ValueError with a message for the user."""
-        for fc in self.faces:
+        for fc in self.active_faces():
             if fc.face is None or fc.face[0] is None:
                 raise ValueError(f"Face {fc.key}: no face chosen")
         try:
@@ -293,18 +314,20 @@ class TaskTrack:
         import Tracer
 
         shapes = []
-        for fc in self.faces:
+        for fc in self.active_faces():
             obj, sub = fc.face
             shapes.append(obj.Shape.getElement(sub) if sub else obj.Shape)
+        three = {"faceC": shapes[2], "fieldC": fields[2]} if len(shapes) == 3 else {}
         tracker = Tracer.Tracker(shapes[0], shapes[1], fieldA=fields[0], fieldB=fields[1],
                                  t0=values["t0"], t1=values["t1"], tolerance=values["tolerance"],
-                                 evolution=values["evolution"])
-        tracker.times(values["frames"])
+                                 evolution=values["evolution"], **three)
+        if not three:
+            tracker.times(values["frames"])
 
     def accept(self):
         try:
             values = self.values()
-            fields = [fc.field_spec() for fc in self.faces]
+            fields = [fc.field_spec() for fc in self.active_faces()]
             with busy("Tracer: checking the input..."):
                 self.check(values, fields)
         except Exception as e:
@@ -338,7 +361,7 @@ class TaskTrack:
     def _create(self, values, fields):
         import Tracer
 
-        faces = [fc.face for fc in self.faces]
+        faces = [fc.face for fc in self.active_faces()]
         try:
             own_progress = _accepts_progress(Tracer.makeTrack)
             with busy("Tracer: tracking intersection curves...", values["frames"] if own_progress else None) as progress:
@@ -360,7 +383,10 @@ class TaskTrack:
             "T0": values["t0"], "T1": values["t1"], "FrameCount": values["frames"],
             "Tolerance": values["tolerance"], "Evolution": values["evolution"],
         }
-        for fc, key in zip(self.faces, "AB"):
+        active = self.active_faces()
+        if len(active) == 2:
+            new["FaceC"] = None  # a two-face Track (or the third face dropped)
+        for fc, key in zip(active, "ABC"):
             new["Face" + key] = fc.face
             new["Field" + key] = fc.kind()
             if fc.kind() == "Translation":

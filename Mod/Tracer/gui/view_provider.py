@@ -12,6 +12,7 @@ class ViewProviderTrack(NoState):
 
     LINE_COLOR = (0.80, 0.11, 0.16)  # the curves at the Track's Time, in red
     LINE_WIDTH = 3.0
+    POINT_SIZE = 10.0  # a three-face Track's triple points
 
     def __init__(self, vobj):
         vobj.Proxy = self
@@ -23,6 +24,7 @@ class ViewProviderTrack(NoState):
                 vobj.LineColor = self.LINE_COLOR
                 vobj.PointColor = self.LINE_COLOR
                 vobj.LineWidth = self.LINE_WIDTH
+                vobj.PointSize = self.POINT_SIZE
         except Exception:
             pass
 
@@ -38,7 +40,7 @@ class ViewProviderTrack(NoState):
         if obj is None:
             return []
         children = []
-        for name in ("Frames", "Curves"):
+        for name in ("Frames", "Curves", "TriplePoints"):
             children += [o for o in (getattr(obj, name, None) or []) if o is not None]
         sheet = getattr(obj, "EventSheet", None)
         if sheet is not None:
@@ -104,7 +106,8 @@ class ViewProviderTrack(NoState):
         menu.addAction(timeline)
 
     def onDelete(self, vobj, subelements):
-        """Deleting the Track also deletes what it generated (frames, curves, event sheet)
+        """Deleting the Track also deletes what it generated (frames, curves, triple points,
+        event sheet)
         unless something else uses them; in the same undo transaction as the Track."""
         doc = vobj.Object.Document
         for child in self.claimChildren():
