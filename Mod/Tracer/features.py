@@ -120,6 +120,8 @@ class TrackFeature(NoState):
             # A three-face run reports the three pairs' frames and the triple points' (4 per frame).
             steps = obj.FrameCount * (4 if is_three(obj) else 1)
             res = tracker.run(frames=obj.FrameCount, progress=_Progress(steps))
+            self._store(obj, res)  # fitting the edges may fail too (GeometryKernelError)
+            self._show_time(obj, tracker, res)
         except Exception as e:  # kept for makeTrack, which re-raises it; FreeCAD marks obj invalid
             self.last_error = e
             if isinstance(e, NotImplementedError):
@@ -127,8 +129,6 @@ class TrackFeature(NoState):
                 # would swallow it: raise it as a plain error so that the Track shows invalid.
                 raise RuntimeError(str(e)) from e
             raise
-        self._store(obj, res)
-        self._show_time(obj, tracker, res)
 
     def _store(self, obj, res):
         import Part

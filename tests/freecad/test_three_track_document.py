@@ -220,6 +220,22 @@ class ThreePlanesTrack(unittest.TestCase, Checks):
         self.assertEqual(track.EventSheet.get("K1"), "Boundary")
         self.assertEqual(track.EventSheet.getContents("L1"), "")  # a two-face sheet has no Pair column
 
+    def test_dropping_the_third_face_makes_a_two_face_track(self):
+        track = self.make(frames=3)
+        points = [p.Name for p in track.TriplePoints]
+        track.FaceC = None
+        track.FieldB, track.VectorB = "Translation", V(1, 0, 0)  # something must move
+        self.doc.recompute()
+        self.assertTrue(track.isValid())
+        self.assertEqual(list(track.TriplePoints), [])
+        self.assertTrue(all(self.doc.getObject(n) is None for n in points))
+        for i, curves in enumerate(track.Curves):  # the line A-B alone, uncut: z = 0, x = 0.3 + 0.1 y + t
+            (edge,) = curves.Shape.Edges
+            for p in edge_points(edge):
+                self.assertAlmostEqual(p.z, 0.0, delta=1e-7)
+                self.assertAlmostEqual(p.x, 0.3 + 0.1 * p.y + i / 2, delta=1e-7)
+        self.assertEqual(track.EventSheet.getContents("L1"), "")
+
     def test_undo_restores_the_document(self):
         before = sorted(o.Name for o in self.doc.Objects)
         self.make(frames=3)
@@ -314,6 +330,28 @@ class ThreeSpheresTrack(unittest.TestCase, Checks):
                 self.assertLess(sphere_distance(name, p, te), 1e-6, (kind, name))
             self.assertEqual(e["pair"], "A-B-C")
             self.assertFalse(any(math.isnan(x) for x in e["uv_a"] + e["uv_b"] + e["uv_c"]))
+
+    def test_pair_events_name_their_faces(self):
+        # C first touches A at |centre_c(t)| = 1 + RC (the A-C circle is born): an event of
+        # the pair A-C whose (u, v) are in A's and C's columns, B's empty.
+        events = [e for e in Tracer.events_of(self.track) if e["pair"] == "A-C"]
+        created = [e for e in events if e["kind"] == "create"]
+        self.assertEqual(len(created), 1, [(e["kind"], e["time"]) for e in events])
+        e = created[0]
+        # |(0.75, 0, 0) + DIRECTION s| = 1.5 with s = -1.6 + 2.4 t, s < 0.
+        s = -math.sqrt(1.5 ** 2 - 0.75 ** 2)
+        self.assertAlmostEqual(e["time"], (s + 1.6) / 2.4, delta=1e-7)
+        faces = {k: self.doc.getObject(f"Sphere{k}").Shape.Faces[0] for k in "ABC"}
+        self.assertLess((faces["A"].valueAt(*e["uv_a"]) - e["point"]).Length, 1e-6)
+        moved = faces["C"].valueAt(*e["uv_c"]) + DIRECTION * 2.4 * e["time"]
+        self.assertLess((moved - e["point"]).Length, 1e-6)
+        self.assertTrue(all(math.isnan(x) for x in e["uv_b"]))
+        sheet = self.track.EventSheet
+        row = next(r for r in range(2, 2 + len(self.track.Events))
+                   if sheet.get(f"L{r}") == "A-C" and sheet.get(f"B{r}") == "create")
+        self.assertEqual([sheet.getContents(f"{c}{row}") for c in "HI"], ["", ""])
+        self.assertAlmostEqual(float(sheet.get(f"F{row}")), e["uv_a"][0], places=12)
+        self.assertAlmostEqual(float(sheet.get(f"M{row}")), e["uv_c"][0], places=12)
 
 
 if __name__ == "__main__":
