@@ -474,6 +474,8 @@ def makeTrack(doc, faces, fields, t0=0.0, t1=1.0, frames=21, tolerance=1e-7, evo
         if o is None or o.Document != doc:
             raise InvalidInputError(f"makeTrack: face {k + 1} is not in the document")
         _linked_face((o, [sub] if sub else []), f"face {k + 1}")
+        if (o, sub) in [tuple(f) for f in faces[:k]]:
+            raise InvalidInputError(f"makeTrack: face {k + 1} ({o.Label}.{sub}) is given twice")
     if evolution not in EVOLUTIONS:
         raise InvalidInputError(f"makeTrack: evolution must be one of {EVOLUTIONS}")
     with transaction(doc, "Track"):

@@ -383,6 +383,9 @@ class ThreeTracker:
 
         fields = [Static() if f is None else f for f in (fieldA, fieldB, fieldC)]
         faces = [face_of(f, name) for f, name in ((faceA, "faceA"), (faceB, "faceB"), (faceC, "faceC"))]
+        for i, j in ((0, 1), (0, 2), (1, 2)):
+            if faces[i].isSame(faces[j]):
+                raise InvalidInputError(f"Tracker: face{'ABC'[j]} is face{'ABC'[i]}; give three different faces")
         self._faces = faces
         moving = [not isinstance(f, Static) for f in fields]
         if not any(moving):

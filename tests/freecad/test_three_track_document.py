@@ -253,6 +253,13 @@ class ThreePlanesTrack(unittest.TestCase, Checks):
         with self.assertRaisesRegex(Tracer.InvalidInputError, "Face9"):
             Tracer.makeTrack(self.doc, faces=faces[:2] + [(self.faces["C"], "Face9")],
                              fields=[Tracer.Static(), Tracer.Static(), Tracer.Translation(MOTION_C)])
+        with self.assertRaisesRegex(Tracer.InvalidInputError, "given twice"):
+            Tracer.makeTrack(self.doc, faces=faces[:2] + faces[:1],
+                             fields=[Tracer.Static(), Tracer.Static(), Tracer.Translation(MOTION_C)])
+        with self.assertRaisesRegex(Tracer.InvalidInputError, "three different faces"):
+            a = self.faces["A"].Shape.Faces[0]
+            Tracer.Tracker(a, self.faces["B"].Shape.Faces[0], faceC=self.faces["A"].Shape.Faces[0],
+                           fieldC=Tracer.Translation(MOTION_C))
         with self.assertRaisesRegex(Tracer.InvalidInputError, "two or three faces"):
             Tracer.makeTrack(self.doc, faces=faces + faces[:1], fields=[Tracer.Static()] * 4)
         self.assertEqual(sorted(o.Name for o in self.doc.Objects), before)
