@@ -19,7 +19,7 @@ import FreeCAD
 import Part
 
 import Tracer
-from test_three_surfaces import DIRECTION, RC, centre_c, exact_triple_events, exact_triple_points
+from test_three_surfaces import DIRECTION, RC, centre_c, exact_triple_events, exact_triple_points, spheres_meet
 
 V = FreeCAD.Vector
 PLANES = {"A": (V(0, 0, 0), V(0, 0, 1)), "B": (V(0.3, 0, 0), V(1, -0.1, 0)), "C": (V(0, -1, 0), V(0, 1, -1))}
@@ -313,7 +313,11 @@ class ThreeSpheresTrack(unittest.TestCase, Checks):
         for t, curves in zip(self.times(), self.track.Curves):
             pairs = list(curves.TracerPairs)
             self.assertEqual(len(pairs), len(curves.Shape.Edges))
-            self.assertIn("A-B", pairs, t)  # A and B always meet (the circle x = 0.6)
+            c = (centre_c(t), RC)
+            near = any(abs((centre - c[0]).Length - (r + k * RC)) < 0.03 for centre, r in SPHERES.values() for k in (1, -1))
+            if not near:  # the pairs that meet (A and B always: the circle x = 0.6)
+                expected = {"A-B"} | {f"{k}-C" for k in "AB" if spheres_meet(*SPHERES[k], *c)}
+                self.assertEqual(set(pairs), expected, t)
             for name, edge in zip(pairs, curves.Shape.Edges):
                 for p in edge_points(edge, 12):
                     for face in name.split("-"):
