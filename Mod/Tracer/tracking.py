@@ -26,18 +26,19 @@ class Loop:
     """One intersection curve at one time: ordered samples, a closed loop or an open segment.
     uv_a and uv_b are the samples' parameters on each face's own surface (as Part.Face.valueAt
     takes them). For a segment, `ends` holds two (surface, boundary) pairs, for its first and
-    last sample: the face whose boundary the end lies on ('A' or 'B') and which iso-line of that
-    face's UV box ('u0', 'u1', 'v0', 'v1': u = umin, u = umax, v = vmin, v = vmax). A closed
-    loop has `ends == []`."""
+    last sample: the face whose boundary the end lies on ('A' or 'B') and which boundary: an
+    iso-line of that face's UV box ('u0', 'u1', 'v0', 'v1': u = umin, u = umax, v = vmin,
+    v = vmax) or, on a face trimmed inside its box, one of its edges ('edge3': face.Edges[2]).
+    A closed loop has `ends == []`."""
 
     __slots__ = ("points", "uv_a", "uv_b", "closed", "ends")
 
-    def __init__(self, core_loop, uv_a, uv_b):
+    def __init__(self, core_loop, uv_a, uv_b, ends):
         self.points = [_vector(p) for p in core_loop.points]
         self.uv_a = list(uv_a)
         self.uv_b = list(uv_b)
         self.closed = core_loop.closed
-        self.ends = [tuple(e) for e in core_loop.ends]
+        self.ends = [tuple(e) for e in ends]
 
     def __len__(self):
         return len(self.points)
@@ -58,10 +59,10 @@ class Frame:
 
     __slots__ = ("time", "sample_time", "loops")
 
-    def __init__(self, core_frame, face_parameters):
+    def __init__(self, core_frame, face_parameters, ends):
         self.time = core_frame.time
         self.sample_time = core_frame.sample_time
-        self.loops = [Loop(l, ua, ub) for l, (ua, ub) in zip(core_frame.loops, face_parameters)]
+        self.loops = [Loop(l, ua, ub, e) for l, (ua, ub), e in zip(core_frame.loops, face_parameters, ends)]
 
     def __repr__(self):
         return f"<Tracer.Frame t={self.time:.6g}, {len(self.loops)} loops>"
@@ -109,7 +110,8 @@ class TrackResult:
     def __init__(self, core_result, tolerance):
         self._core = core_result
         self.tolerance = tolerance
-        self.frames = [Frame(f, core_result.face_parameters(i)) for i, f in enumerate(core_result.frames)]
+        self.frames = [Frame(f, core_result.face_parameters(i), core_result.loop_ends(i))
+                       for i, f in enumerate(core_result.frames)]
         self.events = [Event(e, ua, ub) for e, (ua, ub) in zip(core_result.events, core_result.event_face_parameters())]
         # Every transition point in [t0, t1]: (time, type, point) with type 'minimum',
         # 'maximum', 'saddle' or 'degenerate'.
@@ -187,8 +189,9 @@ class Tracker:
     max_step (largest time step), events (find and apply topological events, default True),
     boundaries (find and apply the boundary events of open faces, default True),
     event_radius (surgery radius around an event, relative to the surfaces' size).
-    Open faces give segments whose ends lie on the faces' boundaries (Loop.ends); faces trimmed
-    inside their UV box (holes, fillet-cut corners) raise UnsupportedError.
+    Open faces give segments whose ends lie on the faces' boundaries (Loop.ends): the iso-lines
+    of a face's UV box, or the edges of a face trimmed inside its box (a hole, a fillet-cut
+    corner), within the face's own wires.
     """
 
     def __new__(cls, faceA, faceB, *args, faceC=None, fieldC=None, **kwargs):

@@ -10,6 +10,8 @@ add_library(tracer_core STATIC
   geometry/offset_field.cpp
   geometry/deforming_surface.cpp
   geometry/boundary.cpp
+  geometry/piecewise_fit.cpp
+  geometry/trimmed_domain.cpp
   solver/bernstein.cpp
   solver/subdivision.cpp
   track/intersection_pair.cpp
@@ -20,6 +22,7 @@ add_library(tracer_core STATIC
   track/transition.cpp
   track/events.cpp
   track/boundary_end.cpp
+  track/boundary_pieces.cpp
   track/boundary_transition.cpp
   track/tracker.cpp
   track/curve_fit.cpp

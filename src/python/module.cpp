@@ -186,12 +186,11 @@ PYBIND11_MODULE(_core, m) {
       .def_readonly("closed", &Loop::closed)
       .def_property_readonly("ends", [](const Loop& l) {
         // An open segment's two ends (at its first and last sample): the face whose boundary
-        // each lies on ('A' or 'B') and the boundary curve ('u0', 'u1', 'v0', 'v1'); a closed
-        // loop has none.
-        std::vector<std::pair<std::string, std::string>> r;
+        // each lies on ('A' or 'B') and the boundary curve's index (boundary.h; names come
+        // from TrackResult.loop_ends); a closed loop has none.
+        std::vector<std::pair<std::string, int>> r;
         if (!l.closed)
-          for (const CurveEnd& e : l.ends)
-            r.emplace_back(e.side == 0 ? "A" : e.side == 1 ? "B" : "", e.onBoundary() ? boundaryName(e.curve) : "");
+          for (const CurveEnd& e : l.ends) r.emplace_back(e.side == 0 ? "A" : e.side == 1 ? "B" : "", e.curve);
         return r;
       })
       .def("__len__", [](const Loop& l) { return l.samples.size(); });
@@ -270,6 +269,24 @@ PYBIND11_MODULE(_core, m) {
         }
         return out;
       }, py::arg("index"), "Per loop, the samples' (u, v) on each face's own (FreeCAD) surface.")
+      .def("loop_ends", [](const PyTrackResult& r, size_t i) {
+        if (i >= r.result.frames.size()) throw py::index_error("frame index out of range");
+        // Per loop: its ends as (face, boundary name), e.g. ('A', 'u0') or ('B', 'edge3').
+        std::vector<std::vector<std::pair<std::string, std::string>>> out;
+        for (const Loop& l : r.result.frames[i].loops) {
+          out.emplace_back();
+          if (l.closed) continue;
+          for (const CurveEnd& e : l.ends) {
+            if (!e.onBoundary()) {
+              out.back().emplace_back("", "");
+              continue;
+            }
+            const Surface& s = (e.side == 0 ? r.pair->a() : r.pair->b()).base();
+            out.back().emplace_back(e.side == 0 ? "A" : "B", boundaryName(s, e.curve));
+          }
+        }
+        return out;
+      }, py::arg("index"), "Per loop, its ends as (face, boundary name); [] for a closed loop.")
       .def("event_face_parameters", [](const PyTrackResult& r) {
         std::vector<std::pair<Tuple2, Tuple2>> out;
         for (const Event& e : r.result.events)

@@ -33,6 +33,21 @@ def fillet_face(shape):
     raise AssertionError("no fillet face")
 
 
+def circle_components(face, centre, radius, normal=FreeCAD.Vector(0, 1, 0), n=7200):
+    """(loops, segments) of the circle (centre, radius, in the plane through centre normal to
+    `normal`) inside the face, by Part's inside test at n points: one loop if every point is
+    inside, else one segment per run of inside points."""
+    e1 = normal.cross(FreeCAD.Vector(1, 0, 0) if abs(normal.x) < 0.9 else FreeCAD.Vector(0, 1, 0))
+    e1.normalize()
+    e2 = normal.cross(e1)
+    e2.normalize()
+    inside = [face.isInside(centre + e1 * (radius * math.cos(a)) + e2 * (radius * math.sin(a)), 1e-9, True)
+              for a in (2 * math.pi * k / n for k in range(n))]
+    if all(inside):
+        return (1, 0)
+    return (0, sum(1 for k in range(n) if inside[k] and not inside[k - 1]))
+
+
 def grid_count(points, n, centre, radius):
     """(loops, segments) of the sphere's section of a face sampled on an n x n (u, v) grid:
     4-connected sign regions number curves + 1 on a disk-like domain, and the segments are half
@@ -120,14 +135,97 @@ class BoxFace(unittest.TestCase):
         self.assertIn("ends", d["frames"][5]["loops"][0])
         self.assertEqual(d["events"][0]["boundary"], res.events[0].boundary)
 
-    def test_a_face_trimmed_inside_its_box_is_refused(self):
-        # The end face of a filleted edge has an arc in its wire: not an iso-line of its box.
+    def test_fillet_end_face_trimmed_by_an_arc(self):
+        # The end face y = 0 of the box with the edge x = 0, z = 2 filleted (radius 0.5): a plane
+        # face whose wire has an arc, trimmed inside its UV box. The sphere's section circle
+        # sweeps across the rounded corner; every frame's curves are counted on the circle with
+        # Part's own inside test of the face.
         shape = self.box.makeFillet(0.5, [self.box.Edges[1]])
-        arc_face = next(f for f in shape.Faces if any(isinstance(e.Curve, Part.Circle) for e in f.Edges)
-                        and isinstance(f.Surface, Part.Plane))
-        with self.assertRaises(Tracer.UnsupportedError) as ctx:
-            Tracer.Tracker(arc_face, self.sphere, Tracer.Static(), Tracer.Translation(FreeCAD.Vector(4, 0, 0)))
-        self.assertIn("trimmed", str(ctx.exception))
+        face = next(f for f in shape.Faces if isinstance(f.Surface, Part.Plane)
+                    and any(isinstance(e.Curve, Part.Circle) for e in f.Edges)
+                    and abs(f.CenterOfMass.y) < 1e-9)
+        r, y0 = 0.6, 0.3
+        c0, v = FreeCAD.Vector(-0.7, y0, 2.2), FreeCAD.Vector(2.0, 0, -1.0)
+        sphere = Part.makeSphere(r, c0).Faces[0]
+        res = Tracer.Tracker(face, sphere, Tracer.Static(), Tracer.Translation(v)).run(frames=41)
+        rho = math.sqrt(r * r - y0 * y0)
+        with_segments = 0
+        names = {f"edge{i + 1}" for i in range(len(face.Edges))}
+        for f in res.frames:
+            centre = c0 + v * f.sample_time
+            expected = circle_components(face, FreeCAD.Vector(centre.x, 0, centre.z), rho)
+            loops = sum(1 for l in f.loops if l.closed)
+            segs = sum(1 for l in f.loops if not l.closed)
+            self.assertEqual((loops, segs), expected, f"t={f.time}")
+            with_segments += segs > 0
+            for l in f.loops:
+                for p in l.points:
+                    self.assertAlmostEqual((p - centre).Length, r, delta=1e-7)
+                    self.assertAlmostEqual(p.y, 0.0, delta=1e-7)
+                for (surface, name), p in zip(l.ends, (l.points[:1] + l.points[-1:]) if not l.closed else []):
+                    self.assertEqual(surface, "A")
+                    self.assertIn(name, names)
+                    self.assertTrue(on_boundary(face, p), (f.time, p))
+                    edge = face.Edges[int(name[4:]) - 1]
+                    self.assertLess(edge.distToShape(Part.Vertex(p))[0], 1e-7, (f.time, name))
+        self.assertGreaterEqual(with_segments, 10)
+        # The arc is met: some end lies on it at some frame, and some event is on it.
+        arc = next(i for i, e in enumerate(face.Edges) if isinstance(e.Curve, Part.Circle))
+        self.assertTrue(any(e.boundary == f"edge{arc + 1}" for e in res.events), [(e.kind, e.boundary) for e in res.events])
+
+    def test_plate_with_a_hole(self):
+        # The top face of a box with a vertical hole: the section circle of a sphere passing
+        # beside and over the hole; curves counted against Part's inside test of the face.
+        plate = Part.makeBox(2, 2, 0.5).cut(Part.makeCylinder(0.3, 1, FreeCAD.Vector(1, 1, -0.2)))
+        top = next(f for f in plate.Faces if isinstance(f.Surface, Part.Plane) and abs(f.CenterOfMass.z - 0.5) < 1e-9)
+        self.assertEqual(len(top.Wires), 2)
+        r, h = 0.5, 0.3
+        c0, v = FreeCAD.Vector(-0.3, 0.75, 0.5 + h), FreeCAD.Vector(2.8, 0.4, 0)
+        sphere = Part.makeSphere(r, c0).Faces[0]
+        res = Tracer.Tracker(top, sphere, Tracer.Static(), Tracer.Translation(v)).run(frames=41)
+        rho = math.sqrt(r * r - h * h)
+        kinds = set()
+        for f in res.frames:
+            centre = c0 + v * f.sample_time
+            expected = circle_components(top, FreeCAD.Vector(centre.x, centre.y, 0.5), rho, normal=FreeCAD.Vector(0, 0, 1))
+            got = (sum(1 for l in f.loops if l.closed), sum(1 for l in f.loops if not l.closed))
+            self.assertEqual(got, expected, f"t={f.time}")
+        kinds = {e.kind for e in res.events}
+        self.assertTrue(kinds & {"loop_opens", "boundary_split", "boundary_merge", "segment_closes"}, kinds)
+
+    def test_cylinder_wall_with_holes(self):
+        # A cylinder's side face pierced by a slanted cylinder: two holes at different heights.
+        # The side face is an analytic surface whose B-spline parameters differ from its own, so
+        # the holes' pcurves are carried over; a horizontal plane moving up cuts the wall in a
+        # circle of radius 1, counted against Part's inside test.
+        axis = FreeCAD.Vector(0, 1, 0.15)  # holes at y = +-1, away from the seam at y = 0, x = 1
+        drill = Part.makeCylinder(0.3, 4, FreeCAD.Vector(0, 0, 1) - axis * 2, axis)
+        wall = next(f for f in Part.makeCylinder(1, 2).cut(drill).Faces
+                    if isinstance(f.Surface, Part.Cylinder) and abs(f.Surface.Radius - 1) < 1e-12)
+        self.assertEqual(len(wall.Wires), 3)
+        plane = Part.makePlane(4, 4, FreeCAD.Vector(-2, -2, 0.3)).Faces[0]
+        res = Tracer.Tracker(wall, plane, Tracer.Static(), Tracer.Translation(FreeCAD.Vector(0, 0, 1.4))).run(frames=57)
+        with_segments = 0
+        for f in res.frames:
+            z = 0.3 + 1.4 * f.sample_time
+            expected = circle_components(wall, FreeCAD.Vector(0, 0, z), 1.0, normal=FreeCAD.Vector(0, 0, 1))
+            got = (sum(1 for l in f.loops if l.closed), sum(1 for l in f.loops if not l.closed))
+            self.assertEqual(got, expected, f"t={f.time}")
+            with_segments += got[1] > 0
+            for l in f.loops:
+                for p in l.points:
+                    self.assertAlmostEqual(p.z, z, delta=1e-7)
+                    self.assertAlmostEqual(math.hypot(p.x, p.y), 1.0, delta=1e-7)
+        self.assertGreaterEqual(with_segments, 20)
+        # Each hole's lowest and highest points are tangencies of the plane's circle with the
+        # hole's edge: four events, at the heights where the count changes.
+        self.assertEqual(len([e for e in res.events if e.kind in ("loop_opens", "segment_closes", "boundary_split", "boundary_merge")]), 4,
+                         [(e.kind, e.time) for e in res.events])
+        for e in res.events:
+            z = 0.3 + 1.4 * e.time
+            below = circle_components(wall, FreeCAD.Vector(0, 0, z - 1e-4), 1.0, normal=FreeCAD.Vector(0, 0, 1))
+            above = circle_components(wall, FreeCAD.Vector(0, 0, z + 1e-4), 1.0, normal=FreeCAD.Vector(0, 0, 1))
+            self.assertNotEqual(below, above, (e.kind, e.time))
 
 
 class TwoPlanes(unittest.TestCase):

@@ -1,6 +1,10 @@
 #include "scenarios.h"
 
+#include <BRepBuilderAPI_MakeEdge.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
+#include <BRepBuilderAPI_MakeWire.hxx>
+#include <TopoDS_Wire.hxx>
+#include <gp_Circ.hxx>
 #include <BRepPrimAPI_MakeSphere.hxx>
 #include <BRepPrimAPI_MakeTorus.hxx>
 #include <Geom_BSplineSurface.hxx>
@@ -41,6 +45,15 @@ TopoDS_Face makeTorusFace(const Vec3& centre, const Vec3& axis, double R, double
 TopoDS_Face makeSquarePlaneFace(double half, double height) {
   const gp_Pln pln(gp_Ax3(gp_Pnt(-half, -half, height), gp_Dir(0, 0, 1), gp_Dir(1, 0, 0)));
   return BRepBuilderAPI_MakeFace(pln, 0, 2 * half, 0, 2 * half).Face();
+}
+
+TopoDS_Face makeHoledSquareFace(double half, double radius) {
+  const gp_Pln pln(gp_Ax3(gp::Origin(), gp::DZ(), gp::DX()));
+  const TopoDS_Face square = BRepBuilderAPI_MakeFace(pln, -half, half, -half, half).Face();
+  const TopoDS_Edge circle = BRepBuilderAPI_MakeEdge(gp_Circ(gp_Ax2(gp::Origin(), gp::DZ()), radius)).Edge();
+  TopoDS_Wire hole = BRepBuilderAPI_MakeWire(circle).Wire();
+  hole.Reverse();
+  return BRepBuilderAPI_MakeFace(square, hole).Face();
 }
 
 TopoDS_Face TorusThroughPlane::torusFace() const {

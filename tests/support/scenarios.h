@@ -37,6 +37,9 @@ struct TorusThroughPlane {
 // A torus face with any centre, axis and radii, and a square plane face z = height.
 TopoDS_Face makeTorusFace(const Vec3& centre, const Vec3& axis, double R, double r);
 TopoDS_Face makeSquarePlaneFace(double half, double height);
+// The square [-half, half]^2 of the plane z = 0 with a circular hole of `radius` at the origin:
+// a face trimmed inside its UV box.
+TopoDS_Face makeHoledSquareFace(double half, double radius);
 
 // plane-through-cylinder (open faces): the cylinder x^2 + y^2 = 1, theta in [-pi/3, pi/4],
 // z in [0, 2] (static, surface A), and the plane x + z = c(t), c = 0.3 + 3 t (moving along x,

@@ -4,9 +4,9 @@
 // Analytic faces (plane, sphere, cylinder, cone, torus, revolution, extrusion) are converted to
 // their exact rational B-spline form by OCCT, so that every later stage (evaluation, Bernstein
 // forms, fitting) works on one representation. The face's natural bounds (its UV box) are kept;
-// its domain is that box. A face whose wires are not iso-lines of the box (a plane with a hole,
-// the end face of a filleted edge) is flagged by trimmedInside(): trimming curves inside the
-// box are not used, and the tracker refuses such faces.
+// its domain is that box, unless the face's wires are not iso-lines of the box (a plane with a
+// hole, the end face of a filleted edge): then its domain is the region they bound
+// (trimmed_domain.h), and contains() tests against it.
 #pragma once
 
 #include <Geom_BSplineSurface.hxx>
@@ -18,6 +18,7 @@
 
 #include "tracer/core/types.h"
 #include "tracer/geometry/bezier_patches.h"
+#include "tracer/geometry/trimmed_domain.h"
 
 namespace tracer {
 
@@ -61,7 +62,8 @@ class Surface {
   bool pole(int dir, int end) const { return pole_[dir][end]; }
   // b - a, with periodic coordinates reduced to (-period/2, period/2].
   Vec2 delta(const Vec2& a, const Vec2& b) const;
-  // True if s lies in the box up to `slack` in the non-periodic directions.
+  // True if s lies in the domain: the box up to `slack` in the non-periodic directions, and for
+  // a trimmed face the region its wires bound, up to `slack` in parameters.
   bool contains(const Vec2& s, double slack = 0) const;
 
   Vec3 point(const Vec2& s) const;
@@ -80,9 +82,10 @@ class Surface {
   }
 
   // True for a face (fromFace) with an edge whose pcurve is not an iso-line on the boundary of
-  // the UV box: its true domain is smaller than the box.
-  bool trimmedInside() const { return trimmedInside_; }
-  void setTrimmedInside(bool t) { trimmedInside_ = t; }
+  // the UV box: its domain is trimmed() instead of the box.
+  bool trimmedInside() const { return trim_ != nullptr; }
+  // The trimmed domain, or null for a face that is its box.
+  const TrimmedDomain* trimmed() const { return trim_.get(); }
 
   // Largest |x_u| and |x_v| over a sample grid: a scale for parameter-space tolerances.
   double speed(int dir) const { return speed_[dir]; }
@@ -99,7 +102,7 @@ class Surface {
   bool pole_[2][2] = {{false, false}, {false, false}};
   double speed_[2] = {1, 1};
   double size_ = 1;
-  bool trimmedInside_ = false;
+  std::shared_ptr<const TrimmedDomain> trim_;
 };
 
 }  // namespace tracer

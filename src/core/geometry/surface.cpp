@@ -154,7 +154,7 @@ Surface Surface::fromFace(const TopoDS_Face& face) {
   Handle(Geom_BSplineSurface) bspline = toBSpline(surface, box);
   Surface result(bspline, box);
   if (Handle(Geom_BSplineSurface)::DownCast(surface).IsNull()) result.setOriginal(surface, faceBox);
-  result.setTrimmedInside(!edgesOnBox(face, faceBox));
+  if (!edgesOnBox(face, faceBox)) result.trim_ = std::make_shared<const TrimmedDomain>(face, result);
   return result;
 }
 
@@ -214,7 +214,7 @@ bool Surface::contains(const Vec2& s, double slack) const {
     if (periodic_[dir]) continue;
     if (s[dir] < box_.lower(dir) - slack || s[dir] > box_.upper(dir) + slack) return false;
   }
-  return true;
+  return !trim_ || trim_->contains(s, slack);
 }
 
 Vec2 Surface::faceParameters(const Vec2& s) const {

@@ -31,15 +31,15 @@ struct EndSystem {
   DeformedD1 own, other;
 };
 
-EndSystem endSystem(const IntersectionPair& pair, double t, const BoundaryCurve& c, int side,
-                    const Sample& q) {
+EndSystem endSystem(const IntersectionPair& pair, double t, const BoundaryCurve& c, double w,
+                    int side, const Sample& q) {
   const DeformingSurface& O = sideSurface(pair, side);
   const DeformingSurface& H = sideSurface(pair, 1 - side);
   EndSystem e;
   e.own = O.d1(sideParameters(q, side), t);
   e.other = H.d1(sideParameters(q, 1 - side), t);
-  const Vec3 along = c.running() == 0 ? e.own.X0 : e.own.X1;  // X_O,s c'(w)
-  e.J.col(0) = -along;
+  const Vec2 dc = c.tangent(w);
+  e.J.col(0) = -(e.own.X0 * dc.x() + e.own.X1 * dc.y());  // -X_O,s c'(w)
   e.J.col(1) = e.other.X0;
   e.J.col(2) = e.other.X1;
   e.F = e.other.X - e.own.X;
@@ -62,9 +62,10 @@ bool solveEnd(const IntersectionPair& pair, double t, const CurveEnd& end, Sampl
   const Surface& other = sideSurface(pair, 1 - side).base();
   Vec2& so = sideParameters(q, side);
   Vec2& sh = sideParameters(q, 1 - side);
-  so[c.dir] = c.value;
+  double w = c.parameterOf(so);
+  so = own.wrap(c.point(w));
   for (int it = 0; it <= maxIterations; ++it) {
-    const EndSystem e = endSystem(pair, t, c, side, q);
+    const EndSystem e = endSystem(pair, t, c, w, side, q);
     if (!e.F.allFinite()) return false;
     if (e.F.norm() < tolerance) {
       pair.updateGeometry(q, t);
@@ -73,10 +74,9 @@ bool solveEnd(const IntersectionPair& pair, double t, const CurveEnd& end, Sampl
     }
     if (it == maxIterations || !wellPosed(e.J)) return false;
     const Vec3 x = e.J.partialPivLu().solve(-e.F);
-    so[c.running()] += x(0);
+    w += x(0);
     sh += Vec2(x(1), x(2));
-    so = own.wrap(so);
-    so[c.dir] = c.value;
+    so = own.wrap(c.point(w));
     sh = other.wrap(sh);
   }
   return false;
@@ -85,7 +85,7 @@ bool solveEnd(const IntersectionPair& pair, double t, const CurveEnd& end, Sampl
 bool endVelocity(const IntersectionPair& pair, double t, const CurveEnd& end, const Sample& q,
                  double& dw, Vec2& dsOther) {
   const BoundaryCurve c = endCurve(pair, end);
-  const EndSystem e = endSystem(pair, t, c, end.side, q);
+  const EndSystem e = endSystem(pair, t, c, c.parameterOf(sideParameters(q, end.side)), end.side, q);
   if (!wellPosed(e.J)) return false;
   const Vec3 x = e.J.partialPivLu().solve(-e.dU);
   dw = x(0);
@@ -103,6 +103,18 @@ std::vector<Crossing> crossings(const IntersectionPair& pair, const Sample& in, 
     const Surface& S = sideSurface(pair, side).base();
     const Vec2 a = sideParameters(in, side);
     const Vec2 d = S.delta(a, sideParameters(out, side));
+    if (const TrimmedDomain* domain = S.trimmed()) {
+      const auto hits = domain->chordCrossings(a, a + d);
+      for (const auto& h : hits) r.push_back({{side, 4 + h.edge}, h.fraction});
+      // The polygons are within their chord error of the edges: a chord that leaves the domain
+      // near a polygon may miss it; the nearest edge is then the one left through.
+      if (hits.empty() && !S.contains(a + d)) {
+        double w, dist;
+        const int k = domain->nearestEdge(a + d, w, dist);
+        if (k >= 0) r.push_back({{side, 4 + k}, 1.0});
+      }
+      continue;
+    }
     for (const BoundaryCurve& c : boundaryCurves(S)) {
       const double x = a[c.dir] + d[c.dir];
       const bool beyond = c.end == 0 ? x < c.value : x > c.value;

@@ -2,10 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+
+#include <Eigen/Dense>
 
 #include "tracer/core/error.h"
 #include "tracer/core/tangent_coordinates.h"
 #include "tracer/track/boundary_end.h"
+#include "tracer/track/boundary_pieces.h"
 #include "tracer/track/transition_system.h"
 
 namespace tracer {
@@ -65,16 +69,6 @@ double maxAbs(const Bernstein& p) {
   return m;
 }
 
-bool overlaps(const DeformedCell& a, const DeformedCell& b, double slack) {
-  return !(((a.lo.array() - slack) > b.hi.array()).any() ||
-           ((b.lo.array() - slack) > a.hi.array()).any());
-}
-
-bool onEdge(const ParamBox& cell, int dir, int end, double value) {
-  const double c = end == 0 ? cell.lower(dir) : cell.upper(dir);
-  return std::abs(c - value) <= 1e-12 * (1 + std::abs(value));
-}
-
 }  // namespace
 
 void classifyBoundaryPoint(const IntersectionPair& pair, BoundaryPoint& p) {
@@ -103,9 +97,10 @@ void classifyBoundaryPoint(const IntersectionPair& pair, BoundaryPoint& p) {
         throw DegenerateGeometry(
             "boundary: an end point's motion is singular where two faces' boundaries cross");
       const BoundaryCurve own = endCurve(pair, ends[i]), other = endCurve(pair, ends[1 - i]);
-      const double rate = other.inward().dot(dOther);
+      const double rate = other.inward(other.parameterOf(sideParameters(q, 1 - i))).dot(dOther);
       const DeformedD1 d = sideSurface(pair, i).d1(sideParameters(q, i), p.t);
-      const Vec3 zeta = (own.running() == 0 ? d.X0 : d.X1) * dw + d.U;
+      const Vec2 dc = own.tangent(own.parameterOf(sideParameters(q, i)));
+      const Vec3 zeta = (d.X0 * dc.x() + d.X1 * dc.y()) * dw + d.U;
       p.slopes[i] = 1 / rate;
       p.speeds[i] = zeta.norm() / std::abs(rate);
     }
@@ -121,8 +116,12 @@ void classifyBoundaryPoint(const IntersectionPair& pair, BoundaryPoint& p) {
     return;
   }
   const BoundaryCurve c = endCurve(pair, {side, p.curve});
-  const Vec3 Xc = along(c.tangent());
-  const Vec3 Xcc = c.running() == 0 ? x.X00 : x.X11;  // X_O,ss(c', c'); c'' = 0 on an iso-line
+  const double w = c.parameterOf(so);
+  const Vec2 dc = c.tangent(w), ddc = c.second(w);
+  const Vec3 Xc = along(dc);
+  // X_O,ss(c', c') + X_O,s c''
+  const Vec3 Xcc = x.X00 * dc.x() * dc.x() + 2 * x.X01 * dc.x() * dc.y() + x.X11 * dc.y() * dc.y() +
+                   along(ddc);
   Vec2 a;
   if (!tangentCoordinates(y.X0, y.X1, Xc, a))
     throw DegenerateGeometry(
@@ -130,8 +129,8 @@ void classifyBoundaryPoint(const IntersectionPair& pair, BoundaryPoint& p) {
   const double second =
       Nh.dot(y.X00 * a.x() * a.x() + 2 * y.X01 * a.x() * a.y() + y.X11 * a.y() * a.y());
   p.curvature = (Nh.dot(Xcc) - second) / Dn;
-  p.inwardSlope = Nh.dot(along(c.inward())) / Dn;
-  p.inwardSpeed = along(c.inward()).norm();
+  p.inwardSlope = Nh.dot(along(c.inward(w))) / Dn;
+  p.inwardSpeed = along(c.inward(w)).norm();
   p.speed = Xc.norm();
 }
 
@@ -162,22 +161,84 @@ double boundaryRadius(const BoundaryPoint& p, double dt) {
   return r;
 }
 
+namespace {
+
+// Newton with a central-difference Jacobian on R(x) = 0, for roots found on approximated
+// pieces: it moves them onto the exact composition X(c(w), t). h: the difference steps.
+// Stops below `tight`; keeps the best iterate and accepts it below `loose` (a root exactly at
+// a joint of a fitted pcurve's pieces, whose tangent jumps by the fit's error, gets no closer).
+// Returns false (x unchanged) otherwise: the approximation's root has no exact root near it.
+bool polish(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& R, Eigen::VectorXd& x,
+            const Eigen::VectorXd& h, double tight, double loose) {
+  Eigen::VectorXd y = x, best = x;
+  double bestNorm = 1e300;
+  const int n = static_cast<int>(x.size());
+  for (int it = 0; it < 20; ++it) {
+    const Eigen::VectorXd r = R(y);
+    if (!r.allFinite()) break;
+    if (r.norm() < bestNorm) {
+      bestNorm = r.norm();
+      best = y;
+    }
+    if (bestNorm <= tight) break;
+    Eigen::MatrixXd J(r.size(), n);
+    for (int k = 0; k < n; ++k) {
+      Eigen::VectorXd a = y, b = y;
+      a(k) += h(k);
+      b(k) -= h(k);
+      J.col(k) = (R(a) - R(b)) / (2 * h(k));
+    }
+    const Eigen::VectorXd step = J.colPivHouseholderQr().solve(-r);
+    if (!step.allFinite()) break;
+    y += step;
+  }
+  if (bestNorm > loose) return false;
+  x = best;
+  return true;
+}
+
+std::vector<Bernstein> lifted(const Bernstein (&p)[3], int vars, const std::vector<int>& map) {
+  std::vector<Bernstein> r;
+  for (int k = 0; k < 3; ++k) r.push_back(liftVariables(p[k], vars, map));
+  return r;
+}
+
+bool boxesOverlap(const Vec3& alo, const Vec3& ahi, const Vec3& blo, const Vec3& bhi, double slack) {
+  return !(((alo.array() - slack) > bhi.array()).any() || ((blo.array() - slack) > ahi.array()).any());
+}
+
+}  // namespace
+
 std::vector<BoundaryPoint> findBoundaryPoints(const IntersectionPair& pair, double t0, double t1,
                                               const SolverOptions& o, BoundaryStats* statsOut) {
   const double lo = std::min(t0, t1), hi = std::max(t0, t1);
   BoundaryStats st;
   std::vector<BoundaryPoint> points;
-  const double slack = 1e-9 * pair.size();
+  const double size = pair.size();
+  const double slack = 1e-9 * size;
+  const double approx = 1e-10 * size;  // error of approximated trimming-edge pieces
   const std::vector<DeformedCell> cells[2] = {deformedCells(pair.a(), lo, hi),
                                               deformedCells(pair.b(), lo, hi)};
+  // Every boundary curve of each side as pieces.
+  struct CurvePieces {
+    BoundaryCurve curve;
+    std::vector<EdgePiece> pieces;
+  };
+  std::vector<CurvePieces> curves[2];
+  for (int side = 0; side < 2; ++side) {
+    const DeformingSurface& O = sideSurface(pair, side);
+    for (const BoundaryCurve& c : boundaryCurves(O.base()))
+      curves[side].push_back({c, edgePieces(O, c, cells[side], lo, hi, approx)});
+  }
   auto add = [&](BoundaryPoint p) {
     classifyBoundaryPoint(pair, p);
     const bool duplicate = std::any_of(points.begin(), points.end(), [&](const BoundaryPoint& q) {
       return q.kind == p.kind && std::abs(q.t - p.t) <= 1e-9 * (hi - lo) &&
-             (q.point - p.point).norm() <= 1e-7 * pair.size();
+             (q.point - p.point).norm() <= 1e-7 * size;
     });
     if (!duplicate) points.push_back(p);
   };
+  auto inTime = [&](double t) { return t >= lo - 1e-12 * (hi - lo) && t <= hi + 1e-12 * (hi - lo); };
   for (int side = 0; side < 2; ++side) {
     const DeformingSurface& O = sideSurface(pair, side);
     const DeformingSurface& H = sideSurface(pair, 1 - side);
@@ -192,20 +253,30 @@ std::vector<BoundaryPoint> findBoundaryPoints(const IntersectionPair& pair, doub
       p.s = side == 0 ? so : sH;
       p.sh = side == 0 ? sH : so;
     };
-    for (const BoundaryCurve& c : boundaryCurves(O.base())) {
-      const int r = c.running();
-      for (const DeformedCell& ca : cells[side]) {
-        if (!onEdge(ca.box, c.dir, c.end, c.value)) continue;
-        std::vector<Bernstein> Nw = tangentNumerator(ca, r);
-        std::vector<Bernstein> No;
-        for (int k = 0; k < 3; ++k) {
-          Nw[k] = sliceVariable(Nw[k], c.dir, c.end);
-          No.push_back(liftVariables(sliceVariable(ca.N[k], c.dir, c.end), 4, {0, 3}));
-        }
-        const Bernstein Do = liftVariables(sliceVariable(ca.D, c.dir, c.end), 4, {0, 3});
-        for (Bernstein& q : Nw) q = liftVariables(q, 4, {0, 3});
+    // The exact tangency equations at (w, s_H, t): X_H - X_O(c(w)) and the sine of the angle
+    // between X_O,s c' and H's tangent plane, times the size.
+    auto tangencyResidual = [&](const BoundaryCurve& c) {
+      return [&, c](const Eigen::VectorXd& x) {
+        const Vec2 dc = c.tangent(x(0));
+        const DeformedD1 a = O.d1(c.point(x(0)), x(3)), b = H.d1(Vec2(x(1), x(2)), x(3));
+        const Vec3 along = a.X0 * dc.x() + a.X1 * dc.y(), n = b.normal();
+        Eigen::VectorXd r(4);
+        r.head<3>() = b.X - a.X;
+        r(3) = size * along.dot(n) / (along.norm() * n.norm() + 1e-300);
+        return r;
+      };
+    };
+    for (const CurvePieces& cp : curves[side]) {
+      const BoundaryCurve& c = cp.curve;
+      for (const EdgePiece& piece : cp.pieces) {
+        const std::vector<Bernstein> No = lifted(piece.N, 4, {0, 3});
+        const Bernstein Do = liftVariables(piece.D, 4, {0, 3});
+        const Bernstein Dw = piece.D.derivative(0);
+        std::vector<Bernstein> Nw;
+        for (int k = 0; k < 3; ++k)
+          Nw.push_back(liftVariables(piece.N[k].derivative(0) * piece.D - piece.N[k] * Dw, 4, {0, 3}));
         for (const DeformedCell& cb : cells[1 - side]) {
-          if (!overlaps(ca, cb, slack)) continue;
+          if (!boxesOverlap(piece.lo, piece.hi, cb.lo, cb.hi, slack)) continue;
           std::vector<Bernstein> B0 = tangentNumerator(cb, 0), B1 = tangentNumerator(cb, 1);
           for (auto* v : {&B0, &B1})
             for (Bernstein& q : *v) q = liftVariables(q, 4, {1, 2, 3});
@@ -227,19 +298,26 @@ std::vector<BoundaryPoint> findBoundaryPoints(const IntersectionPair& pair, doub
             continue;
           }
           Eigen::VectorXd dlo(4), dhi(4);
-          dlo << ca.box.lower(r), cb.box.u0, cb.box.v0, lo;
-          dhi << ca.box.upper(r), cb.box.u1, cb.box.v1, hi;
+          dlo << piece.w0, cb.box.u0, cb.box.v0, lo;
+          dhi << piece.w1, cb.box.u1, cb.box.v1, hi;
           ++st.systems;
           const auto roots = solveGrown(f, dlo, dhi, {{}, {&hs, 0}, {&hs, 1}, {}}, o);
-          for (const SolverRoot& x : roots) {
+          for (const SolverRoot& root : roots) {
             ++st.roots;
-            const double w = x.x(0), t = x.x(3);
+            Eigen::VectorXd x = root.x;
+            if (!piece.exact) {
+              Eigen::VectorXd h(4);
+              h << 1e-7 * (c.w1 - c.w0), 1e-7 * hs.box().extent(0), 1e-7 * hs.box().extent(1),
+                  1e-7 * (hi - lo);
+              // A root of the approximation only: no tangency of the exact curve near it.
+              if (!polish(tangencyResidual(c), x, h, 1e-13 * size, 1e-8 * size)) continue;
+            }
+            const double w = x(0), t = x(3);
             const double span = c.w1 - c.w0;
-            if (t < lo - 1e-12 * (hi - lo) || t > hi + 1e-12 * (hi - lo)) continue;
+            if (!inTime(t)) continue;
             // Strictly inside the curve: a tangency at a corner is not generic (limit).
-            if (!O.base().periodic(r) && (w <= c.w0 + 1e-9 * span || w >= c.w1 - 1e-9 * span))
-              continue;
-            const Vec2 sH(x.x(1), x.x(2));
+            if (!c.periodic && (w <= c.w0 + 1e-9 * span || w >= c.w1 - 1e-9 * span)) continue;
+            const Vec2 sH(x(1), x(2));
             if (!regularOnH(sH, t)) continue;
             BoundaryPoint p;
             p.kind = BoundaryPointKind::Tangency;
@@ -247,8 +325,8 @@ std::vector<BoundaryPoint> findBoundaryPoints(const IntersectionPair& pair, doub
             p.curve = c.index;
             p.name = c.name;
             p.t = t;
-            p.certified = x.certified;
-            assign(p, c.point(w), sH);
+            p.certified = root.certified;
+            assign(p, O.base().wrap(c.point(w)), sH);
             add(p);
           }
         }
@@ -257,80 +335,88 @@ std::vector<BoundaryPoint> findBoundaryPoints(const IntersectionPair& pair, doub
     const std::vector<BoundaryVertex> vertices = boundaryVertices(O.base());
     for (size_t vi = 0; vi < vertices.size(); ++vi) {
       const BoundaryVertex& v = vertices[vi];
-      const int eu = v.curves[0] % 2, ev = v.curves[1] % 2;
-      for (const DeformedCell& ca : cells[side]) {
-        if (!onEdge(ca.box, 0, eu, v.s.x()) || !onEdge(ca.box, 1, ev, v.s.y())) continue;
-        std::vector<Bernstein> No;
-        for (int k = 0; k < 3; ++k)
-          No.push_back(liftVariables(sliceVariable(sliceVariable(ca.N[k], 0, eu), 0, ev), 3, {2}));
-        const Bernstein Do =
-            liftVariables(sliceVariable(sliceVariable(ca.D, 0, eu), 0, ev), 3, {2});
-        for (const DeformedCell& cb : cells[1 - side]) {
-          if (!overlaps(ca, cb, slack)) continue;
-          const Bernstein Dh = cb.D;
-          std::vector<Bernstein> f;
-          for (int k = 0; k < 3; ++k) f.push_back(cb.N[k] * Do - No[k] * Dh);
-          Eigen::VectorXd dlo(3), dhi(3);
-          dlo << cb.box.u0, cb.box.v0, lo;
-          dhi << cb.box.u1, cb.box.v1, hi;
-          ++st.systems;
-          for (const SolverRoot& x : solveGrown(f, dlo, dhi, {{&hs, 0}, {&hs, 1}, {}}, o)) {
-            ++st.roots;
-            const double t = x.x(2);
-            if (t < lo - 1e-12 * (hi - lo) || t > hi + 1e-12 * (hi - lo)) continue;
-            const Vec2 sH(x.x(0), x.x(1));
-            if (!regularOnH(sH, t)) continue;
-            BoundaryPoint p;
-            p.kind = BoundaryPointKind::Corner;
-            p.side = side;
-            p.vertex = static_cast<int>(vi);
-            p.name = v.name;
-            p.t = t;
-            p.certified = x.certified;
-            assign(p, v.s, sH);
-            add(p);
-          }
+      // The corner moves on a straight line, X = x + t U: exact degree-1 forms in t.
+      const DeformedD1 x = O.d1(v.s, 0);
+      Bernstein Nc[3];
+      for (int k = 0; k < 3; ++k) {
+        Nc[k] = Bernstein({1});
+        Nc[k].coeffs() = {x.X[k] + lo * x.U[k], x.X[k] + hi * x.U[k]};
+      }
+      const Vec3 clo = (x.X + lo * x.U).cwiseMin(x.X + hi * x.U);
+      const Vec3 chi = (x.X + lo * x.U).cwiseMax(x.X + hi * x.U);
+      const std::vector<Bernstein> No = lifted(Nc, 3, {2});
+      for (const DeformedCell& cb : cells[1 - side]) {
+        if (!boxesOverlap(clo, chi, cb.lo, cb.hi, slack)) continue;
+        std::vector<Bernstein> f;
+        for (int k = 0; k < 3; ++k) f.push_back(cb.N[k] - No[k] * cb.D);
+        Eigen::VectorXd dlo(3), dhi(3);
+        dlo << cb.box.u0, cb.box.v0, lo;
+        dhi << cb.box.u1, cb.box.v1, hi;
+        ++st.systems;
+        for (const SolverRoot& root : solveGrown(f, dlo, dhi, {{&hs, 0}, {&hs, 1}, {}}, o)) {
+          ++st.roots;
+          const double t = root.x(2);
+          if (!inTime(t)) continue;
+          const Vec2 sH(root.x(0), root.x(1));
+          if (!regularOnH(sH, t)) continue;
+          BoundaryPoint p;
+          p.kind = BoundaryPointKind::Corner;
+          p.side = side;
+          p.vertex = static_cast<int>(vi);
+          p.name = v.name;
+          p.t = t;
+          p.certified = root.certified;
+          assign(p, v.s, sH);
+          add(p);
         }
       }
     }
   }
   // Crossings of A's and B's boundary curves on the intersection.
-  for (const BoundaryCurve& ca : boundaryCurves(pair.a().base())) {
-    for (const DeformedCell& a : cells[0]) {
-      if (!onEdge(a.box, ca.dir, ca.end, ca.value)) continue;
-      std::vector<Bernstein> Na;
-      for (int k = 0; k < 3; ++k)
-        Na.push_back(liftVariables(sliceVariable(a.N[k], ca.dir, ca.end), 3, {0, 2}));
-      const Bernstein Da = liftVariables(sliceVariable(a.D, ca.dir, ca.end), 3, {0, 2});
-      for (const BoundaryCurve& cb : boundaryCurves(pair.b().base())) {
-        for (const DeformedCell& b : cells[1]) {
-          if (!onEdge(b.box, cb.dir, cb.end, cb.value) || !overlaps(a, b, slack)) continue;
+  for (const CurvePieces& ca : curves[0]) {
+    for (const CurvePieces& cb : curves[1]) {
+      auto residual = [&](const Eigen::VectorXd& x) {
+        Eigen::VectorXd r(3);
+        r = pair.a().point(ca.curve.point(x(0)), x(2)) - pair.b().point(cb.curve.point(x(1)), x(2));
+        return r;
+      };
+      for (const EdgePiece& a : ca.pieces) {
+        const std::vector<Bernstein> Na = lifted(a.N, 3, {0, 2});
+        const Bernstein Da = liftVariables(a.D, 3, {0, 2});
+        for (const EdgePiece& b : cb.pieces) {
+          if (!boxesOverlap(a.lo, a.hi, b.lo, b.hi, slack)) continue;
+          const Bernstein Db = liftVariables(b.D, 3, {1, 2});
+          const std::vector<Bernstein> Nb = lifted(b.N, 3, {1, 2});
           std::vector<Bernstein> f;
-          const Bernstein Db = liftVariables(sliceVariable(b.D, cb.dir, cb.end), 3, {1, 2});
-          for (int k = 0; k < 3; ++k)
-            f.push_back(liftVariables(sliceVariable(b.N[k], cb.dir, cb.end), 3, {1, 2}) * Da -
-                        Na[k] * Db);
+          for (int k = 0; k < 3; ++k) f.push_back(Nb[k] * Da - Na[k] * Db);
           Eigen::VectorXd dlo(3), dhi(3);
-          dlo << a.box.lower(ca.running()), b.box.lower(cb.running()), lo;
-          dhi << a.box.upper(ca.running()), b.box.upper(cb.running()), hi;
+          dlo << a.w0, b.w0, lo;
+          dhi << a.w1, b.w1, hi;
           ++st.systems;
-          for (const SolverRoot& x : solveGrown(f, dlo, dhi, {{}, {}, {}}, o)) {
+          for (const SolverRoot& root : solveGrown(f, dlo, dhi, {{}, {}, {}}, o)) {
             ++st.roots;
-            const double t = x.x(2);
-            if (t < lo - 1e-12 * (hi - lo) || t > hi + 1e-12 * (hi - lo)) continue;
-            const Vec2 s = ca.point(x.x(0)), sh = cb.point(x.x(1));
+            Eigen::VectorXd x = root.x;
+            if (!a.exact || !b.exact) {
+              Eigen::VectorXd h(3);
+              h << 1e-7 * (ca.curve.w1 - ca.curve.w0), 1e-7 * (cb.curve.w1 - cb.curve.w0), 1e-7 * (hi - lo);
+              if (!polish(residual, x, h, 1e-13 * size, 1e-8 * size)) continue;
+            }
+            const double t = x(2);
+            if (!inTime(t)) continue;
+            const Vec2 s = pair.a().base().wrap(ca.curve.point(x(0)));
+            const Vec2 sh = pair.b().base().wrap(cb.curve.point(x(1)));
             if (!pair.a().base().contains(s, 1e-12) || !pair.b().base().contains(sh, 1e-12))
               continue;
             BoundaryPoint p;
             p.kind = BoundaryPointKind::Crossing;
             p.side = 0;
-            p.curve = ca.index;
-            p.curveB = cb.index;
-            p.name = ca.name + "/" + cb.name;
+            p.curve = ca.curve.index;
+            p.curveB = cb.curve.index;
+            p.name = ca.curve.name + "/" + cb.curve.name;
             p.t = t;
             p.s = s;
             p.sh = sh;
-            p.certified = x.certified;
+            p.certified = root.certified;
             add(p);
           }
         }

@@ -2,8 +2,12 @@
 
 #include <Geom2d_Curve.hxx>
 #include <GeomAPI_IntCS.hxx>
+#include <GeomAPI_PointsToBSpline.hxx>
+#include <TColStd_Array1OfReal.hxx>
+#include <TColgp_Array1OfPnt.hxx>
 #include <GeomAPI_ProjectPointOnSurf.hxx>
 #include <GeomInt_IntSS.hxx>
+#include <Geom_BSplineCurve.hxx>
 #include <Geom_Curve.hxx>
 #include <Geom_TrimmedCurve.hxx>
 #include <Precision.hxx>
@@ -26,6 +30,30 @@ bool project(const Handle(Geom_BSplineSurface)& s, const gp_Pnt& p, Vec2& uv) {
   return true;
 }
 
+// Boundary curve c on the frozen surface, parametrised by c's w: the iso-line itself, or for
+// a trimming edge a B-spline through its points (a seed only needs to be near; solveEnd then
+// puts it exactly on the edge). Null if the fit fails.
+Handle(Geom_Curve) curveOnSnapshot(const Surface& own, const BoundaryCurve& c,
+                                   const Handle(Geom_BSplineSurface)& snap) {
+  if (c.iso()) {
+    const Handle(Geom_Curve) iso = c.dir == 0 ? snap->UIso(c.value) : snap->VIso(c.value);
+    if (own.periodic(c.running())) return iso;
+    return new Geom_TrimmedCurve(iso, c.w0, c.w1);
+  }
+  constexpr int n = 129;
+  TColgp_Array1OfPnt pts(1, n);
+  TColStd_Array1OfReal params(1, n);
+  for (int i = 1; i <= n; ++i) {
+    const double w = c.w0 + (c.w1 - c.w0) * (i - 1) / (n - 1);
+    const Vec2 s = own.wrap(c.point(w));
+    pts.SetValue(i, snap->Value(s.x(), s.y()));
+    params.SetValue(i, w);
+  }
+  GeomAPI_PointsToBSpline fit(pts, params, 3, 8, GeomAbs_C2, 1e-7 * own.size());
+  if (!fit.IsDone()) return nullptr;
+  return Handle(Geom_Curve)(fit.Curve());
+}
+
 // Points where each boundary curve of either surface meets the other surface at t (OCCT's
 // GeomAPI_IntCS on the frozen surfaces), solved exactly onto the boundary. Every segment has
 // its ends there, so a short segment across a corner is seeded however small it is.
@@ -35,10 +63,8 @@ std::vector<Sample> boundarySeeds(const IntersectionPair& pair, double t,
   for (int side = 0; side < 2; ++side) {
     const Surface& own = sideSurface(pair, side).base();
     for (const BoundaryCurve& c : boundaryCurves(own)) {
-      const Handle(Geom_Curve) iso =
-          c.dir == 0 ? snap[side]->UIso(c.value) : snap[side]->VIso(c.value);
-      Handle(Geom_Curve) piece = iso;
-      if (!own.periodic(c.running())) piece = new Geom_TrimmedCurve(iso, c.w0, c.w1);
+      const Handle(Geom_Curve) piece = curveOnSnapshot(own, c, snap[side]);
+      if (piece.IsNull()) continue;
       GeomAPI_IntCS cs(piece, snap[1 - side]);
       if (!cs.IsDone()) continue;
       for (int k = 1; k <= cs.NbPoints(); ++k) {

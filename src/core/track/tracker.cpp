@@ -25,13 +25,6 @@ Tracker::Tracker(std::shared_ptr<const DeformingSurface> a, std::shared_ptr<cons
   if (t0 == t1) throw InvalidInput("Tracker: t1 == t0; the time range is empty");
   if (!(options_.tolerance > 0) || !std::isfinite(options_.tolerance))
     throw InvalidInput("Tracker: the tolerance must be positive");
-  for (int side = 0; side < 2; ++side) {
-    if ((side == 0 ? pair_->a() : pair_->b()).base().trimmedInside())
-      throw Unsupported(
-          std::string("Tracker: face ") + (side == 0 ? "A" : "B") +
-          " is trimmed by curves that are not iso-lines of its UV box (a hole, or a corner cut "
-          "by a fillet); trimmed faces of that kind are not handled in this version");
-  }
   if (pair_->a().isStatic() && pair_->b().isStatic())
     throw InvalidInput("Tracker: both fields are static, so nothing deforms; give one a motion");
   SpacingOptions& sp = options_.spacing;
@@ -88,8 +81,7 @@ bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& itera
     const Surface& other = sideSurface(*pair_, 1 - e.side).base();
     const Vec3 before = q.p;
     Vec2& so = sideParameters(q, e.side);
-    so[c.running()] += dt * dw;
-    so = own.wrap(so);
+    so = own.wrap(c.point(c.parameterOf(so) + dt * dw));
     sideParameters(q, 1 - e.side) = other.wrap(sideParameters(q, 1 - e.side) + dt * dso);
     const Vec3 predicted = sideSurface(*pair_, e.side).point(so, t + dt);
     if (!solveEnd(*pair_, t + dt, e, q, tol, options_.maxRefineIterations)) {
@@ -97,8 +89,7 @@ bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& itera
       return;
     }
     // Past the curve's ends (a corner not applied as an event) the step is too long.
-    const double w = so[c.running()];
-    if (!own.periodic(c.running()) && (w < c.w0 || w > c.w1)) failed = true;
+    if (!c.covers(c.parameterOf(so))) failed = true;
     // As for interior samples: a correction large against the step means the prediction left
     // the curve.
     if ((q.p - predicted).norm() > 0.25 * (predicted - before).norm() + 10 * tol) failed = true;
@@ -588,14 +579,16 @@ std::vector<Event> Tracker::applyBoundaryEvents(const std::vector<const Boundary
       if (p.kind == BoundaryPointKind::Tangency) {
         const BoundaryCurve c = endCurve(*pair_, {p.side, p.curve});
         const double dw = std::sqrt(2 * std::abs(after - p.t) / std::abs(p.curvature));
-        sideParameters(q, p.side) = c.point(so[c.running()] + dw);
+        const double w = c.parameterOf(so);
+        sideParameters(q, p.side) = c.point(w + dw);
         where.curve = p.curve;
         // The other side to first order along I's boundary curve (X_H,a s_H,a' = X_O,w): the
         // end system is singular at p itself, so the start must leave it.
         const DeformedD1 x = sideSurface(*pair_, p.side).d1(so, p.t);
         const DeformedD1 y = sideSurface(*pair_, 1 - p.side).d1(sH, p.t);
         Vec2 a;
-        if (tangentCoordinates(y.X0, y.X1, c.running() == 0 ? x.X0 : x.X1, a))
+        const Vec2 e = c.tangent(w);
+        if (tangentCoordinates(y.X0, y.X1, x.X0 * e.x() + x.X1 * e.y(), a))
           sH = sideSurface(*pair_, 1 - p.side).base().wrap(sH + dw * a);
       } else if (p.kind == BoundaryPointKind::Corner) {
         const BoundaryVertex v = boundaryVertices(own)[p.vertex];
@@ -610,7 +603,7 @@ std::vector<Event> Tracker::applyBoundaryEvents(const std::vector<const Boundary
         Vec2 dsh;
         if (endVelocity(*pair_, p.t, where, q, dw, dsh)) {
           const BoundaryCurve c = endCurve(*pair_, where);
-          q.s = c.point(p.s[c.running()] + (after - p.t) * dw);
+          q.s = c.point(c.parameterOf(p.s) + (after - p.t) * dw);
           q.sh = pair_->b().base().wrap(p.sh + (after - p.t) * dsh);
         }
       }

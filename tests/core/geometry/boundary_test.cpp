@@ -50,7 +50,7 @@ TEST(GeometryBoundary, PatchesHaveTheirBoxEdges) {
   const Vec2 mid(0.5 * (b.u0 + b.u1), 0.5 * (b.v0 + b.v1));
   for (const BoundaryCurve& c : boundaryCurves(patch)) {
     const Vec2 on = c.point(0.5 * (c.w0 + c.w1));
-    EXPECT_GT((mid - on).dot(c.inward()), 0) << c.name;
+    EXPECT_GT((mid - on).dot(c.inward(0.5 * (c.w0 + c.w1))), 0) << c.name;
     EXPECT_EQ(on[c.dir], c.value);
     EXPECT_TRUE(patch.contains(on));
   }
@@ -68,14 +68,9 @@ TEST(GeometryBoundary, FacesTrimmedInsideTheirBoxAreFlagged) {
   BRepPrimAPI_MakeBox box(2, 2, 2);
   for (TopExp_Explorer it(box.Shape(), TopAbs_FACE); it.More(); it.Next())
     EXPECT_FALSE(Surface::fromFace(TopoDS::Face(it.Current())).trimmedInside());
-  // A square with a circular hole.
-  const gp_Pln pln(gp_Ax3(gp::Origin(), gp::DZ(), gp::DX()));
-  const TopoDS_Face square = BRepBuilderAPI_MakeFace(pln, -1, 1, -1, 1).Face();
-  const TopoDS_Edge circle =
-      BRepBuilderAPI_MakeEdge(gp_Circ(gp_Ax2(gp::Origin(), gp::DZ()), 0.3)).Edge();
-  TopoDS_Wire hole = BRepBuilderAPI_MakeWire(circle).Wire();
-  hole.Reverse();
-  const TopoDS_Face holed = BRepBuilderAPI_MakeFace(square, hole).Face();
+  // A square, and the same square with a circular hole.
+  const TopoDS_Face square = scenarios::makeSquarePlaneFace(1, 0);
+  const TopoDS_Face holed = scenarios::makeHoledSquareFace(1, 0.3);
   EXPECT_FALSE(Surface::fromFace(square).trimmedInside());
   EXPECT_TRUE(Surface::fromFace(holed).trimmedInside());
 }

@@ -11,6 +11,7 @@
 #include <TopoDS.hxx>
 #include <cmath>
 
+#include "event_checks.h"
 #include "scenarios.h"
 #include "tracer/track/tracker.h"
 
@@ -106,16 +107,8 @@ TEST(BoundaryFaces, SphereAcrossBoxFace) {
   const std::vector<std::string> kinds = {"boundary_create", "segment_closes", "loop_opens",
                                           "boundary_annihilate"};
   Tracker tracker(face, sphere, 0, 1);
-  std::vector<double> times = tracker.evenTimes(81);
-  for (double e : exact)
-    for (double d : {-1e-5, 1e-5}) times.push_back(e + d);
-  std::sort(times.begin(), times.end());
-  const TrackResult res = tracker.run(times);
-  ASSERT_EQ(res.events.size(), 4u);
-  for (int k = 0; k < 4; ++k) {
-    EXPECT_NEAR(res.events[k].time, exact[k], 1e-9);
-    EXPECT_EQ(res.events[k].kind, kinds[k]);
-  }
+  const TrackResult res = tracker.run(withFramesAround(tracker.evenTimes(81), exact));
+  expectEvents(res, exact, kinds);
   int skipped = 0, withSegments = 0;
   checkAgainstGrid(
       tracker, res, [&](double t) { return Vec3(c0 + t * v); }, 0.8, &skipped, &withSegments);

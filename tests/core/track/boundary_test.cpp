@@ -12,6 +12,7 @@
 #include <cmath>
 #include <gp_Pln.hxx>
 
+#include "event_checks.h"
 #include "scenarios.h"
 #include "tracer/track/boundary_end.h"
 #include "tracer/track/boundary_transition.h"
@@ -32,14 +33,9 @@ TEST(Boundary, PlaneThroughCylinderPatch) {
   Tracker tracker(sc.cylinder(), sc.plane(), 0, 1);
   std::vector<double> times;
   for (int i = 0; i <= 200; ++i) times.push_back(i / 200.0);
-  for (double e : exact)
-    for (double d : {-1e-5, 1e-5}) times.push_back(e + d);
-  std::sort(times.begin(), times.end());
-  const TrackResult res = tracker.run(times);
-  ASSERT_EQ(res.events.size(), exact.size());
-  for (size_t k = 0; k < exact.size(); ++k) {
-    EXPECT_NEAR(res.events[k].time, exact[k], 1e-9) << k;
-    EXPECT_EQ(res.events[k].kind, kinds[k]) << k;
+  const TrackResult res = tracker.run(withFramesAround(times, exact));
+  expectEvents(res, exact, kinds);
+  for (size_t k = 0; k < res.events.size(); ++k) {
     EXPECT_EQ(res.events[k].boundary, names[k]) << k;
     EXPECT_EQ(res.events[k].side, 0) << k;
   }
@@ -272,7 +268,7 @@ TEST(Boundary, LocalShapeAgainstFiniteDifferences) {
     // Inward slope: the point of I at parameter step e along the inward normal.
     const DeformedD1 y = pair.b().d1(p.sh, p.t);
     Sample q;
-    q.s = p.s + 1e-6 * c.inward();
+    q.s = p.s + 1e-6 * c.inward(c.parameterOf(p.s));
     q.sh = p.sh;
     double t1 = p.t;
     for (int it = 0; it < 30; ++it) {
