@@ -18,6 +18,7 @@ add_library(tracer_core STATIC
   track/seed.cpp
   track/transition_system.cpp
   track/transition.cpp
+  track/degenerate.cpp
   track/events.cpp
   track/boundary_end.cpp
   track/boundary_transition.cpp

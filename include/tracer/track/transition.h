@@ -16,7 +16,7 @@ enum class TransitionType {
   Minimum,     // elliptic, t has a local minimum on I: a loop appears as t increases
   Maximum,     // elliptic, local maximum: a loop vanishes as t increases
   Saddle,      // hyperbolic: two arcs exchange partners (split or merge)
-  Degenerate,  // parabolic or worse (det of the Hessian ~ 0): no generic event
+  Degenerate,  // parabolic or worse (det of the Hessian ~ 0), or a root set (degenerate.h)
 };
 
 std::string toString(TransitionType type);
@@ -32,23 +32,41 @@ struct TransitionPoint {
   Eigen::Matrix2d sigma = Eigen::Matrix2d::Zero();
   TransitionType type = TransitionType::Degenerate;
   bool certified = false;  // the solver proved the root unique in its box
+  // Degenerate points (degenerate.h): 0 for an isolated point; 1 or 2 for a root set of that
+  // dimension (a contact along a curve or over an area), all at the one time t, for which
+  // `point` is a representative point on the set and [extentLo, extentHi] the bounding box of
+  // the set's points found (a lower bound of its extent).
+  int dimension = 0;
+  Vec3 extentLo = Vec3::Zero(), extentHi = Vec3::Zero();
+  // Isolated degenerate points: the branches of I(t) through the point (degenerate.h's
+  // branchCount: 0 an extremum, 4 a saddle, 6 a monkey saddle); -1 unknown or not computed.
+  int branches = -1;
+  // Root sets: the points found on the set (their s, sh; all at time t), to seed from.
+  std::vector<Sample> set;
 };
 
 struct TransitionOptions {
   SolverOptions solver;        // the subdivision solver's options
   double degenerateRatio = 1e-8;  // |det H| below this times |H|^2: Degenerate
+  // Boxes per cell pair before the pair is examined for a root set of positive dimension
+  // (degenerate.h); where none is found there, the pair is solved again with solver.maxBoxes.
+  long setBudget = 1000;
 };
 
 struct TransitionStats {
   long cellPairs = 0;      // pairs of cells considered
   long pairsSolved = 0;    // pairs whose bounding boxes overlap, given to the solver
   long rootsFound = 0;     // solver roots before merging across cells
+  long rootSetPairs = 0;   // pairs over the set budget that hold a root set of positive dimension
   long singularRoots = 0;  // roots at singular points of a parametrisation, dropped (limit:
                            // a real transition exactly at a sphere's pole is dropped too)
   SolverStats solver;      // summed over pairs
 };
 
-// Every transition point with t in [min(t0,t1), max(t0,t1)], sorted by time.
+// Every transition point with t in [min(t0,t1), max(t0,t1)], sorted by time. Uncertified
+// candidates where the system's Jacobian is singular (an isolated degenerate point) are polished
+// and merged into one Degenerate point; a root set of positive dimension gives one Degenerate
+// point per time (degenerate.h).
 std::vector<TransitionPoint> findTransitionPoints(const IntersectionPair& pair, double t0, double t1,
                                                   const TransitionOptions& options = {},
                                                   TransitionStats* stats = nullptr);

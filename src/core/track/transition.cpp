@@ -6,6 +6,7 @@
 
 #include "tracer/core/error.h"
 #include "tracer/core/tangent_coordinates.h"
+#include "tracer/track/degenerate.h"
 #include "tracer/track/transition_system.h"
 
 namespace tracer {
@@ -65,6 +66,7 @@ std::vector<TransitionPoint> findTransitionPoints(const IntersectionPair& pair, 
   const std::vector<DeformedCell> cb = deformedCells(pair.b(), lo, hi);
   TransitionStats st;
   std::vector<TransitionPoint> points;
+  std::vector<RootSetPoint> setPoints;  // found on pairs that hold a root set
   const double slack = 1e-9 * pair.size();
   for (const DeformedCell& a : ca) {
     for (const DeformedCell& b : cb) {
@@ -95,9 +97,51 @@ std::vector<TransitionPoint> findTransitionPoints(const IntersectionPair& pair, 
         dlo(k) = lo0 + lower * w;
         dhi(k) = lo0 + upper * w;
       }
+      // A root set of positive dimension (a contact along a curve or over an area) makes the
+      // solver chase it box by box: past a budget, explore the pair for such a set, and solve it
+      // in full only where there is none.
       SolverStats ss;
-      const std::vector<SolverRoot> roots = solvePolynomialSystem(f, dlo, dhi, o.solver, &ss);
-      st.solver += ss;
+      std::vector<SolverRoot> roots;
+      {
+        SolverOptions budgeted = o.solver;
+        budgeted.maxBoxes = std::min(o.solver.maxBoxes, o.setBudget);
+        bool over = false;
+        try {
+          roots = solvePolynomialSystem(f, dlo, dhi, budgeted, &ss);
+        } catch (const NotConverged&) {
+          over = true;
+        }
+        st.solver += ss;
+        if (over) {
+          const std::vector<RootSetPoint> found = exploreRootSet(pair, a.box, lo, hi);
+          if (!rootSets(pair, found, 1e-8 * (hi - lo)).empty()) {
+            ++st.rootSetPairs;
+            setPoints.insert(setPoints.end(), found.begin(), found.end());
+            // Regular roots the exploration met on the way are transitions too (limit: others
+            // on this pair are not searched for).
+            for (const RootSetPoint& r : found) {
+              if (r.rank < 5) continue;
+              TransitionPoint p;
+              p.s = r.s;
+              p.sh = r.sh;
+              p.t = r.t;
+              try {
+                classifyTransition(pair, p, o.degenerateRatio);
+              } catch (const DegenerateGeometry&) {
+                continue;
+              }
+              if (std::none_of(points.begin(), points.end(), [&](const TransitionPoint& q) {
+                    return std::abs(q.t - p.t) <= 1e-9 * (hi - lo) && (q.point - p.point).norm() <= 1e-7 * pair.size();
+                  }))
+                points.push_back(p);
+            }
+            continue;
+          }
+          ss = SolverStats{};
+          roots = solvePolynomialSystem(f, dlo, dhi, o.solver, &ss);
+          st.solver += ss;
+        }
+      }
       for (const SolverRoot& r : roots) {
         ++st.rootsFound;
         if (r.x(4) < lo - 1e-12 * (hi - lo) || r.x(4) > hi + 1e-12 * (hi - lo)) continue;
@@ -122,15 +166,58 @@ std::vector<TransitionPoint> findTransitionPoints(const IntersectionPair& pair, 
           }
           if (n.normalized().cross(nh.normalized()).norm() > 1e-6) continue;
         }
+        // An uncertified candidate where the Jacobian is singular is a degenerate point (the
+        // solver leaves several near it, at its stall width): polish it onto the point itself
+        // (Gauss-Newton converges there too, if linearly), and merge the cluster.
+        int rank = 5;
+        if (!p.certified) {
+          Vec2 s = p.s, sh = p.sh;
+          double t = p.t;
+          int rk = 5;
+          if (polishTransition(pair, s, sh, t, &rk) && pair.a().base().contains(s, 1e-12) &&
+              pair.b().base().contains(sh, 1e-12)) {
+            p.s = s;
+            p.sh = sh;
+            p.t = t;
+            rank = rk;
+          } else {
+            s = p.s;
+            sh = p.sh;
+            t = p.t;
+            polishTransition(pair, s, sh, t, &rank, 1e300);  // the rank at the candidate only
+          }
+        }
         classifyTransition(pair, p, o.degenerateRatio);
+        if (rank < 5 || (!p.certified && transitionSingularity(pair, p.s, p.sh, p.t) < 1e-4))
+          p.type = TransitionType::Degenerate;
         // Roots on a cell boundary are found from both cells: merge by point and time.
+        // (Degenerate candidates polish only linearly: a coarser merge.)
+        const bool degenerate = p.type == TransitionType::Degenerate;
         const bool duplicate = std::any_of(points.begin(), points.end(), [&](const TransitionPoint& q) {
-          return std::abs(q.t - p.t) <= 1e-9 * (hi - lo) && (q.point - p.point).norm() <= 1e-7 * pair.size();
+          if ((q.type == TransitionType::Degenerate) != degenerate) return false;
+          return std::abs(q.t - p.t) <= (degenerate ? 1e-6 : 1e-9) * (hi - lo) &&
+                 (q.point - p.point).norm() <= (degenerate ? 1e-4 : 1e-7) * pair.size();
         });
         if (!duplicate) points.push_back(p);
       }
     }
   }
+  // Root sets: one Degenerate point per time, over all the pairs that share it.
+  for (TransitionPoint& p : rootSets(pair, setPoints, 1e-8 * (hi - lo))) {
+    if (p.t < lo - 1e-12 * (hi - lo) || p.t > hi + 1e-12 * (hi - lo)) continue;
+    // Isolated degenerate points at the set (its ends on the pairs solved in full) are part of it.
+    points.erase(std::remove_if(points.begin(), points.end(),
+                                [&](const TransitionPoint& q) {
+                                  return q.type == TransitionType::Degenerate &&
+                                         std::abs(q.t - p.t) <= 1e-6 * (hi - lo) &&
+                                         (q.point.array() >= p.extentLo.array() - 1e-3 * pair.size()).all() &&
+                                         (q.point.array() <= p.extentHi.array() + 1e-3 * pair.size()).all();
+                                }),
+                 points.end());
+    points.push_back(p);
+  }
+  for (TransitionPoint& p : points)
+    if (p.type == TransitionType::Degenerate && p.dimension == 0) p.branches = branchCount(pair, p, 0.02 * pair.size());
   std::sort(points.begin(), points.end(), [](const TransitionPoint& a, const TransitionPoint& b) { return a.t < b.t; });
   if (statsOut) *statsOut = st;
   return points;
