@@ -17,8 +17,9 @@
 // the exact curves, into another cut end or out to an exact end point on the boundary; a
 // segment born at the boundary is marched from its new end points.
 //
-// Limits: degenerate transition points (parabolic and worse) are passed as if no event
-// happened; only iso-line boundaries (boundary.h).
+// Degenerate transition points (parabolic and worse, contacts along a curve or over an area:
+// degenerate.h) are applied by seeding the curves afresh just after them, and reported as
+// 'degenerate' events. Limits: only iso-line boundaries (boundary.h).
 #pragma once
 
 #include <functional>
@@ -59,7 +60,10 @@ struct TrackOptions {
 //     merge of a segment's own two ends: it becomes a loop);
 //   corners: 'vertex_create', 'vertex_annihilate' (a segment born or dying at an extreme
 //     corner), 'vertex_jump' (an end passes from one boundary curve to the next); the same
-//     kinds where a boundary curve of A crosses one of B on the intersection (side 2).
+//     kinds where a boundary curve of A crosses one of B on the intersection (side 2);
+//   degenerate transitions: 'degenerate' (a parabolic point, a monkey saddle, a contact along a
+//     curve or over an area: the curves are seeded afresh just after it, `detail` says what is
+//     known of it).
 struct Event {
   std::string kind;
   double time = 0;
@@ -69,6 +73,15 @@ struct Event {
   int side =
       -1;  // boundary events: whose boundary (0: A, 1: B, 2: where A's meets B's); -1 interior
   std::string boundary;  // boundary events: the curve ("u0", ...) or corner ("u0v1") name
+  // 'degenerate' events (degenerate.h): what happened, as far as it is known: 'create',
+  // 'annihilate' (an extremum of higher order), 'split', 'merge', 'switch' (a degenerate
+  // saddle), 'monkey_saddle' (three arcs through one point), 'saddle_<k>' (k arcs),
+  // 'contact_curve', 'contact_area' (a root set of dimension 1 or 2), or 'unknown'.
+  std::string detail;
+  int branches = -1;   // arcs x 2 through an isolated point at the event time; -1 unknown or a set
+  int dimension = 0;   // 0: an isolated point; 1, 2: a contact along a curve, over an area
+  Vec3 extentLo = Vec3::Zero(), extentHi = Vec3::Zero();  // a set's bounding box (its points found)
+  int curvesBefore = -1, curvesAfter = -1;  // the pair's curves just before and just after
 };
 
 struct Frame {

@@ -11,6 +11,7 @@
 #include "tracer/core/segment_distance.h"
 #include "tracer/core/tangent_coordinates.h"
 #include "tracer/track/boundary_end.h"
+#include "tracer/track/degenerate.h"
 #include "tracer/track/events.h"
 
 namespace tracer {
@@ -344,16 +345,25 @@ TrackResult Tracker::run(const std::vector<double>& times, const ProgressCallbac
   transitionTimes_.clear();
   if (options_.events) {
     result.transitions = findTransitionPoints(*pair_, t0_, t1_, options_.transitions);
-    // Steps slow down near the events that are applied; a degenerate point (parabolic) has no
-    // event and is passed without slowing (limit: samples very near it may need small steps).
+    // Steps slow down near the events that are applied (degenerate ones too: degenerate.h).
     for (size_t k = 0; k < result.transitions.size(); ++k) {
       const TransitionPoint& p = result.transitions[k];
-      if (p.type == TransitionType::Degenerate) continue;
       transitionTimes_.push_back(p.t);
       events.push_back({p.t, false, k});
     }
     if (options_.boundaries) {
-      result.boundaryPoints = findBoundaryPoints(*pair_, t0_, t1_, options_.transitions.solver);
+      // Where the faces touch along a curve or over an area, their boundaries may run inside
+      // each other there, where boundary points cannot be classified: the curves are seeded
+      // afresh after such a contact anyway, and a curve that later crosses a boundary without
+      // an event stops the run (trimToDomains), so nothing goes wrong silently.
+      const bool contact = std::any_of(result.transitions.begin(), result.transitions.end(),
+                                       [](const TransitionPoint& p) { return p.dimension > 0; });
+      try {
+        result.boundaryPoints = findBoundaryPoints(*pair_, t0_, t1_, options_.transitions.solver);
+      } catch (const DegenerateGeometry&) {
+        if (!contact) throw;
+        result.boundaryPoints.clear();
+      }
       for (size_t k = 0; k < result.boundaryPoints.size(); ++k) {
         transitionTimes_.push_back(result.boundaryPoints[k].t);
         events.push_back({result.boundaryPoints[k].t, true, k});
@@ -371,8 +381,13 @@ TrackResult Tracker::run(const std::vector<double>& times, const ProgressCallbac
   // (Events first..last form the group being applied: they do not limit each other.)
   auto offsetFor = [&](size_t k, size_t first, size_t last) {
     const Scheduled& e = events[k];
-    double d = e.boundary ? boundaryOffsetForRadius(result.boundaryPoints[e.index], radius)
-                          : timeOffsetForRadius(*pair_, result.transitions[e.index], radius);
+    double d = 0;
+    if (e.boundary)
+      d = boundaryOffsetForRadius(result.boundaryPoints[e.index], radius);
+    else if (result.transitions[e.index].type == TransitionType::Degenerate)
+      d = degenerateOffset(*pair_, result.transitions[e.index], radius, 1e-3 * range);
+    else
+      d = timeOffsetForRadius(*pair_, result.transitions[e.index], radius);
     auto limit = [&](double other, double fraction) {
       const double gap = std::abs(other - e.t);
       if (gap > atEvent) d = std::min(d, fraction * gap);
@@ -432,8 +447,24 @@ Event Tracker::applyEvent(const TransitionPoint& p, double offset, std::vector<L
   MarchOptions march;
   march.spacing = options_.spacing;
   march.tolerance = tol;
-  const LocalScale scale = localScale(*pair_, p, offset);
   Event e = eventAt(p.t, p.point, p.s, p.sh, offset);
+  if (p.type == TransitionType::Degenerate) {
+    // No local surgery is known to be right here: the curves are seeded afresh just after the
+    // point (the topology after it is then the static intersection's, marched whole).
+    e.kind = "degenerate";
+    e.curvesBefore = static_cast<int>(loops.size());
+    loops = seedLoops(*pair_, after, march, options_.seed);
+    for (Loop& l : seedNearDegenerate(*pair_, p, after, loops, march)) loops.push_back(std::move(l));
+    t = after;
+    e.curvesAfter = static_cast<int>(loops.size());
+    e.branches = p.branches;
+    e.dimension = p.dimension;
+    e.extentLo = p.dimension > 0 ? p.extentLo : p.point;
+    e.extentHi = p.dimension > 0 ? p.extentHi : p.point;
+    e.detail = degenerateDetail(p, e.curvesBefore, e.curvesAfter);
+    return e;
+  }
+  const LocalScale scale = localScale(*pair_, p, offset);
   auto fail = [&](const std::string& what) {
     std::ostringstream msg;
     msg << "Tracker: the " << toString(p.type) << " transition at t=" << p.t << " near (" << p.point.x()
