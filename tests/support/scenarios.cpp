@@ -4,6 +4,7 @@
 #include <BRepPrimAPI_MakeSphere.hxx>
 #include <BRepPrimAPI_MakeTorus.hxx>
 #include <Geom_BSplineSurface.hxx>
+#include <Geom_BezierSurface.hxx>
 #include <Geom_CylindricalSurface.hxx>
 #include <Geom_Plane.hxx>
 #include <TColStd_Array1OfInteger.hxx>
@@ -133,15 +134,15 @@ SphereSectionGrid::SphereSectionGrid(const Surface& face, int n) : n_(n) {
           face.point(Vec2(b.u0 + b.extent(0) * i / (n - 1), b.v0 + b.extent(1) * j / (n - 1))));
 }
 
-GridCount SphereSectionGrid::count(const Vec3& centre, double radius) const {
-  const int n = n_;
-  std::vector<int> sign(points_.size()), label(points_.size(), -1);
-  for (size_t k = 0; k < points_.size(); ++k)
-    sign[k] = (points_[k] - centre).squaredNorm() < radius * radius ? 1 : 0;
+namespace {
+
+// Curves of a sign pattern on an n x n grid (row-major): see SphereSectionGrid.
+GridCount countSignRegions(const std::vector<int>& sign, int n) {
+  std::vector<int> label(sign.size(), -1);
   // 4-connected components of each sign, by flood fill.
   int regions = 0;
   std::vector<int> stack;
-  for (size_t k = 0; k < points_.size(); ++k) {
+  for (size_t k = 0; k < sign.size(); ++k) {
     if (label[k] >= 0) continue;
     label[k] = regions;
     stack.assign(1, static_cast<int>(k));
@@ -176,6 +177,87 @@ GridCount SphereSectionGrid::count(const Vec3& centre, double radius) const {
   r.loops = regions - 1 - r.segments;
   if (r.loops < 0) r.ok = false;
   return r;
+}
+
+}  // namespace
+
+GridCount SphereSectionGrid::count(const Vec3& centre, double radius) const {
+  std::vector<int> sign(points_.size());
+  for (size_t k = 0; k < points_.size(); ++k)
+    sign[k] = (points_[k] - centre).squaredNorm() < radius * radius ? 1 : 0;
+  return countSignRegions(sign, n_);
+}
+
+GridCount countPlanarSection(const std::function<double(double, double)>& f, double half, int n) {
+  std::vector<int> sign(static_cast<size_t>(n) * n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      sign[static_cast<size_t>(i) * n + j] =
+          f(-half + 2 * half * i / (n - 1), -half + 2 * half * j / (n - 1)) < 0 ? 1 : 0;
+  return countSignRegions(sign, n);
+}
+
+TopoDS_Face makeRectPlaneFace(double x0, double x1, double y0, double y1, double height) {
+  const gp_Pln pln(gp_Ax3(gp_Pnt(0, 0, height), gp_Dir(0, 0, 1), gp_Dir(1, 0, 0)));
+  return BRepBuilderAPI_MakeFace(pln, x0, x1, y0, y1).Face();
+}
+
+namespace {
+
+// A polynomial Bezier face from its poles (rows along u = x, columns along v = y).
+TopoDS_Face bezierFace(const std::vector<std::vector<Vec3>>& poles) {
+  const int nu = static_cast<int>(poles.size()), nv = static_cast<int>(poles[0].size());
+  TColgp_Array2OfPnt P(1, nu, 1, nv);
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) P(i + 1, j + 1) = gp_Pnt(poles[i][j].x(), poles[i][j].y(), poles[i][j].z());
+  Handle(Geom_BezierSurface) s = new Geom_BezierSurface(P);
+  return BRepBuilderAPI_MakeFace(s, 1e-9).Face();
+}
+
+}  // namespace
+
+TopoDS_Face makeMonkeySaddleFace(double a) {
+  // Blossoms on [-a, a] at degree 3, with i (j) of the three arguments at +a: x -> a(2i-3)/3,
+  // x^3 -> (-1)^(3-i) a^3, y^2 -> a^2, -a^2/3, -a^2/3, a^2.
+  const double y2[4] = {a * a, -a * a / 3, -a * a / 3, a * a};
+  std::vector<std::vector<Vec3>> poles(4, std::vector<Vec3>(4));
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) {
+      const double x = a * (2 * i - 3) / 3, y = a * (2 * j - 3) / 3;
+      const double x3 = ((3 - i) % 2 ? -1 : 1) * a * a * a;
+      poles[i][j] = Vec3(x, y, x3 - 3 * x * y2[j]);
+    }
+  return bezierFace(poles);
+}
+
+TopoDS_Face makeQuarticValleyFace(double a) {
+  // x at degree 2: -a, 0, a; x^2: a^2, -a^2, a^2. y at degree 4: -a + a j / 2; y^4: (-1)^j a^4.
+  std::vector<std::vector<Vec3>> poles(3, std::vector<Vec3>(5));
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 5; ++j) {
+      const double x2 = (i == 1 ? -1 : 1) * a * a, y4 = (j % 2 ? -1 : 1) * a * a * a * a;
+      poles[i][j] = Vec3(-a + a * i, -a + a * j / 2, x2 + y4);
+    }
+  return bezierFace(poles);
+}
+
+std::shared_ptr<const DeformingSurface> MonkeySaddleThroughPlane::saddle() const {
+  return std::make_shared<DeformingSurface>(Surface::fromFace(makeMonkeySaddleFace(1)), makeStaticField());
+}
+
+std::shared_ptr<const DeformingSurface> MonkeySaddleThroughPlane::plane() const {
+  return std::make_shared<DeformingSurface>(Surface::fromFace(makeSquarePlaneFace(2, 0)),
+                                            makeTranslationField(Vec3(0, 0, 0.5)));
+}
+
+std::shared_ptr<const DeformingSurface> TorusFlatOnPlane::torus() const {
+  return std::make_shared<DeformingSurface>(
+      Surface::fromFace(makeTorusFace(Vec3(0, 0, z0), Vec3(0, 0, 1), R, r)),
+      makeTranslationField(Vec3(0, 0, -1)));
+}
+
+std::shared_ptr<const DeformingSurface> TorusFlatOnPlane::plane() const {
+  return std::make_shared<DeformingSurface>(Surface::fromFace(makeSquarePlaneFace(4, 0)), makeStaticField());
 }
 
 }  // namespace tracer::scenarios

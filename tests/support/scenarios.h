@@ -6,6 +6,7 @@
 
 #include <TopoDS_Face.hxx>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -84,5 +85,47 @@ class SphereSectionGrid {
   int n_;
   std::vector<Vec3> points_;  // row-major over (u, v)
 };
+
+// Degenerate transitions (degenerate.h), each with its exact answer.
+//
+// A rectangular plane face [x0, x1] x [y0, y1] at z = height.
+TopoDS_Face makeRectPlaneFace(double x0, double x1, double y0, double y1, double height);
+// The monkey saddle z = x^3 - 3 x y^2 over [-half, half]^2, exactly: a bicubic Bezier patch
+// whose poles are the blossoms of x, y and z.
+TopoDS_Face makeMonkeySaddleFace(double half);
+// The quartic valley z = x^2 + y^4 over [-half, half]^2, exactly (a Bezier patch of degrees 2
+// and 4): its Hessian at the origin is diag(2, 0), a parabolic point.
+TopoDS_Face makeQuarticValleyFace(double half);
+
+// monkey-saddle-through-plane: the static monkey saddle over [-1, 1]^2 (A) and the plane z = t/2
+// (B, a square [-2, 2]^2 moving up) over t in [-1, 1]. The section x^3 - 3 x y^2 = c is three
+// curves for c != 0 (|c| < 1: no boundary events) and three lines through the origin at c = 0:
+// a monkey saddle at t = 0, (0, 0, 0).
+struct MonkeySaddleThroughPlane {
+  static double height(double t) { return 0.5 * t; }
+  static double f(double x, double y) { return x * x * x - 3 * x * y * y; }
+  std::shared_ptr<const DeformingSurface> saddle() const;
+  std::shared_ptr<const DeformingSurface> plane() const;
+};
+
+// torus-flat-on-plane: a torus with a vertical axis (R = 2, r = 0.7), centre (0, 0, 0.95 - t)
+// (translated by (0, 0, -1), surface A), against the static plane z = 0 ([-4, 4]^2, B), t in
+// [0, 0.5]. At t = 0.25 the plane touches the torus along its top circle (radius R); after it
+// the section is two circles of radii R -+ sqrt(r^2 - h^2), h = 0.95 - t.
+struct TorusFlatOnPlane {
+  static constexpr double R = 2.0, r = 0.7, z0 = 0.95;
+  static constexpr double contact = z0 - r;  // 0.25
+  static double radius(double t, int which) {  // which: -1 inner, +1 outer
+    const double h = z0 - t;
+    return R + which * std::sqrt(r * r - h * h);
+  }
+  std::shared_ptr<const DeformingSurface> torus() const;
+  std::shared_ptr<const DeformingSurface> plane() const;
+};
+
+// Brute-force count of the curves of f(x, y) = 0 on [-half, half]^2, on an n x n grid: as
+// SphereSectionGrid (sign regions number curves + 1; segments are half the sign changes round
+// the perimeter).
+GridCount countPlanarSection(const std::function<double(double, double)>& f, double half, int n);
 
 }  // namespace tracer::scenarios

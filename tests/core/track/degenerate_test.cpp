@@ -1,0 +1,245 @@
+// Degenerate transitions (degenerate.h) against exact answers: a monkey saddle through a plane
+// (three curves before and after, six branches at the event), a torus lowered flat onto a plane
+// (a contact along a circle; two circles after it, of radii R -+ sqrt(r^2 - h^2)), a parabolic
+// point (z = x^2 + y^4 against a rising plane: one loop born), and coplanar patches that touch
+// over an area (a 'degenerate' event with its time and place, and no curves either side).
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "scenarios.h"
+#include "tracer/track/degenerate.h"
+#include "tracer/track/tracker.h"
+
+namespace tracer {
+namespace {
+
+using scenarios::MonkeySaddleThroughPlane;
+using scenarios::TorusFlatOnPlane;
+
+double seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+const Event* onlyDegenerate(const TrackResult& res) {
+  const Event* found = nullptr;
+  int n = 0;
+  for (const Event& e : res.events)
+    if (e.kind == "degenerate") {
+      found = &e;
+      ++n;
+    }
+  return n == 1 ? found : nullptr;
+}
+
+TEST(TrackDegenerate, FacesAreTheExactPolynomials) {
+  // The Bezier patches of the scenarios against their formulas.
+  const Surface saddle = Surface::fromFace(scenarios::makeMonkeySaddleFace(1));
+  const Surface valley = Surface::fromFace(scenarios::makeQuarticValleyFace(1));
+  for (const Surface* s : {&saddle, &valley}) {
+    const ParamBox& b = s->box();
+    for (int i = 0; i <= 10; ++i)
+      for (int j = 0; j <= 10; ++j) {
+        const Vec3 p = s->point(Vec2(b.u0 + b.extent(0) * i / 10, b.v0 + b.extent(1) * j / 10));
+        const double z = s == &saddle ? MonkeySaddleThroughPlane::f(p.x(), p.y())
+                                      : p.x() * p.x() + std::pow(p.y(), 4);
+        EXPECT_NEAR(p.z(), z, 1e-14);
+      }
+  }
+}
+
+TEST(TrackDegenerate, MonkeySaddleThroughPlane) {
+  const MonkeySaddleThroughPlane sc;
+  const auto start = std::chrono::steady_clock::now();
+  Tracker tracker(sc.saddle(), sc.plane(), -1.0, 1.0);
+  const std::vector<double> times = {-1.0, -0.5, -0.1, 0.0, 0.1, 0.5, 1.0};
+  const TrackResult res = tracker.run(times);
+  const double elapsed = seconds(start);
+  // One transition point, degenerate, at the origin at t = 0.
+  ASSERT_EQ(res.transitions.size(), 1u);
+  const TransitionPoint& p = res.transitions[0];
+  EXPECT_EQ(p.type, TransitionType::Degenerate);
+  EXPECT_EQ(p.dimension, 0);
+  EXPECT_LT(std::abs(p.t), 1e-12);
+  EXPECT_LT(p.point.norm(), 1e-6);
+  // Brute force: f = x^3 - 3xy^2 changes sign six times round any circle about the origin
+  // (cos 3 theta); the point's branch count must say the same.
+  int changes = 0;
+  for (int k = 0; k < 360; ++k) {
+    const double a = 2 * M_PI * (k + 0.5) / 360, b = 2 * M_PI * (k + 1.5) / 360;
+    changes += MonkeySaddleThroughPlane::f(0.1 * std::cos(a), 0.1 * std::sin(a)) *
+                           MonkeySaddleThroughPlane::f(0.1 * std::cos(b), 0.1 * std::sin(b)) < 0
+                   ? 1
+                   : 0;
+  }
+  EXPECT_EQ(changes, 6);
+  EXPECT_EQ(p.branches, changes);
+  // The event.
+  const Event* e = onlyDegenerate(res);
+  ASSERT_NE(e, nullptr);
+  EXPECT_EQ(res.events.size(), 1u);
+  EXPECT_LT(std::abs(e->time), 1e-12);
+  EXPECT_LT(e->point.norm(), 1e-6);
+  EXPECT_EQ(e->detail, "monkey_saddle");
+  EXPECT_EQ(e->branches, 6);
+  EXPECT_EQ(e->dimension, 0);
+  // Curves before and after against the section x^3 - 3xy^2 = t/2 on [-1,1]^2, counted on a grid.
+  const scenarios::GridCount before = scenarios::countPlanarSection(
+      [&](double x, double y) { return MonkeySaddleThroughPlane::f(x, y) - MonkeySaddleThroughPlane::height(-e->offset); }, 1, 801);
+  const scenarios::GridCount after = scenarios::countPlanarSection(
+      [&](double x, double y) { return MonkeySaddleThroughPlane::f(x, y) - MonkeySaddleThroughPlane::height(e->offset); }, 1, 801);
+  ASSERT_TRUE(before.ok && after.ok);
+  EXPECT_EQ(e->curvesBefore, before.loops + before.segments);
+  EXPECT_EQ(e->curvesAfter, after.loops + after.segments);
+  EXPECT_EQ(before.segments, 3);
+  EXPECT_EQ(after.segments, 3);
+  double worst = 0;
+  for (const Frame& f : res.frames) {
+    const double c = MonkeySaddleThroughPlane::height(f.sampleTime);
+    const scenarios::GridCount g = scenarios::countPlanarSection(
+        [&](double x, double y) { return MonkeySaddleThroughPlane::f(x, y) - c; }, 1, 801);
+    ASSERT_TRUE(g.ok);
+    int segments = 0, loops = 0;
+    for (const Loop& l : f.loops) {
+      (l.closed ? loops : segments) += 1;
+      for (const Sample& q : l.samples)
+        worst = std::max({worst, std::abs(q.p.z() - MonkeySaddleThroughPlane::f(q.p.x(), q.p.y())),
+                          std::abs(q.p.z() - c)});
+    }
+    EXPECT_EQ(segments, g.segments) << "t=" << f.time;
+    EXPECT_EQ(loops, g.loops) << "t=" << f.time;
+  }
+  EXPECT_LT(worst, 1e-7);
+  std::printf("[ monkey saddle ] event t=%.3g at |p|=%.2g, offset %.3g, %d -> %d curves, %d branches; "
+              "deviation %.2g; %.3f s\n",
+              e->time, e->point.norm(), e->offset, e->curvesBefore, e->curvesAfter, e->branches, worst, elapsed);
+}
+
+TEST(TrackDegenerate, TorusFlatOnPlaneMakesTwoCircles) {
+  const TorusFlatOnPlane sc;
+  const auto start = std::chrono::steady_clock::now();
+  Tracker tracker(sc.torus(), sc.plane(), 0.0, 0.5);
+  const std::vector<double> times = {0.0, 0.1, 0.2, 0.25, 0.3, 0.4, 0.5};
+  const TrackResult res = tracker.run(times);
+  const double elapsed = seconds(start);
+  const Event* e = onlyDegenerate(res);
+  ASSERT_NE(e, nullptr);
+  EXPECT_EQ(res.events.size(), 1u);
+  EXPECT_NEAR(e->time, TorusFlatOnPlane::contact, 1e-9);
+  EXPECT_EQ(e->dimension, 1);
+  EXPECT_EQ(e->detail, "contact_curve");
+  EXPECT_EQ(e->curvesBefore, 0);
+  EXPECT_EQ(e->curvesAfter, 2);
+  // The representative point lies on the contact circle (radius R, z = 0), and the set's box
+  // spans it.
+  EXPECT_NEAR(std::hypot(e->point.x(), e->point.y()), TorusFlatOnPlane::R, 1e-7);
+  EXPECT_NEAR(e->point.z(), 0, 1e-9);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_LT(e->extentLo[k], -0.9 * TorusFlatOnPlane::R);
+    EXPECT_GT(e->extentHi[k], 0.9 * TorusFlatOnPlane::R);
+  }
+  double worstRel = 0;
+  for (const Frame& f : res.frames) {
+    if (f.sampleTime < TorusFlatOnPlane::contact) {
+      EXPECT_TRUE(f.loops.empty()) << "t=" << f.time;
+      continue;
+    }
+    ASSERT_EQ(f.loops.size(), 2u) << "t=" << f.time;
+    int inner = 0, outer = 0;
+    for (const Loop& l : f.loops) {
+      EXPECT_TRUE(l.closed);
+      const double rho0 = std::hypot(l.samples[0].p.x(), l.samples[0].p.y());
+      const int which = rho0 < TorusFlatOnPlane::R ? -1 : 1;
+      (which < 0 ? inner : outer) += 1;
+      const double exact = TorusFlatOnPlane::radius(f.sampleTime, which);
+      for (const Sample& q : l.samples) {
+        worstRel = std::max(worstRel, std::abs(std::hypot(q.p.x(), q.p.y()) - exact) / exact);
+        EXPECT_LT(std::abs(q.p.z()), 1e-7);
+      }
+    }
+    EXPECT_EQ(inner, 1);
+    EXPECT_EQ(outer, 1);
+  }
+  EXPECT_LT(worstRel, 1e-7);
+  std::printf("[ torus flat ] event t=%.17g (error %.2g), offset %.3g, circle radii worst relative error %.2g; "
+              "%.3f s\n",
+              e->time, std::abs(e->time - TorusFlatOnPlane::contact), e->offset, worstRel, elapsed);
+}
+
+TEST(TrackDegenerate, ParabolicPointCreatesALoop) {
+  // z = x^2 + y^4 against the plane z = t rising through it: at t = 0 a minimum whose Hessian
+  // diag(2, 0) is singular; after it the loop x^2 + y^4 = t.
+  auto valley = std::make_shared<DeformingSurface>(Surface::fromFace(scenarios::makeQuarticValleyFace(1)),
+                                                   makeStaticField());
+  auto plane = std::make_shared<DeformingSurface>(Surface::fromFace(scenarios::makeSquarePlaneFace(2, 0)),
+                                                  makeTranslationField(Vec3(0, 0, 1)));
+  const auto start = std::chrono::steady_clock::now();
+  Tracker tracker(valley, plane, -0.5, 0.5);
+  const TrackResult res = tracker.run({-0.5, -0.1, 0.1, 0.3, 0.5});
+  const double elapsed = seconds(start);
+  ASSERT_EQ(res.transitions.size(), 1u);
+  EXPECT_EQ(res.transitions[0].type, TransitionType::Degenerate);
+  const Event* e = onlyDegenerate(res);
+  ASSERT_NE(e, nullptr);
+  EXPECT_LT(std::abs(e->time), 1e-12);
+  EXPECT_LT(e->point.norm(), 1e-4);
+  EXPECT_EQ(e->branches, 0);
+  EXPECT_EQ(e->detail, "create");
+  EXPECT_EQ(e->curvesBefore, 0);
+  EXPECT_EQ(e->curvesAfter, 1);
+  double worst = 0;
+  for (const Frame& f : res.frames) {
+    const double c = f.sampleTime;
+    ASSERT_EQ(f.loops.size(), c > 0 ? 1u : 0u) << "t=" << f.time;
+    for (const Loop& l : f.loops) {
+      EXPECT_TRUE(l.closed);
+      double xmax = 0, ymax = 0;
+      for (const Sample& q : l.samples) {
+        worst = std::max({worst, std::abs(q.p.x() * q.p.x() + std::pow(q.p.y(), 4) - c), std::abs(q.p.z() - c)});
+        xmax = std::max(xmax, std::abs(q.p.x()));
+        ymax = std::max(ymax, std::abs(q.p.y()));
+      }
+      // The loop goes round the origin: out to sqrt(c) in x and c^(1/4) in y (to the sampling).
+      EXPECT_NEAR(xmax, std::sqrt(c), 0.05 * std::sqrt(c));
+      EXPECT_NEAR(ymax, std::pow(c, 0.25), 0.05 * std::pow(c, 0.25));
+    }
+  }
+  EXPECT_LT(worst, 1e-7);
+  std::printf("[ parabolic ] event t=%.3g at |p|=%.2g, offset %.3g, %d -> %d; deviation %.2g; %.3f s\n", e->time,
+              e->point.norm(), e->offset, e->curvesBefore, e->curvesAfter, worst, elapsed);
+}
+
+TEST(TrackDegenerate, CoplanarPatchesReportAnAreaContact) {
+  // A square [-1,1]^2 at z = 1 - t lowered onto the static [-0.5,1.5]^2 at z = 0: at t = 1 they
+  // coincide over [-0.5,1]^2; before and after they do not meet.
+  auto upper = std::make_shared<DeformingSurface>(
+      Surface::fromFace(scenarios::makeRectPlaneFace(-1, 1, -1, 1, 1)), makeTranslationField(Vec3(0, 0, -1)));
+  auto lower = std::make_shared<DeformingSurface>(
+      Surface::fromFace(scenarios::makeRectPlaneFace(-0.5, 1.5, -0.5, 1.5, 0)), makeStaticField());
+  const auto start = std::chrono::steady_clock::now();
+  Tracker tracker(upper, lower, 0.0, 2.0);
+  const TrackResult res = tracker.run({0.0, 0.5, 1.0, 1.5, 2.0});
+  const double elapsed = seconds(start);
+  const Event* e = onlyDegenerate(res);
+  ASSERT_NE(e, nullptr);
+  EXPECT_NEAR(e->time, 1.0, 1e-12);
+  EXPECT_EQ(e->dimension, 2);
+  EXPECT_EQ(e->detail, "contact_area");
+  EXPECT_NEAR(e->point.z(), 0, 1e-12);
+  // The location lies in the common area, and so does the set's box.
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_GE(e->point[k], -0.5 - 1e-9);
+    EXPECT_LE(e->point[k], 1 + 1e-9);
+    EXPECT_GE(e->extentLo[k], -0.5 - 1e-9);
+    EXPECT_LE(e->extentHi[k], 1 + 1e-9);
+    EXPECT_GT(e->extentHi[k] - e->extentLo[k], 0.5);
+  }
+  for (const Frame& f : res.frames) EXPECT_TRUE(f.loops.empty()) << "t=" << f.time;
+  std::printf("[ coplanar ] event t=%.17g at (%.3g, %.3g, %.3g), box (%.3g, %.3g)-(%.3g, %.3g); %.3f s\n", e->time,
+              e->point.x(), e->point.y(), e->point.z(), e->extentLo.x(), e->extentLo.y(), e->extentHi.x(),
+              e->extentHi.y(), elapsed);
+}
+
+}  // namespace
+}  // namespace tracer
