@@ -79,13 +79,26 @@ class Event:
       segment), 'segment_closes' (a segment's two ends meet: it becomes a loop);
     - corners of a face: 'vertex_create', 'vertex_annihilate' (a segment across the corner is
       born or dies), 'vertex_jump' (an end passes from one boundary curve to the next); the
-      same kinds where a boundary curve of A meets one of B on the intersection.
+      same kinds where a boundary curve of A meets one of B on the intersection;
+    - degenerate transitions: 'degenerate' (a parabolic point, a monkey saddle, a contact along
+      a curve, as of a torus lowered flat onto a plane, or over an area, as of coplanar
+      patches). No local surgery is known to be right there: the curves are seeded afresh just
+      after it, so the curves after it are right; `detail` says what is known: 'create',
+      'annihilate' (an extremum of higher order), 'split', 'merge', 'switch' (a degenerate
+      saddle), 'monkey_saddle' (three arcs cross), 'saddle_<k>' (k arcs), 'contact_curve',
+      'contact_area', or 'unknown'. `branches` is the number of arc ends at an isolated point
+      at the event time (0 an extremum, 4 a saddle, 6 a monkey saddle; -1 unknown),
+      `dimension` 0 for an isolated point, 1 or 2 for a contact set, `extent` the set's
+      bounding box (two FreeCAD.Vector; the point itself for an isolated one), and
+      `curves_before`, `curves_after` the counts of the pair's curves just either side. For
+      other kinds `detail` is '' and the counts are -1.
 
     For boundary events `surface` is 'A' or 'B' (whose boundary) and `boundary` the curve
     ('u0', ...) or corner ('u0v1', ...); where A's boundary meets B's, `surface` is 'AB' and
     `boundary` names both curves, A's first ('u1/v0'). Both are '' for interior events."""
 
-    __slots__ = ("kind", "time", "point", "uv_a", "uv_b", "offset", "surface", "boundary")
+    __slots__ = ("kind", "time", "point", "uv_a", "uv_b", "offset", "surface", "boundary",
+                 "detail", "branches", "dimension", "extent", "curves_before", "curves_after")
 
     def __init__(self, core_event, uv_a, uv_b):
         self.kind = core_event.kind
@@ -96,10 +109,19 @@ class Event:
         self.point = _vector(core_event.point)
         self.uv_a = uv_a
         self.uv_b = uv_b
+        self.detail = core_event.detail
+        self.branches = core_event.branches
+        self.dimension = core_event.dimension
+        lo, hi = core_event.extent
+        self.extent = (_vector(lo), _vector(hi))
+        self.curves_before = core_event.curves_before
+        self.curves_after = core_event.curves_after
 
     def __repr__(self):
         p = self.point
         where = f" on {self.surface}.{self.boundary}" if self.boundary else ""
+        if self.kind == "degenerate":
+            where = f" ({self.detail})"
         return f"<Tracer.Event {self.kind}{where} t={self.time:.9g} at ({p.x:.6g}, {p.y:.6g}, {p.z:.6g})>"
 
 
@@ -159,7 +181,7 @@ class TrackResult:
             "events": [
                 {"kind": e.kind, "time": e.time, "point": [e.point.x, e.point.y, e.point.z],
                  "uv_a": list(e.uv_a), "uv_b": list(e.uv_b), "surface": e.surface,
-                 "boundary": e.boundary}
+                 "boundary": e.boundary, "detail": e.detail}
                 for e in self.events
             ],
             "stats": dict(self.stats),

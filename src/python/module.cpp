@@ -220,7 +220,13 @@ PYBIND11_MODULE(_core, m) {
                              [](const Event& e) {
                                return e.side == 0 ? "A" : e.side == 1 ? "B" : e.side == 2 ? "AB" : "";
                              })
-      .def_readonly("boundary", &Event::boundary);
+      .def_readonly("boundary", &Event::boundary)
+      .def_readonly("detail", &Event::detail)
+      .def_readonly("branches", &Event::branches)
+      .def_readonly("dimension", &Event::dimension)
+      .def_property_readonly("extent", [](const Event& e) { return std::make_pair(toTuple(e.extentLo), toTuple(e.extentHi)); })
+      .def_readonly("curves_before", &Event::curvesBefore)
+      .def_readonly("curves_after", &Event::curvesAfter);
 
   py::class_<PyTrackResult>(m, "TrackResult")
       .def_property_readonly("frames", [](const PyTrackResult& r) { return r.result.frames; })
