@@ -417,6 +417,27 @@ TrackResult Tracker::run(const std::vector<double>& times, const ProgressCallbac
       while (events[next].boundary && last + 1 < events.size() && events[last + 1].boundary &&
              std::abs(events[last + 1].t - events[next].t) <= kSimultaneous * range)
         ++last;
+      // A degenerate transition seeds the curves afresh after it: the events at (nearly) its
+      // time (a cylinder lowered onto a plane touches it along a line whose ends are boundary
+      // tangencies) are part of it, and are not applied on their own.
+      size_t degenerate = events.size();
+      {
+        size_t end = next;
+        while (end + 1 < events.size() && std::abs(events[end + 1].t - events[next].t) <= kSimultaneous * range)
+          ++end;
+        for (size_t k = next; k <= end && degenerate == events.size(); ++k)
+          if (!events[k].boundary && result.transitions[events[k].index].type == TransitionType::Degenerate)
+            degenerate = k;
+        if (degenerate < events.size()) {
+          last = end;
+          const double offset = offsetFor(degenerate, next, last);
+          const TransitionPoint& p = result.transitions[events[degenerate].index];
+          evolve(loops, t, p.t - dir * offset, h, result.stats);
+          result.events.push_back(applyEvent(p, offset, loops, t, h, result.stats));
+          next = last + 1;
+          continue;
+        }
+      }
       double offset = 1e300;
       for (size_t k = next; k <= last; ++k) offset = std::min(offset, offsetFor(k, next, last));
       evolve(loops, t, events[next].t - dir * offset, h, result.stats);
