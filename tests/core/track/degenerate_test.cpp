@@ -2,9 +2,13 @@
 // (three curves before and after, six branches at the event), a torus lowered flat onto a plane
 // (a contact along a circle; two circles after it, of radii R -+ sqrt(r^2 - h^2)), a parabolic
 // point (z = x^2 + y^4 against a rising plane: one loop born), and coplanar patches that touch
-// over an area (a 'degenerate' event with its time and place, and no curves either side).
+// over an area (a 'degenerate' event with its time and place, and no curves either side); a
+// cylinder patch lowered onto a plane (a contact along a line whose ends are boundary
+// tangencies at the same time: two segments after it).
 #include <gtest/gtest.h>
 
+#include <BRepBuilderAPI_MakeFace.hxx>
+#include <Geom_CylindricalSurface.hxx>
 #include <chrono>
 #include <cmath>
 
@@ -239,6 +243,56 @@ TEST(TrackDegenerate, CoplanarPatchesReportAnAreaContact) {
   std::printf("[ coplanar ] event t=%.17g at (%.3g, %.3g, %.3g), box (%.3g, %.3g)-(%.3g, %.3g); %.3f s\n", e->time,
               e->point.x(), e->point.y(), e->point.z(), e->extentLo.x(), e->extentLo.y(), e->extentHi.x(),
               e->extentHi.y(), elapsed);
+}
+
+TEST(TrackDegenerate, CylinderLoweredOntoAPlaneTouchesAlongALine) {
+  // The cylinder x^2 + (z - 1.2 + t)^2 = 1 (axis along y, the patch theta in [pi/2 -+ 1] round
+  // its bottom, y in [-1, 1]) lowered onto z = 0: at t = 0.2 it touches along the line x = 0,
+  // whose ends are tangencies of the patch's edges y = -+1 at the same time; after it, two
+  // segments x = -+sqrt(1 - (1.2 - t)^2) from y = -1 to y = 1.
+  Handle(Geom_CylindricalSurface) c =
+      new Geom_CylindricalSurface(gp_Ax3(gp_Pnt(0, 0, 1.2), gp::DY(), gp::DX()), 1.0);
+  const TopoDS_Face face = BRepBuilderAPI_MakeFace(c, M_PI / 2 - 1, M_PI / 2 + 1, -1, 1, 1e-9).Face();
+  auto cylinder = std::make_shared<DeformingSurface>(Surface::fromFace(face), makeTranslationField(Vec3(0, 0, -1)));
+  auto plane = std::make_shared<DeformingSurface>(Surface::fromFace(scenarios::makeSquarePlaneFace(3, 0)),
+                                                  makeStaticField());
+  const auto start = std::chrono::steady_clock::now();
+  Tracker tracker(cylinder, plane, 0.0, 0.5);
+  const TrackResult res = tracker.run({0.0, 0.1, 0.3, 0.4, 0.5});
+  const double elapsed = seconds(start);
+  ASSERT_EQ(res.events.size(), 1u);  // the edges' tangencies are part of the contact
+  const Event& e = res.events[0];
+  EXPECT_EQ(e.kind, "degenerate");
+  EXPECT_EQ(e.detail, "contact_curve");
+  EXPECT_EQ(e.dimension, 1);
+  EXPECT_NEAR(e.time, 0.2, 1e-12);
+  EXPECT_NEAR(e.point.x(), 0, 1e-9);
+  EXPECT_NEAR(e.point.z(), 0, 1e-9);
+  EXPECT_EQ(e.curvesBefore, 0);
+  EXPECT_EQ(e.curvesAfter, 2);
+  double worst = 0;
+  for (const Frame& f : res.frames) {
+    if (f.sampleTime < 0.2) {
+      EXPECT_TRUE(f.loops.empty());
+      continue;
+    }
+    ASSERT_EQ(f.loops.size(), 2u) << "t=" << f.time;
+    const double x = std::sqrt(1 - std::pow(1.2 - f.sampleTime, 2));
+    double sides = 0;
+    for (const Loop& l : f.loops) {
+      EXPECT_FALSE(l.closed);
+      sides += l.samples[0].p.x() > 0 ? 1 : -1;
+      for (const Sample& q : l.samples) worst = std::max({worst, std::abs(std::abs(q.p.x()) - x), std::abs(q.p.z())});
+      // From one edge of the patch to the other.
+      EXPECT_NEAR(std::abs(l.samples.front().p.y()), 1, 1e-9);
+      EXPECT_NEAR(std::abs(l.samples.back().p.y()), 1, 1e-9);
+      EXPECT_LT(l.samples.front().p.y() * l.samples.back().p.y(), 0);
+    }
+    EXPECT_EQ(sides, 0);  // one on each side
+  }
+  EXPECT_LT(worst, 1e-7);
+  std::printf("[ cylinder on plane ] event t=%.17g, offset %.3g; deviation %.2g; %.3f s\n", e.time, e.offset, worst,
+              elapsed);
 }
 
 }  // namespace
