@@ -85,7 +85,8 @@ class Event:
       patches). No local surgery is known to be right there: the curves are seeded afresh just
       after it, so the curves after it are right; `detail` says what is known: 'create',
       'annihilate' (an extremum of higher order), 'split', 'merge', 'switch' (a degenerate
-      saddle), 'monkey_saddle' (three arcs cross), 'saddle_<k>' (k arcs), 'contact_curve',
+      saddle), 'no_change' (one arc passes through the point), 'monkey_saddle' (three arcs
+      cross), 'saddle_<k>' (k arcs), 'contact_curve',
       'contact_area', or 'unknown'. `branches` is the number of arc ends at an isolated point
       at the event time (0 an extremum, 4 a saddle, 6 a monkey saddle; -1 unknown),
       `dimension` 0 for an isolated point, 1 or 2 for a contact set, `extent` the set's

@@ -75,7 +75,8 @@ struct Event {
   std::string boundary;  // boundary events: the curve ("u0", ...) or corner ("u0v1") name
   // 'degenerate' events (degenerate.h): what happened, as far as it is known: 'create',
   // 'annihilate' (an extremum of higher order), 'split', 'merge', 'switch' (a degenerate
-  // saddle), 'monkey_saddle' (three arcs through one point), 'saddle_<k>' (k arcs),
+  // saddle), 'no_change' (one arc through the point: a cusp of the height), 'monkey_saddle'
+  // (three arcs through one point), 'saddle_<k>' (k arcs),
   // 'contact_curve', 'contact_area' (a root set of dimension 1 or 2), or 'unknown'.
   std::string detail;
   int branches = -1;   // arcs x 2 through an isolated point at the event time; -1 unknown or a set

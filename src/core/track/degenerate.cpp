@@ -340,6 +340,7 @@ std::string degenerateDetail(const TransitionPoint& p, int before, int after) {
   if (p.dimension == 1) return "contact_curve";
   if (p.dimension >= 2) return "contact_area";
   if (p.branches == 0) return after > before ? "create" : after < before ? "annihilate" : "unknown";
+  if (p.branches == 2 && after == before) return "no_change";  // one arc through the point
   if (p.branches == 4) return after > before ? "split" : after < before ? "merge" : "switch";
   if (p.branches == 6) return "monkey_saddle";
   if (p.branches > 6 && p.branches % 2 == 0) return "saddle_" + std::to_string(p.branches / 2);

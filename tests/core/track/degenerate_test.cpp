@@ -8,7 +8,9 @@
 #include <gtest/gtest.h>
 
 #include <BRepBuilderAPI_MakeFace.hxx>
+#include <Geom_BezierSurface.hxx>
 #include <Geom_CylindricalSurface.hxx>
+#include <TColgp_Array2OfPnt.hxx>
 #include <chrono>
 #include <cmath>
 
@@ -212,6 +214,50 @@ TEST(TrackDegenerate, ParabolicPointCreatesALoop) {
   EXPECT_LT(worst, 1e-7);
   std::printf("[ parabolic ] event t=%.3g at |p|=%.2g, offset %.3g, %d -> %d; deviation %.2g; %.3f s\n", e->time,
               e->point.norm(), e->offset, e->curvesBefore, e->curvesAfter, worst, elapsed);
+}
+
+TEST(TrackDegenerate, CuspOfTheHeightChangesNothing) {
+  // z = x^2 + 2y^3 on [-1, 1]^2 (exact: a Bezier patch of degrees 2 and 3, poles the blossoms)
+  // against the plane z = t: at t = 0 a parabolic point through which one arc passes; the
+  // section is one segment on either side (counted on a grid), and no edge or corner of the
+  // patch meets the plane at a tangency for |t| <= 0.5.
+  TColgp_Array2OfPnt poles(1, 3, 1, 4);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 4; ++j)
+      poles(i + 1, j + 1) = gp_Pnt(-1 + i, (2 * j - 3) / 3.0, (i == 1 ? -1 : 1) + 2.0 * ((3 - j) % 2 ? -1 : 1));
+  Handle(Geom_BezierSurface) bez = new Geom_BezierSurface(poles);
+  auto cusp = std::make_shared<DeformingSurface>(Surface::fromFace(BRepBuilderAPI_MakeFace(bez, 1e-9).Face()),
+                                                 makeStaticField());
+  auto plane = std::make_shared<DeformingSurface>(Surface::fromFace(scenarios::makeSquarePlaneFace(2, 0)),
+                                                  makeTranslationField(Vec3(0, 0, 1)));
+  auto f = [](double x, double y) { return x * x + 2 * y * y * y; };
+  Tracker tracker(cusp, plane, -0.5, 0.5);
+  const TrackResult res = tracker.run({-0.5, -0.1, 0.1, 0.5});
+  ASSERT_EQ(res.transitions.size(), 1u);
+  EXPECT_EQ(res.transitions[0].type, TransitionType::Degenerate);
+  const Event* e = onlyDegenerate(res);
+  ASSERT_NE(e, nullptr);
+  EXPECT_EQ(res.events.size(), 1u);
+  EXPECT_LT(std::abs(e->time), 1e-12);
+  EXPECT_LT(e->point.norm(), 1e-4);
+  EXPECT_EQ(e->branches, 2);
+  EXPECT_EQ(e->detail, "no_change");
+  EXPECT_EQ(e->curvesBefore, 1);
+  EXPECT_EQ(e->curvesAfter, 1);
+  double worst = 0;
+  for (const Frame& fr : res.frames) {
+    const double c = fr.sampleTime;
+    const scenarios::GridCount g = scenarios::countPlanarSection([&](double x, double y) { return f(x, y) - c; }, 1, 801);
+    ASSERT_TRUE(g.ok);
+    int segments = 0, loops = 0;
+    for (const Loop& l : fr.loops) {
+      (l.closed ? loops : segments) += 1;
+      for (const Sample& q : l.samples) worst = std::max({worst, std::abs(q.p.z() - f(q.p.x(), q.p.y())), std::abs(q.p.z() - c)});
+    }
+    EXPECT_EQ(segments, g.segments) << "t=" << fr.time;
+    EXPECT_EQ(loops, g.loops) << "t=" << fr.time;
+  }
+  EXPECT_LT(worst, 1e-7);
 }
 
 TEST(TrackDegenerate, CoplanarPatchesReportAnAreaContact) {
