@@ -260,6 +260,56 @@ TEST(TrackDegenerate, CuspOfTheHeightChangesNothing) {
   EXPECT_LT(worst, 1e-7);
 }
 
+TEST(TrackDegenerate, DegenerateSaddleSwitchesTwoArcs) {
+  // z = x^2 - y^4 / 2 on [-1, 1]^2 (Bezier degrees 2 and 4) against the plane z = t: at t = 0 a
+  // saddle whose Hessian diag(2, 0) is singular. Before it the section is two arcs opening up
+  // and down, after it two arcs opening left and right (counted on a grid): a switch.
+  TColgp_Array2OfPnt poles(1, 3, 1, 5);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 5; ++j)
+      poles(i + 1, j + 1) = gp_Pnt(-1 + i, -1 + 0.5 * j, (i == 1 ? -1 : 1) - 0.5 * (j % 2 ? -1 : 1));
+  Handle(Geom_BezierSurface) bez = new Geom_BezierSurface(poles);
+  auto saddle = std::make_shared<DeformingSurface>(Surface::fromFace(BRepBuilderAPI_MakeFace(bez, 1e-9).Face()),
+                                                   makeStaticField());
+  auto plane = std::make_shared<DeformingSurface>(Surface::fromFace(scenarios::makeSquarePlaneFace(2, 0)),
+                                                  makeTranslationField(Vec3(0, 0, 1)));
+  auto f = [](double x, double y) { return x * x - 0.5 * std::pow(y, 4); };
+  Tracker tracker(saddle, plane, -0.3, 0.3);
+  const TrackResult res = tracker.run({-0.3, -0.05, 0.05, 0.3});
+  ASSERT_EQ(res.transitions.size(), 1u);
+  const Event* e = onlyDegenerate(res);
+  ASSERT_NE(e, nullptr);
+  EXPECT_EQ(res.events.size(), 1u);
+  EXPECT_LT(std::abs(e->time), 1e-12);
+  EXPECT_EQ(e->branches, 4);
+  EXPECT_EQ(e->detail, "switch");
+  EXPECT_EQ(e->curvesBefore, 2);
+  EXPECT_EQ(e->curvesAfter, 2);
+  double worst = 0;
+  for (const Frame& fr : res.frames) {
+    const double c = fr.sampleTime;
+    const scenarios::GridCount g = scenarios::countPlanarSection([&](double x, double y) { return f(x, y) - c; }, 1, 801);
+    ASSERT_TRUE(g.ok);
+    EXPECT_EQ(g.segments, 2);
+    int segments = 0, loops = 0;
+    for (const Loop& l : fr.loops) {
+      (l.closed ? loops : segments) += 1;
+      // Before: each arc stays above or below y = 0; after: left or right of x = 0.
+      double lo = 1e9, hi = -1e9;
+      for (const Sample& q : l.samples) {
+        worst = std::max({worst, std::abs(q.p.z() - f(q.p.x(), q.p.y())), std::abs(q.p.z() - c)});
+        const double side = c < 0 ? q.p.y() : q.p.x();
+        lo = std::min(lo, side);
+        hi = std::max(hi, side);
+      }
+      EXPECT_GT(lo * hi, 0) << "t=" << fr.time;
+    }
+    EXPECT_EQ(segments, g.segments) << "t=" << fr.time;
+    EXPECT_EQ(loops, g.loops) << "t=" << fr.time;
+  }
+  EXPECT_LT(worst, 1e-7);
+}
+
 TEST(TrackDegenerate, CoplanarPatchesReportAnAreaContact) {
   // A square [-1,1]^2 at z = 1 - t lowered onto the static [-0.5,1.5]^2 at z = 0: at t = 1 they
   // coincide over [-0.5,1]^2; before and after they do not meet.
