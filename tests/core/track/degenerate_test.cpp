@@ -212,6 +212,16 @@ TEST(TrackDegenerate, ParabolicPointCreatesALoop) {
     }
   }
   EXPECT_LT(worst, 1e-7);
+  // Backwards in time the loop shrinks into the point.
+  Tracker back(valley, plane, 0.5, -0.5);
+  const TrackResult rb = back.run({0.5, 0.1, -0.1, -0.5});
+  const Event* eb = onlyDegenerate(rb);
+  ASSERT_NE(eb, nullptr);
+  EXPECT_LT(std::abs(eb->time), 1e-12);
+  EXPECT_EQ(eb->detail, "annihilate");
+  EXPECT_EQ(eb->curvesBefore, 1);
+  EXPECT_EQ(eb->curvesAfter, 0);
+  for (const Frame& f : rb.frames) EXPECT_EQ(f.loops.size(), f.sampleTime > 0 ? 1u : 0u) << "t=" << f.time;
   std::printf("[ parabolic ] event t=%.3g at |p|=%.2g, offset %.3g, %d -> %d; deviation %.2g; %.3f s\n", e->time,
               e->point.norm(), e->offset, e->curvesBefore, e->curvesAfter, worst, elapsed);
 }
