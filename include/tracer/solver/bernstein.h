@@ -40,9 +40,18 @@ class Bernstein {
   Bernstein derivative(int k) const;
   // The same polynomial with degrees raised to `to` (each to[k] >= degree(k)).
   Bernstein elevated(const std::vector<int>& to) const;
+  // The same polynomial with the degree of variable k raised to `to` (>= degree(k)).
+  Bernstein elevatedIn(int k, int to) const;
   // The polynomial on the sub-interval [a, b] of variable k, re-parametrised to [0, 1].
   // a and b may lie slightly outside [0, 1] (extrapolation, for inflated boxes).
   Bernstein restricted(int k, double a, double b) const;
+  void restrictTo(int k, double a, double b);  // the same, in place
+  // The two halves [0, 1/2] and [1/2, 1] of variable k, re-parametrised to [0, 1], from one
+  // de Casteljau pass (the same numbers as restricted(k, 0, 0.5) and restricted(k, 0.5, 1)).
+  void halves(int k, Bernstein& left, Bernstein& right) const;
+  // [min, max] of the coefficients of derivative(k), without forming it: it encloses
+  // d/dx_k over the box ({0, 0} for a variable of degree 0).
+  void derivativeRange(int k, double& lo, double& hi) const;
 
   Bernstein operator*(const Bernstein& o) const;
   Bernstein operator+(const Bernstein& o) const;  // degrees elevated to the larger of each

@@ -91,62 +91,82 @@ Bernstein Bernstein::derivative(int k) const {
 Bernstein Bernstein::elevated(const std::vector<int>& to) const {
   Bernstein r = *this;
   for (int k = 0; k < vars(); ++k) {
-    const int from = r.degrees_[k], target = to[k];
-    if (target < from) throw std::invalid_argument("Bernstein::elevated: lower degree");
-    if (target == from) continue;
-    std::vector<int> deg = r.degrees_;
-    deg[k] = target;
-    Bernstein e(deg);
-    // c'_j = sum_i C(from, i) C(target - from, j - i) / C(target, j) c_i, along k.
-    std::vector<int> idx(vars(), 0);
-    do {
-      const int j = idx[k];
-      double sum = 0;
-      std::vector<int> src = idx;
-      for (int i = std::max(0, j - (target - from)); i <= std::min(from, j); ++i) {
-        src[k] = i;
-        sum += binomial(from, i) * binomial(target - from, j - i) * r.at(src);
-      }
-      e.at(idx) = sum / binomial(target, j);
-    } while (next(idx, deg));
-    r = std::move(e);
+    if (to[k] < r.degrees_[k]) throw std::invalid_argument("Bernstein::elevated: lower degree");
+    if (to[k] != r.degrees_[k]) r = r.elevatedIn(k, to[k]);
   }
   return r;
+}
+
+Bernstein Bernstein::elevatedIn(int k, int target) const {
+  const int from = degrees_[k];
+  if (target < from) throw std::invalid_argument("Bernstein::elevatedIn: lower degree");
+  if (target == from) return *this;
+  std::vector<int> deg = degrees_;
+  deg[k] = target;
+  Bernstein e(deg);
+  // c'_j = sum_i C(from, i) C(target - from, j - i) / C(target, j) c_i, along k (the weights
+  // once; the layers below k are contiguous blocks of the stride).
+  const size_t sk = strides_[k];
+  const size_t outer = coeffs_.size() / (sk * (from + 1));
+  std::vector<double> w((target + 1) * (from + 1), 0.0), denom(target + 1);
+  for (int j = 0; j <= target; ++j) {
+    denom[j] = binomial(target, j);
+    for (int i = std::max(0, j - (target - from)); i <= std::min(from, j); ++i)
+      w[j * (from + 1) + i] = binomial(from, i) * binomial(target - from, j - i);
+  }
+  for (size_t o = 0; o < outer; ++o) {
+    const double* src = coeffs_.data() + o * sk * (from + 1);
+    double* dst = e.coeffs_.data() + o * sk * (target + 1);
+    for (int j = 0; j <= target; ++j) {
+      const int i0 = std::max(0, j - (target - from)), i1 = std::min(from, j);
+      for (size_t inner = 0; inner < sk; ++inner) {
+        double sum = 0;
+        for (int i = i0; i <= i1; ++i) sum += w[j * (from + 1) + i] * src[i * sk + inner];
+        dst[j * sk + inner] = sum / denom[j];
+      }
+    }
+  }
+  return e;
 }
 
 void Bernstein::subdivideInPlace(int k, double tau, bool keepLeft) {
   const int d = degrees_[k];
   if (d == 0) return;
-  const size_t sk = strides_[k];
-  const size_t outer = coeffs_.size() / (sk * (d + 1));
-  std::vector<double> c(d + 1);
+  // The left part at 1 and the right part at 0 are the polynomial itself (exactly: every level
+  // of de Casteljau then copies its input).
+  if ((keepLeft && tau == 1) || (!keepLeft && tau == 0)) return;
+  // Block by block (the d + 1 layers of variable k, each a contiguous row of the stride), de
+  // Casteljau on whole rows: the left part collects the first row of every level, the right
+  // part the last one.
+  const size_t sk = strides_[k], block = sk * (d + 1);
   const double s = 1 - tau;
-  for (size_t o = 0; o < outer; ++o) {
-    for (size_t inner = 0; inner < sk; ++inner) {
-      double* base = coeffs_.data() + o * sk * (d + 1) + inner;
-      for (int i = 0; i <= d; ++i) c[i] = base[i * sk];
-      // de Casteljau: the left part collects the first entry of every level, the right part
-      // the last entry.
-      if (keepLeft) {
-        base[0] = c[0];
-        for (int r = 1; r <= d; ++r) {
-          for (int i = 0; i <= d - r; ++i) c[i] = s * c[i] + tau * c[i + 1];
-          base[r * sk] = c[0];
-        }
-      } else {
-        base[d * sk] = c[d];
-        for (int r = 1; r <= d; ++r) {
-          for (int i = 0; i <= d - r; ++i) c[i] = s * c[i] + tau * c[i + 1];
-          base[(d - r) * sk] = c[d - r];
-        }
+  thread_local std::vector<double> work;
+  work.resize(block);
+  double* c = work.data();
+  for (size_t o = 0; o < coeffs_.size(); o += block) {
+    double* base = coeffs_.data() + o;
+    std::copy(base, base + block, c);
+    for (int r = 1; r <= d; ++r) {
+      for (int i = 0; i <= d - r; ++i) {
+        double* a = c + i * sk;
+        const double* b = a + sk;
+        for (size_t m = 0; m < sk; ++m) a[m] = s * a[m] + tau * b[m];
       }
+      const double* row = c + (keepLeft ? 0 : (d - r)) * sk;
+      std::copy(row, row + sk, base + (keepLeft ? r : d - r) * sk);
     }
   }
 }
 
 Bernstein Bernstein::restricted(int k, double a, double b) const {
   Bernstein r = *this;
-  if (a == 0 && b == 1) return r;
+  r.restrictTo(k, a, b);
+  return r;
+}
+
+void Bernstein::restrictTo(int k, double a, double b) {
+  Bernstein& r = *this;
+  if (a == 0 && b == 1) return;
   // [a, b] = right part at a, then left part of that at (b - a) / (1 - a). Near a = 1 the
   // second parameter is ill-conditioned, so take the left part at b first there.
   if (a <= 1 - b) {
@@ -156,7 +176,56 @@ Bernstein Bernstein::restricted(int k, double a, double b) const {
     r.subdivideInPlace(k, b, true);
     if (a != 0) r.subdivideInPlace(k, a / b, false);
   }
-  return r;
+}
+
+void Bernstein::halves(int k, Bernstein& left, Bernstein& right) const {
+  left = *this;
+  right = *this;
+  const int d = degrees_[k];
+  if (d == 0) return;
+  // As subdivideInPlace at 1/2, row by row: the left half collects the first row of every
+  // level, the right half the last one.
+  const size_t sk = strides_[k], block = sk * (d + 1);
+  thread_local std::vector<double> work;
+  work.resize(block);
+  double* c = work.data();
+  for (size_t o = 0; o < coeffs_.size(); o += block) {
+    std::copy(coeffs_.data() + o, coeffs_.data() + o + block, c);
+    double* l = left.coeffs_.data() + o;
+    double* r = right.coeffs_.data() + o;
+    for (int lev = 1; lev <= d; ++lev) {
+      for (int i = 0; i <= d - lev; ++i) {
+        double* a = c + i * sk;
+        const double* b = a + sk;
+        for (size_t m = 0; m < sk; ++m) a[m] = 0.5 * a[m] + 0.5 * b[m];
+      }
+      std::copy(c, c + sk, l + lev * sk);
+      std::copy(c + (d - lev) * sk, c + (d - lev + 1) * sk, r + (d - lev) * sk);
+    }
+  }
+}
+
+void Bernstein::derivativeRange(int k, double& lo, double& hi) const {
+  const int d = degrees_[k];
+  if (d == 0) {
+    lo = hi = 0;
+    return;
+  }
+  const size_t sk = strides_[k], block = sk * (d + 1);
+  const double* c = coeffs_.data();
+  double mn = c[sk] - c[0], mx = mn;
+  for (size_t o = 0; o < coeffs_.size(); o += block)
+    for (int j = 0; j < d; ++j) {
+      const double* a = c + o + j * sk;
+      for (size_t i = 0; i < sk; ++i) {
+        const double v = a[i + sk] - a[i];
+        mn = std::min(mn, v);
+        mx = std::max(mx, v);
+      }
+    }
+  // d > 0: scaling is monotone, so these are the extreme coefficients of derivative(k).
+  lo = d * mn;
+  hi = d * mx;
 }
 
 Bernstein Bernstein::operator*(const Bernstein& o) const {

@@ -14,8 +14,7 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 struct Box {
-  VectorXd lo, hi;             // in the domain's local coordinates [0,1]^n
-  std::vector<Bernstein> f;    // the system restricted to the box (box-local coordinates)
+  BernsteinBox b;  // in the domain's local coordinates [0,1]^n; the system restricted to it
   int depth = 0;
 };
 
@@ -30,13 +29,14 @@ struct Interval {
 Interval hullZeroRange(const Bernstein& p, int k) {
   const int d = p.degree(k);
   std::vector<double> mn(d + 1, std::numeric_limits<double>::infinity()), mx(d + 1, -std::numeric_limits<double>::infinity());
-  const size_t sk = p.stride(k);
+  const size_t sk = p.stride(k), block = sk * (d + 1);
   const auto& c = p.coeffs();
-  for (size_t i = 0; i < c.size(); ++i) {
-    const int j = static_cast<int>((i / sk) % (d + 1));
-    mn[j] = std::min(mn[j], c[i]);
-    mx[j] = std::max(mx[j], c[i]);
-  }
+  for (size_t o = 0; o < c.size(); o += block)
+    for (int j = 0; j <= d; ++j)
+      for (size_t i = o + j * sk, e = i + sk; i < e; ++i) {
+        mn[j] = std::min(mn[j], c[i]);
+        mx[j] = std::max(mx[j], c[i]);
+      }
   if (d == 0) return (mn[0] <= 0 && mx[0] >= 0) ? Interval{0, 1} : Interval{1, 0};
   Interval r{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
   auto consider = [&](double x) {
@@ -73,21 +73,121 @@ void evaluateLocal(const std::vector<Bernstein>& f, const std::vector<std::vecto
   }
 }
 
-// Preconditioned system g = A f: Bernstein coefficients combine linearly (equal degrees).
+// The Krawczyk operator of f in the local frame of its box ([0,1]^n, centre c = 1/2), with
+// preconditioner Y and the values fc at the centre: K_i = 1/2 - (Y fc)_i + [-r_i, r_i],
+// r_i = 1/2 sum_j |I - Y J(X)|_ij, where J(X) is enclosed entry by entry by the coefficients
+// of each f_k's own derivatives (any degrees). Every root in the box lies in K.
+std::vector<Interval> krawczyk(const std::vector<Bernstein>& f, const MatrixXd& Y, const VectorXd& fc) {
+  const int n = static_cast<int>(f.size());
+  MatrixXd jlo(n, n), jhi(n, n);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j) f[k].derivativeRange(j, jlo(k, j), jhi(k, j));
+  const VectorXd step = Y * fc;
+  std::vector<Interval> K(n);
+  for (int i = 0; i < n; ++i) {
+    double r = 0;
+    for (int j = 0; j < n; ++j) {
+      // (Y J)_ij as an interval.
+      double lo = 0, hi = 0;
+      for (int k = 0; k < n; ++k) {
+        const double a = Y(i, k) * jlo(k, j), b = Y(i, k) * jhi(k, j);
+        lo += std::min(a, b);
+        hi += std::max(a, b);
+      }
+      const double delta = i == j ? 1.0 : 0.0;
+      r += 0.5 * std::max(std::abs(delta - lo), std::abs(delta - hi));
+    }
+    K[i] = {0.5 - step(i) - r, 0.5 - step(i) + r};
+  }
+  return K;
+}
+
+// p with its degrees raised to `to`, the variables that grow least first (the intermediate
+// forms stay small: raising a degree-0 variable multiplies the size most, so it comes last).
+Bernstein raised(const Bernstein& p, const std::vector<int>& to) {
+  std::vector<int> order(p.vars());
+  for (int k = 0; k < p.vars(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return double(to[a] + 1) / (p.degree(a) + 1) < double(to[b] + 1) / (p.degree(b) + 1);
+  });
+  Bernstein r = p;
+  for (int k : order)
+    if (to[k] != r.degree(k)) r = r.elevatedIn(k, to[k]);
+  return r;
+}
+
+// Preconditioned system g = A f: g_i is a Bernstein form of the largest degrees of the
+// equations it combines. Equations of one degree vector are summed at that degree, and each
+// such partial sum is raised once to g_i's degrees (the combination's own arithmetic: f is
+// never carried at a common degree).
 std::vector<Bernstein> combine(const MatrixXd& A, const std::vector<Bernstein>& f) {
   const int n = static_cast<int>(f.size());
+  std::vector<int> target = f[0].degrees();
+  std::vector<std::vector<int>> groups;  // equations by degree vector, in order of appearance
+  for (int k = 0; k < n; ++k) {
+    for (size_t v = 0; v < target.size(); ++v) target[v] = std::max(target[v], f[k].degree(static_cast<int>(v)));
+    bool found = false;
+    for (std::vector<int>& g : groups)
+      if (!found && f[g[0]].degrees() == f[k].degrees()) {
+        g.push_back(k);
+        found = true;
+      }
+    if (!found) groups.push_back({k});
+  }
   std::vector<Bernstein> g;
   g.reserve(n);
   for (int i = 0; i < n; ++i) {
-    Bernstein gi(f[0].degrees(), 0.0);
-    for (int k = 0; k < n; ++k)
-      if (A(i, k) != 0) gi.axpy(A(i, k), f[k]);
+    Bernstein gi(target, 0.0);
+    for (const std::vector<int>& group : groups) {
+      const Bernstein& first = f[group[0]];
+      if (first.degrees() == target) {
+        for (int k : group)
+          if (A(i, k) != 0) gi.axpy(A(i, k), f[k]);
+        continue;
+      }
+      Bernstein partial(first.degrees(), 0.0);
+      bool any = false;
+      for (int k : group)
+        if (A(i, k) != 0) {
+          partial.axpy(A(i, k), f[k]);
+          any = true;
+        }
+      if (any) gi.axpy(1.0, raised(partial, target));
+    }
     g.push_back(std::move(gi));
   }
   return g;
 }
 
+bool sameDegrees(const std::vector<Bernstein>& f) {
+  for (const Bernstein& p : f)
+    if (p.degrees() != f[0].degrees()) return false;
+  return true;
+}
+
 }  // namespace
+
+int widestDirection(const VectorXd& lo, const VectorXd& hi) {
+  int k = 0;
+  for (int j = 1; j < lo.size(); ++j)
+    if (hi(j) - lo(j) > hi(k) - lo(k)) k = j;
+  return k;
+}
+
+BernsteinBox bisectWidest(BernsteinBox& box) {
+  const int k = widestDirection(box.lo, box.hi);
+  BernsteinBox left{box.lo, box.hi, {}};
+  left.f.resize(box.f.size());
+  for (size_t i = 0; i < box.f.size(); ++i) {
+    Bernstein right;
+    box.f[i].halves(k, left.f[i], right);
+    box.f[i] = std::move(right);
+  }
+  const double mid = 0.5 * (box.lo(k) + box.hi(k));
+  left.hi(k) = mid;
+  box.lo(k) = mid;
+  return left;
+}
 
 std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& input, const VectorXd& dlo,
                                               const VectorXd& dhi, const SolverOptions& o,
@@ -98,16 +198,19 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
     if (p.vars() != n) throw InvalidInput("solver: the system is not square");
   if (dlo.size() != n || dhi.size() != n) throw InvalidInput("solver: the domain has the wrong dimension");
 
-  // One common degree per variable, so that preconditioning can combine equations.
-  std::vector<int> degrees(n, 0);
-  for (const Bernstein& p : input)
-    for (int k = 0; k < n; ++k) degrees[k] = std::max(degrees[k], p.degree(k));
-  std::vector<Bernstein> root;
-  double scale = 0;
-  for (const Bernstein& p : input) {
-    root.push_back(p.elevated(degrees));
-    for (double c : root.back().coeffs()) scale = std::max(scale, std::abs(c));
+  std::vector<Bernstein> root = input;
+  if (o.elevateToCommonDegree) {
+    std::vector<int> degrees(n, 0);
+    for (const Bernstein& p : input)
+      for (int k = 0; k < n; ++k) degrees[k] = std::max(degrees[k], p.degree(k));
+    for (Bernstein& p : root) p = p.elevated(degrees);
   }
+  // Equations of one degree vector combine into preconditioned Bernstein forms; otherwise the
+  // Krawczyk operator takes their place (see the header).
+  const bool combinable = sameDegrees(root);
+  double scale = 0;
+  for (const Bernstein& p : root)
+    for (double c : p.coeffs()) scale = std::max(scale, std::abs(c));
   if (scale == 0) scale = 1;
   const VectorXd width = dhi - dlo;
   // Derivatives of the root-level system, for Newton in local coordinates of the domain.
@@ -118,7 +221,7 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
   SolverStats st;
   std::vector<SolverRoot> roots;
   std::vector<Box> stack;
-  stack.push_back({VectorXd::Zero(n), VectorXd::Ones(n), root, 0});
+  stack.push_back({{VectorXd::Zero(n), VectorXd::Ones(n), root}, 0});
 
   // Newton on the domain-local system from y; returns true if it converges inside [0,1]^n.
   auto polish = [&](VectorXd y, SolverRoot& out) {
@@ -146,32 +249,38 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
     }
     roots.push_back(r);
   };
+  // Keep a small margin so that a root on the hull's edge is not cut off by rounding.
+  const double margin = 1e-9;
 
   while (!stack.empty()) {
     Box box = std::move(stack.back());
     stack.pop_back();
     if (++st.boxes > o.maxBoxes) throw NotConverged("solver: more than maxBoxes boxes; the system may be degenerate");
     st.maxDepth = std::max(st.maxDepth, box.depth);
+    VectorXd& blo = box.b.lo;
+    VectorXd& bhi = box.b.hi;
+    std::vector<Bernstein>& bf = box.b.f;
 
     bool discard = false;
-    for (const Bernstein& p : box.f) discard = discard || p.excludesZero();
+    for (const Bernstein& p : bf) discard = discard || p.excludesZero();
     if (discard) {
       ++st.discarded;
       continue;
     }
     // Precondition with the inverse local Jacobian at the centre (the domain-level derivatives
     // at the box centre, scaled to the box).
-    const VectorXd centre = box.lo + 0.5 * (box.hi - box.lo);
+    const VectorXd centre = blo + 0.5 * (bhi - blo);
     VectorXd fc;
     MatrixXd Jc;
     evaluateLocal(root, rootDf, centre, fc, Jc);
-    Jc = Jc * (box.hi - box.lo).asDiagonal();
+    Jc = Jc * (bhi - blo).asDiagonal();
     Eigen::FullPivLU<MatrixXd> lu(Jc);
-    std::vector<Bernstein> g = box.f;
-    bool preconditioned = false;
-    if (lu.rank() == n) {
-      g = combine(lu.inverse(), box.f);
-      preconditioned = true;
+    const bool preconditioned = lu.rank() == n;
+    MatrixXd Y;
+    std::vector<Bernstein> g = preconditioned ? std::vector<Bernstein>() : bf;
+    if (preconditioned) {
+      Y = lu.inverse();
+      g = combine(Y, bf);
       for (const Bernstein& p : g) discard = discard || p.excludesZero();
       if (discard) {
         ++st.discarded;
@@ -179,35 +288,45 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
       }
     }
 
-    const double boxWidth = (box.hi - box.lo).maxCoeff();
-    // Krawczyk on the inflated box X: with Y the preconditioner, K = c - Y g(c) +
-    // (I - Y g'(X))(X - c) inside X proves exactly one root in X. In the inflated box's local
-    // frame g'(c) = (1 + 2 inf) I, so Y = I / (1 + 2 inf). Tried on small boxes only, where
-    // it can succeed; inflation catches roots that lie on a split plane.
+    const double boxWidth = (bhi - blo).maxCoeff();
+    // Krawczyk on the inflated box X: with Y the preconditioner, K = c - Y f(c) +
+    // (I - Y f'(X))(X - c) inside X proves exactly one root in X. In the inflated box's local
+    // frame the Jacobian at c is (1 + 2 inf) Jc. Tried on small boxes only, where it can
+    // succeed; inflation catches roots that lie on a split plane.
     if (preconditioned && boxWidth <= 0.1) {
       const double inf = o.inflation, sc = 1 + 2 * inf;
-      std::vector<Bernstein> gi = g;
-      for (int k = 0; k < n; ++k)
-        for (Bernstein& p : gi) p = p.restricted(k, -inf, 1 + inf);
       bool inside = true;
-      const VectorXd c = VectorXd::Constant(n, 0.5);
-      for (int i = 0; i < n && inside; ++i) {
-        const double centreValue = gi[i].evaluate(c.data());
-        double lo = 0.5 - centreValue / sc, hi = lo;
-        for (int k = 0; k < n; ++k) {
-          const Bernstein d = gi[i].derivative(k);
-          const double delta = i == k ? 1.0 : 0.0;
-          const double m = std::max(std::abs(delta - d.maxCoeff() / sc), std::abs(delta - d.minCoeff() / sc));
-          lo -= 0.5 * m;  // (X - c) is [-1/2, 1/2] in the inflated local frame
-          hi += 0.5 * m;
+      if (combinable) {
+        // g'(c) = (1 + 2 inf) I in the inflated frame: Y = I / (1 + 2 inf), and the derivative
+        // enclosures of g itself.
+        std::vector<Bernstein> gi = g;
+        for (int k = 0; k < n; ++k)
+          for (Bernstein& p : gi) p.restrictTo(k, -inf, 1 + inf);
+        const VectorXd c = VectorXd::Constant(n, 0.5);
+        for (int i = 0; i < n && inside; ++i) {
+          const double centreValue = gi[i].evaluate(c.data());
+          double lo = 0.5 - centreValue / sc, hi = lo;
+          for (int k = 0; k < n; ++k) {
+            double dlo_, dhi_;
+            gi[i].derivativeRange(k, dlo_, dhi_);
+            const double delta = i == k ? 1.0 : 0.0;
+            const double m = std::max(std::abs(delta - dhi_ / sc), std::abs(delta - dlo_ / sc));
+            lo -= 0.5 * m;  // (X - c) is [-1/2, 1/2] in the inflated local frame
+            hi += 0.5 * m;
+          }
+          inside = lo > 0 && hi < 1;
         }
-        inside = lo > 0 && hi < 1;
+      } else {
+        std::vector<Bernstein> fi = bf;
+        for (int k = 0; k < n; ++k)
+          for (Bernstein& p : fi) p.restrictTo(k, -inf, 1 + inf);
+        for (const Interval& r : krawczyk(fi, Y / sc, fc)) inside = inside && r.lo > 0 && r.hi < 1;
       }
       if (inside) {
         ++st.certified;
         SolverRoot r;
         r.certified = true;
-        if (polish(box.lo + 0.5 * (box.hi - box.lo), r)) addRoot(r);
+        if (polish(centre, r)) addRoot(r);
         continue;
       }
     }
@@ -218,7 +337,7 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
     if (boxWidth <= o.minWidth || stalled) {
       SolverRoot r;
       r.certified = false;
-      if (polish(box.lo + 0.5 * (box.hi - box.lo), r)) addRoot(r);
+      if (polish(centre, r)) addRoot(r);
       continue;
     }
 
@@ -235,16 +354,14 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
         discard = true;
         break;
       }
-      // Keep a small margin so that a root on the hull's edge is not cut off by rounding.
-      const double margin = 1e-9;
       range.lo = std::max(0.0, range.lo - margin);
       range.hi = std::min(1.0, range.hi + margin);
       if (range.hi - range.lo < 0.9) {
-        for (Bernstein& p : box.f) p = p.restricted(k, range.lo, range.hi);
-        for (Bernstein& p : g) p = p.restricted(k, range.lo, range.hi);
-        const double w = box.hi(k) - box.lo(k);
-        box.hi(k) = box.lo(k) + range.hi * w;
-        box.lo(k) = box.lo(k) + range.lo * w;
+        for (Bernstein& p : bf) p.restrictTo(k, range.lo, range.hi);
+        for (Bernstein& p : g) p.restrictTo(k, range.lo, range.hi);
+        const double w = bhi(k) - blo(k);
+        bhi(k) = blo(k) + range.hi * w;
+        blo(k) = blo(k) + range.lo * w;
         reduced = true;
       }
     }
@@ -259,18 +376,11 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
       continue;
     }
     // Split the widest direction in two.
-    int k = 0;
-    for (int j = 1; j < n; ++j)
-      if (box.hi(j) - box.lo(j) > box.hi(k) - box.lo(k)) k = j;
-    Box left = box, right = std::move(box);
-    const double mid = 0.5 * (left.lo(k) + left.hi(k));
-    for (Bernstein& p : left.f) p = p.restricted(k, 0, 0.5);
-    for (Bernstein& p : right.f) p = p.restricted(k, 0.5, 1);
-    left.hi(k) = mid;
-    right.lo(k) = mid;
-    left.depth = right.depth = right.depth + 1;
+    const int depth = box.depth + 1;
+    Box left{bisectWidest(box.b), depth};
+    box.depth = depth;
     stack.push_back(std::move(left));
-    stack.push_back(std::move(right));
+    stack.push_back(std::move(box));
   }
   if (statsOut) *statsOut = st;
   return roots;
