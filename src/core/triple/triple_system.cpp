@@ -66,22 +66,17 @@ Bernstein eventEquation(const Vec3B& na, const Vec3B& nb, const Vec3B& nc) {
   return triple;
 }
 
-struct PreBox {
-  Eigen::VectorXd lo, hi;  // local coordinates of the cell triple's box
-  std::vector<Bernstein> f;
-};
-
 // The sub-boxes (local coordinates) where every polynomial of f may vanish, after breadth-first
 // subdivision with `budget` splits (sign tests only). The coincidence equations are cheap (low
 // degree); running them first keeps the expensive event equation off cell triples that the
 // curve of triple points does not cross, and off most of the others.
 std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> survivingBoxes(const std::vector<Bernstein>& f, int budget) {
   const int n = f[0].vars();
-  std::vector<PreBox> queue{{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Ones(n), f}};
+  std::vector<BernsteinBox> queue{{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Ones(n), f}};
   std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> leaves;
   int splits = 0;
   for (size_t q = 0; q < queue.size(); ++q) {
-    PreBox b = std::move(queue[q]);
+    BernsteinBox b = std::move(queue[q]);
     bool out = false;
     for (const Bernstein& p : b.f) out = out || p.excludesZero();
     if (out) continue;
@@ -90,17 +85,9 @@ std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> survivingBoxes(const st
       continue;
     }
     ++splits;
-    int k = 0;
-    for (int j = 1; j < n; ++j)
-      if (b.hi(j) - b.lo(j) > b.hi(k) - b.lo(k)) k = j;
-    PreBox l = b, r = std::move(b);
-    const double mid = 0.5 * (l.lo(k) + l.hi(k));
-    for (Bernstein& p : l.f) p = p.restricted(k, 0, 0.5);
-    for (Bernstein& p : r.f) p = p.restricted(k, 0.5, 1);
-    l.hi(k) = mid;
-    r.lo(k) = mid;
+    BernsteinBox l = bisectWidest(b);
     queue.push_back(std::move(l));
-    queue.push_back(std::move(r));
+    queue.push_back(std::move(b));
   }
   return leaves;
 }
@@ -152,12 +139,8 @@ std::vector<Bernstein> normalNumerator(const DeformedCell& c) {
     for (int v = 0; v < 3; ++v) p = lowerDegree(p, v);
     n.push_back(std::move(p));
   }
-  // One t-degree for the three components (the cross product needs equal shapes only per
-  // product, but the solver elevates anyway; keep them consistent).
-  std::vector<int> deg = n[0].degrees();
-  for (const Bernstein& p : n)
-    for (int k = 0; k < 3; ++k) deg[k] = std::max(deg[k], p.degree(k));
-  for (Bernstein& p : n) p = p.elevated(deg);
+  // Each component keeps its own degrees (products and sums take any shapes; the solver keeps
+  // every equation's own degrees).
   return n;
 }
 
@@ -234,7 +217,7 @@ std::vector<TripleVector> solveTripleSystems(const TripleSurfaces& s, double t0,
             if (base.pole(dir, 0) && std::abs(dlo(v) - base.box().lower(dir)) <= 1e-12 * w) lower = kCellGrowth;
             if (base.pole(dir, 1) && std::abs(dhi(v) - base.box().upper(dir)) <= 1e-12 * w) upper = 1 - kCellGrowth;
           }
-          for (Bernstein& p : f) p = p.restricted(v, lower, upper);
+          for (Bernstein& p : f) p.restrictTo(v, lower, upper);
           const double lo0 = dlo(v);
           dlo(v) = lo0 + lower * w;
           dhi(v) = lo0 + upper * w;
@@ -249,13 +232,13 @@ std::vector<TripleVector> solveTripleSystems(const TripleSurfaces& s, double t0,
             // Onto the grown (or pole-shrunk) cell triple's box, as f above.
             const double full = v == 6 ? hi - lo : boxes[v / 2]->extent(v % 2);
             const double a0 = (dlo(v) - (v == 6 ? lo : boxes[v / 2]->lower(v % 2))) / full;
-            if (full > 0) g = g.restricted(v, a0, a0 + (dhi(v) - dlo(v)) / full);
+            if (full > 0) g.restrictTo(v, a0, a0 + (dhi(v) - dlo(v)) / full);
           }
           Eigen::VectorXd hlo = Eigen::VectorXd::Constant(n, 2), hhi = Eigen::VectorXd::Constant(n, -1);
           for (const auto& [llo, lhi] : leaves) {
             Bernstein gl = g;
             for (int v = 0; v < n; ++v)
-              gl = gl.restricted(v, std::max(0.0, llo(v) - kCellGrowth), std::min(1.0, lhi(v) + kCellGrowth));
+              gl.restrictTo(v, std::max(0.0, llo(v) - kCellGrowth), std::min(1.0, lhi(v) + kCellGrowth));
             if (gl.excludesZero()) continue;
             hlo = hlo.cwiseMin(llo);
             hhi = hhi.cwiseMax(lhi);
@@ -267,8 +250,8 @@ std::vector<TripleVector> solveTripleSystems(const TripleSurfaces& s, double t0,
             // Everything onto the hull grown by a sliver (a root on its face is kept).
             const double l = std::max(0.0, hlo(v) - kCellGrowth), u = std::min(1.0, hhi(v) + kCellGrowth);
             if (w > 0 && (l > 0 || u < 1)) {
-              for (Bernstein& p : f) p = p.restricted(v, l, u);
-              g = g.restricted(v, l, u);
+              for (Bernstein& p : f) p.restrictTo(v, l, u);
+              g.restrictTo(v, l, u);
               const double lo0 = dlo(v);
               dlo(v) = lo0 + l * w;
               dhi(v) = lo0 + u * w;
