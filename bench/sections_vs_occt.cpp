@@ -9,14 +9,10 @@
 //
 // Usage: sections_vs_occt
 
-#include <BRepBuilderAPI_MakeFace.hxx>
 #include <GeomAPI_IntSS.hxx>
 #include <GeomAPI_ProjectPointOnSurf.hxx>
-#include <Geom_BezierSurface.hxx>
 #include <Geom_Curve.hxx>
 #include <Geom_Plane.hxx>
-#include <Precision.hxx>
-#include <TColgp_Array2OfPnt.hxx>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -107,15 +103,6 @@ void runSection(const SectionCase& c) {
   (void)points;
 }
 
-Surface paraboloid() {
-  TColgp_Array2OfPnt poles(1, 3, 1, 3);
-  const double x[3] = {-1, 0, 1}, xx[3] = {1, -1, 1};
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) poles(i + 1, j + 1) = gp_Pnt(x[i], x[j], xx[i] + xx[j]);
-  Handle(Geom_BezierSurface) s = new Geom_BezierSurface(poles);
-  return Surface::fromFace(BRepBuilderAPI_MakeFace(s, Precision::Confusion()));
-}
-
 }  // namespace
 
 int main() {
@@ -126,7 +113,7 @@ int main() {
   const double R = 2.0, r = 0.7;
   const Surface torus =
       Surface::fromFace(tracer::scenarios::makeTorusFace(Vec3::Zero(), Vec3::UnitZ(), R, r));
-  const Surface bowl = paraboloid();
+  const Surface bowl = Surface::fromFace(tracer::scenarios::makeParaboloidFace());
   auto torusError = [&](const Vec3& n, double d) {
     return [=](const Vec3& p) {
       const double onTorus = std::abs(std::hypot(std::hypot(p.x(), p.y()) - R, p.z()) - r);

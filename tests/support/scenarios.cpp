@@ -178,4 +178,17 @@ GridCount SphereSectionGrid::count(const Vec3& centre, double radius) const {
   return r;
 }
 
+TopoDS_Face makeParaboloidFace() {
+  TColgp_Array2OfPnt poles(1, 3, 1, 3);
+  const double x[3] = {-1, 0, 1}, xx[3] = {1, -1, 1};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) poles(i + 1, j + 1) = gp_Pnt(x[i], x[j], xx[i] + xx[j]);
+  TColStd_Array1OfReal knots(1, 2);
+  TColStd_Array1OfInteger mults(1, 2);
+  knots(1) = 0, knots(2) = 1;
+  mults(1) = mults(2) = 3;
+  Handle(Geom_BSplineSurface) s = new Geom_BSplineSurface(poles, knots, knots, mults, mults, 2, 2);
+  return BRepBuilderAPI_MakeFace(s, 1e-7).Face();  // 1e-7: Precision::Confusion()
+}
+
 }  // namespace tracer::scenarios

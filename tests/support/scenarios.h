@@ -85,4 +85,9 @@ class SphereSectionGrid {
   std::vector<Vec3> points_;  // row-major over (u, v)
 };
 
+// The paraboloid z = x^2 + y^2 over [-1, 1]^2 as an exact biquadratic B-spline face (one
+// Bezier patch on [0, 1]^2: x = 2u - 1 has Bernstein coefficients (-1, 0, 1), x^2 has
+// (1, -1, 1)).
+TopoDS_Face makeParaboloidFace();
+
 }  // namespace tracer::scenarios

@@ -1,13 +1,11 @@
 // Faces with known answers for the trace tests: full sphere, finite cylinder, torus, square
-// plane and the paraboloid z = x^2 + y^2 as an exact degree-2 Bezier patch.
+// plane and the paraboloid z = x^2 + y^2 as an exact degree-2 patch.
 #pragma once
 
 #include <BRepBuilderAPI_MakeFace.hxx>
-#include <Geom_BezierSurface.hxx>
 #include <Geom_CylindricalSurface.hxx>
 #include <Geom_SphericalSurface.hxx>
 #include <Precision.hxx>
-#include <TColgp_Array2OfPnt.hxx>
 #include <cmath>
 #include <gp_Ax3.hxx>
 
@@ -38,14 +36,7 @@ inline Surface planeFace(double half, double height) {
   return Surface::fromFace(scenarios::makeSquarePlaneFace(half, height));
 }
 
-// z = x^2 + y^2 on [-1, 1]^2: x = 2u - 1 has Bernstein coefficients (-1, 0, 1), x^2 has (1, -1, 1).
-inline Surface paraboloidFace() {
-  TColgp_Array2OfPnt poles(1, 3, 1, 3);
-  const double x[3] = {-1, 0, 1}, xx[3] = {1, -1, 1};
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) poles(i + 1, j + 1) = gp_Pnt(x[i], x[j], xx[i] + xx[j]);
-  Handle(Geom_BezierSurface) s = new Geom_BezierSurface(poles);
-  return Surface::fromFace(BRepBuilderAPI_MakeFace(s, Precision::Confusion()));
-}
+// z = x^2 + y^2 on [-1, 1]^2 (scenarios::makeParaboloidFace).
+inline Surface paraboloidFace() { return Surface::fromFace(scenarios::makeParaboloidFace()); }
 
 }  // namespace tracer::tracetest
