@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "tracer/core/error.h"
 
@@ -66,14 +67,25 @@ Bernstein eventEquation(const Vec3B& na, const Vec3B& nb, const Vec3B& nc) {
   return triple;
 }
 
-// The sub-boxes (local coordinates) where every polynomial of f may vanish, after breadth-first
-// subdivision with `budget` splits (sign tests only). The coincidence equations are cheap (low
-// degree); running them first keeps the expensive event equation off cell triples that the
-// curve of triple points does not cross, and off most of the others.
-std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> survivingBoxes(const std::vector<Bernstein>& f, int budget) {
+// The hull [hlo, hhi] (local coordinates) of the sub-boxes where every polynomial of f and the
+// event equation g may vanish, after breadth-first subdivision of f with `budget` splits (sign
+// tests only); false if there is none. The coincidence equations are cheap (low degree);
+// running them first keeps the expensive event equation off cell triples that the curve of
+// triple points does not cross, and off most of the others. g (made only if some leaf
+// survives) is then taken down the same split tree, depth first, only into subtrees that hold
+// surviving leaves.
+bool prefilterHull(const std::vector<Bernstein>& f, const std::function<Bernstein()>& eventEquation, int budget,
+                   Eigen::VectorXd& hlo, Eigen::VectorXd& hhi) {
   const int n = f[0].vars();
+  struct Node {
+    Eigen::VectorXd lo, hi;
+    int left = -1;      // children left, left + 1 (split nodes)
+    bool leaf = false;  // a surviving leaf
+    int leaves = 0;     // surviving leaves below (or this one)
+  };
   std::vector<BernsteinBox> queue{{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Ones(n), f}};
-  std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> leaves;
+  std::vector<Node> nodes{{queue[0].lo, queue[0].hi}};
+  std::vector<int> parent{-1};
   int splits = 0;
   for (size_t q = 0; q < queue.size(); ++q) {
     BernsteinBox b = std::move(queue[q]);
@@ -81,15 +93,43 @@ std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> survivingBoxes(const st
     for (const Bernstein& p : b.f) out = out || p.excludesZero();
     if (out) continue;
     if (splits >= budget) {
-      leaves.emplace_back(b.lo, b.hi);
+      nodes[q].leaf = true;
       continue;
     }
     ++splits;
     BernsteinBox l = bisectWidest(b);
-    queue.push_back(std::move(l));
-    queue.push_back(std::move(b));
+    nodes[q].left = static_cast<int>(queue.size());
+    for (BernsteinBox* c : {&l, &b}) {
+      nodes.push_back({c->lo, c->hi});
+      parent.push_back(static_cast<int>(q));
+      queue.push_back(std::move(*c));
+    }
   }
-  return leaves;
+  for (int q = static_cast<int>(nodes.size()) - 1; q >= 0; --q) {
+    if (nodes[q].leaf) nodes[q].leaves = 1;
+    if (parent[q] >= 0) nodes[parent[q]].leaves += nodes[q].leaves;
+  }
+  hlo = Eigen::VectorXd::Constant(n, 2);
+  hhi = Eigen::VectorXd::Constant(n, -1);
+  if (nodes[0].leaves == 0) return false;
+  // Depth first: g restricted to each node by halving its parent's form (the split tree's own
+  // bisections).
+  std::vector<std::pair<int, BernsteinBox>> stack;
+  stack.push_back({0, {nodes[0].lo, nodes[0].hi, {eventEquation()}}});
+  while (!stack.empty()) {
+    auto [q, b] = std::move(stack.back());
+    stack.pop_back();
+    if (b.f[0].excludesZero()) continue;
+    if (nodes[q].leaf) {
+      hlo = hlo.cwiseMin(b.lo);
+      hhi = hhi.cwiseMax(b.hi);
+      continue;
+    }
+    BernsteinBox l = bisectWidest(b);
+    if (nodes[nodes[q].left + 1].leaves > 0) stack.push_back({nodes[q].left + 1, std::move(b)});
+    if (nodes[nodes[q].left].leaves > 0) stack.push_back({nodes[q].left, std::move(l)});
+  }
+  return !(hlo.array() > hhi.array()).any();
 }
 
 }  // namespace
@@ -225,25 +265,19 @@ std::vector<TripleVector> solveTripleSystems(const TripleSurfaces& s, double t0,
         if (withTime) {
           // Only where the curve of triple points may pass and the event equation may vanish:
           // the hull of those sub-boxes.
-          const auto leaves = survivingBoxes(f, kPrefilterSplits);
-          if (leaves.empty()) continue;
-          Bernstein g = eventEquation(normals[0][i], normals[1][j], normals[2][k]);
-          for (int v = 0; v < n; ++v) {
-            // Onto the grown (or pole-shrunk) cell triple's box, as f above.
-            const double full = v == 6 ? hi - lo : boxes[v / 2]->extent(v % 2);
-            const double a0 = (dlo(v) - (v == 6 ? lo : boxes[v / 2]->lower(v % 2))) / full;
-            if (full > 0) g.restrictTo(v, a0, a0 + (dhi(v) - dlo(v)) / full);
-          }
-          Eigen::VectorXd hlo = Eigen::VectorXd::Constant(n, 2), hhi = Eigen::VectorXd::Constant(n, -1);
-          for (const auto& [llo, lhi] : leaves) {
-            Bernstein gl = g;
-            for (int v = 0; v < n; ++v)
-              gl.restrictTo(v, std::max(0.0, llo(v) - kCellGrowth), std::min(1.0, lhi(v) + kCellGrowth));
-            if (gl.excludesZero()) continue;
-            hlo = hlo.cwiseMin(llo);
-            hhi = hhi.cwiseMax(lhi);
-          }
-          if ((hlo.array() > hhi.array()).any()) continue;
+          // The event equation onto the grown (or pole-shrunk) cell triple's box, as f above.
+          Bernstein g;
+          auto makeEvent = [&] {
+            g = eventEquation(normals[0][i], normals[1][j], normals[2][k]);
+            for (int v = 0; v < n; ++v) {
+              const double full = v == 6 ? hi - lo : boxes[v / 2]->extent(v % 2);
+              const double a0 = (dlo(v) - (v == 6 ? lo : boxes[v / 2]->lower(v % 2))) / full;
+              if (full > 0) g.restrictTo(v, a0, a0 + (dhi(v) - dlo(v)) / full);
+            }
+            return g;
+          };
+          Eigen::VectorXd hlo, hhi;
+          if (!prefilterHull(f, makeEvent, kPrefilterSplits, hlo, hhi)) continue;
           ++st.triplesEvent;
           for (int v = 0; v < n; ++v) {
             const double w = dhi(v) - dlo(v);
