@@ -59,6 +59,9 @@ class Bernstein {
   Bernstein operator*(double s) const;
   Bernstein& operator+=(const Bernstein& o);
   Bernstein& axpy(double s, const Bernstein& o);  // *this += s * o (same degrees)
+  // *this += s * o, o raised to this polynomial's degrees on the way (each o.degree(k) <=
+  // degree(k); no temporary polynomial is kept).
+  Bernstein& addElevated(double s, const Bernstein& o);
 
   // A polynomial in `vars` variables that depends on variable k only: a + (b - a) x_k over
   // the box, i.e. the affine map of local [0,1] onto [a, b].

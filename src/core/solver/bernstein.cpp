@@ -97,6 +97,43 @@ Bernstein Bernstein::elevated(const std::vector<int>& to) const {
   return r;
 }
 
+namespace {
+
+// Raises the degree of variable k from degrees[k] to `target` (src to dst, row-major over
+// `degrees`; dst has room for the raised form): c'_j = sum_i C(from, i) C(target - from, j - i)
+// / C(target, j) c_i along k, the layers below k being contiguous rows of the stride.
+void elevateAlong(const double* src, const std::vector<int>& degrees, int k, int target, double* dst) {
+  const int from = degrees[k];
+  size_t sk = 1, size = 1;
+  for (int v = static_cast<int>(degrees.size()) - 1; v >= 0; --v) {
+    if (v > k) sk *= degrees[v] + 1;
+    size *= degrees[v] + 1;
+  }
+  const size_t outer = size / (sk * (from + 1));
+  thread_local std::vector<double> w, denom;
+  w.assign((target + 1) * (from + 1), 0.0);
+  denom.resize(target + 1);
+  for (int j = 0; j <= target; ++j) {
+    denom[j] = binomial(target, j);
+    for (int i = std::max(0, j - (target - from)); i <= std::min(from, j); ++i)
+      w[j * (from + 1) + i] = binomial(from, i) * binomial(target - from, j - i);
+  }
+  for (size_t o = 0; o < outer; ++o) {
+    const double* s = src + o * sk * (from + 1);
+    double* d = dst + o * sk * (target + 1);
+    for (int j = 0; j <= target; ++j) {
+      const int i0 = std::max(0, j - (target - from)), i1 = std::min(from, j);
+      for (size_t inner = 0; inner < sk; ++inner) {
+        double sum = 0;
+        for (int i = i0; i <= i1; ++i) sum += w[j * (from + 1) + i] * s[i * sk + inner];
+        d[j * sk + inner] = sum / denom[j];
+      }
+    }
+  }
+}
+
+}  // namespace
+
 Bernstein Bernstein::elevatedIn(int k, int target) const {
   const int from = degrees_[k];
   if (target < from) throw std::invalid_argument("Bernstein::elevatedIn: lower degree");
@@ -104,29 +141,36 @@ Bernstein Bernstein::elevatedIn(int k, int target) const {
   std::vector<int> deg = degrees_;
   deg[k] = target;
   Bernstein e(deg);
-  // c'_j = sum_i C(from, i) C(target - from, j - i) / C(target, j) c_i, along k (the weights
-  // once; the layers below k are contiguous blocks of the stride).
-  const size_t sk = strides_[k];
-  const size_t outer = coeffs_.size() / (sk * (from + 1));
-  std::vector<double> w((target + 1) * (from + 1), 0.0), denom(target + 1);
-  for (int j = 0; j <= target; ++j) {
-    denom[j] = binomial(target, j);
-    for (int i = std::max(0, j - (target - from)); i <= std::min(from, j); ++i)
-      w[j * (from + 1) + i] = binomial(from, i) * binomial(target - from, j - i);
-  }
-  for (size_t o = 0; o < outer; ++o) {
-    const double* src = coeffs_.data() + o * sk * (from + 1);
-    double* dst = e.coeffs_.data() + o * sk * (target + 1);
-    for (int j = 0; j <= target; ++j) {
-      const int i0 = std::max(0, j - (target - from)), i1 = std::min(from, j);
-      for (size_t inner = 0; inner < sk; ++inner) {
-        double sum = 0;
-        for (int i = i0; i <= i1; ++i) sum += w[j * (from + 1) + i] * src[i * sk + inner];
-        dst[j * sk + inner] = sum / denom[j];
-      }
-    }
-  }
+  elevateAlong(coeffs_.data(), degrees_, k, target, e.coeffs_.data());
   return e;
+}
+
+Bernstein& Bernstein::addElevated(double s, const Bernstein& p) {
+  if (p.vars() != vars()) throw std::invalid_argument("Bernstein::addElevated: different arities");
+  for (int k = 0; k < vars(); ++k)
+    if (p.degree(k) > degree(k)) throw std::invalid_argument("Bernstein::addElevated: higher degree");
+  // The variables that grow least first: the intermediate forms stay small (raising a
+  // degree-0 variable multiplies the size most, so it comes last). Two reused buffers.
+  std::vector<int> order(vars());
+  for (int k = 0; k < vars(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return double(degree(a) + 1) / (p.degree(a) + 1) < double(degree(b) + 1) / (p.degree(b) + 1);
+  });
+  thread_local std::vector<double> bufA, bufB;
+  const double* cur = p.coeffs_.data();
+  std::vector<int> deg = p.degrees_;
+  std::vector<double>* out = &bufA;
+  for (int k : order) {
+    if (deg[k] == degree(k)) continue;
+    size_t size = coeffs_.size() / (degree(k) + 1) * (degree(k) + 1);  // bound: the full size
+    out->resize(size);
+    elevateAlong(cur, deg, k, degree(k), out->data());
+    deg[k] = degree(k);
+    cur = out->data();
+    out = out == &bufA ? &bufB : &bufA;
+  }
+  for (size_t i = 0; i < coeffs_.size(); ++i) coeffs_[i] += s * cur[i];
+  return *this;
 }
 
 void Bernstein::subdivideInPlace(int k, double tau, bool keepLeft) {

@@ -102,20 +102,6 @@ std::vector<Interval> krawczyk(const std::vector<Bernstein>& f, const MatrixXd& 
   return K;
 }
 
-// p with its degrees raised to `to`, the variables that grow least first (the intermediate
-// forms stay small: raising a degree-0 variable multiplies the size most, so it comes last).
-Bernstein raised(const Bernstein& p, const std::vector<int>& to) {
-  std::vector<int> order(p.vars());
-  for (int k = 0; k < p.vars(); ++k) order[k] = k;
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    return double(to[a] + 1) / (p.degree(a) + 1) < double(to[b] + 1) / (p.degree(b) + 1);
-  });
-  Bernstein r = p;
-  for (int k : order)
-    if (to[k] != r.degree(k)) r = r.elevatedIn(k, to[k]);
-  return r;
-}
-
 // Preconditioned system g = A f: g_i is a Bernstein form of the largest degrees of the
 // equations it combines. Equations of one degree vector are summed at that degree, and each
 // such partial sum is raised once to g_i's degrees (the combination's own arithmetic: f is
@@ -152,7 +138,7 @@ std::vector<Bernstein> combine(const MatrixXd& A, const std::vector<Bernstein>& 
           partial.axpy(A(i, k), f[k]);
           any = true;
         }
-      if (any) gi.axpy(1.0, raised(partial, target));
+      if (any) gi.addElevated(1.0, partial);
     }
     g.push_back(std::move(gi));
   }
