@@ -109,5 +109,29 @@ TEST(SolverBernstein, AffineAndEmbedded) {
   EXPECT_NEAR(e.evaluate(y.data()), p.evaluate(yp.data()), 1e-14);
 }
 
+TEST(SolverBernstein, HalvesDerivativeRangeAndAddElevatedMatchTheirDefinitions) {
+  std::mt19937 rng(6);
+  const Bernstein a = randomPoly({3, 0, 2}, rng);
+  for (int k = 0; k < 3; ++k) {
+    Bernstein l, r;
+    a.halves(k, l, r);
+    EXPECT_EQ(l.coeffs(), a.restricted(k, 0, 0.5).coeffs()) << k;
+    EXPECT_EQ(r.coeffs(), a.restricted(k, 0.5, 1).coeffs()) << k;
+    Bernstein in = a;
+    in.restrictTo(k, 0.2, 0.7);
+    EXPECT_EQ(in.coeffs(), a.restricted(k, 0.2, 0.7).coeffs()) << k;
+    double lo, hi;
+    a.derivativeRange(k, lo, hi);
+    const Bernstein d = a.derivative(k);
+    EXPECT_EQ(lo, d.minCoeff()) << k;
+    EXPECT_EQ(hi, d.maxCoeff()) << k;
+  }
+  Bernstein sum = randomPoly({4, 2, 3}, rng);
+  Bernstein expected = sum;
+  expected.axpy(-0.7, a.elevated({4, 2, 3}));
+  sum.addElevated(-0.7, a);
+  for (size_t i = 0; i < sum.size(); ++i) EXPECT_NEAR(sum.coeffs()[i], expected.coeffs()[i], 1e-15);
+}
+
 }  // namespace
 }  // namespace tracer

@@ -138,5 +138,38 @@ TEST(SolverSubdivision, NoRootsGivesNothing) {
   EXPECT_EQ(st.boxes, 1);  // the sign test removes the whole domain at once
 }
 
+TEST(SolverSubdivision, MixedDegreesKeepTheirOwnDegrees) {
+  // Known roots (as above) with one equation multiplied by a positive polynomial of higher
+  // degree in some variables: a system of mixed degrees with the same roots. Solved with each
+  // equation at its own degrees and, as formerly, raised to a common degree first.
+  for (int n : {3, 5}) {
+    const VectorXd lo = VectorXd::Constant(n, -1.0), hi = VectorXd::Constant(n, 1.2);
+    KnownSystem s = makeSystem(n, 40 + n, lo, hi);
+    Bernstein positive(std::vector<int>(n, 0), 2.0);
+    for (int k = 0; k < n; k += 2) positive = positive + Bernstein::affine(n, k, 0.0, 0.5) * Bernstein::affine(n, k, 0.0, 0.5);
+    s.f[n - 1] = s.f[n - 1] * positive;
+    SolverStats own, common;
+    SolverOptions elevate;
+    elevate.elevateToCommonDegree = true;
+    const auto a = solvePolynomialSystem(s.f, lo, hi, {}, &own);
+    const auto b = solvePolynomialSystem(s.f, lo, hi, elevate, &common);
+    SCOPED_TRACE(::testing::Message() << "n=" << n << " boxes own " << own.boxes << ", common " << common.boxes);
+    expectSameRoots(a, s.roots);
+    expectSameRoots(b, s.roots);
+  }
+}
+
+TEST(SolverSubdivision, BisectWidestHalvesTheWidestDirection) {
+  const Bernstein x = Bernstein::affine(2, 0, -1, 1), y = Bernstein::affine(2, 1, -1, 1);
+  BernsteinBox box{VectorXd::Zero(2), VectorXd::Ones(2), {x * y}};
+  box.lo(0) = 0.25;  // the second direction is now the wider
+  const BernsteinBox left = bisectWidest(box);
+  EXPECT_EQ(left.hi(1), 0.5);
+  EXPECT_EQ(box.lo(1), 0.5);
+  EXPECT_EQ(left.lo(0), 0.25);
+  EXPECT_EQ(left.f[0].coeffs(), (x * y).restricted(1, 0, 0.5).coeffs());
+  EXPECT_EQ(box.f[0].coeffs(), (x * y).restricted(1, 0.5, 1).coeffs());
+}
+
 }  // namespace
 }  // namespace tracer
