@@ -9,7 +9,6 @@
 #include <Geom_BSplineCurve.hxx>
 #include <Geom_BSplineSurface.hxx>
 #include <Geom_Curve.hxx>
-#include <Precision.hxx>
 #include <Standard_Failure.hxx>
 #include <Standard_Version.hxx>
 #include <tbb/global_control.h>
@@ -21,12 +20,12 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
-#include <numeric>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "bench_support.h"
 #include "scenarios.h"
 #include "tracer/core/error.h"
 #include "tracer/track/curve_fit.h"
@@ -35,6 +34,8 @@
 namespace {
 
 using tracer::Vec3;
+using tracer::bench::cpuSeconds;
+using tracer::bench::toVec;
 using tracer::scenarios::TorusThroughPlane;
 
 constexpr double kT0 = 0.10, kT1 = 0.40;
@@ -46,15 +47,6 @@ constexpr int kFitPointsPerSpan = 20;
 constexpr int kIntssPointsPerLine = 50;
 constexpr double kJoinDistance = 1e-6;    // IntSS line ends closer than this are one point
 constexpr int kListedWrongFrames = 10;
-
-// CPU time of the whole process; with TBB held to one thread this is single-thread time.
-double cpuSeconds() {
-  timespec ts;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-Vec3 toVec(const gp_Pnt& p) { return Vec3(p.X(), p.Y(), p.Z()); }
 
 // Largest distance of points from the exact torus and from the plane z = 0.
 struct Deviation {
@@ -71,7 +63,7 @@ struct Deviation {
   double max() const { return std::max(torus, plane); }
 };
 
-// What IntSS returned at one frame, chained into connected components.
+// What IntSS returned at one frame, chained into connected components (bench_support.h).
 struct IntssFrame {
   double time = 0;
   int lines = 0;
@@ -81,46 +73,6 @@ struct IntssFrame {
   std::string failure;     // set if IntSS itself failed
   bool wrong() const { return !failure.empty() || components != 1 || openComponents > 0; }
 };
-
-// Union-find over line ends: a line joins its own two ends; ends closer than kJoinDistance are
-// one point. A component is closed when every one of its ends meets another end.
-void chainLines(const std::vector<std::pair<Vec3, Vec3>>& ends, IntssFrame& out) {
-  const int n = static_cast<int>(ends.size()) * 2;
-  std::vector<int> parent(n);
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](int i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  };
-  auto point = [&](int i) { return i % 2 ? ends[i / 2].second : ends[i / 2].first; };
-  std::vector<bool> met(n, false);
-  for (int i = 0; i < n; i += 2) parent[find(i)] = find(i + 1);
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) {
-      if ((point(i) - point(j)).norm() < kJoinDistance) {
-        met[i] = met[j] = true;
-        parent[find(i)] = find(j);
-      }
-    }
-  }
-  std::vector<int> roots;
-  std::vector<int> openRoots;
-  for (int i = 0; i < n; ++i) {
-    const int r = find(i);
-    if (std::find(roots.begin(), roots.end(), r) == roots.end()) roots.push_back(r);
-    if (!met[i] && std::find(openRoots.begin(), openRoots.end(), r) == openRoots.end())
-      openRoots.push_back(r);
-  }
-  for (int i = 0; i < n; ++i) {
-    if (met[i]) continue;
-    double nearest = std::numeric_limits<double>::infinity();
-    for (int j = 0; j < n; ++j)
-      if (j != i) nearest = std::min(nearest, (point(i) - point(j)).norm());
-    out.gap = std::max(out.gap, nearest);
-  }
-  out.components = static_cast<int>(roots.size());
-  out.openComponents = static_cast<int>(openRoots.size());
-}
 
 std::string cpuModel() {
   std::ifstream in("/proc/cpuinfo");
@@ -253,16 +205,9 @@ int run(const std::string& jsonPath) {
 
   // --- Method 2: GeomAPI_IntSS from scratch at every frame. Snapshots are built (and timed)
   // outside the IntSS region: a translated snapshot is a B-spline copy, not intersection work.
-  std::vector<Handle(Geom_Surface)> snapA(kFrames), snapB(kFrames);
-  double snapTime = std::numeric_limits<double>::infinity();
-  for (int rep = 0; rep < kRepeats; ++rep) {
-    const double c = cpuSeconds();
-    for (int i = 0; i < kFrames; ++i) {
-      snapA[i] = torus->snapshot(times[i], 1e-9);
-      snapB[i] = plane->snapshot(times[i], 1e-9);
-    }
-    snapTime = std::min(snapTime, cpuSeconds() - c);
-  }
+  std::vector<Handle(Geom_Surface)> snapA, snapB;
+  const double snapTime =
+      tracer::bench::minTime(kRepeats, [&] { tracer::bench::snapshots(*torus, *plane, times, snapA, snapB); });
 
   double intssTime = std::numeric_limits<double>::infinity();
   long intssLinesTimed = 0;  // used, so the work cannot be optimised away
@@ -286,33 +231,23 @@ int run(const std::string& jsonPath) {
   Deviation intssDev;
   std::vector<IntssFrame> intssFrames;
   int minLines = std::numeric_limits<int>::max(), maxLines = 0, infiniteLines = 0;
+  std::vector<tracer::bench::IntssFrame> lines;
+  tracer::bench::intssFrames(snapA, snapB, kTolerance, lines, [&](size_t i, const Handle(Geom_Curve)& c) {
+    const auto exact = sc.torusAt(times[i]);
+    const double f = c->FirstParameter(), l = c->LastParameter();
+    for (int m = 0; m < kIntssPointsPerLine; ++m)
+      intssDev.add(exact, toVec(c->Value(f + (l - f) * m / (kIntssPointsPerLine - 1))), times[i]);
+  });
   for (int i = 0; i < kFrames; ++i) {
     IntssFrame fr;
     fr.time = times[i];
-    const auto exact = sc.torusAt(times[i]);
-    std::vector<std::pair<Vec3, Vec3>> ends;
-    try {
-      GeomAPI_IntSS inter(snapA[i], snapB[i], kTolerance);
-      if (!inter.IsDone()) {
-        fr.failure = "not done";
-      } else {
-        fr.lines = inter.NbLines();
-        for (int k = 1; k <= inter.NbLines(); ++k) {
-          const Handle(Geom_Curve) c = inter.Line(k);
-          const double f = c->FirstParameter(), l = c->LastParameter();
-          if (Precision::IsInfinite(f) || Precision::IsInfinite(l)) {
-            ++infiniteLines;
-            continue;
-          }
-          for (int m = 0; m < kIntssPointsPerLine; ++m)
-            intssDev.add(exact, toVec(c->Value(f + (l - f) * m / (kIntssPointsPerLine - 1))), fr.time);
-          ends.emplace_back(toVec(c->Value(f)), toVec(c->Value(l)));
-        }
-      }
-    } catch (const Standard_Failure& e) {
-      fr.failure = std::string("exception: ") + e.GetMessageString();
-    }
-    chainLines(ends, fr);
+    fr.failure = lines[i].failure;
+    fr.lines = lines[i].lines;
+    infiniteLines += lines[i].infinite;
+    const tracer::bench::LineChains ch = tracer::bench::chainLines(lines[i].ends, kJoinDistance);
+    fr.components = ch.components;
+    fr.openComponents = ch.open;
+    fr.gap = ch.gap;
     minLines = std::min(minLines, fr.lines);
     maxLines = std::max(maxLines, fr.lines);
     intssFrames.push_back(fr);

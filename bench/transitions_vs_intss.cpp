@@ -12,10 +12,7 @@
 // Usage: transitions_vs_intss
 
 #include <BRepBuilderAPI_MakeFace.hxx>
-#include <GeomAPI_IntSS.hxx>
 #include <Geom_BSplineSurface.hxx>
-#include <Geom_Curve.hxx>
-#include <Precision.hxx>
 #include <Standard_Failure.hxx>
 #include <TColStd_Array1OfInteger.hxx>
 #include <TColStd_Array1OfReal.hxx>
@@ -25,16 +22,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <functional>
 #include <iostream>
 #include <limits>
 #include <memory>
-#include <numeric>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "bench_support.h"
 #include "scenarios.h"
 #include "tracer/core/error.h"
 #include "tracer/track/tracker.h"
@@ -43,6 +39,8 @@
 namespace {
 
 using tracer::Vec3;
+using tracer::bench::chainLines;
+using tracer::bench::minTime;
 using tracer::scenarios::PlaneThroughCylinder;
 using tracer::scenarios::TorusThroughPlane;
 
@@ -53,14 +51,6 @@ constexpr double kTolerance = 1e-7;
 constexpr double kEventSkip = 1e-9;    // frames this close to an event are not judged
 constexpr double kJoinDistance = 1e-6;  // IntSS line ends closer than this are one point
 constexpr int kListed = 30;
-
-double cpuSeconds() {
-  timespec ts;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-Vec3 toVec(const gp_Pnt& p) { return Vec3(p.X(), p.Y(), p.Z()); }
 
 // Signed error of t against the nearest exact event time of the torus scenario.
 double exactError(double t) {
@@ -76,119 +66,11 @@ bool nearEvent(double t) {
   return false;
 }
 
-// Minimum CPU time of `repeats` runs of f.
-double minTime(int repeats, const std::function<void()>& f) {
-  double best = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < repeats; ++i) {
-    const double c = cpuSeconds();
-    f();
-    best = std::min(best, cpuSeconds() - c);
-  }
-  return best;
-}
-
 void printStats(const tracer::TransitionStats& s) {
   std::printf("  stats: %ld cell pairs, %ld pairs solved, %ld solver boxes (%ld discarded, %ld "
               "certified, max depth %d), %ld roots before merging, %ld singular dropped\n",
               s.cellPairs, s.pairsSolved, s.solver.boxes, s.solver.discarded, s.solver.certified,
               s.solver.maxDepth, s.rootsFound, s.singularRoots);
-}
-
-// IntSS lines chained into components by their end points (union-find); a component is open if
-// one of its ends meets no other end.
-// gap: largest distance from an unmatched end to the nearest other end.
-void chainLines(const std::vector<std::pair<Vec3, Vec3>>& ends, int& components, int& open,
-                double& gap) {
-  const int n = static_cast<int>(ends.size()) * 2;
-  std::vector<int> parent(n);
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](int i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  };
-  auto point = [&](int i) { return i % 2 ? ends[i / 2].second : ends[i / 2].first; };
-  std::vector<bool> met(n, false);
-  for (int i = 0; i < n; i += 2) parent[find(i)] = find(i + 1);
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j)
-      if ((point(i) - point(j)).norm() < kJoinDistance) {
-        met[i] = met[j] = true;
-        parent[find(i)] = find(j);
-      }
-  std::vector<int> roots, openRoots;
-  for (int i = 0; i < n; ++i) {
-    const int r = find(i);
-    if (std::find(roots.begin(), roots.end(), r) == roots.end()) roots.push_back(r);
-    if (!met[i] && std::find(openRoots.begin(), openRoots.end(), r) == openRoots.end())
-      openRoots.push_back(r);
-  }
-  gap = 0;
-  for (int i = 0; i < n; ++i) {
-    if (met[i]) continue;
-    double nearest = std::numeric_limits<double>::infinity();
-    for (int j = 0; j < n; ++j)
-      if (j != i) nearest = std::min(nearest, (point(i) - point(j)).norm());
-    gap = std::max(gap, nearest);
-  }
-  components = static_cast<int>(roots.size());
-  open = static_cast<int>(openRoots.size());
-}
-
-// The minimum CPU time of 3 whole tracked runs on [0, 1] (Tracker built inside); `out` gets the
-// last result (the previous result's destruction is inside the timing, negligible).
-double timedRun(const std::shared_ptr<const tracer::DeformingSurface>& a,
-                const std::shared_ptr<const tracer::DeformingSurface>& b, const tracer::TrackOptions& options,
-                const std::vector<double>& times, tracer::TrackResult& out) {
-  return minTime(3, [&] {
-    const tracer::Tracker tr(a, b, 0, 1, options);
-    tracer::TrackResult r = tr.run(times);
-    out = std::move(r);
-  });
-}
-
-// GeomAPI_IntSS on both surfaces frozen at each time: the frozen snapshots are made outside
-// the timing; returns the CPU time of the intersections alone.
-struct IntssFrame {
-  bool failed = false;
-  int lines = 0, infinite = 0;              // lines returned; of them with infinite range
-  std::vector<std::pair<Vec3, Vec3>> ends;  // end points of each finite line
-};
-double intssFrames(const tracer::DeformingSurface& a, const tracer::DeformingSurface& b,
-                   const std::vector<double>& times, std::vector<IntssFrame>& out) {
-  const size_t n = times.size();
-  std::vector<Handle(Geom_Surface)> snapA(n), snapB(n);
-  for (size_t i = 0; i < n; ++i) {
-    snapA[i] = a.snapshot(times[i], 1e-9);
-    snapB[i] = b.snapshot(times[i], 1e-9);
-  }
-  out.assign(n, {});
-  double total = 0;
-  for (size_t i = 0; i < n; ++i) {
-    IntssFrame& f = out[i];
-    const double c = cpuSeconds();
-    try {
-      GeomAPI_IntSS inter(snapA[i], snapB[i], kTolerance);
-      total += cpuSeconds() - c;
-      if (!inter.IsDone()) {
-        f.failed = true;
-        continue;
-      }
-      f.lines = inter.NbLines();
-      for (int k = 1; k <= f.lines; ++k) {
-        const Handle(Geom_Curve) cv = inter.Line(k);
-        const double lo = cv->FirstParameter(), hi = cv->LastParameter();
-        if (Precision::IsInfinite(lo) || Precision::IsInfinite(hi)) {
-          ++f.infinite;
-          continue;
-        }
-        f.ends.emplace_back(toVec(cv->Value(lo)), toVec(cv->Value(hi)));
-      }
-    } catch (const Standard_Failure&) {
-      total += cpuSeconds() - c;
-      f.failed = true;
-    }
-  }
-  return total;
 }
 
 std::string timesList(const std::vector<double>& times) {
@@ -224,7 +106,6 @@ TopoDS_Face makeSheet(const std::function<double(double, double)>& z) {
 
 // --- 4. An open face: tracking vs IntSS per frame, segment counts against the exact ones. ----
 void openSurfaceCase(const tracer::TrackOptions& options) {
-  const double ms = 1e3;
   const PlaneThroughCylinder sc;
   const auto cylinder = sc.cylinder();
   const auto plane = sc.plane();
@@ -236,8 +117,8 @@ void openSurfaceCase(const tracer::TrackOptions& options) {
   };
   const tracer::Tracker tracker(cylinder, plane, 0, 1, options);
   const std::vector<double> times = tracker.evenTimes(kFrames);
-  tracer::TrackResult tracked;
-  const double trackTime = timedRun(cylinder, plane, options, times, tracked);
+  const tracer::bench::TrackVsIntss timed = tracer::bench::trackVsIntss(cylinder, plane, options, times, kTolerance);
+  const tracer::TrackResult& tracked = timed.tracked;
   std::vector<double> trackWrong;
   double worstEnd = 0;
   for (const tracer::Frame& f : tracked.frames) {
@@ -251,36 +132,26 @@ void openSurfaceCase(const tracer::TrackOptions& options) {
     for (const tracer::Loop& l : f.loops) wrong |= l.closed;
     if (wrong) trackWrong.push_back(f.time);
   }
-  std::vector<IntssFrame> frames;
-  const double intssTime = intssFrames(*cylinder, *plane, times, frames);
+  const std::vector<tracer::bench::IntssFrame>& frames = timed.frames;
   std::vector<double> intssWrong;
   int intssFailed = 0;
   for (int i = 0; i < kFrames; ++i) {
     if (atEvent(times[i])) continue;
-    if (frames[i].failed) {
+    if (frames[i].failed()) {
       ++intssFailed;
       intssWrong.push_back(times[i]);
       continue;
     }
-    int components = 0, open = 0;
-    double gap = 0;
-    chainLines(frames[i].ends, components, open, gap);
+    const tracer::bench::LineChains ch = chainLines(frames[i].ends, kJoinDistance);
     // Segments are open components: the count must match, and every component must be open.
-    if (components != PlaneThroughCylinder::segments(times[i]) || open != components)
+    if (ch.components != PlaneThroughCylinder::segments(times[i]) || ch.open != ch.components)
       intssWrong.push_back(times[i]);
   }
-  const double trackPerFrame = trackTime / kFrames, intssPerFrame = intssTime / kFrames;
-  const double ratio = intssPerFrame / trackPerFrame;
   std::printf(
       "4. Open face: plane through a bounded cylinder patch, t in [0,1], %d frames (tolerance "
       "%.0e)\n",
       kFrames, kTolerance);
-  std::printf("  tracking, whole run (min of 3)   %10.3f ms total   %10.5f ms per frame\n",
-              trackTime * ms, trackPerFrame * ms);
-  std::printf("  IntSS at every frame (1 run)     %10.3f ms total   %10.5f ms per frame\n",
-              intssTime * ms, intssPerFrame * ms);
-  std::printf("  ratio IntSS / tracking per frame: %.1f   target >= 100: %s\n", ratio,
-              ratio >= 100 ? "PASS" : "FAIL");
+  tracer::bench::printTrackVsIntss(timed, kFrames);
   std::printf("  events reported by the tracker: %zu (exact: %zu); boundary points found: %zu\n",
               tracked.events.size(), exact.size(), tracked.boundaryPoints.size());
   for (size_t k = 0; k < tracked.events.size(); ++k) {
@@ -373,8 +244,8 @@ int run() {
   const tracer::Tracker tracker(torus, plane, 0, 1, options);
   const std::vector<double> times = tracker.evenTimes(kFrames);
 
-  tracer::TrackResult tracked;
-  const double trackTime = timedRun(torus, plane, options, times, tracked);
+  const tracer::bench::TrackVsIntss timed = tracer::bench::trackVsIntss(torus, plane, options, times, kTolerance);
+  const tracer::TrackResult& tracked = timed.tracked;
   std::vector<double> trackWrong;
   int openLoops = 0;
   for (const tracer::Frame& f : tracked.frames) {
@@ -384,47 +255,37 @@ int run() {
   }
 
   // IntSS: snapshots outside the timing; each frame's intersection timed, then analysed.
-  std::vector<IntssFrame> frames;
-  const double intssTime = intssFrames(*torus, *plane, times, frames);
+  const std::vector<tracer::bench::IntssFrame>& frames = timed.frames;
   std::vector<double> intssWrong;
   int intssFailed = 0, intssOpenFrames = 0, infiniteLines = 0;
   double minGap = std::numeric_limits<double>::infinity(), maxGap = 0;  // over open frames
   int minLines = std::numeric_limits<int>::max(), maxLines = 0;
   for (int i = 0; i < kFrames; ++i) {
     const double t = times[i];
-    const IntssFrame& fr = frames[i];
+    const tracer::bench::IntssFrame& fr = frames[i];
     infiniteLines += fr.infinite;
     minLines = std::min(minLines, fr.lines);
     maxLines = std::max(maxLines, fr.lines);
     if (nearEvent(t)) continue;
     const int expected = TorusThroughPlane::loopCount(t);
-    if (fr.failed) {
+    if (fr.failed()) {
       ++intssFailed;
       intssWrong.push_back(t);
       continue;
     }
     if (expected == 0 && fr.lines == 0) continue;
-    int components = 0, open = 0;
-    double gap = 0;
-    chainLines(fr.ends, components, open, gap);
-    if (open > 0) {
+    const tracer::bench::LineChains ch = chainLines(fr.ends, kJoinDistance);
+    if (ch.open > 0) {
       ++intssOpenFrames;
-      minGap = std::min(minGap, gap);
-      maxGap = std::max(maxGap, gap);
+      minGap = std::min(minGap, ch.gap);
+      maxGap = std::max(maxGap, ch.gap);
     }
-    if (components != expected || open > 0) intssWrong.push_back(t);
+    if (ch.components != expected || ch.open > 0) intssWrong.push_back(t);
   }
 
-  const double trackPerFrame = trackTime / kFrames, intssPerFrame = intssTime / kFrames;
-  const double ratio = intssPerFrame / trackPerFrame;
   std::printf("3. Torus through plane, t in [0,1], %d frames, with events (tolerance %.0e)\n", kFrames,
               kTolerance);
-  std::printf("  tracking, whole run (min of 3)   %10.3f ms total   %10.5f ms per frame\n",
-              trackTime * ms, trackPerFrame * ms);
-  std::printf("  IntSS at every frame (1 run)     %10.3f ms total   %10.5f ms per frame\n",
-              intssTime * ms, intssPerFrame * ms);
-  std::printf("  ratio IntSS / tracking per frame: %.1f   target >= 100: %s\n", ratio,
-              ratio >= 100 ? "PASS" : "FAIL");
+  tracer::bench::printTrackVsIntss(timed, kFrames);
   std::printf("  events reported by the tracker: %zu (exact: 4)\n", tracked.events.size());
   for (const tracer::Event& e : tracked.events) {
     double err = std::numeric_limits<double>::quiet_NaN();
