@@ -28,3 +28,9 @@ add_executable(sections_vs_occt sections_vs_occt.cpp)
 target_link_libraries(sections_vs_occt PRIVATE ${TRACER_BENCH_SCENARIOS})
 target_compile_options(sections_vs_occt PRIVATE -Wall -Wextra -Wno-deprecated-declarations)
 target_compile_definitions(sections_vs_occt PRIVATE TRACER_BENCH_BUILD_TYPE="$<CONFIG>")
+
+# The 7x7 triple-point event search: each equation's own degrees vs the former common degree.
+add_executable(triple_events_bench triple_events.cpp)
+target_include_directories(triple_events_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/core/triple)
+target_link_libraries(triple_events_bench PRIVATE ${TRACER_BENCH_SCENARIOS})
+target_compile_options(triple_events_bench PRIVATE -Wall -Wextra -Wno-deprecated-declarations)
