@@ -40,9 +40,18 @@ class Bernstein {
   Bernstein derivative(int k) const;
   // The same polynomial with degrees raised to `to` (each to[k] >= degree(k)).
   Bernstein elevated(const std::vector<int>& to) const;
+  // The same polynomial with the degree of variable k raised to `to` (>= degree(k)).
+  Bernstein elevatedIn(int k, int to) const;
   // The polynomial on the sub-interval [a, b] of variable k, re-parametrised to [0, 1].
   // a and b may lie slightly outside [0, 1] (extrapolation, for inflated boxes).
   Bernstein restricted(int k, double a, double b) const;
+  void restrictTo(int k, double a, double b);  // the same, in place
+  // The two halves [0, 1/2] and [1/2, 1] of variable k, re-parametrised to [0, 1], from one
+  // de Casteljau pass (the same numbers as restricted(k, 0, 0.5) and restricted(k, 0.5, 1)).
+  void halves(int k, Bernstein& left, Bernstein& right) const;
+  // [min, max] of the coefficients of derivative(k), without forming it: it encloses
+  // d/dx_k over the box ({0, 0} for a variable of degree 0).
+  void derivativeRange(int k, double& lo, double& hi) const;
 
   Bernstein operator*(const Bernstein& o) const;
   Bernstein operator+(const Bernstein& o) const;  // degrees elevated to the larger of each
@@ -50,6 +59,9 @@ class Bernstein {
   Bernstein operator*(double s) const;
   Bernstein& operator+=(const Bernstein& o);
   Bernstein& axpy(double s, const Bernstein& o);  // *this += s * o (same degrees)
+  // *this += s * o, o raised to this polynomial's degrees on the way (each o.degree(k) <=
+  // degree(k); no temporary polynomial is kept).
+  Bernstein& addElevated(double s, const Bernstein& o);
 
   // A polynomial in `vars` variables that depends on variable k only: a + (b - a) x_k over
   // the box, i.e. the affine map of local [0,1] onto [a, b].
