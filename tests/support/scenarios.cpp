@@ -271,6 +271,8 @@ std::shared_ptr<const DeformingSurface> TorusFlatOnPlane::torus() const {
 
 std::shared_ptr<const DeformingSurface> TorusFlatOnPlane::plane() const {
   return std::make_shared<DeformingSurface>(Surface::fromFace(makeSquarePlaneFace(4, 0)), makeStaticField());
+}
+
 TopoDS_Face makeParaboloidFace() {
   TColgp_Array2OfPnt poles(1, 3, 1, 3);
   const double x[3] = {-1, 0, 1}, xx[3] = {1, -1, 1};
