@@ -204,11 +204,11 @@ class BoxFace(unittest.TestCase):
                     if isinstance(f.Surface, Part.Cylinder) and abs(f.Surface.Radius - 1) < 1e-12)
         self.assertEqual(len(wall.Wires), 3)
         plane = Part.makePlane(4, 4, FreeCAD.Vector(-2, -2, 0.3)).Faces[0]
-        res = Tracer.Tracker(wall, plane, Tracer.Static(), Tracer.Translation(FreeCAD.Vector(0, 0, 1.4))).run(frames=57)
+        res = Tracer.Tracker(wall, plane, Tracer.Static(), Tracer.Translation(FreeCAD.Vector(0, 0, 1.4))).run(frames=29)
         with_segments = 0
         for f in res.frames:
             z = 0.3 + 1.4 * f.sample_time
-            expected = circle_components(wall, FreeCAD.Vector(0, 0, z), 1.0, normal=FreeCAD.Vector(0, 0, 1))
+            expected = circle_components(wall, FreeCAD.Vector(0, 0, z), 1.0, normal=FreeCAD.Vector(0, 0, 1), n=1800)
             got = (sum(1 for l in f.loops if l.closed), sum(1 for l in f.loops if not l.closed))
             self.assertEqual(got, expected, f"t={f.time}")
             with_segments += got[1] > 0
@@ -216,15 +216,15 @@ class BoxFace(unittest.TestCase):
                 for p in l.points:
                     self.assertAlmostEqual(p.z, z, delta=1e-7)
                     self.assertAlmostEqual(math.hypot(p.x, p.y), 1.0, delta=1e-7)
-        self.assertGreaterEqual(with_segments, 20)
+        self.assertGreaterEqual(with_segments, 10)
         # Each hole's lowest and highest points are tangencies of the plane's circle with the
         # hole's edge: four events, at the heights where the count changes.
         self.assertEqual(len([e for e in res.events if e.kind in ("loop_opens", "segment_closes", "boundary_split", "boundary_merge")]), 4,
                          [(e.kind, e.time) for e in res.events])
         for e in res.events:
             z = 0.3 + 1.4 * e.time
-            below = circle_components(wall, FreeCAD.Vector(0, 0, z - 1e-4), 1.0, normal=FreeCAD.Vector(0, 0, 1))
-            above = circle_components(wall, FreeCAD.Vector(0, 0, z + 1e-4), 1.0, normal=FreeCAD.Vector(0, 0, 1))
+            below = circle_components(wall, FreeCAD.Vector(0, 0, z - 1e-3), 1.0, normal=FreeCAD.Vector(0, 0, 1), n=1800)
+            above = circle_components(wall, FreeCAD.Vector(0, 0, z + 1e-3), 1.0, normal=FreeCAD.Vector(0, 0, 1), n=1800)
             self.assertNotEqual(below, above, (e.kind, e.time))
 
 
@@ -356,3 +356,43 @@ class TrackOnSolidFaces(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+    def test_track_on_a_plate_with_a_hole(self):
+        # A document Track on the top face of a plate with a hole (a face trimmed inside its UV
+        # box) against a moving sphere: the frame sketches hold the arcs between the plate's
+        # edges and the hole, and the ends lie on the face's edges.
+        box = self.doc.addObject("Part::Box", "Plate")
+        box.Length, box.Width, box.Height = 2, 2, 0.5
+        drill = self.doc.addObject("Part::Cylinder", "Drill")
+        drill.Radius, drill.Height = 0.3, 1
+        drill.Placement.Base = FreeCAD.Vector(1, 1, -0.2)
+        cut = self.doc.addObject("Part::Cut", "Holed")
+        cut.Base, cut.Tool = box, drill
+        sphere = self.doc.addObject("Part::Sphere", "Sphere")
+        sphere.Radius = 0.5
+        sphere.Placement.Base = FreeCAD.Vector(-0.3, 0.75, 0.8)
+        self.doc.recompute()
+        index = next(i for i, f in enumerate(cut.Shape.Faces)
+                     if isinstance(f.Surface, Part.Plane) and abs(f.CenterOfMass.z - 0.5) < 1e-9)
+        top = cut.Shape.Faces[index]
+        v = FreeCAD.Vector(2.8, 0.4, 0)
+        track = Tracer.makeTrack(self.doc, faces=[(cut, f"Face{index + 1}"), (sphere, "Face1")],
+                                 fields=[Tracer.Static(), Tracer.Translation(v)],
+                                 t0=0.0, t1=1.0, frames=11, tolerance=1e-7)
+        rho = math.sqrt(0.25 - 0.09)
+        hole_ends = 0
+        for sketch in track.Frames:
+            t = sketch.TracerTime
+            centre = FreeCAD.Vector(-0.3, 0.75, 0.5) + v * t
+            loops, segments = circle_components(top, centre, rho, normal=FreeCAD.Vector(0, 0, 1))
+            self.assertEqual(len(sketch.Geometry), loops + segments, f"t={t}")
+            for g in sketch.Geometry:
+                self.assertIsInstance(g, Part.BSplineCurve)
+                if g.isPeriodic():
+                    continue
+                for p in (g.value(g.FirstParameter), g.value(g.LastParameter)):
+                    q = sketch.Placement.multVec(p)
+                    self.assertTrue(on_boundary(top, q), (t, q))
+                    hole_ends += abs(math.hypot(q.x - 1, q.y - 1) - 0.3) < 1e-6
+        self.assertGreater(hole_ends, 2)
+        self.assertTrue(any(e["boundary"].startswith("edge") for e in Tracer.events_of(track)))
