@@ -181,7 +181,10 @@ class ThreeFrame:
 
 class TripleEvent:
     """'triple_create' or 'triple_annihilate': a pair of triple points appears or vanishes where
-    the curve of two faces touches the third. `point` and uv_* are the touching point."""
+    the curve of two faces touches the third. `point` and uv_* are the touching point.
+    'degenerate': the curve of two faces touches the third with higher order contact (an
+    inflexion of the triple points' path in time, or worse): the triple points are found afresh
+    just after it, `ids` = (points dropped, points found anew)."""
 
     __slots__ = ("kind", "time", "point", "uv_a", "uv_b", "uv_c", "pair", "ids")
 

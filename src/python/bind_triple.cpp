@@ -51,14 +51,15 @@ void bindTriple(py::module_& m) {
       .def_readonly("triple_points", &TripleFrame::points);
 
   py::class_<TripleTrackEvent>(m, "TripleEvent")
-      .def_readonly("kind", &TripleTrackEvent::kind, "'triple_create', 'triple_annihilate' or 'triple_exit'.")
+      .def_readonly("kind", &TripleTrackEvent::kind, "'triple_create', 'triple_annihilate', 'triple_exit' or 'degenerate'.")
       .def_readonly("time", &TripleTrackEvent::time)
       .def_property_readonly("point", [](const TripleTrackEvent& e) { return toTuple(e.point.point); })
       .def_property_readonly("uv_a", [](const TripleTrackEvent& e) { return toTuple(e.point.uvA); })
       .def_property_readonly("uv_b", [](const TripleTrackEvent& e) { return toTuple(e.point.uvB); })
       .def_property_readonly("uv_c", [](const TripleTrackEvent& e) { return toTuple(e.point.uvC); })
       .def_property_readonly("ids", [](const TripleTrackEvent& e) { return std::make_tuple(e.ids[0], e.ids[1]); },
-                             "Ids of the two points created or removed (the second -1 for an exit).");
+                             "Ids of the two points created or removed (the second -1 for an exit); for 'degenerate', the "
+                             "numbers of points dropped and found afresh.");
 
   py::class_<TripleTrackResult>(m, "TripleTrackResult")
       .def_readonly("frames", &TripleTrackResult::frames)

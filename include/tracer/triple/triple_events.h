@@ -24,6 +24,9 @@ struct TripleEvent {
   TripleVector tangent = TripleVector::Zero();  // T there (its t-component ~ 0)
   double curvature = 0;    // g = grad([N N^ N~]) . T: d2t/dsigma2 along T
   bool certified = false;  // the solver proved the root unique in its box
+  // g = 0 too: no generic pair event (T has an inflexion in t there, or worse); the tracker
+  // reports it as 'degenerate' and finds the triple points after it afresh.
+  bool degenerate = false;
   // True if a pair appears there when time increases.
   bool createsForward() const { return curvature > 0; }
 };
@@ -34,8 +37,8 @@ struct TripleEventOptions {
   double mergeDistance = 1e-8; // events this close in 3D (relative to size()) and time are one
 };
 
-// Every pair event with t in [min(t0,t1), max(t0,t1)], sorted by time. Throws
-// DegenerateGeometry for a root where g = 0 too (a degenerate contact, no generic pair event).
+// Every pair event with t in [min(t0,t1), max(t0,t1)], sorted by time; roots where g = 0 too
+// are marked degenerate.
 std::vector<TripleEvent> findTripleEvents(const TripleSurfaces& s, double t0, double t1,
                                           const TripleEventOptions& options = {},
                                           TripleSolveStats* stats = nullptr);

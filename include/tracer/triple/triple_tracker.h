@@ -35,7 +35,11 @@ struct TripleTrackOptions {
 };
 
 // One triple point event of a run. Kinds: 'triple_create', 'triple_annihilate' (in the direction
-// the run's time goes) and 'triple_exit' (the point left an open face).
+// the run's time goes), 'triple_exit' (the point left an open face) and 'degenerate' (where
+// [N N^ N~] = 0 and its derivative along T vanish too: the points are marched up to a moment
+// before it and found afresh by the seed search a moment after it; a point that cannot be
+// marched across is replaced by a new one, ids[0] and ids[1] counting the points dropped and
+// added).
 struct TripleTrackEvent {
   std::string kind;
   double time = 0;

@@ -54,10 +54,16 @@ std::vector<TripleEvent> findTripleEvents(const TripleSurfaces& s, double t0, do
     // Not a fold of T if the tangent itself vanishes (J loses rank: two surfaces tangent at
     // the point): that is a transition of a pair, not a triple-point event.
     if (!(e.tangent.head<6>().norm() > 0)) continue;
-    const double gScale = s.tripleProductGradient(y).norm() * e.tangent.norm();
-    if (!(std::abs(e.curvature) > 1e-9 * gScale))
-      throw DegenerateGeometry("triple points: degenerate pair event (the curve of triple points has an inflexion in t) at t = " +
-                               std::to_string(e.point.t));
+    // Scale of g: the triple product's gradient, or (where that vanishes too, as at a double
+    // zero of [N N^ N~]) the product of the normals' lengths per unit of the surfaces' size.
+    const double normals = s.a().d1(e.point.uvA, e.point.t).normal().norm() *
+                           s.b().d1(e.point.uvB, e.point.t).normal().norm() *
+                           s.c().d1(e.point.uvC, e.point.t).normal().norm();
+    const double gScale = std::max(s.tripleProductGradient(y).norm(), normals / s.size()) * e.tangent.norm();
+    // g = 0 makes the 7x7 system's root multiple (g is the event equation's derivative along the
+    // kernel T of the other six): the solver locates it only to about the square root of its
+    // tolerance, where g is that small relative to its scale, not zero.
+    e.degenerate = !(std::abs(e.curvature) > 1e-4 * gScale);
     bool duplicate = false;
     for (const TripleEvent& q : events)
       duplicate = duplicate || ((q.point.point - e.point.point).norm() <= o.mergeDistance * s.size() &&

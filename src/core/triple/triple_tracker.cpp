@@ -24,6 +24,7 @@ enum class Action {
   Instantiate,  // end of the creation window: the pair becomes two tracked points
   Hold,         // start of the annihilation window: the pair leaves the tracked points
   Annihilate,   // annihilation time: record the event; the pair is gone
+  Degenerate,   // a degenerate event: march to just before it, seed afresh just after it
 };
 
 struct Moment {
@@ -62,8 +63,12 @@ TripleTrackResult TripleTracker::run(const std::vector<double>& times, const Tri
     res.pairEvents = findTripleEvents(S, t0, tEnd, eo, &res.stats.eventSolve);
   }
   res.stats.eventSeconds = seconds(clock);
-  std::vector<TripleEvent> events = res.pairEvents;
-  if (dir < 0) std::reverse(events.begin(), events.end());
+  std::vector<TripleEvent> events, degenerate;
+  for (const TripleEvent& e : res.pairEvents) (e.degenerate ? degenerate : events).push_back(e);
+  if (dir < 0) {
+    std::reverse(events.begin(), events.end());
+    std::reverse(degenerate.begin(), degenerate.end());
+  }
   const double span = std::abs(tEnd - t0);
   const double radius = options_.eventRadius * S.size();
   std::vector<double> window(events.size());
@@ -105,6 +110,17 @@ TripleTrackResult TripleTracker::run(const std::vector<double>& times, const Tri
       moments.push_back({te - dir * w, e, Action::Hold});
       moments.push_back({te, e, Action::Annihilate});
     }
+  }
+  // A degenerate event gets a window of 1e-6 of the run (less near other events); its moment is
+  // sorted at the event time, so that a frame at that very time shows the points just after it.
+  std::vector<double> degenerateWindow(degenerate.size());
+  for (size_t i = 0; i < degenerate.size(); ++i) {
+    double w = 1e-6 * span;
+    for (const TripleEvent& o : res.pairEvents)
+      if (&o != &degenerate[i] && o.point.t != degenerate[i].point.t)
+        w = std::min(w, 0.25 * std::abs(o.point.t - degenerate[i].point.t));
+    degenerateWindow[i] = w;
+    moments.push_back({degenerate[i].point.t, static_cast<int>(i), Action::Degenerate});
   }
   std::stable_sort(moments.begin(), moments.end(),
                    [dir](const Moment& a, const Moment& b) { return dir * a.time < dir * b.time; });
@@ -203,6 +219,53 @@ TripleTrackResult TripleTracker::run(const std::vector<double>& times, const Tri
           live[e] = false;
           record(e, "triple_annihilate");
           break;
+        case Action::Degenerate: {
+          const TripleEvent& d = degenerate[e];
+          const double before = d.point.t - dir * degenerateWindow[e], after = d.point.t + dir * degenerateWindow[e];
+          marchAll(before);
+          TripleSeedOptions so;
+          so.solver = options_.solver;
+          so.tolerance = options_.tolerance;
+          std::vector<TriplePoint> fresh = findTriplePoints(S, after, so, &res.stats.seedSolve);
+          std::vector<bool> taken(fresh.size(), false);
+          std::vector<Tracked> kept;
+          int dropped = 0;
+          for (Tracked q : tracked) {
+            // A point marched across the event keeps its id if it lands on a fresh seed.
+            bool ok = false;
+            try {
+              ok = marchTriplePoint(S, q.y, after, marchOptions, &res.stats.march) == TripleMarchStatus::Reached;
+            } catch (const NotConverged&) {
+            }
+            size_t best = fresh.size();
+            for (size_t k = 0; ok && k < fresh.size(); ++k)
+              if (!taken[k] && (fresh[k].point - S.point(q.y).point).norm() <= 1e-6 * S.size() &&
+                  (best == fresh.size() || (fresh[k].point - S.point(q.y).point).norm() <
+                                               (fresh[best].point - S.point(q.y).point).norm()))
+                best = k;
+            if (best < fresh.size()) {
+              taken[best] = true;
+              kept.push_back(q);
+            } else {
+              ++dropped;
+            }
+          }
+          int added = 0;
+          for (size_t k = 0; k < fresh.size(); ++k)
+            if (!taken[k]) {
+              kept.push_back({fresh[k].vector(), nextId++});
+              ++added;
+            }
+          tracked.swap(kept);
+          TripleTrackEvent ev;
+          ev.kind = "degenerate";
+          ev.time = d.point.t;
+          ev.point = d.point;
+          ev.ids[0] = dropped;
+          ev.ids[1] = added;
+          res.events.push_back(ev);
+          break;
+        }
       }
     }
     marchAll(tf);
