@@ -36,6 +36,7 @@ struct TrimEdge {
   std::string name;       // "edge3": the face's third edge (FreeCAD's face.Edges[2])
   std::vector<Vec2> polygon;   // c at polygonW, dense enough for chord errors below the band
   std::vector<double> polygonW;
+  Vec2 boxLo = Vec2::Zero(), boxHi = Vec2::Zero();  // the polygon's bounding box
 
   double wrapParameter(double w) const;
   Vec2 point(double w) const;
@@ -46,6 +47,8 @@ struct TrimEdge {
   // The parameter of the point of the edge nearest to s (Newton from the nearest polygon
   // vertex), clamped to [w0, w1] unless the edge is closed.
   double project(const Vec2& s) const;
+  // The same by Newton from the parameter w.
+  double projectFrom(const Vec2& s, double w) const;
 };
 
 // A vertex between two consecutive boundary edges of a wire.
@@ -80,6 +83,9 @@ class TrimmedDomain {
 
  private:
   bool parityInside(const Vec2& s) const;
+  // The boundary edge whose polygon is nearest to s, the polygon's distance and the edge
+  // parameter there (interpolated); -1 if none.
+  int nearestPolygon(const Vec2& s, double& w, double& distance) const;
 
   std::vector<TrimEdge> edges_;            // boundary edges only
   std::vector<std::vector<Vec2>> rings_;   // every edge's polygon, seams included (parity)

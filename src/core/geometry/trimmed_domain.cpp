@@ -165,6 +165,10 @@ double TrimEdge::project(const Vec2& s) const {
       w = polygonW[i] + f * (polygonW[i + 1] - polygonW[i]);
     }
   }
+  return projectFrom(s, w);
+}
+
+double TrimEdge::projectFrom(const Vec2& s, double w) const {
   // Newton on (c(w) - s) . c'(w) = 0.
   for (int it = 0; it < 12; ++it) {
     gp_Pnt2d p;
@@ -188,7 +192,8 @@ TrimmedDomain::TrimmedDomain(const TopoDS_Face& face, const Surface& surface) {
     lower_[dir] = box.lower(dir);
   }
   const double diag = std::hypot(box.extent(0), box.extent(1));
-  const double chordTol = 1e-7 * diag;
+  // Polygons within 1e-5 of the diagonal; nearer than the band, the exact edge decides.
+  const double chordTol = 1e-5 * diag;
   band_ = 4 * chordTol;
   onEdge_ = 1e-12 * diag;
 
@@ -241,6 +246,11 @@ TrimmedDomain::TrimmedDomain(const TopoDS_Face& face, const Surface& surface) {
         e.name = "edge" + std::to_string(numbering.FindIndex(edge));
         e.polygon = std::move(pts);
         e.polygonW = std::move(ws);
+        e.boxLo = e.boxHi = e.polygon.front();
+        for (const Vec2& q : e.polygon) {
+          e.boxLo = e.boxLo.cwiseMin(q);
+          e.boxHi = e.boxHi.cwiseMax(q);
+        }
         occ.edge = static_cast<int>(edges_.size());
         edges_.push_back(std::move(e));
       }
@@ -303,22 +313,31 @@ bool TrimmedDomain::parityInside(const Vec2& s) const {
   return inside;
 }
 
-int TrimmedDomain::nearestEdge(const Vec2& s, double& w, double& distance) const {
+int TrimmedDomain::nearestPolygon(const Vec2& s, double& w, double& distance) const {
   int best = -1;
   distance = 1e300;
   for (size_t k = 0; k < edges_.size(); ++k) {
     const TrimEdge& e = edges_[k];
+    // The polygon's box is no nearer than the best so far: skip it.
+    const Vec2 outside = (e.boxLo - s).cwiseMax(s - e.boxHi).cwiseMax(Vec2::Zero());
+    if (outside.norm() >= distance) continue;
     for (size_t i = 0; i + 1 < e.polygon.size(); ++i) {
       double f;
       const double d = segmentDistance(s, e.polygon[i], e.polygon[i + 1], f);
       if (d < distance) {
         distance = d;
         best = static_cast<int>(k);
+        w = e.polygonW[i] + f * (e.polygonW[i + 1] - e.polygonW[i]);
       }
     }
   }
+  return best;
+}
+
+int TrimmedDomain::nearestEdge(const Vec2& s, double& w, double& distance) const {
+  const int best = nearestPolygon(s, w, distance);
   if (best < 0) return best;
-  w = edges_[best].project(s);
+  w = edges_[best].projectFrom(s, w);
   distance = (edges_[best].point(w) - s).norm();
   return best;
 }
@@ -331,10 +350,11 @@ bool TrimmedDomain::contains(const Vec2& s, double slack) const {
     r[dir] = lower_[dir] + (r[dir] - lower_[dir]) - p * std::floor((r[dir] - lower_[dir]) / p);
   }
   double w, d;
-  const int k = nearestEdge(r, w, d);
+  const int k = nearestPolygon(r, w, d);
   if (k < 0 || d > band_ + slack) return parityInside(r);
-  if (d <= slack + onEdge_) return true;
   const TrimEdge& e = edges_[k];
+  w = e.projectFrom(r, w);
+  if ((e.point(w) - r).norm() <= slack + onEdge_) return true;
   // Near a vertex the nearest point's normal does not tell the side of a corner.
   const double span = e.w1 - e.w0;
   if (!e.closed && (w <= e.w0 + 1e-9 * span || w >= e.w1 - 1e-9 * span)) return parityInside(r);
