@@ -33,6 +33,11 @@ struct DeformedCell {
 // restricted to the base's parameter box, over [t0, t1].
 std::vector<DeformedCell> deformedCells(const DeformingSurface& s, double t0, double t1);
 
+// N_dir D - N D_dir, the numerator of X_dir (D^2 X_dir), of the forms N / D along variable dir
+// (a cell's u, v; a boundary piece's w).
+std::vector<Bernstein> tangentNumerator(const Bernstein (&N)[3], const Bernstein& D, int dir);
+inline std::vector<Bernstein> tangentNumerator(const DeformedCell& c, int dir) { return tangentNumerator(c.N, c.D, dir); }
+
 // The five polynomials of the transition system on the cell pair (a, b), 5 variables.
 std::vector<Bernstein> transitionSystem(const DeformedCell& a, const DeformedCell& b);
 

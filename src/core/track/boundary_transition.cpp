@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <memory>
 
 #include <Eigen/Dense>
 
@@ -17,14 +18,6 @@ namespace {
 
 constexpr long kBoundaryBoxBudget = 20000;  // boxes per boundary system (see solveGrown)
 constexpr double kCellGrowth = 1e-6;  // relative growth of each system's box, as for transitions
-
-// Tangent numerator N_i D - N D_i of a cell along direction i.
-std::vector<Bernstein> tangentNumerator(const DeformedCell& c, int i) {
-  std::vector<Bernstein> r;
-  const Bernstein Di = c.D.derivative(i);
-  for (int k = 0; k < 3; ++k) r.push_back(c.N[k].derivative(i) * c.D - c.N[k] * Di);
-  return r;
-}
 
 // Solves f on [lo, hi] grown by a sliver; variables listed in `poleVars` (with the surface and
 // direction they belong to) are shrunk off pole rows instead (see findTransitionPoints).
@@ -266,27 +259,42 @@ std::vector<BoundaryPoint> findBoundaryPoints(const IntersectionPair& pair, doub
         return r;
       };
     };
+    // H's forms on a cell in the tangency system's variables (w, s_H, t): N, D and the normal
+    // numerator, built once per cell (on first use), not once per piece that meets it.
+    struct CellForms {
+      std::vector<Bernstein> N, n;
+      Bernstein D;
+    };
+    std::vector<std::unique_ptr<CellForms>> forms(cells[1 - side].size());
+    auto formsOf = [&](size_t i) -> const CellForms& {
+      if (!forms[i]) {
+        const DeformedCell& cb = cells[1 - side][i];
+        auto cf = std::make_unique<CellForms>();
+        std::vector<Bernstein> B0 = tangentNumerator(cb, 0), B1 = tangentNumerator(cb, 1);
+        for (auto* v : {&B0, &B1})
+          for (Bernstein& q : *v) q = liftVariables(q, 4, {1, 2, 3});
+        cf->n = {B0[1] * B1[2] - B0[2] * B1[1], B0[2] * B1[0] - B0[0] * B1[2], B0[0] * B1[1] - B0[1] * B1[0]};
+        for (int k : {1, 2}) divideBoundaryFactors(cf->n, k);
+        cf->N = lifted(cb.N, 4, {1, 2, 3});
+        cf->D = liftVariables(cb.D, 4, {1, 2, 3});
+        forms[i] = std::move(cf);
+      }
+      return *forms[i];
+    };
     for (const CurvePieces& cp : curves[side]) {
       const BoundaryCurve& c = cp.curve;
       for (const EdgePiece& piece : cp.pieces) {
         const std::vector<Bernstein> No = lifted(piece.N, 4, {0, 3});
         const Bernstein Do = liftVariables(piece.D, 4, {0, 3});
-        const Bernstein Dw = piece.D.derivative(0);
         std::vector<Bernstein> Nw;
-        for (int k = 0; k < 3; ++k)
-          Nw.push_back(liftVariables(piece.N[k].derivative(0) * piece.D - piece.N[k] * Dw, 4, {0, 3}));
-        for (const DeformedCell& cb : cells[1 - side]) {
+        for (const Bernstein& q : tangentNumerator(piece.N, piece.D, 0)) Nw.push_back(liftVariables(q, 4, {0, 3}));
+        for (size_t ci = 0; ci < cells[1 - side].size(); ++ci) {
+          const DeformedCell& cb = cells[1 - side][ci];
           if (!boxesOverlap(piece.lo, piece.hi, cb.lo, cb.hi, slack)) continue;
-          std::vector<Bernstein> B0 = tangentNumerator(cb, 0), B1 = tangentNumerator(cb, 1);
-          for (auto* v : {&B0, &B1})
-            for (Bernstein& q : *v) q = liftVariables(q, 4, {1, 2, 3});
-          std::vector<Bernstein> n = {B0[1] * B1[2] - B0[2] * B1[1], B0[2] * B1[0] - B0[0] * B1[2],
-                                      B0[0] * B1[1] - B0[1] * B1[0]};
-          for (int k : {1, 2}) divideBoundaryFactors(n, k);
-          const Bernstein Dh = liftVariables(cb.D, 4, {1, 2, 3});
+          const CellForms& h = formsOf(ci);
+          const std::vector<Bernstein>& n = h.n;
           std::vector<Bernstein> f;
-          for (int k = 0; k < 3; ++k)
-            f.push_back(liftVariables(cb.N[k], 4, {1, 2, 3}) * Do - No[k] * Dh);
+          for (int k = 0; k < 3; ++k) f.push_back(h.N[k] * Do - No[k] * h.D);
           f.push_back(Nw[0] * n[0] + Nw[1] * n[1] + Nw[2] * n[2]);
           // The curve runs parallel to this edge wherever it crosses the cells (two planes
           // with a common edge direction): no isolated tangency, and the solver would chase

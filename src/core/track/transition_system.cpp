@@ -199,18 +199,18 @@ std::vector<DeformedCell> deformedCells(const DeformingSurface& s, double t0, do
   return cells;
 }
 
+std::vector<Bernstein> tangentNumerator(const Bernstein (&N)[3], const Bernstein& D, int dir) {
+  std::vector<Bernstein> r;
+  const Bernstein Di = D.derivative(dir);
+  for (int k = 0; k < 3; ++k) r.push_back(N[k].derivative(dir) * D - N[k] * Di);
+  return r;
+}
+
 std::vector<Bernstein> transitionSystem(const DeformedCell& a, const DeformedCell& b) {
   // A in variables (0, 1, 4), B in (2, 3, 4).
   const std::vector<int> mapA = {0, 1, 4}, mapB = {2, 3, 4};
-  auto tangentNumerators = [](const DeformedCell& c, int dir) {
-    // N_i D - N D_i, the numerator of X_i (D^2 X_i).
-    std::vector<Bernstein> r;
-    const Bernstein Di = c.D.derivative(dir);
-    for (int k = 0; k < 3; ++k) r.push_back(c.N[k].derivative(dir) * c.D - c.N[k] * Di);
-    return r;
-  };
-  std::vector<Bernstein> A0 = tangentNumerators(a, 0), A1 = tangentNumerators(a, 1);
-  std::vector<Bernstein> B0 = tangentNumerators(b, 0), B1 = tangentNumerators(b, 1);
+  std::vector<Bernstein> A0 = tangentNumerator(a, 0), A1 = tangentNumerator(a, 1);
+  std::vector<Bernstein> B0 = tangentNumerator(b, 0), B1 = tangentNumerator(b, 1);
   for (auto* v : {&A0, &A1})
     for (Bernstein& p : *v) p = liftVariables(p, 5, mapA);
   for (auto* v : {&B0, &B1})
