@@ -87,14 +87,7 @@ void bindTriple(py::module_& m) {
            py::arg("surface_a"), py::arg("field_a"), py::arg("surface_b"), py::arg("field_b"), py::arg("surface_c"),
            py::arg("field_c"), py::arg("options") = TripleTrackOptions())
       .def("run", [](const TripleTracker& t, const std::vector<double>& times, py::object progress) {
-        TripleProgress cb;
-        if (!progress.is_none()) {
-          cb = [progress](int done, int total, double time) {
-            py::gil_scoped_acquire acquire;
-            py::object r = progress(done, total, time);
-            return r.is_none() || r.cast<bool>();
-          };
-        }
+        const TripleProgress cb = progressCallback(progress);
         py::gil_scoped_release release;
         return t.run(times, cb);
       }, py::arg("times"), py::arg("progress") = py::none(),

@@ -321,14 +321,7 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("t0", &Tracker::t0)
       .def_property_readonly("t1", &Tracker::t1)
       .def("run", [](const Tracker& t, const std::vector<double>& times, py::object progress) {
-        ProgressCallback cb;
-        if (!progress.is_none()) {
-          cb = [progress](int done, int total, double time) {
-            py::gil_scoped_acquire acquire;
-            py::object r = progress(done, total, time);
-            return r.is_none() || r.cast<bool>();
-          };
-        }
+        const ProgressCallback cb = progressCallback(progress);
         PyTrackResult out;
         out.pair = t.pairPtr();
         out.tolerance = t.options().tolerance;
