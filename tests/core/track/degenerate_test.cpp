@@ -13,6 +13,7 @@
 #include <TColgp_Array2OfPnt.hxx>
 #include <chrono>
 #include <cmath>
+#include <string>
 
 #include "scenarios.h"
 #include "tracer/track/degenerate.h"
@@ -37,6 +38,15 @@ const Event* onlyDegenerate(const TrackResult& res) {
       ++n;
     }
   return n == 1 ? found : nullptr;
+}
+
+// A degenerate point event at t = 0 with this detail, branch count and curves either side.
+void expectPointEvent(const Event& e, const std::string& detail, int branches, int before, int after) {
+  EXPECT_LT(std::abs(e.time), 1e-12);
+  EXPECT_EQ(e.branches, branches);
+  EXPECT_EQ(e.detail, detail);
+  EXPECT_EQ(e.curvesBefore, before);
+  EXPECT_EQ(e.curvesAfter, after);
 }
 
 TEST(TrackDegenerate, FacesAreTheExactPolynomials) {
@@ -188,12 +198,8 @@ TEST(TrackDegenerate, ParabolicPointCreatesALoop) {
   EXPECT_EQ(res.transitions[0].type, TransitionType::Degenerate);
   const Event* e = onlyDegenerate(res);
   ASSERT_NE(e, nullptr);
-  EXPECT_LT(std::abs(e->time), 1e-12);
   EXPECT_LT(e->point.norm(), 1e-4);
-  EXPECT_EQ(e->branches, 0);
-  EXPECT_EQ(e->detail, "create");
-  EXPECT_EQ(e->curvesBefore, 0);
-  EXPECT_EQ(e->curvesAfter, 1);
+  expectPointEvent(*e, "create", 0, 0, 1);
   double worst = 0;
   for (const Frame& f : res.frames) {
     const double c = f.sampleTime;
@@ -248,12 +254,8 @@ TEST(TrackDegenerate, CuspOfTheHeightChangesNothing) {
   const Event* e = onlyDegenerate(res);
   ASSERT_NE(e, nullptr);
   EXPECT_EQ(res.events.size(), 1u);
-  EXPECT_LT(std::abs(e->time), 1e-12);
   EXPECT_LT(e->point.norm(), 1e-4);
-  EXPECT_EQ(e->branches, 2);
-  EXPECT_EQ(e->detail, "no_change");
-  EXPECT_EQ(e->curvesBefore, 1);
-  EXPECT_EQ(e->curvesAfter, 1);
+  expectPointEvent(*e, "no_change", 2, 1, 1);
   double worst = 0;
   for (const Frame& fr : res.frames) {
     const double c = fr.sampleTime;
@@ -290,11 +292,7 @@ TEST(TrackDegenerate, DegenerateSaddleSwitchesTwoArcs) {
   const Event* e = onlyDegenerate(res);
   ASSERT_NE(e, nullptr);
   EXPECT_EQ(res.events.size(), 1u);
-  EXPECT_LT(std::abs(e->time), 1e-12);
-  EXPECT_EQ(e->branches, 4);
-  EXPECT_EQ(e->detail, "switch");
-  EXPECT_EQ(e->curvesBefore, 2);
-  EXPECT_EQ(e->curvesAfter, 2);
+  expectPointEvent(*e, "switch", 4, 2, 2);
   double worst = 0;
   for (const Frame& fr : res.frames) {
     const double c = fr.sampleTime;
