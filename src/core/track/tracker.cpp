@@ -173,10 +173,14 @@ bool orderKept(const IntersectionPair& pair, const std::vector<Loop>& before,
     const auto& b = after[k].samples;
     const size_t n = a.size();
     const size_t gaps = before[k].closed ? n : n - 1;
+    // Samples that left the faces beyond a moving end are dropped after the step (each tested
+    // once: on a trimmed face the inside test is not free).
+    std::vector<bool> in(n, true);
+    if (!before[k].closed)
+      for (size_t i = 0; i < n; ++i) in[i] = insideDomains(pair, b[i]);
     for (size_t i = 0; i < gaps; ++i) {
       const size_t j = (i + 1) % n;
-      // Samples that left the faces beyond a moving end are dropped after the step.
-      if (!before[k].closed && (!insideDomains(pair, b[i]) || !insideDomains(pair, b[j]))) continue;
+      if (!in[i] || !in[j]) continue;
       const double da = (a[j].p - a[i].p).dot(a[i].tangent), db = (b[j].p - b[i].p).dot(b[i].tangent);
       if (da * db <= 0) return false;
     }
