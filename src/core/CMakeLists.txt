@@ -26,6 +26,8 @@ add_library(tracer_core STATIC
   track/boundary_pieces.cpp
   track/boundary_transition.cpp
   track/tracker.cpp
+  track/tracker_evolution.cpp
+  track/tracker_surgery.cpp
   track/curve_fit.cpp
   ${TRACER_TRACE_SOURCES}
   ${TRACER_TRIPLE_SOURCES}

@@ -1,0 +1,267 @@
+// Tracker, evolution: one time step of every sample (predictor along the evolution field,
+// Gauss-Newton onto the exact intersection), the checks that reject a step, and the adaptive
+// stepping between events. Scheduling is in tracker.cpp, event surgery in tracker_surgery.cpp.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+#include <cmath>
+#include <sstream>
+
+#include "tracer/core/error.h"
+#include "tracer/track/boundary_end.h"
+#include "tracer/track/tracker.h"
+
+namespace tracer {
+
+bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& iterations) const {
+  std::vector<Sample*> all;
+  std::vector<CurveEnd> endOf;  // the boundary a sample is the end point on (side -1: none)
+  for (Loop& l : loops) {
+    for (size_t i = 0; i < l.samples.size(); ++i) {
+      all.push_back(&l.samples[i]);
+      CurveEnd e;
+      if (!l.closed && i == 0) e = l.ends[0];
+      if (!l.closed && i + 1 == l.samples.size() && l.ends[1].onBoundary()) e = l.ends[1];
+      endOf.push_back(e);
+    }
+  }
+  std::atomic<bool> failed{false};
+  std::atomic<long> iters{0};
+  const double tol = 0.1 * options_.tolerance;  // margin: the midpoint is within |d|/2 of both
+  // |X_0 x X_1| / max(|X_0|, |X_1|)^2: near 0 at a pole of a parametrisation, where one
+  // tangent shrinks to nothing.
+  auto regularity = [](const DeformedD1& d) {
+    const double m = std::max(d.X0.norm(), d.X1.norm());
+    return d.normal().norm() / (m * m + 1e-300);
+  };
+  constexpr double kNearPole = 0.05;
+  // An end point moves along I's boundary curve (boundary_end.h): Euler predictor, then Newton
+  // on the 3x3 end system at the new time keeps it exactly on the boundary curve.
+  auto updateEnd = [&](Sample& q, const CurveEnd& e) {
+    double dw;
+    Vec2 dso;
+    if (!endVelocity(*pair_, t, e, q, dw, dso)) {
+      failed = true;
+      return;
+    }
+    const BoundaryCurve c = endCurve(*pair_, e);
+    const Surface& own = sideSurface(*pair_, e.side).base();
+    const Surface& other = sideSurface(*pair_, 1 - e.side).base();
+    const Vec3 before = q.p;
+    Vec2& so = sideParameters(q, e.side);
+    so = own.wrap(c.point(c.parameterOf(so) + dt * dw));
+    sideParameters(q, 1 - e.side) = other.wrap(sideParameters(q, 1 - e.side) + dt * dso);
+    const Vec3 predicted = sideSurface(*pair_, e.side).point(so, t + dt);
+    if (!solveEnd(*pair_, t + dt, e, q, tol, options_.maxRefineIterations)) {
+      failed = true;
+      return;
+    }
+    // Past the curve's ends (a corner not applied as an event) the step is too long.
+    if (!c.covers(c.parameterOf(so))) failed = true;
+    // As for interior samples: a correction large against the step means the prediction left
+    // the curve.
+    if ((q.p - predicted).norm() > 0.25 * (predicted - before).norm() + 10 * tol) failed = true;
+    q.lastStep = 0;
+    iters += 1;
+  };
+  auto update = [&](size_t i) {
+    Sample& q = *all[i];
+    if (endOf[i].onBoundary()) {
+      updateEnd(q, endOf[i]);
+      return;
+    }
+    if (q.jetTime != t) {  // samples made by marching or bisection carry no jet yet
+      q.jetA = pair_->a().d1(q.s, t);
+      q.jetB = pair_->b().d1(q.sh, t);
+      q.jetTime = t;
+    }
+    const bool singularA = regularity(q.jetA) < kNearPole, singularB = regularity(q.jetB) < kNearPole;
+    // Near a pole of one surface, take the velocity from the field built on the other one's
+    // basis, and move the singular side by projecting the predicted point onto it.
+    EvolutionField field = options_.field;
+    if (singularA && !singularB) field = EvolutionField::Eta;
+    if (singularB && !singularA) field = EvolutionField::Zeta;
+    Velocity v;
+    if (!pair_->velocity(q, t, field, v)) {
+      // Where the chosen field's systems are singular, the others may not be.
+      if (!pair_->velocity(q, t, EvolutionField::Chi, v) && !pair_->velocity(q, t, EvolutionField::Eta, v)) {
+        failed = true;
+        return;
+      }
+    }
+    // Two-step Adams-Bashforth predictor where the sample has a previous velocity (its error
+    // is O(dt^3), so refinement mostly only confirms), Euler otherwise.
+    Vec2 ds = v.ds, dsh = v.dsh;
+    if (q.lastStep != 0 && !singularA && !singularB) {
+      const double k = dt / (2 * q.lastStep);
+      ds = (1 + k) * v.ds - k * q.lastDs;
+      dsh = (1 + k) * v.dsh - k * q.lastDsh;
+    }
+    q.lastDs = v.ds;
+    q.lastDsh = v.dsh;
+    q.lastStep = (singularA || singularB) ? 0 : dt;
+    const Vec3 predicted = q.p + dt * v.dp;
+    if (singularA) {
+      if (!pair_->projectOnto(0, predicted, t + dt, q.s)) failed = true;
+    } else {
+      q.s = pair_->a().base().wrap(q.s + dt * ds);
+    }
+    if (singularB) {
+      if (!pair_->projectOnto(1, predicted, t + dt, q.sh)) failed = true;
+    } else {
+      q.sh = pair_->b().base().wrap(q.sh + dt * dsh);
+    }
+    const RefineResult r = pair_->refine(q, t + dt, tol, options_.maxRefineIterations);
+    // A correction that is not small against the step itself means the prediction left the
+    // curve (near a transition point it may even reach the other branch): take a smaller step.
+    if (!r.converged || r.initialResidual > 0.25 * std::abs(dt) * v.dp.norm() + 10 * tol) failed = true;
+    iters += r.iterations;
+  };
+  if (static_cast<int>(all.size()) >= options_.parallelThreshold) {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, all.size(), 32), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t i = r.begin(); i != r.end() && !failed; ++i) update(i);
+    });
+  } else {
+    for (size_t i = 0; i < all.size() && !failed; ++i) update(i);
+  }
+  iterations = iters;
+  return !failed;
+}
+
+namespace {
+
+// True if no sample overtook a neighbour: every chord keeps its direction along the tangent.
+// Near a transition point samples move fast against their spacing, and a step that is too
+// long can fold the sample polygon even though every sample lies on the curve.
+bool orderKept(const IntersectionPair& pair, const std::vector<Loop>& before,
+               const std::vector<Loop>& after) {
+  for (size_t k = 0; k < before.size(); ++k) {
+    const auto& a = before[k].samples;
+    const auto& b = after[k].samples;
+    const size_t n = a.size();
+    const size_t gaps = before[k].closed ? n : n - 1;
+    // Samples that left the faces beyond a moving end are dropped after the step (each tested
+    // once: on a trimmed face the inside test is not free).
+    std::vector<bool> in(n, true);
+    if (!before[k].closed)
+      for (size_t i = 0; i < n; ++i) in[i] = insideDomains(pair, b[i]);
+    for (size_t i = 0; i < gaps; ++i) {
+      const size_t j = (i + 1) % n;
+      if (!in[i] || !in[j]) continue;
+      const double da = (a[j].p - a[i].p).dot(a[i].tangent), db = (b[j].p - b[i].p).dot(b[i].tangent);
+      if (da * db <= 0) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+void Tracker::trimToDomains(std::vector<Loop>& loops, double t) const {
+  for (Loop& l : loops) {
+    auto& q = l.samples;
+    std::vector<bool> in(q.size());
+    for (size_t i = 0; i < q.size(); ++i) in[i] = insideDomains(*pair_, q[i]);
+    // A boundary end itself stays (it is solved on its curve); the samples just inside it that
+    // it overtook, now outside, go. At a cut end the outside samples at the end go.
+    std::vector<bool> drop(q.size(), false);
+    if (!l.closed) {
+      for (int e = 0; e < 2; ++e) {
+        const bool boundary = l.ends[e].onBoundary();
+        if (boundary && !in[e == 0 ? 0 : q.size() - 1]) {
+          std::ostringstream msg;
+          msg << "Tracker: at t=" << t << " an end point on " << (l.ends[e].side == 0 ? "A" : "B")
+              << "'s boundary left the other face where no crossing of the faces' boundaries was "
+                 "found";
+          throw NotConverged(msg.str());
+        }
+        for (size_t k = boundary ? 1 : 0; k < q.size(); ++k) {
+          const size_t i = e == 0 ? k : q.size() - 1 - k;
+          if (in[i]) break;
+          drop[i] = true;
+        }
+      }
+    }
+    size_t left = 0;
+    bool outside = false;
+    for (size_t i = 0; i < q.size(); ++i) {
+      outside |= !in[i] && !drop[i];
+      left += drop[i] ? 0 : 1;
+    }
+    if (outside || (left < 2 && left < q.size())) {
+      std::ostringstream msg;
+      msg << "Tracker: a " << (l.closed ? "loop" : "segment")
+          << " crossed a face boundary at t=" << t << " where no boundary event was found";
+      throw Unsupported(msg.str());
+    }
+    if (left < q.size()) {
+      std::vector<Sample> kept;
+      for (size_t i = 0; i < q.size(); ++i)
+        if (!drop[i]) kept.push_back(q[i]);
+      q.swap(kept);
+    }
+  }
+}
+
+void Tracker::evolve(std::vector<Loop>& loops, double& t, double target, double& h, TrackStats& st,
+                     double crossing, double crossingLast) const {
+  if (std::isnan(crossingLast)) crossingLast = crossing;
+  const double crossLo = std::min(crossing, crossingLast),
+               crossHi = std::max(crossing, crossingLast);
+  const double dir = t1_ > t0_ ? 1 : -1;
+  const double tol = 0.1 * options_.tolerance;
+  while (dir * (target - t) > 0) {
+    if (loops.empty()) {
+      t = target;
+      return;
+    }
+    const double remaining = dir * (target - t);
+    double hNow = h;
+    for (double te : transitionTimes_)
+      if (!(te >= crossLo && te <= crossHi)) hNow = std::min(hNow, 0.5 * std::abs(te - t));
+    // Land exactly on target; avoid a sliver step just before it.
+    const double dt = dir * (remaining <= 1.1 * hNow ? remaining : hNow);
+    std::vector<Loop> trial = loops;
+    long iterations = 0;
+    bool ok = stepAll(trial, t, dt, iterations) && orderKept(*pair_, loops, trial);
+    ResampleStats rs;
+    if (ok) trimToDomains(trial, t + dt);
+    if (ok) {
+      for (Loop& l : trial) {
+        if (!resampleLoop(*pair_, t + dt, options_.spacing, tol, l, &rs)) {
+          ok = false;
+          break;
+        }
+      }
+    }
+    if (!ok) {
+      ++st.rejectedSteps;
+      h = 0.5 * std::min(h, std::abs(dt));
+      if (h < options_.minStep) {
+        std::ostringstream msg;
+        msg << "Tracker: the evolution did not converge at t=" << t
+            << " even with the smallest time step (a transition point near this time?)";
+        throw NotConverged(msg.str());
+      }
+      continue;
+    }
+    long samples = 0;
+    for (const Loop& l : loops) samples += static_cast<long>(l.samples.size());
+    loops.swap(trial);
+    t += dt;
+    ++st.steps;
+    st.samplesEvolved += samples;
+    st.refineIterations += iterations;
+    st.inserted += rs.inserted;
+    st.deleted += rs.deleted;
+    // Grow the step while refinement is cheap, shrink it when it works hard.
+    const double mean = samples ? double(iterations) / samples : 0;
+    if (mean <= 1.5)
+      h = std::min(1.5 * h, options_.maxStep);
+    else if (mean > 3)
+      h *= 0.7;
+  }
+}
+
+}  // namespace tracer

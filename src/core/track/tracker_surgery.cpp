@@ -1,0 +1,282 @@
+// Tracker, event surgery: applying an interior transition (a loop born from the osculating
+// quadric, a loop removed, two arcs cut out at a saddle and re-joined across it) or a group of
+// boundary points (cut, evolve across, re-join, march segments born at the boundary).
+// Scheduling is in tracker.cpp, evolution in tracker_evolution.cpp.
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "tracer/core/error.h"
+#include "tracer/core/segment_distance.h"
+#include "tracer/core/tangent_coordinates.h"
+#include "tracer/track/boundary_end.h"
+#include "tracer/track/degenerate.h"
+#include "tracer/track/events.h"
+#include "tracer/track/tracker.h"
+
+namespace tracer {
+namespace {
+
+// An event record without its kind.
+Event eventAt(double t, const Vec3& point, const Vec2& s, const Vec2& sh, double offset) {
+  Event e;
+  e.time = t;
+  e.point = point;
+  e.uvA = s;
+  e.uvB = sh;
+  e.offset = offset;
+  return e;
+}
+
+}  // namespace
+
+Event Tracker::applyEvent(const TransitionPoint& p, double offset, std::vector<Loop>& loops, double& t,
+                          double& h, TrackStats& st) const {
+  const double dir = t1_ > t0_ ? 1 : -1;
+  const double after = p.t + dir * offset;
+  const double tol = 0.1 * options_.tolerance;
+  MarchOptions march;
+  march.spacing = options_.spacing;
+  march.tolerance = tol;
+  Event e = eventAt(p.t, p.point, p.s, p.sh, offset);
+  if (p.type == TransitionType::Degenerate) {
+    // No local surgery is known to be right here: the curves are seeded afresh just after the
+    // point (the topology after it is then the static intersection's, marched whole).
+    e.kind = "degenerate";
+    e.curvesBefore = static_cast<int>(loops.size());
+    loops = seedLoops(*pair_, after, march, options_.seed);
+    for (Loop& l : seedNearDegenerate(*pair_, p, after, loops, march)) loops.push_back(std::move(l));
+    t = after;
+    e.curvesAfter = static_cast<int>(loops.size());
+    e.branches = p.branches;
+    e.dimension = p.dimension;
+    e.extentLo = p.dimension > 0 ? p.extentLo : p.point;
+    e.extentHi = p.dimension > 0 ? p.extentHi : p.point;
+    e.detail = degenerateDetail(p, e.curvesBefore, e.curvesAfter);
+    return e;
+  }
+  const LocalScale scale = localScale(*pair_, p, offset);
+  auto fail = [&](const std::string& what) {
+    std::ostringstream msg;
+    msg << "Tracker: the " << toString(p.type) << " transition at t=" << p.t << " near (" << p.point.x()
+        << ", " << p.point.y() << ", " << p.point.z() << "): " << what;
+    throw NotConverged(msg.str());
+  };
+  const bool extremum = p.type == TransitionType::Minimum || p.type == TransitionType::Maximum;
+  // A minimum creates a loop when time runs forward, a maximum when it runs backward.
+  const bool creates = (p.type == TransitionType::Minimum) == (dir > 0);
+  if (extremum && creates) {
+    evolve(loops, t, after, h, st, p.t);
+    try {
+      Loop born = createLoop(*pair_, p, after, march);
+      if (!resampleLoop(*pair_, after, options_.spacing, tol, born)) fail("the new loop cannot be resampled");
+      loops.push_back(std::move(born));
+    } catch (const NotConverged& ex) {
+      fail(ex.what());
+    }
+    e.kind = "create";
+    return e;
+  }
+  if (extremum) {
+    if (!removeLoopAround(loops, p.point, 3 * scale.radius)) fail("no loop shrinks into the point");
+    evolve(loops, t, after, h, st, p.t);
+    e.kind = "annihilate";
+    return e;
+  }
+  // Saddle: cut both arcs out of a disk around the point, evolve the rest across the event, and
+  // join the cut ends through the disk along the exact curves.
+  const double cut = 2.5 * scale.radius;
+  std::vector<Piece> pieces = cutAround(loops, p.point, cut);
+  int origins = 0;
+  {
+    std::vector<int> seen;
+    for (const Piece& q : pieces)
+      if (std::find(seen.begin(), seen.end(), q.origin) == seen.end()) seen.push_back(q.origin);
+    origins = static_cast<int>(seen.size());
+  }
+  if (pieces.empty()) fail("no loop passes near the point");
+  if (pieces.size() > 2) fail("more than two arcs pass near the point");
+  std::vector<Loop> open;
+  for (const Piece& q : pieces) open.push_back(q.curve);
+  const size_t kept = loops.size();
+  loops.insert(loops.end(), open.begin(), open.end());
+  evolve(loops, t, after, h, st, p.t);
+  for (size_t k = 0; k < pieces.size(); ++k) pieces[k].curve = loops[kept + k];
+  loops.resize(kept);
+  MarchOptions local = march;
+  local.spacing.maxSpacing = std::min(march.spacing.maxSpacing, scale.minRadius / 3);
+  local.spacing.minSpacing = std::min(march.spacing.minSpacing, local.spacing.maxSpacing / 10);
+  std::vector<Loop> joined;
+  try {
+    joined = reconnect(*pair_, after, pieces, local);
+  } catch (const NotConverged& ex) {
+    fail(ex.what());
+  }
+  for (Loop& l : joined) {
+    if (!resampleLoop(*pair_, after, options_.spacing, tol, l)) fail("a reconnected loop cannot be resampled");
+    loops.push_back(std::move(l));
+  }
+  const int now = static_cast<int>(joined.size());
+  e.kind = now > origins ? "split" : now < origins ? "merge" : "switch";
+  return e;
+}
+
+std::vector<Event> Tracker::applyBoundaryEvents(const std::vector<const BoundaryPoint*>& group,
+                                                double offset, std::vector<Loop>& loops, double& t,
+                                                double& h, TrackStats& st) const {
+  const double dir = t1_ > t0_ ? 1 : -1;
+  const double after = group.back()->t + dir * offset;
+  const double tol = 0.1 * options_.tolerance;
+  auto fail = [&](const BoundaryPoint& p, const std::string& what) {
+    std::ostringstream msg;
+    msg << "Tracker: the boundary "
+        << (p.kind == BoundaryPointKind::Corner     ? "corner"
+            : p.kind == BoundaryPointKind::Crossing ? "crossing"
+                                                    : "tangency")
+        << " point on " << (p.side == 0 ? "A" : "B") << "'s " << p.name << " at t=" << p.t
+        << " near (" << p.point.x() << ", " << p.point.y() << ", " << p.point.z() << "): " << what;
+    throw NotConverged(msg.str());
+  };
+  // Per point: the curves near it at +-offset lie within `reach`: the new or vanishing ends
+  // along the boundary, and (at a tangency) the arc's depth into the domain.
+  std::vector<Disk> disks;
+  double smallest = 1e300;
+  for (const BoundaryPoint* p : group) {
+    double reach = boundaryRadius(*p, offset);
+    if (p->kind == BoundaryPointKind::Tangency)
+      reach = std::max(reach, p->inwardSpeed * offset / std::max(std::abs(p->inwardSlope), 1e-300));
+    disks.push_back({p->point, 2.5 * reach});
+    smallest = std::min(smallest, reach);
+  }
+  // Cut every curve around the points, evolve the rest across, re-join the cut ends.
+  std::vector<bool> wasClosed;
+  std::vector<std::vector<bool>> touches(group.size());  // [point][loop]: the loop enters its disk
+  for (const Loop& l : loops) {
+    wasClosed.push_back(l.closed);
+    for (size_t k = 0; k < group.size(); ++k) {
+      bool in = false;
+      const size_t n = l.samples.size(), gaps = l.closed ? n : n - 1;
+      for (size_t i = 0; i < gaps && !in; ++i)
+        in = segmentDistance(l.samples[i].p, l.samples[(i + 1) % n].p, disks[k].centre) <=
+             disks[k].radius;
+      touches[k].push_back(
+          in || (n == 1 && (l.samples[0].p - disks[k].centre).norm() <= disks[k].radius));
+    }
+  }
+  std::vector<Piece> pieces = cutAround(loops, disks);
+  // The origins of the pieces cut at each point (for the kind of a split or merge).
+  std::vector<std::vector<int>> originsNear(group.size());
+  for (size_t k = 0; k < group.size(); ++k) {
+    for (const Piece& q : pieces) {
+      auto& o = originsNear[k];
+      if (std::find(o.begin(), o.end(), q.origin) == o.end() && touches[k][q.origin])
+        o.push_back(q.origin);
+    }
+  }
+  const size_t kept = loops.size();
+  for (const Piece& q : pieces) loops.push_back(q.curve);
+  evolve(loops, t, after, h, st, group.front()->t, group.back()->t);
+  for (size_t k = 0; k < pieces.size(); ++k) pieces[k].curve = loops[kept + k];
+  loops.resize(kept);
+  MarchOptions local;
+  local.spacing = options_.spacing;
+  local.tolerance = tol;
+  local.spacing.maxSpacing = std::min(options_.spacing.maxSpacing, smallest / 3);
+  local.spacing.minSpacing = std::min(options_.spacing.minSpacing, local.spacing.maxSpacing / 10);
+  std::vector<Loop> joined;
+  try {
+    joined = reconnect(*pair_, after, pieces, local);
+  } catch (const NotConverged& ex) {
+    fail(*group.front(), ex.what());
+  }
+  std::vector<Event> events;
+  for (size_t k = 0; k < group.size(); ++k) {
+    const BoundaryPoint& p = *group[k];
+    Event e = eventAt(p.t, p.point, p.s, p.sh, offset);
+    e.side = p.kind == BoundaryPointKind::Crossing ? 2 : p.side;
+    e.boundary = p.name;
+    const int endsAfter = endsNear(p, after - p.t);
+    const bool extreme = p.kind == BoundaryPointKind::Tangency ? p.curvature * p.inwardSlope > 0
+                                                               : p.slopes[0] * p.slopes[1] > 0;
+    const bool born = extreme && endsAfter == 2;
+    if (born) {
+      // A segment born at the boundary: march it from one of its new end points.
+      const Surface& own = sideSurface(*pair_, p.side).base();
+      const Vec2 so = p.side == 0 ? p.s : p.sh;
+      Sample q;
+      Vec2& sH = sideParameters(q, 1 - p.side);
+      sH = p.side == 0 ? p.sh : p.s;
+      CurveEnd where{p.side, -1};
+      if (p.kind == BoundaryPointKind::Tangency) {
+        const BoundaryCurve c = endCurve(*pair_, {p.side, p.curve});
+        const double dw = std::sqrt(2 * std::abs(after - p.t) / std::abs(p.curvature));
+        const double w = c.parameterOf(so);
+        sideParameters(q, p.side) = c.point(w + dw);
+        where.curve = p.curve;
+        // The other side to first order along I's boundary curve (X_H,a s_H,a' = X_O,w): the
+        // end system is singular at p itself, so the start must leave it.
+        const DeformedD1 x = sideSurface(*pair_, p.side).d1(so, p.t);
+        const DeformedD1 y = sideSurface(*pair_, 1 - p.side).d1(sH, p.t);
+        Vec2 a;
+        const Vec2 e = c.tangent(w);
+        if (tangentCoordinates(y.X0, y.X1, x.X0 * e.x() + x.X1 * e.y(), a))
+          sH = sideSurface(*pair_, 1 - p.side).base().wrap(sH + dw * a);
+      } else if (p.kind == BoundaryPointKind::Corner) {
+        const BoundaryVertex v = boundaryVertices(own)[p.vertex];
+        sideParameters(q, p.side) = v.s + ((after - p.t) / p.slopes[0]) * v.along[0];
+        where.curve = v.curves[0];
+      } else {
+        // From the crossing along A's edge of I, by its end velocity.
+        where.curve = p.curve;
+        q.s = p.s;
+        q.sh = p.sh;
+        double dw;
+        Vec2 dsh;
+        if (endVelocity(*pair_, p.t, where, q, dw, dsh)) {
+          const BoundaryCurve c = endCurve(*pair_, where);
+          q.s = c.point(c.parameterOf(p.s) + (after - p.t) * dw);
+          q.sh = pair_->b().base().wrap(p.sh + (after - p.t) * dsh);
+        }
+      }
+      if (!solveEnd(*pair_, after, where, q, tol, 20) || !insideDomains(*pair_, q, 1e-9))
+        fail(p, "the new segment's end point cannot be solved on the boundary");
+      try {
+        Loop seg = marchCurve(*pair_, after, q, local);
+        if (seg.closed) fail(p, "the new curve at the boundary is closed");
+        joined.push_back(std::move(seg));
+      } catch (const NotConverged& ex) {
+        fail(p, ex.what());
+      }
+    }
+    const auto& near = originsNear[k];
+    const bool fromLoop =
+        std::any_of(near.begin(), near.end(), [&](int o) { return wasClosed[o]; });
+    if (p.kind != BoundaryPointKind::Tangency) {
+      e.kind = !extreme ? "vertex_jump" : born ? "vertex_create" : "vertex_annihilate";
+    } else if (extreme) {
+      e.kind = born ? "boundary_create" : "boundary_annihilate";
+    } else if (endsAfter == 2) {
+      e.kind = fromLoop ? "loop_opens" : "boundary_split";
+    } else {
+      // A merge closes a segment when the two ends were one segment's and the curve through
+      // the point is now closed.
+      bool closes = near.size() == 1 && !fromLoop;
+      if (closes) {
+        closes = false;
+        for (const Loop& l : joined)
+          for (const Sample& q : l.samples)
+            if ((q.p - p.point).norm() <= disks[k].radius) closes = l.closed;
+      }
+      e.kind = closes ? "segment_closes" : "boundary_merge";
+    }
+    events.push_back(e);
+  }
+  for (Loop& l : joined) {
+    if (!resampleLoop(*pair_, after, options_.spacing, tol, l))
+      fail(*group.front(), "a re-joined curve cannot be resampled");
+    loops.push_back(std::move(l));
+  }
+  return events;
+}
+
+}  // namespace tracer
