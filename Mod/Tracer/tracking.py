@@ -57,11 +57,12 @@ class Frame:
     """The curves at one time. `sample_time` is the time the samples are exact at: `time`,
     except for a frame at an event's very time, which shows the curves just after it."""
 
-    __slots__ = ("time", "sample_time", "loops")
+    __slots__ = ("time", "sample_time", "loops", "verified")
 
     def __init__(self, core_frame, face_parameters, ends):
         self.time = core_frame.time
         self.sample_time = core_frame.sample_time
+        self.verified = core_frame.verified
         self.loops = [Loop(l, ua, ub, e) for l, (ua, ub), e in zip(core_frame.loops, face_parameters, ends)]
 
     def __repr__(self):
@@ -100,7 +101,8 @@ class Event:
     `boundary` names both curves, A's first ('u1/v0'). Both are '' for interior events."""
 
     __slots__ = ("kind", "time", "point", "uv_a", "uv_b", "offset", "surface", "boundary",
-                 "detail", "branches", "dimension", "extent", "curves_before", "curves_after")
+                 "detail", "branches", "dimension", "extent", "curves_before", "curves_after",
+                 "reseeded")
 
     def __init__(self, core_event, uv_a, uv_b):
         self.kind = core_event.kind
@@ -118,6 +120,7 @@ class Event:
         self.extent = (_vector(lo), _vector(hi))
         self.curves_before = core_event.curves_before
         self.curves_after = core_event.curves_after
+        self.reseeded = core_event.reseeded
 
     def __repr__(self):
         p = self.point

@@ -160,6 +160,7 @@ PYBIND11_MODULE(_core, m) {
       .def_readwrite("parallel_threshold", &TrackOptions::parallelThreshold)
       .def_readwrite("events", &TrackOptions::events)
       .def_readwrite("boundaries", &TrackOptions::boundaries)
+      .def_readwrite("fallback", &TrackOptions::fallback)
       .def_readwrite("event_radius", &TrackOptions::eventRadius);
 
   py::class_<Loop>(m, "Loop")
@@ -198,6 +199,7 @@ PYBIND11_MODULE(_core, m) {
   py::class_<Frame>(m, "Frame")
       .def_readonly("time", &Frame::time)
       .def_readonly("sample_time", &Frame::sampleTime)
+      .def_readonly("verified", &Frame::verified)
       .def_readonly("loops", &Frame::loops);
 
   py::class_<TransitionPoint>(m, "TransitionPoint")
@@ -225,7 +227,8 @@ PYBIND11_MODULE(_core, m) {
       .def_readonly("dimension", &Event::dimension)
       .def_property_readonly("extent", [](const Event& e) { return std::make_pair(toTuple(e.extentLo), toTuple(e.extentHi)); })
       .def_readonly("curves_before", &Event::curvesBefore)
-      .def_readonly("curves_after", &Event::curvesAfter);
+      .def_readonly("curves_after", &Event::curvesAfter)
+      .def_readonly("reseeded", &Event::reseeded);
 
   py::class_<PyTrackResult>(m, "TrackResult")
       .def_property_readonly("frames", [](const PyTrackResult& r) { return r.result.frames; })
@@ -260,6 +263,15 @@ PYBIND11_MODULE(_core, m) {
         d["seed_intss_lines"] = s.seed.intssLines;
         d["seed_points"] = s.seed.seedPoints;
         d["seed_marched"] = s.seed.marched;
+        d["seed_grid_points"] = s.seed.gridPoints;
+        d["seed_grid_curves"] = s.seed.gridCurves;
+        d["seed_complete"] = s.seed.complete();
+        d["fallbacks"] = s.fallbacks;
+        d["retries"] = s.retries;
+        d["evolution_reseeds"] = s.evolutionReseeds;
+        d["seeded_frames"] = s.seededFrames;
+        d["unverified_frames"] = s.unverifiedFrames;
+        d["fallback_reasons"] = s.fallbackReasons;
         return d;
       })
       .def("face_parameters", [](const PyTrackResult& r, size_t i) {

@@ -190,8 +190,10 @@ class BadInput(unittest.TestCase):
                                lambda: Tracer.Tracker(self.torus, self.plane, fieldA=self.down, t0=0.5, t1=0.5))
         self.assertRaisesNamed(Tracer.InvalidInputError, ["NaN"],
                                lambda: Tracer.Tracker(self.torus, self.plane, fieldA=self.down, t1=float("nan")))
-        self.assertRaisesNamed(Tracer.InvalidInputError, ["static"],
-                               lambda: Tracer.Tracker(self.torus, self.plane))
+        # Two static faces are a valid input: the same curves (here none) at every time.
+        still = Tracer.Tracker(self.torus, self.plane).run(frames=3)
+        self.assertEqual([len(f.loops) for f in still.frames], [0, 0, 0])
+        self.assertTrue(all(f.verified for f in still.frames))
         tr = Tracer.Tracker(self.torus, self.plane, fieldA=self.down, t0=0.1, t1=0.4)
         self.assertRaisesNamed(Tracer.InvalidInputError, ["at least 1"], lambda: tr.run(frames=0))
         self.assertRaisesNamed(Tracer.InvalidInputError, ["outside"], lambda: tr.run(times=[0.05]))

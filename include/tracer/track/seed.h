@@ -4,7 +4,8 @@
 // missing, or one loop in several pieces across the seams; marching makes every seeded curve
 // close on itself or end on a boundary regardless. The boundary curves of both faces are
 // intersected with the other face too (GeomAPI_IntCS), and those points seed first: every
-// open segment ends there, however short it is (a segment across a corner).
+// open segment ends there, however short it is (a segment across a corner). A grid of seeds
+// on both faces, refined onto the intersection, backs IntSS up (it misses small loops).
 #pragma once
 
 #include <vector>
@@ -17,12 +18,22 @@ namespace tracer {
 struct SeedOptions {
   double intssTolerance = 1e-7;  // tolerance passed to GeomAPI_IntSS
   int pointsPerLine = 12;        // seed points taken from each IntSS line
+  // Grid seeds (the backstop for curves IntSS misses): nodes of a grid on each face at 4 per
+  // Bezier patch and direction, at least gridLeast and at most gridMost per direction.
+  bool grid = true;
+  int gridLeast = 40, gridMost = 120;
 };
 
 struct SeedReport {
   int intssLines = 0;    // lines GeomAPI_IntSS returned
   int seedPoints = 0;    // refined seed points
   int marched = 0;       // curves traced from them
+  int gridPoints = 0;    // refined grid seeds among the seed points
+  int gridCurves = 0;    // curves traced from grid seeds: the ones OCCT's seeds missed
+  bool intssFailed = false;  // GeomAPI_IntSS failed (the grid's and the boundaries' seeds only)
+  int failedMarches = 0;     // seeds whose curve could not be marched, on no curve marched
+  // True if nothing failed: every seed's curve is in the result.
+  bool complete() const { return !intssFailed && failedMarches == 0; }
 };
 
 // @return the curves at time t, each resampled to `march.spacing`.

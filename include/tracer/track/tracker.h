@@ -19,7 +19,17 @@
 //
 // Degenerate transition points (parabolic and worse, contacts along a curve or over an area:
 // degenerate.h) are applied by seeding the curves afresh just after them, and reported as
-// 'degenerate' events. Limits: only iso-line boundaries (boundary.h).
+// 'degenerate' events.
+//
+// Reliability: a valid input never raises. Where a surgery fails (its marching does not
+// converge, more arcs than it can join pass near the point) it is tried again closer to
+// the event; where that fails too, or where the curves after it are not as many as the
+// event's kind says, the curves are seeded afresh just after the event (`Event::reseeded`,
+// counted in TrackStats::fallbacks). An evolution that fails between events (a transition the
+// search missed) is recovered by seeding afresh at its target time; a transition search that
+// fails leaves the run to seed every frame afresh. A frame whose curves the tracker cannot
+// vouch for (a reseed whose count disagrees with the events, an incomplete seeding) has
+// `Frame::verified` false. Two static faces are tracked too: the same curves at every time.
 #pragma once
 
 #include <functional>
@@ -48,6 +58,7 @@ struct TrackOptions {
   TransitionOptions transitions;       // options of the transition-point solver
   double eventRadius = 0.02;           // surgery radius around an event, relative to the size
   bool boundaries = true;              // find and apply boundary events (open faces)
+  bool fallback = true;                // reseed where a surgery fails (false: throw, for tests)
 };
 
 // A topological event, in the direction the run goes. Kinds:
@@ -83,6 +94,9 @@ struct Event {
   int dimension = 0;   // 0: an isolated point; 1, 2: a contact along a curve, over an area
   Vec3 extentLo = Vec3::Zero(), extentHi = Vec3::Zero();  // a set's bounding box (its points found)
   int curvesBefore = -1, curvesAfter = -1;  // the pair's curves just before and just after
+  // The surgery failed or left a count the kind does not explain: the curves just after the
+  // event were seeded afresh (the kind then comes from the point's classification alone).
+  bool reseeded = false;
 };
 
 struct Frame {
@@ -92,6 +106,9 @@ struct Frame {
   // shows the curves just after the event (at time + offset in the run's direction), since the
   // curves at the event itself are degenerate (a point, or two arcs that touch).
   double sampleTime = 0;
+  // False where the tracker cannot vouch for the loops: a reseed after an event found a
+  // count the events do not explain, or a seeding could not march one of its curves.
+  bool verified = true;
 };
 
 struct TrackStats {
@@ -101,6 +118,16 @@ struct TrackStats {
   long refineIterations = 0;   // Gauss-Newton iterations in accepted steps
   long inserted = 0, deleted = 0;  // resampling
   SeedReport seed;
+  // Fallbacks (each the exception, not the rule): events applied by seeding afresh after
+  // their surgery failed; surgeries that succeeded on a later, closer try; evolutions
+  // between events recovered by seeding afresh at their target; frames seeded afresh because
+  // no transition search could be made; frames not vouched for.
+  int fallbacks = 0;
+  int retries = 0;
+  int evolutionReseeds = 0;
+  int seededFrames = 0;
+  int unverifiedFrames = 0;
+  std::vector<std::string> fallbackReasons;  // one line per fallback: what failed, where
   double meanRefineIterations() const {
     return samplesEvolved ? double(refineIterations) / samplesEvolved : 0;
   }
@@ -121,7 +148,8 @@ using ProgressCallback = std::function<bool(int, int, double)>;
 
 class Tracker {
  public:
-  // Throws InvalidInput for t1 == t0 or non-finite times.
+  // Throws InvalidInput for t1 == t0 or non-finite times. Two static faces are valid: every
+  // frame then holds the same curves.
   Tracker(std::shared_ptr<const DeformingSurface> a, std::shared_ptr<const DeformingSurface> b,
           double t0, double t1, TrackOptions options = {});
 
@@ -158,6 +186,11 @@ class Tracker {
   // Drops the samples of open curves that left the faces after a step (beyond a moving end);
   // throws where a curve left them elsewhere (a missed event).
   void trimToDomains(std::vector<Loop>& loops, double t) const;
+  // The events of a group applied without surgery (the curves were seeded afresh after it):
+  // kinds from the points' classification alone, `reseeded` set.
+  std::vector<Event> eventsWithoutSurgery(const std::vector<const TransitionPoint*>& interior,
+                                          const std::vector<const BoundaryPoint*>& boundary,
+                                          double offset, int before, int after) const;
 
   std::shared_ptr<const IntersectionPair> pair_;
   double t0_, t1_;

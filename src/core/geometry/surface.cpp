@@ -12,6 +12,7 @@
 #include <TopoDS.hxx>
 #include <TopoDS_Edge.hxx>
 #include <TopoDS_Shape.hxx>
+#include <Standard_Failure.hxx>
 #include <cmath>
 #include <gp_Pnt.hxx>
 #include <gp_Vec.hxx>
@@ -80,6 +81,23 @@ bool edgesOnBox(const TopoDS_Face& face, const ParamBox& box) {
     if (!(side[0] || side[1] || side[2] || side[3])) return false;
   }
   return true;
+}
+
+// True if the face has a seam edge (one edge used twice, BRep_Tool::IsClosed) along the bounds
+// of its box in direction dir (0: the iso-lines u = u0 and u = u1).
+bool hasSeam(const TopoDS_Face& face, const ParamBox& box, int dir) {
+  for (TopExp_Explorer it(face, TopAbs_EDGE); it.More(); it.Next()) {
+    const TopoDS_Edge edge = TopoDS::Edge(it.Current());
+    if (!BRep_Tool::IsClosed(edge, face)) continue;
+    double f = 0, l = 0;
+    const Handle(Geom2d_Curve) pc = BRep_Tool::CurveOnSurface(edge, face, f, l);
+    if (pc.IsNull()) continue;
+    const gp_Pnt2d q = pc->Value(0.5 * (f + l));
+    const double x = dir == 0 ? q.X() : q.Y();
+    const double eps = 1e-9 * box.extent(dir);
+    if (std::abs(x - box.lower(dir)) <= eps || std::abs(x - box.upper(dir)) <= eps) return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -152,6 +170,34 @@ Surface Surface::fromFace(const TopoDS_Face& face) {
   }
   const ParamBox faceBox = box;
   Handle(Geom_BSplineSurface) bspline = toBSpline(surface, box);
+  // A closed, non-periodic B-spline (a loft of closed sections, a sweep of a circle) whose face
+  // has a seam edge along its bounds wraps there: made periodic, so curves cross the seam
+  // instead of ending on it.
+  for (int dir = 0; dir < 2; ++dir) {
+    const bool periodic = dir == 0 ? bspline->IsUPeriodic() : bspline->IsVPeriodic();
+    const bool closed = dir == 0 ? bspline->IsUClosed() : bspline->IsVClosed();
+    // (Made periodic, the closed surface loses one row of poles: it must keep more than its
+    // degree.)
+    const int poles = dir == 0 ? bspline->NbUPoles() : bspline->NbVPoles();
+    const int degree = dir == 0 ? bspline->UDegree() : bspline->VDegree();
+    if (periodic || !closed || poles - 1 <= degree || !hasSeam(face, faceBox, dir)) continue;
+    double su0, su1, sv0, sv1;
+    bspline->Bounds(su0, su1, sv0, sv1);
+    const double lo = dir == 0 ? su0 : sv0, hi = dir == 0 ? su1 : sv1;
+    if (std::abs(box.lower(dir) - lo) > 1e-9 * (hi - lo) || std::abs(box.upper(dir) - hi) > 1e-9 * (hi - lo))
+      continue;
+    Handle(Geom_BSplineSurface) wrapped = Handle(Geom_BSplineSurface)::DownCast(bspline->Copy());
+    try {
+      if (dir == 0)
+        wrapped->SetUPeriodic();
+      else
+        wrapped->SetVPeriodic();
+    } catch (const Standard_Failure&) {
+      continue;  // OCCT cannot make it periodic (too few poles): the seam stays a boundary
+    }
+    bspline = wrapped;
+    bspline->Bounds(box.u0, box.u1, box.v0, box.v1);
+  }
   Surface result(bspline, box);
   if (Handle(Geom_BSplineSurface)::DownCast(surface).IsNull()) result.setOriginal(surface, faceBox);
   if (!edgesOnBox(face, faceBox)) result.trim_ = std::make_shared<const TrimmedDomain>(face, result);

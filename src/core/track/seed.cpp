@@ -11,8 +11,11 @@
 #include <Geom_Curve.hxx>
 #include <Geom_TrimmedCurve.hxx>
 #include <Precision.hxx>
+#include <Standard_Failure.hxx>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <unordered_map>
 
 #include "tracer/core/error.h"
 #include "tracer/core/segment_distance.h"
@@ -82,6 +85,87 @@ std::vector<Sample> boundarySeeds(const IntersectionPair& pair, double t,
   return out;
 }
 
+// Nodes of an n x n grid of cell centres on `side`'s surface at time t, inside its domain.
+void gridNodes(const IntersectionPair& pair, int side, double t, int n, std::vector<Vec2>& uv,
+               std::vector<Vec3>& p, double& spacing) {
+  const DeformingSurface& d = sideSurface(pair, side);
+  const Surface& s = d.base();
+  const ParamBox& box = s.box();
+  std::vector<Vec3> all(size_t(n) * n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      all[size_t(i) * n + j] =
+          d.point(Vec2(box.u0 + box.extent(0) * (i + 0.5) / n, box.v0 + box.extent(1) * (j + 0.5) / n), t);
+  spacing = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const Vec3& q = all[size_t(i) * n + j];
+      if (i + 1 < n) spacing = std::max(spacing, (all[size_t(i + 1) * n + j] - q).norm());
+      if (j + 1 < n) spacing = std::max(spacing, (all[size_t(i) * n + j + 1] - q).norm());
+      const Vec2 st(box.u0 + box.extent(0) * (i + 0.5) / n, box.v0 + box.extent(1) * (j + 0.5) / n);
+      if (!s.contains(st)) continue;
+      uv.push_back(st);
+      p.push_back(q);
+    }
+}
+
+// Grid resolution of a surface: a few nodes per Bezier patch, within bounds.
+int gridResolution(const Surface& s, int dir, int least, int most) {
+  const BezierPatches& b = s.patches();
+  return std::clamp(4 * (dir == 0 ? b.countU() : b.countV()), least, most);
+}
+
+// Seeds by sampling, the backstop for the curves GeomAPI_IntSS misses (a small loop between
+// its sampling points, a piece of a loop): the nodes of a grid on A whose nearest node of a
+// grid on B is within a node spacing, refined onto the intersection by Gauss-Newton. Written
+// here because neither OCCT nor the solver gives a cheap complete answer. Limit: a loop
+// narrower than about a grid spacing on both faces can still be missed by both sources.
+std::vector<Sample> gridSeeds(const IntersectionPair& pair, double t, double tolerance, int least,
+                              int most) {
+  std::vector<Vec2> uvA, uvB;
+  std::vector<Vec3> pA, pB;
+  double hA = 0, hB = 0;
+  const auto res = [&](int side) {
+    const Surface& s = sideSurface(pair, side).base();
+    return std::max(gridResolution(s, 0, least, most), gridResolution(s, 1, least, most));
+  };
+  gridNodes(pair, 0, t, res(0), uvA, pA, hA);
+  gridNodes(pair, 1, t, res(1), uvB, pB, hB);
+  const double reach = hA + hB;
+  if (!(reach > 0) || pA.empty() || pB.empty()) return {};
+  // B's nodes hashed into cubes of side `reach`: the candidates of an A node are in the 27
+  // cubes around its own.
+  auto key = [reach](const Vec3& q, int dx, int dy, int dz) {
+    const auto c = [reach](double x, int d) { return int64_t(std::floor(x / reach)) + d; };
+    return (c(q.x(), dx) * 73856093) ^ (c(q.y(), dy) * 19349663) ^ (c(q.z(), dz) * 83492791);
+  };
+  std::unordered_map<int64_t, std::vector<int>> cubes;
+  for (size_t j = 0; j < pB.size(); ++j) cubes[key(pB[j], 0, 0, 0)].push_back(int(j));
+  std::vector<Sample> out;
+  for (size_t i = 0; i < pA.size(); ++i) {
+    int best = -1;
+    double bestD = reach * reach;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = cubes.find(key(pA[i], dx, dy, dz));
+          if (it == cubes.end()) continue;
+          for (int j : it->second) {
+            const double d = (pA[i] - pB[j]).squaredNorm();
+            if (d < bestD) bestD = d, best = j;
+          }
+        }
+    if (best < 0) continue;
+    Sample q;
+    q.s = uvA[i];
+    q.sh = uvB[best];
+    if (!pair.refine(q, t, tolerance, 20).converged) continue;
+    if (!pair.a().base().contains(q.s) || !pair.b().base().contains(q.sh)) continue;
+    out.push_back(q);
+  }
+  return out;
+}
+
 }  // namespace
 
 bool loopCovers(const Loop& loop, const Vec3& q, double tolerance) {
@@ -106,14 +190,25 @@ std::vector<Loop> seedLoops(const IntersectionPair& pair, double t, const MarchO
   const Handle(Geom_BSplineSurface) sb = pair.b().snapshot(t, 0.1 * march.tolerance);
   // GeomInt_IntSS is what GeomAPI_IntSS runs; asked for the lines' pcurves as well, it gives
   // the seeds' parameters without projecting points onto the surfaces.
+  // Where it fails (it raises on some rational faces), the grid's and the boundaries' seeds
+  // are what there is, and the report says so.
   GeomInt_IntSS intss;
-  intss.Perform(sa, sb, options.intssTolerance, true, true, true);
-  if (!intss.IsDone()) throw NotConverged("seed: OCCT's GeomAPI_IntSS failed at t=" + std::to_string(t));
-  rep.intssLines = intss.NbLines();
+  try {
+    intss.Perform(sa, sb, options.intssTolerance, true, true, true);
+    rep.intssFailed = !intss.IsDone();
+  } catch (const Standard_Failure&) {
+    rep.intssFailed = true;
+  }
+  rep.intssLines = rep.intssFailed ? 0 : intss.NbLines();
 
   const Handle(Geom_BSplineSurface) snap[2] = {sa, sb};
-  std::vector<Sample> seeds = boundarySeeds(pair, t, snap, march.tolerance);
-  for (int i = 1; i <= intss.NbLines(); ++i) {
+  std::vector<Sample> seeds;
+  try {
+    seeds = boundarySeeds(pair, t, snap, march.tolerance);
+  } catch (const Standard_Failure&) {
+    rep.intssFailed = true;
+  }
+  for (int i = 1; i <= rep.intssLines; ++i) {
     const Handle(Geom_Curve) c = intss.Line(i);
     double f = c->FirstParameter(), l = c->LastParameter();
     if (Precision::IsInfinite(f) || Precision::IsInfinite(l)) continue;
@@ -135,20 +230,44 @@ std::vector<Loop> seedLoops(const IntersectionPair& pair, double t, const MarchO
       seeds.push_back(q);
     }
   }
+  const size_t fromOcct = seeds.size();
+  if (options.grid) {
+    const std::vector<Sample> g =
+        gridSeeds(pair, t, march.tolerance, options.gridLeast, options.gridMost);
+    seeds.insert(seeds.end(), g.begin(), g.end());
+    rep.gridPoints = static_cast<int>(g.size());
+  }
   rep.seedPoints = static_cast<int>(seeds.size());
 
   std::vector<Loop> loops;
+  std::vector<Vec3> failed;  // seeds whose curve could not be marched
   const double coverTol = 1e3 * march.tolerance + 1e-9 * pair.size();
-  for (const Sample& q : seeds) {
+  for (size_t k = 0; k < seeds.size(); ++k) {
+    const Sample& q = seeds[k];
     const bool covered = std::any_of(loops.begin(), loops.end(),
                                      [&](const Loop& l) { return loopCovers(l, q.p, coverTol); });
     if (covered) continue;
-    Loop loop = marchCurve(pair, t, q, march);
-    if (!resampleLoop(pair, t, march.spacing, march.tolerance, loop))
-      throw NotConverged("seed: a marched curve could not be resampled at t=" + std::to_string(t));
+    // A seed whose curve cannot be marched is skipped (another seed of the same curve may
+    // march it); the report counts it, and the tracker then does not vouch for the curves.
+    Loop loop;
+    bool marched = false;
+    try {
+      loop = marchCurve(pair, t, q, march);
+      marched = resampleLoop(pair, t, march.spacing, march.tolerance, loop);
+    } catch (const NotConverged&) {
+    } catch (const Standard_Failure&) {
+    }
+    if (!marched) {
+      failed.push_back(q.p);
+      continue;
+    }
     loops.push_back(std::move(loop));
     ++rep.marched;
+    if (k >= fromOcct) ++rep.gridCurves;
   }
+  for (const Vec3& p : failed)
+    if (std::none_of(loops.begin(), loops.end(), [&](const Loop& l) { return loopCovers(l, p, coverTol); }))
+      ++rep.failedMarches;
   if (report) *report = rep;
   return loops;
 }

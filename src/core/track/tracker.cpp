@@ -7,11 +7,43 @@
 #include <cmath>
 #include <sstream>
 
+#include <Standard_Failure.hxx>
+
 #include "tracer/core/error.h"
 #include "tracer/track/degenerate.h"
 #include "tracer/track/events.h"
 
 namespace tracer {
+namespace {
+
+// How an event changes the number of curves, where its kind says (0 where it does not, as
+// for a degenerate transition, whose change is whatever the fresh seeds show).
+int kindChange(const std::string& kind) {
+  static const char* up[] = {"create", "split", "boundary_create", "boundary_split", "vertex_create"};
+  static const char* down[] = {"annihilate", "merge", "boundary_annihilate", "boundary_merge",
+                               "vertex_annihilate"};
+  for (const char* k : up)
+    if (kind == k) return 1;
+  for (const char* k : down)
+    if (kind == k) return -1;
+  return 0;
+}
+
+int countChange(const std::vector<Event>& made) {
+  int change = 0;
+  for (const Event& e : made) change += kindChange(e.kind);
+  return change;
+}
+
+// True if the curves after the events are as many as their kinds say (always after a
+// degenerate one).
+bool countExplained(const std::vector<Event>& made, int before, int after) {
+  for (const Event& e : made)
+    if (e.kind == "degenerate") return true;
+  return after == before + countChange(made);
+}
+
+}  // namespace
 
 Tracker::Tracker(std::shared_ptr<const DeformingSurface> a, std::shared_ptr<const DeformingSurface> b,
                  double t0, double t1, TrackOptions options)
@@ -23,8 +55,6 @@ Tracker::Tracker(std::shared_ptr<const DeformingSurface> a, std::shared_ptr<cons
   if (t0 == t1) throw InvalidInput("Tracker: t1 == t0; the time range is empty");
   if (!(options_.tolerance > 0) || !std::isfinite(options_.tolerance))
     throw InvalidInput("Tracker: the tolerance must be positive");
-  if (pair_->a().isStatic() && pair_->b().isStatic())
-    throw InvalidInput("Tracker: both fields are static, so nothing deforms; give one a motion");
   SpacingOptions& sp = options_.spacing;
   if (!(sp.maxSpacing > 0)) sp.maxSpacing = pair_->size() / 20;
   if (!(sp.minSpacing > 0)) sp.minSpacing = sp.maxSpacing / 10;
@@ -60,11 +90,36 @@ TrackResult Tracker::run(const std::vector<double>& times, const ProgressCallbac
   }
 
   TrackResult result;
+  TrackStats& st = result.stats;
   MarchOptions march;
   march.spacing = options_.spacing;
   march.tolerance = 0.1 * options_.tolerance;  // like evolution: margin below the tolerance
   const double range = std::abs(t1_ - t0_);
   const double atEvent = 1e-12 * range;  // frames this close to an event show the state after it
+  const int total = static_cast<int>(times.size());
+
+  // The curves seeded afresh at `at` (static intersection: OCCT's seeds and the grid's, each
+  // curve marched whole); false if the seeding cannot vouch for them.
+  auto reseed = [&](double at, std::vector<Loop>& out, SeedReport* report = nullptr) {
+    SeedReport rep;
+    out = seedLoops(*pair_, at, march, options_.seed, &rep);
+    if (report) *report = rep;
+    return rep.complete();
+  };
+  auto note = [&](const std::string& what) { st.fallbackReasons.push_back(what); };
+  auto frame = [&](int i, const std::vector<Loop>& loops, double sampleTime, bool verified) {
+    result.frames.push_back({times[i], loops, sampleTime, verified});
+    if (!verified) ++st.unverifiedFrames;
+    if (progress && !progress(i + 1, total, times[i])) throw Cancelled("Tracker.run: cancelled");
+  };
+
+  // Two static faces: the same curves at every time, and no events.
+  if (pair_->a().isStatic() && pair_->b().isStatic()) {
+    std::vector<Loop> loops;
+    const bool ok = reseed(t0_, loops, &st.seed);
+    for (int i = 0; i < total; ++i) frame(i, loops, times[i], ok);
+    return result;
+  }
 
   // Events strictly inside the run, in its direction: interior transitions and boundary points.
   struct Scheduled {
@@ -74,26 +129,45 @@ TrackResult Tracker::run(const std::vector<double>& times, const ProgressCallbac
   };
   std::vector<Scheduled> events;
   transitionTimes_.clear();
+  bool searched = true;  // false: the transition search failed, every frame is seeded afresh
   if (options_.events) {
-    result.transitions = findTransitionPoints(*pair_, t0_, t1_, options_.transitions);
+    try {
+      result.transitions = findTransitionPoints(*pair_, t0_, t1_, options_.transitions);
+    } catch (const Cancelled&) {
+      throw;
+    } catch (const std::exception& ex) {
+      if (!options_.fallback) throw;
+      searched = false;
+      note(std::string("transition search: ") + ex.what());
+    } catch (const Standard_Failure& ex) {
+      if (!options_.fallback) throw;
+      searched = false;
+      note(std::string("transition search: OCCT ") + ex.GetMessageString());
+    }
     // Steps slow down near the events that are applied (degenerate ones too: degenerate.h).
     for (size_t k = 0; k < result.transitions.size(); ++k) {
       const TransitionPoint& p = result.transitions[k];
       transitionTimes_.push_back(p.t);
       events.push_back({p.t, false, k});
     }
-    if (options_.boundaries) {
+    if (options_.boundaries && searched) {
       // Where the faces touch along a curve or over an area, their boundaries may run inside
       // each other there, where boundary points cannot be classified: the curves are seeded
       // afresh after such a contact anyway, and a curve that later crosses a boundary without
-      // an event stops the run (trimToDomains), so nothing goes wrong silently.
+      // an event is seeded afresh where it went (the evolution's fallback).
       const bool contact = std::any_of(result.transitions.begin(), result.transitions.end(),
                                        [](const TransitionPoint& p) { return p.dimension > 0; });
       try {
         result.boundaryPoints = findBoundaryPoints(*pair_, t0_, t1_, options_.transitions.solver);
-      } catch (const DegenerateGeometry&) {
-        if (!contact) throw;
+      } catch (const Cancelled&) {
+        throw;
+      } catch (const std::exception& ex) {
+        if (!contact && !options_.fallback) throw;
         result.boundaryPoints.clear();
+        if (!contact) {
+          searched = false;
+          note(std::string("boundary point search: ") + ex.what());
+        }
       }
       for (size_t k = 0; k < result.boundaryPoints.size(); ++k) {
         transitionTimes_.push_back(result.boundaryPoints[k].t);
@@ -103,6 +177,18 @@ TrackResult Tracker::run(const std::vector<double>& times, const ProgressCallbac
     std::stable_sort(events.begin(), events.end(),
                      [](const Scheduled& x, const Scheduled& y) { return x.t < y.t; });
     if (dir < 0) std::reverse(events.begin(), events.end());
+  }
+  if (!searched) {
+    // What always works, at the cost of a static intersection per frame: no events are known.
+    result.transitions.clear();
+    result.boundaryPoints.clear();
+    for (int i = 0; i < total; ++i) {
+      std::vector<Loop> loops;
+      const bool ok = reseed(times[i], loops, i == 0 ? &st.seed : nullptr);
+      ++st.seededFrames;
+      frame(i, loops, times[i], ok);
+    }
+    return result;
   }
   // The offset dt_p of each event: from the surgery radius, then small enough that no frame,
   // no other event and no end of the run falls within it.
@@ -136,9 +222,106 @@ TrackResult Tracker::run(const std::vector<double>& times, const ProgressCallbac
   double t = t0_;
   if (!events.empty() && std::abs(events.front().t - t0_) <= atEvent)
     t = t0_ - dir * offsetFor(0, 0, 0);
-  std::vector<Loop> loops = seedLoops(*pair_, t, march, options_.seed, &result.stats.seed);
+  std::vector<Loop> loops;
+  // The loops are those of a complete seeding carried through events whose counts agree.
+  bool vouched = reseed(t, loops, &st.seed);
   double h = options_.maxStep;
-  const int total = static_cast<int>(times.size());
+
+  // Evolves to `target`; where the evolution fails (a transition the search missed, a curve
+  // that left a face where no boundary point was found), seeds the curves afresh there.
+  auto advance = [&](double target) {
+    if (!(dir * (target - t) > 0)) return;
+    std::string failure;
+    try {
+      evolve(loops, t, target, h, st);
+      return;
+    } catch (const Cancelled&) {
+      throw;
+    } catch (const std::exception& ex) {
+      if (!options_.fallback) throw;
+      failure = ex.what();
+    } catch (const Standard_Failure& ex) {
+      if (!options_.fallback) throw;
+      failure = std::string("OCCT ") + ex.GetMessageString();
+    }
+    ++st.evolutionReseeds;
+    note("evolution to t=" + std::to_string(target) + ": " + failure);
+    vouched = reseed(target, loops);
+    t = target;
+    h = options_.maxStep;
+  };
+
+  // Applies events[first..last]: by surgery, then closer to the event (1/8 and 1/64 of the
+  // offset: a surgery disk 2.8 and 8 times smaller, which other arcs near the point leave) where
+  // that fails or leaves a count its kinds do not explain, else by seeding afresh after it.
+  auto applyGroup = [&](size_t first, size_t last, size_t degenerate) {
+    std::vector<const TransitionPoint*> interior;
+    std::vector<const BoundaryPoint*> boundary;
+    for (size_t k = first; k <= last; ++k) {
+      if (events[k].boundary)
+        boundary.push_back(&result.boundaryPoints[events[k].index]);
+      else
+        interior.push_back(&result.transitions[events[k].index]);
+    }
+    double offset = 1e300;
+    if (degenerate <= last)
+      offset = offsetFor(degenerate, first, last);
+    else
+      for (size_t k = first; k <= last; ++k) offset = std::min(offset, offsetFor(k, first, last));
+    advance(events[first].t - dir * offset);
+    const int before = static_cast<int>(loops.size());
+    const std::vector<Loop> saved = loops;
+    const double tSaved = t, hSaved = h;
+    std::string failure;
+    constexpr double kCloser[] = {1, 1.0 / 8, 1.0 / 64};
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      const double off = offset * kCloser[attempt];
+      try {
+        if (attempt > 0) {
+          loops = saved;
+          t = tSaved;
+          h = hSaved;
+          evolve(loops, t, events[first].t - dir * off, h, st);
+        }
+        std::vector<Event> made;
+        if (degenerate <= last)
+          made.push_back(applyEvent(result.transitions[events[degenerate].index], off, loops, t, h, st));
+        else if (!events[first].boundary)
+          made.push_back(applyEvent(*interior.front(), off, loops, t, h, st));
+        else
+          made = applyBoundaryEvents(boundary, off, loops, t, h, st);
+        if (countExplained(made, before, static_cast<int>(loops.size()))) {
+          if (attempt > 0) ++st.retries;
+          result.events.insert(result.events.end(), made.begin(), made.end());
+          return;
+        }
+        std::ostringstream msg;
+        msg << "the surgery left " << loops.size() << " curves where its events explain "
+            << before + countChange(made);
+        failure = msg.str();
+      } catch (const Cancelled&) {
+        throw;
+      } catch (const std::exception& ex) {
+        if (!options_.fallback) throw;
+        failure = ex.what();
+      } catch (const Standard_Failure& ex) {
+        if (!options_.fallback) throw;
+        failure = std::string("OCCT ") + ex.GetMessageString();
+      }
+      if (!options_.fallback) throw NotConverged("Tracker: " + failure);
+    }
+    ++st.fallbacks;
+    note("event at t=" + std::to_string(events[first].t) + ": " + failure);
+    const double after = events[last].t + dir * offset;
+    const bool complete = reseed(after, loops);
+    t = after;
+    h = options_.maxStep;
+    const std::vector<Event> made = eventsWithoutSurgery(interior, boundary, offset, before,
+                                                         static_cast<int>(loops.size()));
+    vouched = complete && countExplained(made, before, static_cast<int>(loops.size()));
+    result.events.insert(result.events.end(), made.begin(), made.end());
+  };
+
   size_t next = 0;
   for (int i = 0; i < total; ++i) {
     while (next < events.size() && dir * (events[next].t - times[i]) <= atEvent) {
@@ -152,41 +335,18 @@ TrackResult Tracker::run(const std::vector<double>& times, const ProgressCallbac
       // time (a cylinder lowered onto a plane touches it along a line whose ends are boundary
       // tangencies) are part of it, and are not applied on their own.
       size_t degenerate = events.size();
-      {
-        size_t end = next;
-        while (end + 1 < events.size() && std::abs(events[end + 1].t - events[next].t) <= kSimultaneous * range)
-          ++end;
-        for (size_t k = next; k <= end && degenerate == events.size(); ++k)
-          if (!events[k].boundary && result.transitions[events[k].index].type == TransitionType::Degenerate)
-            degenerate = k;
-        if (degenerate < events.size()) {
-          last = end;
-          const double offset = offsetFor(degenerate, next, last);
-          const TransitionPoint& p = result.transitions[events[degenerate].index];
-          evolve(loops, t, p.t - dir * offset, h, result.stats);
-          result.events.push_back(applyEvent(p, offset, loops, t, h, result.stats));
-          next = last + 1;
-          continue;
-        }
-      }
-      double offset = 1e300;
-      for (size_t k = next; k <= last; ++k) offset = std::min(offset, offsetFor(k, next, last));
-      evolve(loops, t, events[next].t - dir * offset, h, result.stats);
-      if (!events[next].boundary) {
-        result.events.push_back(
-            applyEvent(result.transitions[events[next].index], offset, loops, t, h, result.stats));
-      } else {
-        std::vector<const BoundaryPoint*> group;
-        for (size_t k = next; k <= last; ++k)
-          group.push_back(&result.boundaryPoints[events[k].index]);
-        for (Event& e : applyBoundaryEvents(group, offset, loops, t, h, result.stats))
-          result.events.push_back(e);
-      }
+      size_t end = next;
+      while (end + 1 < events.size() && std::abs(events[end + 1].t - events[next].t) <= kSimultaneous * range)
+        ++end;
+      for (size_t k = next; k <= end && degenerate == events.size(); ++k)
+        if (!events[k].boundary && result.transitions[events[k].index].type == TransitionType::Degenerate)
+          degenerate = k;
+      if (degenerate < events.size()) last = end;
+      applyGroup(next, last, degenerate);
       next = last + 1;
     }
-    if (dir * (times[i] - t) > 0) evolve(loops, t, times[i], h, result.stats);
-    result.frames.push_back({times[i], loops, t});
-    if (progress && !progress(i + 1, total, times[i])) throw Cancelled("Tracker.run: cancelled");
+    advance(times[i]);
+    frame(i, loops, t, vouched);
   }
   return result;
 }

@@ -13,6 +13,12 @@
 #include "tracer/track/tracker.h"
 
 namespace tracer {
+namespace {
+
+// Parameter slack of the inside test at a boundary end point (as for the seeds' end points).
+constexpr double kEndSlack = 1e-9;
+
+}  // namespace
 
 bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& iterations) const {
   std::vector<Sample*> all;
@@ -163,6 +169,13 @@ void Tracker::trimToDomains(std::vector<Loop>& loops, double t) const {
     auto& q = l.samples;
     std::vector<bool> in(q.size());
     for (size_t i = 0; i < q.size(); ++i) in[i] = insideDomains(*pair_, q[i]);
+    // A boundary end is solved onto its curve, which may run along the box's bound (a
+    // trimming edge fitted within 1e-11 of it): it is inside up to the slack the seeds get.
+    if (!l.closed)
+      for (int e = 0; e < 2; ++e) {
+        const size_t i = e == 0 ? 0 : q.size() - 1;
+        if (l.ends[e].onBoundary() && !in[i]) in[i] = insideDomains(*pair_, q[i], kEndSlack);
+      }
     // A boundary end itself stays (it is solved on its curve); the samples just inside it that
     // it overtook, now outside, go. At a cut end the outside samples at the end go.
     std::vector<bool> drop(q.size(), false);

@@ -95,7 +95,13 @@ Event Tracker::applyEvent(const TransitionPoint& p, double offset, std::vector<L
     origins = static_cast<int>(seen.size());
   }
   if (pieces.empty()) fail("no loop passes near the point");
-  if (pieces.size() > 2) fail("more than two arcs pass near the point");
+  // Two arcs pass through the disk: four cut ends (a cut loop gives one piece per arc, a cut
+  // segment one more, which keeps the segment's boundary ends).
+  int cutEnds = 0;
+  for (const Piece& q : pieces)
+    for (const CurveEnd& end : q.curve.ends) cutEnds += end.onBoundary() ? 0 : 1;
+  if (cutEnds > 4) fail("more than two arcs pass near the point");
+  if (cutEnds < 4) fail("fewer than two arcs pass near the point");
   std::vector<Loop> open;
   for (const Piece& q : pieces) open.push_back(q.curve);
   const size_t kept = loops.size();
@@ -277,6 +283,52 @@ std::vector<Event> Tracker::applyBoundaryEvents(const std::vector<const Boundary
     loops.push_back(std::move(l));
   }
   return events;
+}
+
+std::vector<Event> Tracker::eventsWithoutSurgery(const std::vector<const TransitionPoint*>& interior,
+                                                 const std::vector<const BoundaryPoint*>& boundary,
+                                                 double offset, int before, int after) const {
+  const double dir = t1_ > t0_ ? 1 : -1;
+  const int change = after - before;
+  std::vector<Event> out;
+  for (const TransitionPoint* p : interior) {
+    Event e = eventAt(p->t, p->point, p->s, p->sh, offset);
+    if (p->type == TransitionType::Minimum || p->type == TransitionType::Maximum)
+      e.kind = (p->type == TransitionType::Minimum) == (dir > 0) ? "create" : "annihilate";
+    else if (p->type == TransitionType::Saddle)
+      // Which arcs a saddle joins is known only from the curves: the count says it.
+      e.kind = change > 0 ? "split" : change < 0 ? "merge" : "switch";
+    else
+      e.kind = "degenerate";
+    out.push_back(e);
+  }
+  for (const BoundaryPoint* p : boundary) {
+    Event e = eventAt(p->t, p->point, p->s, p->sh, offset);
+    e.side = p->kind == BoundaryPointKind::Crossing ? 2 : p->side;
+    e.boundary = p->name;
+    const double after = p->t + dir * offset;
+    const int endsAfter = endsNear(*p, after - p->t);
+    const bool extreme = p->kind == BoundaryPointKind::Tangency ? p->curvature * p->inwardSlope > 0
+                                                                : p->slopes[0] * p->slopes[1] > 0;
+    const bool born = extreme && endsAfter == 2;
+    const bool single = boundary.size() == 1 && interior.empty();
+    if (p->kind != BoundaryPointKind::Tangency)
+      e.kind = !extreme ? "vertex_jump" : born ? "vertex_create" : "vertex_annihilate";
+    else if (extreme)
+      e.kind = born ? "boundary_create" : "boundary_annihilate";
+    else if (endsAfter == 2)
+      // A loop that opens keeps the count; a segment that parts adds one.
+      e.kind = single && change == 0 ? "loop_opens" : "boundary_split";
+    else
+      e.kind = single && change == 0 ? "segment_closes" : "boundary_merge";
+    out.push_back(e);
+  }
+  for (Event& e : out) {
+    e.reseeded = true;
+    e.curvesBefore = before;
+    e.curvesAfter = after;
+  }
+  return out;
 }
 
 }  // namespace tracer

@@ -7,6 +7,10 @@
 #include <BRepBuilderAPI_Transform.hxx>
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepTools.hxx>
+#include <GeomConvert.hxx>
+#include <Geom_RectangularTrimmedSurface.hxx>
+#include <Geom_BSplineSurface.hxx>
+#include <Geom_CylindricalSurface.hxx>
 #include <Geom_SphericalSurface.hxx>
 #include <Geom_SurfaceOfLinearExtrusion.hxx>
 #include <Geom_SurfaceOfRevolution.hxx>
@@ -66,8 +70,9 @@ std::vector<AnalyticCase> analyticCases() {
                [](const Vec3& p) { return std::hypot(p.x(), p.y()) - revolutionRho(p.z()); }, true,
                false});
   c.push_back({"prism", makePrismFace(), prismResidual, false, false});
+  // Closed in u (not periodic) with a seam edge: it wraps there.
   c.push_back({"rational B-spline", makeFace(makeNurbsRevolution()),
-               [](const Vec3& p) { return std::hypot(p.x(), p.y()) - nurbsRho(p.z()); }, false,
+               [](const Vec3& p) { return std::hypot(p.x(), p.y()) - nurbsRho(p.z()); }, true,
                false});
   return c;
 }
@@ -178,14 +183,42 @@ TEST(GeometrySurface, FromFaceCoversTheFaceRegion) {
   }
 }
 
+// A closed but not periodic B-spline (as lofts of closed sections and sweeps of circles are)
+// wraps where its face has a seam edge, and keeps its points; without a seam (half the tube)
+// it does not.
+TEST(GeometrySurface, ClosedBSplineWithASeamWraps) {
+  Handle(Geom_CylindricalSurface) cyl = new Geom_CylindricalSurface(gp_Ax3(gp::XOY()), 1.5);
+  Handle(Geom_BSplineSurface) tube = GeomConvert::SurfaceToBSplineSurface(
+      new Geom_RectangularTrimmedSurface(cyl, 0.0, 2 * M_PI, 0.0, 2.0));
+  if (tube->IsUPeriodic()) tube->SetUNotPeriodic();
+  ASSERT_TRUE(tube->IsUClosed());
+  ASSERT_FALSE(tube->IsUPeriodic());
+  double u0, u1, v0, v1;
+  tube->Bounds(u0, u1, v0, v1);
+  const Surface whole = Surface::fromFace(BRepBuilderAPI_MakeFace(tube, u0, u1, v0, v1, 1e-7).Face());
+  EXPECT_TRUE(whole.periodic(0));
+  EXPECT_FALSE(whole.periodic(1));
+  for (int k = 0; k <= 8; ++k) {
+    const double u = u0 + (u1 - u0) * k / 8, v = v0 + (v1 - v0) * 0.3;
+    const gp_Pnt p = tube->Value(u, v);
+    EXPECT_LE((whole.point(Vec2(u, v)) - Vec3(p.X(), p.Y(), p.Z())).norm(), 1e-12);
+  }
+  // Across the seam the parameters wrap onto the start.
+  EXPECT_LE((whole.point(whole.wrap(Vec2(u1 + 0.1, v0))) - whole.point(Vec2(u0 + 0.1, v0))).norm(), 1e-12);
+  const double half = 0.5 * (u0 + u1);
+  const Surface part = Surface::fromFace(BRepBuilderAPI_MakeFace(tube, u0, half, v0, v1, 1e-7).Face());
+  EXPECT_FALSE(part.periodic(0));
+}
+
 TEST(GeometrySurface, FromFacePeriodicFlags) {
   for (const AnalyticCase& c : analyticCases()) {
     SCOPED_TRACE(c.name);
     const Surface s = Surface::fromFace(c.face);
     EXPECT_EQ(s.periodic(0), c.periodicU);
     EXPECT_EQ(s.periodic(1), c.periodicV);
+    // The period is the face's u range: 2 pi on analytic faces, 1 on the NURBS revolution.
     if (c.periodicU) {
-      EXPECT_NEAR(s.period(0), 2 * M_PI, 1e-12);
+      EXPECT_NEAR(s.period(0), c.name == "rational B-spline" ? 1.0 : 2 * M_PI, 1e-12);
     }
     if (c.periodicV) {
       EXPECT_NEAR(s.period(1), 2 * M_PI, 1e-12);

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <BRepBuilderAPI_Transform.hxx>
 #include <BRepPrimAPI_MakeSphere.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
@@ -197,10 +198,36 @@ TEST(TrackTracker, RejectsBadInput) {
   EXPECT_THROW(tracker.run({0.5}), InvalidInput);
   EXPECT_THROW(tracker.run({0.3, 0.2}), InvalidInput);
   EXPECT_THROW(tracker.run({}), InvalidInput);
-  auto still = std::make_shared<DeformingSurface>(Surface::fromFace(sc.torusFace()), makeStaticField());
-  EXPECT_THROW(Tracker(still, sc.plane(), 0.0, 1.0), InvalidInput);
   // A cancelled run says so.
   EXPECT_THROW(tracker.run(tracker.evenTimes(5), [](int, int, double) { return false; }), Cancelled);
+}
+
+// Two static faces are a valid input: the torus held where the moving one is at t = 0.5
+// (centre on the plane: two loops) gives the same exact curves at every time, both ways.
+TEST(TrackTracker, TwoStaticFacesGiveTheSameCurvesAtEveryTime) {
+  const TorusThroughPlane sc;
+  gp_Trsf down;
+  down.SetTranslation(gp_Vec(0, 0, -2));
+  const TopoDS_Face lowered = TopoDS::Face(BRepBuilderAPI_Transform(sc.torusFace(), down, true).Shape());
+  auto still = std::make_shared<DeformingSurface>(Surface::fromFace(lowered), makeStaticField());
+  const scenarios::Torus torus = sc.torusAt(0.5);
+  for (const auto& [t0, t1] : {std::pair{0.0, 1.0}, std::pair{1.0, 0.0}}) {
+    Tracker tracker(still, sc.plane(), t0, t1);
+    const TrackResult res = tracker.run(tracker.evenTimes(5));
+    ASSERT_EQ(res.frames.size(), 5u);
+    EXPECT_TRUE(res.events.empty());
+    for (const Frame& f : res.frames) {
+      EXPECT_TRUE(f.verified);
+      ASSERT_EQ(f.loops.size(), 2u) << "t=" << f.time;
+      for (const Loop& l : f.loops) {
+        EXPECT_TRUE(l.closed);
+        for (const Sample& q : l.samples) {
+          EXPECT_LE(torus.distance(q.p), 1e-7);
+          EXPECT_LE(TorusThroughPlane::planeDistance(q.p), 1e-7);
+        }
+      }
+    }
+  }
 }
 
 }  // namespace
