@@ -19,6 +19,18 @@ std::shared_ptr<const DeformingSurface> deforming(const Surface& s, std::shared_
   return std::make_shared<DeformingSurface>(s, std::move(f));
 }
 
+// TripleTrackResult.stats as a dict, one line per field.
+const Field<TripleTrackStats> kTripleStats[] = {
+    {"seeds", [](const TripleTrackStats& s) { return pyValue(s.seeds); }},
+    {"seed_seconds", [](const TripleTrackStats& s) { return pyValue(s.seedSeconds); }},
+    {"event_seconds", [](const TripleTrackStats& s) { return pyValue(s.eventSeconds); }},
+    {"march_seconds", [](const TripleTrackStats& s) { return pyValue(s.marchSeconds); }},
+    {"march_steps", [](const TripleTrackStats& s) { return pyValue(s.march.steps); }},
+    {"march_rejected", [](const TripleTrackStats& s) { return pyValue(s.march.rejected); }},
+    {"event_cell_triples_solved", [](const TripleTrackStats& s) { return pyValue(s.eventSolve.triplesEvent); }},
+    {"event_solver_boxes", [](const TripleTrackStats& s) { return pyValue(s.eventSolve.solver.boxes); }},
+};
+
 }  // namespace
 
 void bindTriple(py::module_& m) {
@@ -64,19 +76,7 @@ void bindTriple(py::module_& m) {
   py::class_<TripleTrackResult>(m, "TripleTrackResult")
       .def_readonly("frames", &TripleTrackResult::frames)
       .def_readonly("events", &TripleTrackResult::events)
-      .def_property_readonly("stats", [](const TripleTrackResult& r) {
-        const TripleTrackStats& s = r.stats;
-        py::dict d;
-        d["seeds"] = s.seeds;
-        d["seed_seconds"] = s.seedSeconds;
-        d["event_seconds"] = s.eventSeconds;
-        d["march_seconds"] = s.marchSeconds;
-        d["march_steps"] = s.march.steps;
-        d["march_rejected"] = s.march.rejected;
-        d["event_cell_triples_solved"] = s.eventSolve.triplesEvent;
-        d["event_solver_boxes"] = s.eventSolve.solver.boxes;
-        return d;
-      });
+      .def_property_readonly("stats", [](const TripleTrackResult& r) { return toDict(r.stats, kTripleStats); });
 
   py::class_<TripleTracker>(m, "TripleTracker", "Triple points of three deforming surfaces over time.")
       .def(py::init([](const Surface& a, std::shared_ptr<OffsetField> fa, const Surface& b,

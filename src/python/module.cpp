@@ -1,5 +1,6 @@
 // Tracer._core: the pybind11 binding of the C++ core. Conversions only: shapes arrive as
-// BREP strings, vectors as 3-tuples; results leave as plain tuples and lists. Every C++
+// BREP strings, vectors as 3-tuples; results leave as plain tuples and lists, and a run's
+// samples as NumPy arrays made per frame on request (the result stays in C++). Every C++
 // failure is translated here, once, into a Python exception of the same meaning.
 #include <Standard_Failure.hxx>
 #include <pybind11/functional.h>
@@ -36,12 +37,62 @@ std::string fieldName(EvolutionField f) {
   return "?";
 }
 
-// A run's result with the pair it came from, so that curves can be fitted on demand.
+// A run's result with the pair it came from, so that curves can be fitted on demand, and the
+// time the C++ run took (the rest of Tracker.run's time is the Python result's).
 struct PyTrackResult {
   TrackResult result;
   std::shared_ptr<const IntersectionPair> pair;
   double tolerance = 1e-7;
+  double coreSeconds = 0, coreCpuSeconds = 0;
+
+  const Frame& frame(size_t i) const {
+    if (i >= result.frames.size()) throw py::index_error("frame index out of range");
+    return result.frames[i];
+  }
+  const Loop& loop(size_t i, size_t j) const {
+    const Frame& f = frame(i);
+    if (j >= f.loops.size()) throw py::index_error("loop index out of range");
+    return f.loops[j];
+  }
 };
+
+// res.stats: TrackStats as a dict, one line per field.
+const Field<TrackStats> kTrackStats[] = {
+    {"steps", [](const TrackStats& s) { return pyValue(s.steps); }},
+    {"rejected_steps", [](const TrackStats& s) { return pyValue(s.rejectedSteps); }},
+    {"samples_evolved", [](const TrackStats& s) { return pyValue(s.samplesEvolved); }},
+    {"refine_iterations", [](const TrackStats& s) { return pyValue(s.refineIterations); }},
+    {"mean_refine_iterations", [](const TrackStats& s) { return pyValue(s.meanRefineIterations()); }},
+    {"inserted", [](const TrackStats& s) { return pyValue(s.inserted); }},
+    {"deleted", [](const TrackStats& s) { return pyValue(s.deleted); }},
+    {"seed_intss_lines", [](const TrackStats& s) { return pyValue(s.seed.intssLines); }},
+    {"seed_points", [](const TrackStats& s) { return pyValue(s.seed.seedPoints); }},
+    {"seed_marched", [](const TrackStats& s) { return pyValue(s.seed.marched); }},
+};
+
+// Per-frame scalars, one line per field: TrackResult.frame_fields() gives each as a list over
+// the frames, and the Python Frame shows every one as an attribute (f.time, f.loop_count, ...).
+const Field<Frame> kFrameFields[] = {
+    {"time", [](const Frame& f) { return pyValue(f.time); }},
+    {"sample_time", [](const Frame& f) { return pyValue(f.sampleTime); }},
+    {"loop_count", [](const Frame& f) { return pyValue(f.loops.size()); }},
+};
+
+// An open loop's ends as (face, boundary name), e.g. ('A', 'u0') or ('B', 'edge3'); [] for a
+// closed loop.
+std::vector<std::pair<std::string, std::string>> endNames(const PyTrackResult& r, const Loop& l) {
+  std::vector<std::pair<std::string, std::string>> out;
+  if (l.closed) return out;
+  for (const CurveEnd& e : l.ends) {
+    if (!e.onBoundary()) {
+      out.emplace_back("", "");
+      continue;
+    }
+    const Surface& s = (e.side == 0 ? r.pair->a() : r.pair->b()).base();
+    out.emplace_back(e.side == 0 ? "A" : "B", boundaryName(s, e.curve));
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -247,21 +298,42 @@ PYBIND11_MODULE(_core, m) {
         }
         return out;
       })
-      .def_property_readonly("stats", [](const PyTrackResult& r) {
-        const TrackStats& s = r.result.stats;
-        py::dict d;
-        d["steps"] = s.steps;
-        d["rejected_steps"] = s.rejectedSteps;
-        d["samples_evolved"] = s.samplesEvolved;
-        d["refine_iterations"] = s.refineIterations;
-        d["mean_refine_iterations"] = s.meanRefineIterations();
-        d["inserted"] = s.inserted;
-        d["deleted"] = s.deleted;
-        d["seed_intss_lines"] = s.seed.intssLines;
-        d["seed_points"] = s.seed.seedPoints;
-        d["seed_marched"] = s.seed.marched;
-        return d;
-      })
+      .def_property_readonly("stats", [](const PyTrackResult& r) { return toDict(r.result.stats, kTrackStats); })
+      .def_readonly("core_seconds", &PyTrackResult::coreSeconds, "Wall time of the C++ run, seconds.")
+      .def_readonly("core_cpu_seconds", &PyTrackResult::coreCpuSeconds,
+                    "Process CPU time of the C++ run (every thread), seconds.")
+      .def("__len__", [](const PyTrackResult& r) { return r.result.frames.size(); })
+      .def("frame_fields", [](const PyTrackResult& r) {
+        py::dict out;
+        for (const Field<Frame>& f : kFrameFields) {
+          py::list values(r.result.frames.size());
+          for (size_t i = 0; i < r.result.frames.size(); ++i) values[i] = f.get(r.result.frames[i]);
+          out[f.name] = values;
+        }
+        return out;
+      }, "Per-frame scalars (time, sample_time, loop_count, ...): name -> list over the frames.")
+      .def("frame_loops", [](const PyTrackResult& r, size_t i) {
+        // Per loop: (points, closed, ends): points an n x 3 read-only float64 array.
+        py::list out;
+        for (const Loop& l : r.frame(i).loops) {
+          py::array_t<double> points = rowArray<3>(l.samples.size(), [&](size_t k, double* row) {
+            const Vec3& p = l.samples[k].p;
+            row[0] = p.x(), row[1] = p.y(), row[2] = p.z();
+          });
+          out.append(py::make_tuple(points, l.closed, endNames(r, l)));
+        }
+        return out;
+      }, py::arg("index"), "Per loop of frame `index`: (points n x 3 array, closed, ends as (face, boundary)).")
+      .def("loop_face_parameters", [](const PyTrackResult& r, size_t i, size_t j, int side) {
+        if (side != 0 && side != 1) throw py::value_error("side must be 0 (face A) or 1 (face B)");
+        const Loop& l = r.loop(i, j);
+        const Surface& s = (side == 0 ? r.pair->a() : r.pair->b()).base();
+        return rowArray<2>(l.samples.size(), [&](size_t k, double* row) {
+          const Vec2 uv = s.faceParameters(side == 0 ? l.samples[k].s : l.samples[k].sh);
+          row[0] = uv.x(), row[1] = uv.y();
+        });
+      }, py::arg("frame"), py::arg("loop"), py::arg("side"),
+         "The samples' (u, v) on face A's (side 0) or face B's (side 1) own surface: an n x 2 read-only array.")
       .def("face_parameters", [](const PyTrackResult& r, size_t i) {
         if (i >= r.result.frames.size()) throw py::index_error("frame index out of range");
         // Per loop: the samples' (u, v) on face A's and face B's own surfaces.
@@ -276,21 +348,8 @@ PYBIND11_MODULE(_core, m) {
         return out;
       }, py::arg("index"), "Per loop, the samples' (u, v) on each face's own (FreeCAD) surface.")
       .def("loop_ends", [](const PyTrackResult& r, size_t i) {
-        if (i >= r.result.frames.size()) throw py::index_error("frame index out of range");
-        // Per loop: its ends as (face, boundary name), e.g. ('A', 'u0') or ('B', 'edge3').
         std::vector<std::vector<std::pair<std::string, std::string>>> out;
-        for (const Loop& l : r.result.frames[i].loops) {
-          out.emplace_back();
-          if (l.closed) continue;
-          for (const CurveEnd& e : l.ends) {
-            if (!e.onBoundary()) {
-              out.back().emplace_back("", "");
-              continue;
-            }
-            const Surface& s = (e.side == 0 ? r.pair->a() : r.pair->b()).base();
-            out.back().emplace_back(e.side == 0 ? "A" : "B", boundaryName(s, e.curve));
-          }
-        }
+        for (const Loop& l : r.frame(i).loops) out.push_back(endNames(r, l));
         return out;
       }, py::arg("index"), "Per loop, its ends as (face, boundary name); [] for a closed loop.")
       .def("event_face_parameters", [](const PyTrackResult& r) {
@@ -327,7 +386,10 @@ PYBIND11_MODULE(_core, m) {
         out.tolerance = t.options().tolerance;
         {
           py::gil_scoped_release release;
+          const Stopwatch clock;
           out.result = t.run(times, cb);
+          out.coreSeconds = clock.wall();
+          out.coreCpuSeconds = clock.cpu();
         }
         return out;
       }, py::arg("times"), py::arg("progress") = py::none(),
