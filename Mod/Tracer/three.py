@@ -30,24 +30,88 @@ def _vector(t):
     return FreeCAD.Vector(*t)
 
 
+def _rows(values, width):
+    """A read-only n x width float64 array of a list of vectors (FreeCAD.Vector, 3-tuples) or
+    (u, v) tuples."""
+    import numpy
+
+    if width == 3:
+        values = [(p[0], p[1], p[2]) for p in values]
+    a = numpy.array(values, dtype=float).reshape(-1, width)
+    a.flags.writeable = False
+    return a
+
+
 class PairLoop:
     """A curve of one pair of faces: every attribute of the two-face Loop (points, uv_a, uv_b
-    on the pair's first and second face, closed, ends) plus `pair`, e.g. ('A', 'C'), and
-    `vertices`: (sample index, triple point id) of each triple point on the curve, in sample
-    order. The samples there are the triple points themselves."""
+    on the pair's first and second face, closed, ends; array, uv_a_array, uv_b_array) plus
+    `pair`, e.g. ('A', 'C'), and `vertices`: (sample index, triple point id) of each triple
+    point on the curve, in sample order. The samples there are the triple points themselves.
+    `uv_array(face)` gives the (u, v) array on face 'A', 'B' or 'C' (None if the curve is not on
+    it); `uv_c_array` is uv_array('C'). Nothing is copied from the pair's loop until asked for
+    or until a triple point is put in."""
 
-    __slots__ = ("loop", "pair", "points", "uv_a", "uv_b", "vertices")
+    __slots__ = ("loop", "pair", "vertices", "_lists", "_arrays")
 
     def __init__(self, loop, pair):
         self.loop, self.pair = loop, pair
-        self.points, self.uv_a, self.uv_b = list(loop.points), list(loop.uv_a), list(loop.uv_b)
         self.vertices = []
+        self._lists = None  # own copies of (points, uv_a, uv_b), made when first asked for
+        self._arrays = None  # arrays of the own lists, once a triple point is put in
 
     def __getattr__(self, name):
         return getattr(self.loop, name)
 
+    def _own(self):
+        if self._lists is None:
+            self._lists = (list(self.loop.points), list(self.loop.uv_a), list(self.loop.uv_b))
+        return self._lists
+
+    @property
+    def points(self):
+        return self._own()[0]
+
+    @property
+    def uv_a(self):
+        return self._own()[1]
+
+    @property
+    def uv_b(self):
+        return self._own()[2]
+
+    def _array(self, k):
+        if not self.vertices:
+            return (self.loop.array, self.loop.uv_a_array, self.loop.uv_b_array)[k]
+        if self._arrays is None:
+            self._arrays = [None, None, None]
+        if self._arrays[k] is None:
+            self._arrays[k] = _rows(self._own()[k], 3 if k == 0 else 2)
+        return self._arrays[k]
+
+    @property
+    def array(self):
+        return self._array(0)
+
+    @property
+    def uv_a_array(self):
+        return self._array(1)
+
+    @property
+    def uv_b_array(self):
+        return self._array(2)
+
+    def uv_array(self, face):
+        """(u, v) of the samples on face 'A', 'B' or 'C' (n x 2), None if the curve is not on it."""
+        if face not in self.pair:
+            return None
+        return self._array(1 + self.pair.index(face))
+
+    @property
+    def uv_c_array(self):
+        return self.uv_array("C")
+
     def __len__(self):
-        return len(self.points)
+        return len(self._lists[0]) if self._lists is not None else len(self.loop)
 
     def length(self):
         pts = self.points + (self.points[:1] if self.closed else [])
@@ -56,14 +120,16 @@ class PairLoop:
     def add_vertex(self, point, uv_first, uv_second, ident, index, replace):
         """Puts the triple point `point` at sample `index` (in place of that sample if
         `replace`, else before it) and records it as a vertex."""
+        points, uv_a, uv_b = self._own()
         if replace:
-            self.points[index], self.uv_a[index], self.uv_b[index] = point, uv_first, uv_second
+            points[index], uv_a[index], uv_b[index] = point, uv_first, uv_second
         else:
-            self.points.insert(index, point)
-            self.uv_a.insert(index, uv_first)
-            self.uv_b.insert(index, uv_second)
+            points.insert(index, point)
+            uv_a.insert(index, uv_first)
+            uv_b.insert(index, uv_second)
             self.vertices = [(k + 1 if k >= index else k, i) for k, i in self.vertices]
         self.vertices = sorted(self.vertices + [(index, ident)])
+        self._arrays = None
 
     def __repr__(self):
         return f"<Tracer.PairLoop {self.pair[0]}{self.pair[1]} {self.loop!r}, {len(self.vertices)} triple vertices>"
@@ -95,7 +161,7 @@ def attach_triple_vertices(loops, triple_points, same=1e-12):
         for pair in PAIRS:
             best = None
             for loop in loops:
-                if loop.pair != pair or len(loop.points) < 2:
+                if loop.pair != pair or len(loop) < 2:
                     continue
                 dist, k, tau = _nearest_segment(loop.points, loop.closed, tp.point)
                 if best is None or dist < best[0]:
@@ -170,10 +236,52 @@ class TriplePoint:
 
 
 class ThreeFrame:
-    __slots__ = ("time", "loops", "triple_points")
+    """The curves of the three pairs (`loops`, PairLoop) and the triple points at one time, made
+    when first asked for. The triple points as arrays: `triple_array` (k x 3) and
+    `triple_uv_a_array`, `triple_uv_b_array`, `triple_uv_c_array` (k x 2, each face's own
+    parameters)."""
 
-    def __init__(self, time, loops, triple_points):
-        self.time, self.loops, self.triple_points = time, loops, triple_points
+    __slots__ = ("time", "_result", "_index", "_core_frame", "_loops", "_triple_points")
+
+    def __init__(self, result, index, core_frame):
+        self._result, self._index, self._core_frame = result, index, core_frame
+        self.time = core_frame.time
+        self._loops = self._triple_points = None
+
+    def _make(self):
+        res, i = self._result, self._index
+        loops = [PairLoop(l, pair) for pair, r in res.pairs.items() for l in r.frames[i].loops]
+        points = [TriplePoint(_vector(p.point), res._face_uvs(p), p.id) for p in self._core_frame.triple_points]
+        attach_triple_vertices(loops, points)
+        self._loops, self._triple_points = loops, points
+
+    @property
+    def loops(self):
+        if self._loops is None:
+            self._make()
+        return self._loops
+
+    @property
+    def triple_points(self):
+        if self._triple_points is None:
+            self._make()
+        return self._triple_points
+
+    @property
+    def triple_array(self):
+        return _rows([p.point for p in self.triple_points], 3)
+
+    @property
+    def triple_uv_a_array(self):
+        return _rows([p.uv_a for p in self.triple_points], 2)
+
+    @property
+    def triple_uv_b_array(self):
+        return _rows([p.uv_b for p in self.triple_points], 2)
+
+    @property
+    def triple_uv_c_array(self):
+        return _rows([p.uv_c for p in self.triple_points], 2)
 
     def __repr__(self):
         return f"<Tracer.ThreeFrame t={self.time:.6g}, {len(self.loops)} curves, {len(self.triple_points)} triple points>"
@@ -219,7 +327,7 @@ class StaticPair:
     and the same in every frame. Quacks like a TrackResult for ThreeTrackResult."""
 
     class Loop:
-        __slots__ = ("points", "uv_a", "uv_b", "closed", "ends")
+        __slots__ = ("points", "uv_a", "uv_b", "closed", "ends", "_arrays")
 
         def __init__(self, curve):
             # The samples that curve.edge() interpolates: not the closing repeat of a closed
@@ -238,6 +346,17 @@ class StaticPair:
             self.uv_b = [curve.uv_b[k] for k in keep] if curve.uv_b else []
             self.closed = curve.closed
             self.ends = []
+            self._arrays = None
+
+        def _array(self, k):
+            # The same curve is every frame's: its arrays are made once, when first asked for.
+            if self._arrays is None:
+                self._arrays = (_rows(self.points, 3), _rows(self.uv_a, 2), _rows(self.uv_b, 2))
+            return self._arrays[k]
+
+        array = property(lambda self: self._array(0))
+        uv_a_array = property(lambda self: self._array(1))
+        uv_b_array = property(lambda self: self._array(2))
 
         def __len__(self):
             return len(self.points)
@@ -294,12 +413,8 @@ class ThreeTrackResult:
         self.tolerance = tolerance
         self.pairs = dict(zip(PAIRS, pair_results))  # ('A', 'B') -> TrackResult
         self._faces, self._bases = faces, bases
-        self.frames = []
-        for i, tf in enumerate(triple_result.frames):
-            loops = [PairLoop(l, pair) for pair, res in self.pairs.items() for l in res.frames[i].loops]
-            points = [TriplePoint(_vector(p.point), self._face_uvs(p), p.id) for p in tf.triple_points]
-            attach_triple_vertices(loops, points)
-            self.frames.append(ThreeFrame(tf.time, loops, points))
+        # Each frame's curves and triple points are made when first asked for.
+        self.frames = [ThreeFrame(self, i, tf) for i, tf in enumerate(triple_result.frames)]
         events = [PairEvent(e, pair) for pair, res in self.pairs.items() for e in res.events]
         events += [TripleEvent(e.kind, e.time, _vector(e.point), self._face_uvs(e), tuple(e.ids))
                    for e in triple_result.events]

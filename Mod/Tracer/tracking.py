@@ -7,6 +7,7 @@
     res.shape(i)                      # Part compound of B-spline edges for frame i
 """
 
+import functools
 import json
 import math
 
@@ -22,6 +23,18 @@ def _vector(t):
     return FreeCAD.Vector(*t)
 
 
+def _vectors(rows):
+    """FreeCAD.Vector list of an n x 3 array's rows."""
+    import FreeCAD
+
+    return list(map(FreeCAD.Vector, *rows.T.tolist())) if len(rows) else []
+
+
+def _tuples(rows):
+    """List of (u, v) tuples of an n x 2 array's rows."""
+    return list(zip(*rows.T.tolist())) if len(rows) else []
+
+
 class Loop:
     """One intersection curve at one time: ordered samples, a closed loop or an open segment.
     uv_a and uv_b are the samples' parameters on each face's own surface (as Part.Face.valueAt
@@ -29,19 +42,70 @@ class Loop:
     last sample: the face whose boundary the end lies on ('A' or 'B') and which boundary: an
     iso-line of that face's UV box ('u0', 'u1', 'v0', 'v1': u = umin, u = umax, v = vmin,
     v = vmax) or, on a face trimmed inside its box, one of its edges ('edge3': face.Edges[2]).
-    A closed loop has `ends == []`."""
+    A closed loop has `ends == []`.
 
-    __slots__ = ("points", "uv_a", "uv_b", "closed", "ends")
+    The samples as NumPy arrays: `array` (n x 3 float64: the points), `uv_a_array` and
+    `uv_b_array` (n x 2). They are read-only and made from the C++ result when first asked for,
+    like the lists (points: FreeCAD.Vector, uv_a, uv_b: (u, v) tuples), which are made from the
+    arrays; each is kept once made."""
 
-    def __init__(self, core_loop, uv_a, uv_b, ends):
-        self.points = [_vector(p) for p in core_loop.points]
-        self.uv_a = list(uv_a)
-        self.uv_b = list(uv_b)
-        self.closed = core_loop.closed
+    __slots__ = ("closed", "ends", "_result", "_frame", "_index", "_array", "_uv_arrays", "_points", "_uv_lists")
+
+    def __init__(self, result, frame, index, array, closed, ends):
+        self._result, self._frame, self._index = result, frame, index
+        self._array = array
+        self.closed = closed
         self.ends = [tuple(e) for e in ends]
+        self._uv_arrays = [None, None]
+        self._points = None
+        self._uv_lists = [None, None]
+
+    @property
+    def array(self):
+        """The points, an n x 3 read-only float64 array."""
+        return self._array
+
+    def _uv_array(self, side):
+        a = self._uv_arrays[side]
+        if a is None:
+            a = self._uv_arrays[side] = self._result._core.loop_face_parameters(self._frame, self._index, side)
+        return a
+
+    @property
+    def uv_a_array(self):
+        """(u, v) on face A's own surface, an n x 2 read-only float64 array."""
+        return self._uv_array(0)
+
+    @property
+    def uv_b_array(self):
+        """(u, v) on face B's own surface, an n x 2 read-only float64 array."""
+        return self._uv_array(1)
+
+    @property
+    def points(self):
+        """The points as FreeCAD.Vector."""
+        if self._points is None:
+            self._points = _vectors(self._array)
+        return self._points
+
+    def _uv_list(self, side):
+        uv = self._uv_lists[side]
+        if uv is None:
+            uv = self._uv_lists[side] = _tuples(self._uv_array(side))
+        return uv
+
+    @property
+    def uv_a(self):
+        """(u, v) tuples on face A's own surface."""
+        return self._uv_list(0)
+
+    @property
+    def uv_b(self):
+        """(u, v) tuples on face B's own surface."""
+        return self._uv_list(1)
 
     def __len__(self):
-        return len(self.points)
+        return len(self._array)
 
     def length(self):
         """Length of the sample polygon (closing chord included for a closed loop)."""
@@ -50,22 +114,40 @@ class Loop:
 
     def __repr__(self):
         kind = "closed" if self.closed else "open " + "-".join(f"{s}.{b}" for s, b in self.ends)
-        return f"<Tracer.Loop {kind}, {len(self.points)} samples, length {self.length():.6g}>"
+        return f"<Tracer.Loop {kind}, {len(self)} samples, length {self.length():.6g}>"
 
 
 class Frame:
     """The curves at one time. `sample_time` is the time the samples are exact at: `time`,
-    except for a frame at an event's very time, which shows the curves just after it."""
+    except for a frame at an event's very time, which shows the curves just after it.
+    `loop_count` is len(loops) without making them. `loops` are made from the C++ result when
+    first asked for (and kept): a frame whose loops are never asked for costs nothing more.
+    Every per-frame field of the C++ frame is an attribute (see TrackResult.frame_fields)."""
 
-    __slots__ = ("time", "sample_time", "loops")
+    __slots__ = ("time", "sample_time", "_result", "_index", "_loops")
 
-    def __init__(self, core_frame, face_parameters, ends):
-        self.time = core_frame.time
-        self.sample_time = core_frame.sample_time
-        self.loops = [Loop(l, ua, ub, e) for l, (ua, ub), e in zip(core_frame.loops, face_parameters, ends)]
+    def __init__(self, result, index, time, sample_time):
+        self._result, self._index = result, index
+        self.time, self.sample_time = time, sample_time
+        self._loops = None
+
+    @property
+    def loops(self):
+        if self._loops is None:
+            res, i = self._result, self._index
+            self._loops = [Loop(res, i, j, array, closed, ends)
+                           for j, (array, closed, ends) in enumerate(res._core.frame_loops(i))]
+        return self._loops
+
+    def __getattr__(self, name):
+        # The C++ frame's other per-frame fields (loop_count, ...), by name.
+        fields = self._result._frame_fields
+        if name in fields:
+            return fields[name][self._index]
+        raise AttributeError(f"'Frame' object has no attribute {name!r}")
 
     def __repr__(self):
-        return f"<Tracer.Frame t={self.time:.6g}, {len(self.loops)} loops>"
+        return f"<Tracer.Frame t={self.time:.6g}, {self.loop_count} loops>"
 
 
 class Event:
@@ -128,29 +210,48 @@ class Event:
 
 
 class TrackResult:
-    """Frames, events and statistics of one run."""
+    """Frames, events and statistics of one run. The samples stay in the C++ result: a frame's
+    loops, their arrays and their lists are made when first asked for. `frame_fields` holds the
+    per-frame scalars as lists over the frames (time, sample_time, loop_count, ...), `stats` the
+    tracker's counters, `core_seconds` and `core_cpu_seconds` the wall and CPU time of the C++
+    run (the rest of Tracker.run's time is this result's making)."""
 
     def __init__(self, core_result, tolerance):
         self._core = core_result
         self.tolerance = tolerance
-        self.frames = [Frame(f, core_result.face_parameters(i), core_result.loop_ends(i))
-                       for i, f in enumerate(core_result.frames)]
-        self.events = [Event(e, ua, ub) for e, (ua, ub) in zip(core_result.events, core_result.event_face_parameters())]
-        # Every transition point in [t0, t1]: (time, type, point) with type 'minimum',
-        # 'maximum', 'saddle' or 'degenerate'.
-        self.transitions = [(p.time, p.type, _vector(p.point)) for p in core_result.transitions]
-        # Every boundary point in [t0, t1]: (time, 'tangency', 'corner' or 'crossing', surface,
-        # boundary, point).
-        self.boundary_points = [(p["time"], p["kind"], p["surface"], p["boundary"], _vector(p["point"]))
-                                for p in core_result.boundary_points]
+        self._frame_fields = fields = core_result.frame_fields()
+        self.frames = [Frame(self, i, t, ts) for i, (t, ts) in enumerate(zip(fields["time"], fields["sample_time"]))]
         self.stats = core_result.stats
+        self.core_seconds = core_result.core_seconds
+        self.core_cpu_seconds = core_result.core_cpu_seconds
+
+    @property
+    def frame_fields(self):
+        return self._frame_fields
+
+    @functools.cached_property
+    def events(self):
+        return [Event(e, ua, ub) for e, (ua, ub) in zip(self._core.events, self._core.event_face_parameters())]
+
+    @functools.cached_property
+    def transitions(self):
+        """Every transition point in [t0, t1]: (time, type, point) with type 'minimum',
+        'maximum', 'saddle' or 'degenerate'."""
+        return [(p.time, p.type, _vector(p.point)) for p in self._core.transitions]
+
+    @functools.cached_property
+    def boundary_points(self):
+        """Every boundary point in [t0, t1]: (time, 'tangency', 'corner' or 'crossing', surface,
+        boundary, point)."""
+        return [(p["time"], p["kind"], p["surface"], p["boundary"], _vector(p["point"]))
+                for p in self._core.boundary_points]
 
     @property
     def times(self):
         return [f.time for f in self.frames]
 
     def loop_counts(self):
-        return [len(f.loops) for f in self.frames]
+        return list(self._frame_fields["loop_count"])
 
     def shape(self, i, tolerance=None):
         """Part compound with one B-spline edge per loop of frame i, within the tolerance of
@@ -172,9 +273,9 @@ class TrackResult:
                         {
                             "closed": l.closed,
                             "ends": [list(e) for e in l.ends],
-                            "points": [[p.x, p.y, p.z] for p in l.points],
-                            "uv_a": [list(uv) for uv in l.uv_a],
-                            "uv_b": [list(uv) for uv in l.uv_b],
+                            "points": l.array.tolist(),
+                            "uv_a": l.uv_a_array.tolist(),
+                            "uv_b": l.uv_b_array.tolist(),
                         }
                         for l in f.loops
                     ],
@@ -191,9 +292,10 @@ class TrackResult:
         }
 
     def to_json(self, path):
-        """Writes frames, events and statistics as JSON."""
+        """Writes frames, events and statistics as JSON (from the samples' arrays)."""
+        text = json.dumps(self.to_dict())  # one shot, by the C encoder (json.dump streams in Python)
         with open(path, "w") as out:
-            json.dump(self.to_dict(), out)
+            out.write(text)
 
     def __len__(self):
         return len(self.frames)
