@@ -241,17 +241,19 @@ class ThreeFrame:
     `triple_uv_a_array`, `triple_uv_b_array`, `triple_uv_c_array` (k x 2, each face's own
     parameters)."""
 
-    __slots__ = ("time", "_result", "_index", "_core_frame", "_loops", "_triple_points")
+    # It holds what it is made from (each pair's frame, the C++ triple frame, the faces), not
+    # the result, so that no reference cycle keeps a dropped result alive.
+    __slots__ = ("time", "_pair_frames", "_core_frame", "_faces", "_loops", "_triple_points")
 
-    def __init__(self, result, index, core_frame):
-        self._result, self._index, self._core_frame = result, index, core_frame
+    def __init__(self, pair_frames, core_frame, faces):
+        self._pair_frames, self._core_frame, self._faces = pair_frames, core_frame, faces
         self.time = core_frame.time
         self._loops = self._triple_points = None
 
     def _make(self):
-        res, i = self._result, self._index
-        loops = [PairLoop(l, pair) for pair, r in res.pairs.items() for l in r.frames[i].loops]
-        points = [TriplePoint(_vector(p.point), res._face_uvs(p), p.id) for p in self._core_frame.triple_points]
+        loops = [PairLoop(l, pair) for pair, frame in self._pair_frames for l in frame.loops]
+        points = [TriplePoint(_vector(p.point), _face_uvs(self._faces, p), p.id)
+                  for p in self._core_frame.triple_points]
         attach_triple_vertices(loops, points)
         self._loops, self._triple_points = loops, points
 
@@ -406,15 +408,29 @@ def _off_faces(p, faces):
     return out
 
 
+def _face_uvs(faces, p):
+    """Each face's own (u, v) of a triple point (core parameters uv_a, uv_b, uv_c): the rest
+    position x(s) of each face, located on the face's own surface. faces: (face, core surface)
+    of A, B and C."""
+    import FreeCAD
+
+    out = []
+    for (face, base), uv in zip(faces, (p.uv_a, p.uv_b, p.uv_c)):
+        rest = FreeCAD.Vector(*base.point(*uv))
+        out.append(tuple(face.Surface.parameter(rest)))
+    return tuple(out)
+
+
 class ThreeTrackResult:
     """Frames (curves of all three pairs, triple points) and events of one run."""
 
     def __init__(self, pair_results, triple_result, faces, bases, tolerance):
         self.tolerance = tolerance
         self.pairs = dict(zip(PAIRS, pair_results))  # ('A', 'B') -> TrackResult
-        self._faces, self._bases = faces, bases
+        self._faces = tuple(zip(faces, bases))
         # Each frame's curves and triple points are made when first asked for.
-        self.frames = [ThreeFrame(self, i, tf) for i, tf in enumerate(triple_result.frames)]
+        self.frames = [ThreeFrame([(pair, res.frames[i]) for pair, res in self.pairs.items()], tf, self._faces)
+                       for i, tf in enumerate(triple_result.frames)]
         events = [PairEvent(e, pair) for pair, res in self.pairs.items() for e in res.events]
         events += [TripleEvent(e.kind, e.time, _vector(e.point), self._face_uvs(e), tuple(e.ids))
                    for e in triple_result.events]
@@ -423,15 +439,7 @@ class ThreeTrackResult:
         self.stats = dict(triple_result.stats)
 
     def _face_uvs(self, p):
-        """Each face's own (u, v) of a triple point (core parameters uv_a, uv_b, uv_c): the rest
-        position x(s) of each face, located on the face's own surface."""
-        import FreeCAD
-
-        out = []
-        for face, base, uv in zip(self._faces, self._bases, (p.uv_a, p.uv_b, p.uv_c)):
-            rest = FreeCAD.Vector(*base.point(*uv))
-            out.append(tuple(face.Surface.parameter(rest)))
-        return tuple(out)
+        return _face_uvs(self._faces, p)
 
     @property
     def times(self):

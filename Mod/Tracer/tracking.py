@@ -49,10 +49,12 @@ class Loop:
     like the lists (points: FreeCAD.Vector, uv_a, uv_b: (u, v) tuples), which are made from the
     arrays; each is kept once made."""
 
-    __slots__ = ("closed", "ends", "_result", "_frame", "_index", "_array", "_uv_arrays", "_points", "_uv_lists")
+    __slots__ = ("closed", "ends", "_core", "_frame", "_index", "_array", "_uv_arrays", "_points", "_uv_lists")
 
-    def __init__(self, result, frame, index, array, closed, ends):
-        self._result, self._frame, self._index = result, frame, index
+    def __init__(self, core, frame, index, array, closed, ends):
+        # core: the C++ result (frames and loops hold it, not the Python result, so that no
+        # reference cycle keeps a dropped result's samples alive until the garbage collector).
+        self._core, self._frame, self._index = core, frame, index
         self._array = array
         self.closed = closed
         self.ends = [tuple(e) for e in ends]
@@ -68,7 +70,7 @@ class Loop:
     def _uv_array(self, side):
         a = self._uv_arrays[side]
         if a is None:
-            a = self._uv_arrays[side] = self._result._core.loop_face_parameters(self._frame, self._index, side)
+            a = self._uv_arrays[side] = self._core.loop_face_parameters(self._frame, self._index, side)
         return a
 
     @property
@@ -124,24 +126,24 @@ class Frame:
     first asked for (and kept): a frame whose loops are never asked for costs nothing more.
     Every per-frame field of the C++ frame is an attribute (see TrackResult.frame_fields)."""
 
-    __slots__ = ("time", "sample_time", "_result", "_index", "_loops")
+    __slots__ = ("time", "sample_time", "_core", "_fields", "_index", "_loops")
 
-    def __init__(self, result, index, time, sample_time):
-        self._result, self._index = result, index
-        self.time, self.sample_time = time, sample_time
+    def __init__(self, core, fields, index):
+        self._core, self._fields, self._index = core, fields, index
+        self.time, self.sample_time = fields["time"][index], fields["sample_time"][index]
         self._loops = None
 
     @property
     def loops(self):
         if self._loops is None:
-            res, i = self._result, self._index
-            self._loops = [Loop(res, i, j, array, closed, ends)
-                           for j, (array, closed, ends) in enumerate(res._core.frame_loops(i))]
+            core, i = self._core, self._index
+            self._loops = [Loop(core, i, j, array, closed, ends)
+                           for j, (array, closed, ends) in enumerate(core.frame_loops(i))]
         return self._loops
 
     def __getattr__(self, name):
         # The C++ frame's other per-frame fields (loop_count, ...), by name.
-        fields = self._result._frame_fields
+        fields = self._fields
         if name in fields:
             return fields[name][self._index]
         raise AttributeError(f"'Frame' object has no attribute {name!r}")
@@ -220,7 +222,7 @@ class TrackResult:
         self._core = core_result
         self.tolerance = tolerance
         self._frame_fields = fields = core_result.frame_fields()
-        self.frames = [Frame(self, i, t, ts) for i, (t, ts) in enumerate(zip(fields["time"], fields["sample_time"]))]
+        self.frames = [Frame(core_result, fields, i) for i in range(len(fields["time"]))]
         self.stats = core_result.stats
         self.core_seconds = core_result.core_seconds
         self.core_cpu_seconds = core_result.core_cpu_seconds

@@ -4,11 +4,13 @@ whose loops are not asked for is not converted; making the result is a small sha
 Tracker.run on the demo's 301-frame run."""
 
 import collections
+import gc
 import json
 import math
 import os
 import time
 import unittest
+import weakref
 
 import FreeCAD
 import numpy
@@ -114,8 +116,9 @@ class ArraysAndLists(unittest.TestCase):
 
 class Laziness(unittest.TestCase):
     def test_frames_are_made_when_asked_for(self):
-        res = demo_tracker().run(frames=301)
-        counting = res._core = CountingCore(res._core)
+        tracker = demo_tracker()
+        counting = CountingCore(tracker._core.run(tracker.times(301), None))
+        res = Tracer.TrackResult(counting, tracker.tolerance)  # what tracker.run(frames=301) makes
         self.assertIsInstance(res.frames, list)
         self.assertEqual(len(res.frames), 301)
         self.assertEqual(res.loop_counts(), [1] * 301)
@@ -140,6 +143,23 @@ class Laziness(unittest.TestCase):
         # The other frames were never converted.
         self.assertEqual([k for k, g in enumerate(res.frames) if g._loops is not None], [100])
         self.assertEqual(res.events, [])
+
+    def test_no_reference_cycle_keeps_a_dropped_result(self):
+        # The frames and loops hold the C++ result, not the Python one: dropping the result
+        # frees the samples at once, without waiting for the garbage collector.
+        tracker = demo_tracker()
+        gc.disable()
+        try:
+            res = tracker.run(frames=11)
+            loops = [l for f in res.frames for l in f.loops]
+            loops[0].points, loops[0].uv_a, res.events, repr(res)
+            core = weakref.ref(res._core)
+            del res
+            self.assertIsNotNone(core())  # the loops still hold it
+            del loops
+            self.assertIsNone(core())
+        finally:
+            gc.enable()
 
     def test_making_the_result_is_a_small_share_of_the_run(self):
         # The demo's 301-frame run: tracker.run's CPU time beside the C++ run's (minimum of 3).
