@@ -1,7 +1,7 @@
 """Benchmark of the Python API on the demo's torus-through-plane scenario, in one run:
 
 - the C++ run (timed inside the binding: res.core_cpu_seconds) and the whole Tracker.run
-  through Python (minimum of 3 runs), so the share of making the Python result;
+  through Python (minimum of 5 runs), so the share of making the Python result;
 - touching every frame's loops afterwards: the points as arrays (loop.array), the (u, v) arrays
   of both faces (loop.uv_a_array, uv_b_array: the core locates each sample on the face's own
   surface), the FreeCAD.Vector and tuple lists made from them, and to_json;
@@ -17,7 +17,7 @@ workbench, from the source tree:
 
     HOME=build/freecad-home TRACER_RUN=bench/python_api.py freecadcmd scripts/fcrun.py
 
-Environment: TRACER_BENCH_REPEATS (default 3) runs of Tracker.run per case;
+Environment: TRACER_BENCH_REPEATS (default 5) runs of Tracker.run per case;
 TRACER_BENCH_SECTION=0 leaves out face.section (the slowest reference).
 """
 
@@ -31,7 +31,7 @@ import Part
 import Tracer
 
 V = FreeCAD.Vector
-REPEATS = int(os.environ.get("TRACER_BENCH_REPEATS", "3"))
+REPEATS = int(os.environ.get("TRACER_BENCH_REPEATS", "5"))
 SECTION = os.environ.get("TRACER_BENCH_SECTION", "1") != "0"
 CASES = ((0.10, 0.40, 301), (0.0, 1.0, 1001))
 MOTION = V(0, 0, -4)
@@ -92,8 +92,12 @@ def main():
     for t0, t1, frames in CASES:
         build, tracker = cpu(lambda: Tracer.Tracker(torus, plane, fieldA=Tracer.Translation(MOTION),
                                                     fieldB=Tracer.Static(), t0=t0, t1=t1, tolerance=1e-7))
-        runs = [cpu(lambda: tracker.run(frames=frames)) for _ in range(REPEATS)]
-        run, res = min(runs, key=lambda r: r[0])
+        run, res = float("inf"), None
+        for _ in range(REPEATS):  # keeps the fastest run's result
+            seconds, out = cpu(lambda: tracker.run(frames=frames))
+            if seconds < run:
+                run, res = seconds, out
+            del out
         core = res.core_cpu_seconds
         # On the fastest run's result: arrays first, then the lists made from them.
         points_arrays = touch(res, "array")
