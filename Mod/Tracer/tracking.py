@@ -4,7 +4,10 @@
                         t0=0.0, t1=1.0, tolerance=1e-7)
     res = tr.run(frames=201)          # or tr.run(times=[...])
     res.frames[i].loops[j].points     # FreeCAD.Vector samples, exact within the tolerance
+    res.frames[i].loops[j].array      # the same as an n x 3 NumPy array (uv_a_array, uv_b_array)
     res.shape(i)                      # Part compound of B-spline edges for frame i
+
+The samples stay in the C++ result; frames' loops, arrays and lists are made on first access.
 """
 
 import functools
