@@ -51,6 +51,10 @@ struct TransitionOptions {
   // Boxes per cell pair before the pair is examined for a root set of positive dimension
   // (degenerate.h); where none is found there, the pair is solved again with solver.maxBoxes.
   long setBudget = 1000;
+  // Boxes per cell pair at most when it is solved again in full (a guard against a degenerate
+  // pair that is no recognised root set, such as two patches sharing a boundary line): past
+  // it the search throws NotConverged, and the tracker seeds every frame afresh instead.
+  long pairBudget = 20000;
 };
 
 struct TransitionStats {

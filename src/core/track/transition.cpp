@@ -138,7 +138,9 @@ std::vector<TransitionPoint> findTransitionPoints(const IntersectionPair& pair, 
             continue;
           }
           ss = SolverStats{};
-          roots = solvePolynomialSystem(f, dlo, dhi, o.solver, &ss);
+          SolverOptions full = o.solver;
+          full.maxBoxes = std::min(o.solver.maxBoxes, o.pairBudget);
+          roots = solvePolynomialSystem(f, dlo, dhi, full, &ss);
           st.solver += ss;
         }
       }
