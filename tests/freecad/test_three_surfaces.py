@@ -127,5 +127,30 @@ class ThreePlanes(unittest.TestCase):
             self.assertTrue(all(not l.closed for l in f.loops))
 
 
+class TriplePointsOnAllThreeSurfaces(unittest.TestCase):
+    """Three unit spheres, one moving: every reported triple point (and every pair sample,
+    which includes them) lies on all three exact spheres well within the tolerance (the march
+    alone left them up to 1.1e-7 away at tolerance 1e-7)."""
+
+    def test_within_a_tenth_of_the_tolerance(self):
+        V = FreeCAD.Vector
+        centres = [V(0, 0, 0), V(1.2, 0, 0), V(0.6, 1.0, -1.5)]
+        a, b, c = [Part.makeSphere(1, q, V(1, 0.2, 0.3)).Faces[0] for q in centres]
+        move = V(0, 0, 3)
+        res = Tracer.Tracker(a, b, faceC=c, fieldA=Tracer.Static(), fieldB=Tracer.Static(),
+                             fieldC=Tracer.Translation(move), t0=0, t1=1, tolerance=1e-7).run(frames=21)
+        worst, count = 0.0, 0
+        for f in res.frames:
+            at = {"A": centres[0], "B": centres[1], "C": centres[2] + move * f.time}
+            for p in f.triple_points:
+                count += 1
+                worst = max(worst, max(abs((p.point - q).Length - 1) for q in at.values()))
+            for loop in f.loops:
+                for q in loop.points:
+                    worst = max(worst, max(abs((q - at[s]).Length - 1) for s in loop.pair))
+        self.assertGreater(count, 20)
+        self.assertLessEqual(worst, 1e-8)
+
+
 if __name__ == "__main__":
     unittest.main()

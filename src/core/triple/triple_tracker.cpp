@@ -271,18 +271,20 @@ TripleTrackResult TripleTracker::run(const std::vector<double>& times, const Tri
     marchAll(tf);
     TripleFrame frame;
     frame.time = tf;
-    for (const Tracked& q : tracked) {
-      TriplePoint p = S.point(q.y);
-      p.id = q.id;
-      frame.points.push_back(p);
-    }
+    // A reported point is polished onto all three surfaces to a tenth of the tolerance (the
+    // march keeps it within the tolerance relative to the size, which is coarser).
+    auto polished = [&](TripleVector y, int id) {
+      TripleVector z = y;
+      if (refineTriplePoint(S, z, 0.1 * options_.tolerance, 8).converged) y = z;
+      TriplePoint p = S.point(y);
+      p.id = id;
+      return p;
+    };
+    for (const Tracked& q : tracked) frame.points.push_back(polished(q.y, q.id));
     for (size_t e = 0; e < events.size(); ++e) {
       if (!live[e]) continue;
       const std::array<TriplePoint, 2> pair = eventPair(S, events[e], tf, tol);
-      for (int k = 0; k < 2; ++k) {
-        frame.points.push_back(pair[k]);
-        frame.points.back().id = pairIds[e][k];
-      }
+      for (int k = 0; k < 2; ++k) frame.points.push_back(polished(pair[k].vector(), pairIds[e][k]));
     }
     res.frames.push_back(std::move(frame));
     if (progress && !progress(static_cast<int>(f + 1), static_cast<int>(times.size()), tf))
