@@ -67,9 +67,9 @@ bool nearEvent(double t) {
 }
 
 void printStats(const tracer::TransitionStats& s) {
-  std::printf("  stats: %ld cell pairs, %ld pairs solved, %ld solver boxes (%ld discarded, %ld "
+  std::printf("  stats: %ld cell pairs, %ld culled by normal cones, %ld pairs solved, %ld solver boxes (%ld discarded, %ld "
               "certified, max depth %d), %ld roots before merging, %ld singular dropped\n",
-              s.cellPairs, s.pairsSolved, s.solver.boxes, s.solver.discarded, s.solver.certified,
+              s.cellPairs, s.pairsConeCulled, s.pairsSolved, s.solver.boxes, s.solver.discarded, s.solver.certified,
               s.solver.maxDepth, s.rootsFound, s.singularRoots);
 }
 
@@ -220,6 +220,12 @@ int run() {
     std::printf("  CPU time (min of 3): %.3f ms   target < 5000 ms: %s\n", t * ms,
                 t < 5 ? "PASS" : "FAIL");
     printStats(stats);
+    // What the normal cones buy: the same search with every box-overlapping pair solved.
+    tracer::TransitionOptions all;
+    all.normalCones = false;
+    std::vector<tracer::TransitionPoint> same;
+    const double tAll = minTime(3, [&] { same = tracer::findTransitionPoints(pair, 0, 1, all); });
+    std::printf("  without normal-cone culling: %.3f ms, %zu points; ratio %.2f\n", tAll * ms, same.size(), tAll / t);
     std::printf("  %zu points\n", pts.size());
     int bad = 0;
     for (const auto& p : pts) {

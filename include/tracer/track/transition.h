@@ -55,10 +55,14 @@ struct TransitionOptions {
   // pair that is no recognised root set, such as two patches sharing a boundary line): past
   // it the search throws NotConverged, and the tracker seeds every frame afresh instead.
   long pairBudget = 20000;
+  // Skip the cell pairs whose normal cones hold no parallel normals, before their system is
+  // built (false: every pair whose bounding boxes meet is solved, as a check).
+  bool normalCones = true;
 };
 
 struct TransitionStats {
   long cellPairs = 0;      // pairs of cells considered
+  long pairsConeCulled = 0;  // pairs whose boxes overlap but whose normals are never parallel
   long pairsSolved = 0;    // pairs whose bounding boxes overlap, given to the solver
   long rootsFound = 0;     // solver roots before merging across cells
   long rootSetPairs = 0;   // pairs over the set budget that hold a root set of positive dimension

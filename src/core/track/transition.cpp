@@ -13,6 +13,61 @@ namespace tracer {
 
 namespace {
 constexpr double kCellGrowth = 1e-6;  // relative growth of each cell pair's box
+
+// A cone that holds the normal direction N = X_u x X_v of a cell over its (slightly grown) box
+// and the whole time interval: every value of the normal numerator is a non-negative
+// combination of its Bernstein coefficient vectors, so a cone round all of them holds it.
+// `valid` is false where the coefficients spread over a half-space or more (no exclusion).
+struct NormalCone {
+  Vec3 axis = Vec3::Zero();
+  double angle = M_PI;
+  bool valid = false;
+};
+
+NormalCone normalCone(const DeformedCell& c) {
+  std::vector<Bernstein> tu = tangentNumerator(c, 0), tv = tangentNumerator(c, 1);
+  Bernstein n[3] = {tu[1] * tv[2] - tu[2] * tv[1], tu[2] * tv[0] - tu[0] * tv[2],
+                    tu[0] * tv[1] - tu[1] * tv[0]};
+  std::vector<int> deg = n[0].degrees();
+  for (const Bernstein& q : n)
+    for (int k = 0; k < q.vars(); ++k) deg[k] = std::max(deg[k], q.degree(k));
+  for (Bernstein& q : n) {
+    if (q.degrees() != deg) q = q.elevated(deg);
+    q.restrictTo(0, -kCellGrowth, 1 + kCellGrowth);
+    q.restrictTo(1, -kCellGrowth, 1 + kCellGrowth);
+  }
+  NormalCone cone;
+  const size_t m = n[0].size();
+  double largest = 0;
+  for (size_t k = 0; k < m; ++k)
+    largest = std::max(largest, Vec3(n[0].coeffs()[k], n[1].coeffs()[k], n[2].coeffs()[k]).norm());
+  if (!(largest > 0)) return cone;
+  Vec3 sum = Vec3::Zero();
+  for (size_t k = 0; k < m; ++k) {
+    const Vec3 v(n[0].coeffs()[k], n[1].coeffs()[k], n[2].coeffs()[k]);
+    if (v.norm() > 1e-14 * largest) sum += v.normalized();
+  }
+  if (!(sum.norm() > 0)) return cone;
+  cone.axis = sum.normalized();
+  double worst = 0;
+  for (size_t k = 0; k < m; ++k) {
+    const Vec3 v(n[0].coeffs()[k], n[1].coeffs()[k], n[2].coeffs()[k]);
+    if (!(v.norm() > 1e-14 * largest)) continue;
+    worst = std::max(worst, std::acos(std::clamp(v.normalized().dot(cone.axis), -1.0, 1.0)));
+  }
+  cone.angle = worst;
+  cone.valid = worst < 0.5 * M_PI;
+  return cone;
+}
+
+// False if no normal in cone a is parallel (either way) to one in cone b: then the pair
+// holds no transition point ([X_i X^_0 X^_1] = 0 for both i needs N parallel to N^).
+bool mayBeParallel(const NormalCone& a, const NormalCone& b) {
+  if (!a.valid || !b.valid) return true;
+  const double between = std::acos(std::clamp(std::abs(a.axis.dot(b.axis)), 0.0, 1.0));
+  return between <= a.angle + b.angle + 1e-9;
+}
+
 }  // namespace
 
 std::string toString(TransitionType type) {
@@ -68,10 +123,23 @@ std::vector<TransitionPoint> findTransitionPoints(const IntersectionPair& pair, 
   std::vector<TransitionPoint> points;
   std::vector<RootSetPoint> setPoints;  // found on pairs that hold a root set
   const double slack = 1e-9 * pair.size();
-  for (const DeformedCell& a : ca) {
-    for (const DeformedCell& b : cb) {
+  // Normal cones, made on first use (only cells whose boxes meet another's need one).
+  std::vector<NormalCone> coneA(ca.size()), coneB(cb.size());
+  std::vector<bool> hasA(ca.size(), false), hasB(cb.size(), false);
+  for (size_t ia = 0; ia < ca.size(); ++ia) {
+    const DeformedCell& a = ca[ia];
+    for (size_t ib = 0; ib < cb.size(); ++ib) {
+      const DeformedCell& b = cb[ib];
       ++st.cellPairs;
       if (((a.lo.array() - slack) > b.hi.array()).any() || ((b.lo.array() - slack) > a.hi.array()).any()) continue;
+      if (o.normalCones) {
+        if (!hasA[ia]) coneA[ia] = normalCone(a), hasA[ia] = true;
+        if (!hasB[ib]) coneB[ib] = normalCone(b), hasB[ib] = true;
+        if (!mayBeParallel(coneA[ia], coneB[ib])) {
+          ++st.pairsConeCulled;
+          continue;
+        }
+      }
       ++st.pairsSolved;
       Eigen::VectorXd dlo(5), dhi(5);
       dlo << a.box.u0, a.box.v0, b.box.u0, b.box.v0, lo;
