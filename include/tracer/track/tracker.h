@@ -28,8 +28,9 @@
 // counted in TrackStats::fallbacks). An evolution that fails between events (a transition the
 // search missed) is recovered by seeding afresh at its target time; a transition search that
 // fails leaves the run to seed every frame afresh. A frame whose curves the tracker cannot
-// vouch for (a reseed whose count disagrees with the events, an incomplete seeding) has
-// `Frame::verified` false. Two static faces are tracked too: the same curves at every time.
+// vouch for (a reseed whose count disagrees with the events or with the curves before it, an
+// incomplete seeding) has `Frame::verified` false; until two seedings agree again, every
+// frame is seeded afresh. Two static faces are tracked too: the same curves at every time.
 #pragma once
 
 #include <functional>
@@ -125,7 +126,7 @@ struct TrackStats {
   int fallbacks = 0;
   int retries = 0;
   int evolutionReseeds = 0;
-  int seededFrames = 0;
+  int seededFrames = 0;        // (also those seeded while the tracker could not vouch)
   int unverifiedFrames = 0;
   std::vector<std::string> fallbackReasons;  // one line per fallback: what failed, where
   double meanRefineIterations() const {

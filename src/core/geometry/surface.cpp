@@ -176,11 +176,10 @@ Surface Surface::fromFace(const TopoDS_Face& face) {
   for (int dir = 0; dir < 2; ++dir) {
     const bool periodic = dir == 0 ? bspline->IsUPeriodic() : bspline->IsVPeriodic();
     const bool closed = dir == 0 ? bspline->IsUClosed() : bspline->IsVClosed();
-    // (Made periodic, the closed surface loses one row of poles: it must keep more than its
-    // degree.)
+    // (Made periodic, the closed surface loses one row of poles: at least two must stay, else
+    // it is a degenerate one-pole surface that OCCT still makes.)
     const int poles = dir == 0 ? bspline->NbUPoles() : bspline->NbVPoles();
-    const int degree = dir == 0 ? bspline->UDegree() : bspline->VDegree();
-    if (periodic || !closed || poles - 1 <= degree || !hasSeam(face, faceBox, dir)) continue;
+    if (periodic || !closed || poles < 3 || !hasSeam(face, faceBox, dir)) continue;
     double su0, su1, sv0, sv1;
     bspline->Bounds(su0, su1, sv0, sv1);
     const double lo = dir == 0 ? su0 : sv0, hi = dir == 0 ? su1 : sv1;

@@ -10,7 +10,8 @@
 namespace tracer {
 namespace {
 
-
+// Steps this short (relative to the pair's size) may turn by any angle: a kink (see below).
+constexpr double kKinkStep = 1e-6;
 
 // One predictor-corrector step of length h along direction T from q.
 bool step(const IntersectionPair& pair, double t, const Sample& q, const Vec3& T, double h,
@@ -53,8 +54,11 @@ int marchToTargets(const IntersectionPair& pair, double t, const Sample& start, 
     bool ok = step(pair, t, cur, T, h, o.tolerance, next);
     if (ok) {
       const double gap = (next.p - cur.p).norm();
+      // A turn larger than the bound is a kink where it persists as the step shrinks to a
+      // sliver: the curve crosses a crease of a face (a C0 knot line), and goes on past it.
+      const bool kink = h <= kKinkStep * pair.size();
       ok = gap > 0.3 * h && gap < 2 * h && (next.p - cur.p).dot(T) > 0 &&
-           turningAngle(cur.tangent, next.tangent) <= sp.maxTurning;
+           (kink || turningAngle(cur.tangent, next.tangent) <= sp.maxTurning);
     }
     if (!ok) {
       h *= 0.5;

@@ -228,9 +228,19 @@ TrackResult Tracker::run(const std::vector<double>& times, const ProgressCallbac
   double h = options_.maxStep;
 
   // Evolves to `target`; where the evolution fails (a transition the search missed, a curve
-  // that left a face where no boundary point was found), seeds the curves afresh there.
+  // that left a face where no boundary point was found), seeds the curves afresh there. The
+  // fresh curves are vouched for if they are as many as the evolved ones were (no event lies
+  // between); while they are not, every step seeds afresh, until two seedings agree.
   auto advance = [&](double target) {
     if (!(dir * (target - t) > 0)) return;
+    const size_t before = loops.size();
+    if (!vouched) {
+      ++st.seededFrames;
+      vouched = reseed(target, loops) && loops.size() == before;
+      t = target;
+      h = options_.maxStep;
+      return;
+    }
     std::string failure;
     try {
       evolve(loops, t, target, h, st);
@@ -246,7 +256,7 @@ TrackResult Tracker::run(const std::vector<double>& times, const ProgressCallbac
     }
     ++st.evolutionReseeds;
     note("evolution to t=" + std::to_string(target) + ": " + failure);
-    vouched = reseed(target, loops);
+    vouched = reseed(target, loops) && loops.size() == before;
     t = target;
     h = options_.maxStep;
   };
