@@ -1,0 +1,100 @@
+"""Differential test harness of Tracer's tracker: the library.
+
+A scenario (families.py) is face A under test, an analytic tool B moving by a Tracer field
+(tools.py), a time range and frames, all drawn from random.Random(f"{family}:{seed}"): the
+pair (family, seed) reproduces it. The truth (truth.py) counts the curves of the tool's exact
+implicit function on a fine (u, v) grid of face A, independently of Tracer, at frames where
+that count is stable; the checker (checker.py) runs Tracer.Tracker on the scenario and
+compares the curve count of every stable frame and the deviation of every sample.
+
+    from fuzz import harness
+    r = harness.run("fillet_face", 3)             # one scenario, a JSON-able dict
+    harness.SUBSET                                 # the CI subset: (family, seed) pairs
+    harness.summary_table(results)                 # markdown, one row per family
+
+Must run inside freecadcmd (FreeCAD, Part and Tracer are imported by the functions that need
+them). Conventions of each part are in its module's docstring.
+"""
+
+from .checker import check_scenario  # noqa: F401
+from .families import FAMILIES, PROFILES, make_scenario  # noqa: F401
+from .truth import FaceGrid, Truth  # noqa: F401
+
+# The CI subset (tests/freecad/test_fuzz_subset.py): four seeds of every family, fixed.
+SUBSET = [(family, seed) for family in FAMILIES for seed in range(4)]
+
+
+def run(family, seed, profile="full"):
+    """Builds, tracks and checks one scenario; a failure to build the scenario itself is
+    reported as an exception of type 'ScenarioError'."""
+    try:
+        sc = make_scenario(family, seed, profile)
+    except Exception as e:  # noqa: BLE001
+        return {"name": f"{family}_seed{seed}", "family": family, "seed": seed, "profile": profile,
+                "exception": {"type": "ScenarioError", "message": f"{type(e).__name__}: {e}"},
+                "passed": False, "n_wrong": 0, "wrong_frames": [], "worst_dev": 0.0, "cpu_tracker": 0.0,
+                "cpu_truth": 0.0, "fallbacks": None, "frames": 0, "checked_frames": 0}
+    return check_scenario(sc)
+
+
+def _fmt(x):
+    if x is None:
+        return "-"
+    if isinstance(x, float):
+        return f"{x:.2g}" if x else "0"
+    return str(x)
+
+
+def summary_table(results, title=None):
+    """Markdown: one row per family (scenarios, exceptions, timeouts, scenarios with wrong
+    frames, wrong frames / checked frames, worst deviation, CPU (tracker mean and total),
+    fallbacks), then a total row."""
+    rows = {}
+    for r in results:
+        rows.setdefault(r["family"], []).append(r)
+    head = ("| family | scenarios | passed | exceptions | timeouts | scenarios with wrong frames | "
+            "wrong / checked frames | worst deviation | CPU tracker mean (s) | CPU total (s) | fallbacks |")
+    lines = []
+    if title:
+        lines += [f"# {title}", ""]
+    lines += [head, "|" + "---|" * 11]
+
+    def row(name, rs):
+        exc = sum(1 for r in rs if r.get("exception") and r["exception"]["type"] != "Timeout")
+        tmo = sum(1 for r in rs if r.get("exception") and r["exception"]["type"] == "Timeout")
+        wrong_sc = sum(1 for r in rs if r.get("n_wrong"))
+        wrong = sum(r.get("n_wrong", 0) for r in rs)
+        checked = sum(r.get("checked_frames", 0) for r in rs)
+        dev = max((r.get("worst_dev", 0.0) for r in rs), default=0.0)
+        cpu = [r.get("cpu_tracker", 0.0) for r in rs]
+        tot = sum(r.get("cpu_tracker", 0.0) + r.get("cpu_truth", 0.0) for r in rs)
+        fb = [r["fallbacks"] for r in rs if r.get("fallbacks") is not None]
+        passed = sum(1 for r in rs if r.get("passed"))
+        return (f"| {name} | {len(rs)} | {passed} | {exc} | {tmo} | {wrong_sc} | {wrong} / {checked} | {_fmt(dev)} | "
+                f"{sum(cpu) / max(1, len(cpu)):.2f} | {tot:.0f} | {sum(fb) if fb else '-'} |")
+
+    for fam in sorted(rows, key=lambda f: FAMILIES.index(f) if f in FAMILIES else 99):
+        lines.append(row(fam, rows[fam]))
+    lines.append(row("**all**", list(results)))
+    return "\n".join(lines) + "\n"
+
+
+def failure_classes(results):
+    """Failures grouped by class: exception type and message head, or 'wrong count' /
+    'deviation' -> list of scenario names."""
+    groups = {}
+    for r in results:
+        if r.get("passed"):
+            continue
+        if r.get("exception"):
+            msg = r["exception"]["message"].split("\n")[0]
+            key = f"{r['exception']['type']}: {msg[:110]}"
+        elif r.get("n_wrong"):
+            w = r["wrong_frames"][0]
+            key = f"wrong count (truth {tuple(w['truth'])} vs tracker {tuple(w['tracker'])} first)"
+            key = "wrong count: " + ("curves missing" if sum(w["tracker"]) < sum(w["truth"]) else
+                                     "extra curves" if sum(w["tracker"]) > sum(w["truth"]) else "closed/open mix-up")
+        else:
+            key = "deviation above tolerance"
+        groups.setdefault(key, []).append(r["name"])
+    return groups
