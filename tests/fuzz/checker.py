@@ -75,7 +75,8 @@ def check_scenario(sc, truth=None):
     import Tracer
 
     out = {"name": sc.name, "family": sc.family, "seed": sc.seed, "profile": sc.profile,
-           "variant": sc.variant, "tool": sc.tool.kind, "motion": sc.tool.motion, "exception": None,
+           "variant": sc.variant, "tool": sc.tool.kind, "motion": sc.tool.motion, "tolerance": sc.tolerance,
+           "exception": None,
            "frames": len(sc.times), "checked_frames": 0, "wrong_frames": [], "n_wrong": 0,
            "unstable_frames": 0, "dev_a": 0.0, "dev_f": 0.0, "dev_out": 0.0, "worst_dev": 0.0,
            "samples": 0, "bad_samples": 0, "nan_uv": 0, "cpu_tracker": 0.0, "cpu_truth": 0.0,

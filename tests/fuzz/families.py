@@ -203,7 +203,7 @@ def _motion_family(family, seed, profile):
     c, L = box_of(sc.face_a)
     frames = PROFILES[profile]["frames"]
     if family == "growing_sphere":
-        sc.tool = tools.growing_sphere(rng, c, L)
+        sc.tool = tools.growing_sphere(rng, sc.face_a, L)
         sc.tolerance = PROFILES[profile]["grow_tolerance"]
         _time_variant(sc, rng, frames, allow=("forward", "reverse", "window"))
     elif family == "morph_tool":

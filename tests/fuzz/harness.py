@@ -20,8 +20,20 @@ from .checker import check_scenario  # noqa: F401
 from .families import FAMILIES, PROFILES, make_scenario  # noqa: F401
 from .truth import FaceGrid, Truth  # noqa: F401
 
-# The CI subset (tests/freecad/test_fuzz_subset.py): four seeds of every family, fixed.
-SUBSET = [(family, seed) for family in FAMILIES for seed in range(4)]
+# Families too slow to run at every seed of a bulk run: only the seeds divisible by the
+# stride run (the growing sphere's NormalOffset field makes a scenario take 10-60 s).
+SEED_STRIDE = {"growing_sphere": 5}
+
+# The CI subset (tests/freecad/test_fuzz_subset.py): four seeds of every family (two of the
+# slow growing sphere), fixed.
+SUBSET = [(family, seed) for family in FAMILIES for seed in range(2 if family in SEED_STRIDE else 4)]
+
+
+def family_seeds(family, seeds):
+    """The seeds of a bulk run that `family` runs (every one, or those divisible by its
+    SEED_STRIDE)."""
+    stride = SEED_STRIDE.get(family, 1)
+    return [s for s in seeds if s % stride == 0]
 
 
 def run(family, seed, profile="full"):

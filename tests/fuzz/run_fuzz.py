@@ -5,10 +5,13 @@
 
 Environment:
   TRACER_FUZZ_SEEDS     N (seeds 0..N-1 of every family) or A:B (seeds A..B-1); default 5
+                        (the slow growing_sphere family runs every 5th seed: SEED_STRIDE)
   TRACER_FUZZ_FAMILIES  comma-separated families (default: all; see families.FAMILIES)
   TRACER_FUZZ_PROFILE   'full' (41 frames, default) or 'ci'
   TRACER_FUZZ_OUT       the markdown summary (default fuzz_table.md); the per-scenario results
-                        go beside it as <name>.json (every scenario; failures first)
+                        go beside it as <name>.json (failed scenarios in full: exception,
+                        wrong frames, deviations, stats, the scenario's parameters; passed ones
+                        in short)
   TRACER_FUZZ_TIMEOUT   wall seconds allowed to one scenario (default 180): a worker stuck
                         longer is stopped and the scenario recorded as a 'Timeout'
   TRACER_FUZZ_JOBS      worker processes (default 1; the machine has 2 cores)
@@ -155,7 +158,8 @@ def supervise():
     timeout = float(os.environ.get("TRACER_FUZZ_TIMEOUT", "180"))
     jobs = max(1, int(os.environ.get("TRACER_FUZZ_JOBS", "1")))
     seeds, families = _seeds(), _families()
-    tasks = [(fam, seed) for seed in seeds for fam in families]  # every family early on
+    # every family early on; slow families at a stride of the seeds (harness.SEED_STRIDE)
+    tasks = [(fam, seed) for seed in seeds for fam in families if seed in harness.family_seeds(fam, [seed])]
     t_start = time.time()
     tmp = tempfile.mkdtemp(prefix="tracer_fuzz_")
     chunks = [tasks[k::jobs] for k in range(jobs)]
@@ -200,10 +204,13 @@ def write_outputs(results, out_md, profile, seeds, families, wall):
         f.write("\n".join(md) + "\n")
     base = os.path.splitext(out_md)[0]
     failures = [r for r in results if not r.get("passed")]
+    compact = ("name", "family", "seed", "profile", "variant", "tool", "motion", "tolerance", "frames",
+               "checked_frames", "unstable_frames", "worst_dev", "cpu_tracker", "cpu_truth", "fallbacks", "stats")
+    passed = [{k: r.get(k) for k in compact} for r in results if r.get("passed")]
     with open(base + ".json", "w") as f:
         json.dump({"profile": profile, "seeds": [seeds[0], seeds[-1]], "families": families,
                    "failures": [[r["family"], r["seed"], r["name"]] for r in failures],
-                   "scenarios": failures + [r for r in results if r.get("passed")]}, f, indent=1, default=str)
+                   "failed_scenarios": failures, "passed_scenarios": passed}, f, indent=1, default=str)
     print("".join(md[:1]))
     print(f"wrote {out_md} and {base}.json")
 

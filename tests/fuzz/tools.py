@@ -287,7 +287,7 @@ def sweeping_tool(kind, rng, centre, diag, reference=False, reach=None, offset_s
         n = d
         if rng.random() < 0.5:  # oblique motion: a tangential part too
             v = v + perpendicular(d, rng) * rng.uniform(0, 0.5) * L
-        return Plane(c + s * d + 0.5 * (v - np.dot(v, n) * n), n, 4.5 * max(L, 2 * reach), velocity=v)
+        return Plane(c + s * d - 0.5 * (v - np.dot(v, n) * n), n, 4.5 * max(L, 2 * reach), velocity=v)
     offset = side * rng.uniform(0.0, offset_scale) * L
     if kind == "cylinder":
         r = rng.uniform(0.1, 0.3) * L
@@ -303,14 +303,27 @@ def sweeping_tool(kind, rng, centre, diag, reference=False, reach=None, offset_s
     raise ValueError(f"unknown tool kind {kind!r}")
 
 
-def growing_sphere(rng, centre, diag):
-    """A sphere at a random point of the face's box growing by NormalOffset from 0.05 L to
-    about 0.8 L over [0, 1] (radius r0 + t dr)."""
-    c = np.asarray(centre, float)
+def growing_sphere(rng, face, diag):
+    """A sphere (radius 0.1-0.3 L) that grows or shrinks by NormalOffset by 0.15-0.3 L over
+    [0, 1] (radius r0 + t dr), placed off a random point p of the face along its normal so
+    that it reaches p at a random time in [0.2, 0.8] (growing from outside, or shrinking from
+    around p)."""
     L = float(diag)
-    p = c + np.array([rng.uniform(-0.25, 0.25) for _ in range(3)]) * L
+    u0, u1, v0, v1 = face.ParameterRange
+    u, v = rng.uniform(u0, u1), rng.uniform(v0, v1)
+    p = np.array(face.valueAt(u, v))
+    try:
+        n = unit(np.array(face.normalAt(u, v)))
+    except Exception:  # noqa: BLE001 - a singular point: any direction
+        n = unit([rng.uniform(-1, 1) for _ in range(3)])
+    r0 = rng.uniform(0.1, 0.3) * L
+    dr = rng.uniform(0.15, 0.3) * L
+    tau = rng.uniform(0.2, 0.8)
     axis = unit([rng.uniform(-1, 1) for _ in range(3)])
-    return Sphere(p, 0.05 * L, axis, growth=rng.uniform(0.5, 0.8) * L)
+    if rng.random() < 0.7:  # growing: the distance from the centre to p is r0 + tau dr
+        return Sphere(p + n * (r0 + tau * dr) * rng.choice([1, -1]), r0, axis, growth=dr)
+    r0 = max(r0, 1.2 * dr)  # shrinking: p is inside at first, on the sphere at tau
+    return Sphere(p + n * (r0 - tau * dr) * rng.choice([1, -1]), r0, axis, growth=-dr)
 
 
 def morphing_tool(rng, centre, diag):

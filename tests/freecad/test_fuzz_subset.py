@@ -1,0 +1,141 @@
+"""A fixed subset of the fuzz harness (tests/fuzz): four seeds of every scenario family, one
+test each (test_<family>_<tool>[_<motion>][_<variant>]_seed<N>), at the 'ci' profile (21
+frames, 16 000-node truth grids). Each asserts no exception, no wrong curve count at the
+frames where the grid truth is stable, and every sample within the tolerance (+1e-9) of face A
+and of the tool. A failure names its reproduction:
+TRACER_FUZZ_ONLY=family:seed TRACER_FUZZ_PROFILE=ci (tests/fuzz/run_fuzz.py).
+
+TruthOnKnownCounts checks the truth itself on faces whose counts are known by construction
+(wraps, poles, trimmed domains, open and closed curves)."""
+
+import json
+import math
+import os
+import sys
+import unittest
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+
+from fuzz import harness  # noqa: E402
+from fuzz.families import TOLERANCE  # noqa: E402
+from fuzz.truth import FaceGrid  # noqa: E402
+
+PROFILE = "ci"
+RESULTS = []
+
+
+class TruthOnKnownCounts(unittest.TestCase):
+    """The grid truth against counts known by construction."""
+
+    def count(self, face, f, nodes=16000):
+        grid = FaceGrid(face, nodes)
+        return grid.count(f(grid.P))[:2]
+
+    def test_tilted_torus_through_a_plane(self):
+        import FreeCAD
+        import Part
+
+        c = math.cos(math.radians(30))
+        torus = Part.makeTorus(2, 0.7, FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(0, -0.5, c)).Faces[0]
+        # plane z = h: the torus's critical heights are +-1.7 (extrema) and +-0.3 (saddles)
+        for h, expected in ((1.9, (0, 0)), (1.0, (1, 0)), (0.0, (2, 0)), (-1.0, (1, 0)), (-1.9, (0, 0))):
+            self.assertEqual(self.count(torus, lambda P: P[..., 2] - h), expected, f"h = {h}")
+
+    def test_rectangle_and_sphere(self):
+        import Part
+
+        plate = Part.makePlane(4, 3)
+
+        def sphere(c, r):
+            return lambda P: np.linalg.norm(P - np.array(c), axis=-1) - r
+
+        self.assertEqual(self.count(plate, sphere((2, 1.5, 0.5), 1.0)), (1, 0))
+        self.assertEqual(self.count(plate, sphere((0, 1.5, 0.5), 1.0)), (0, 1))
+        self.assertEqual(self.count(plate, sphere((0, 0, 0.5), 1.0)), (0, 1))
+        self.assertEqual(self.count(plate, sphere((2, 1.5, 0.5), 2.0)), (0, 2))  # out across y = 0 and y = 3
+        self.assertEqual(self.count(plate, sphere((2, 1.5, 0.5), 2.11)), (0, 4))  # and across x = 0 and x = 4
+
+    def test_plate_with_a_hole(self):
+        import FreeCAD
+        import Part
+
+        box = Part.makeBox(4, 3, 1).cut(Part.makeCylinder(0.5, 3, FreeCAD.Vector(2, 1.5, -1)))
+        top = [f for f in box.Faces if isinstance(f.Surface, Part.Plane) and abs(f.CenterOfMass.z - 1) < 1e-9][0]
+
+        def circle(c, r):  # a cylinder about the vertical through c: a circle on the top face
+            return lambda P: np.hypot(P[..., 0] - c[0], P[..., 1] - c[1]) - r
+
+        self.assertEqual(self.count(top, circle((2, 1.5), 1.0)), (1, 0))   # round the hole
+        self.assertEqual(self.count(top, circle((2, 1.5), 0.3)), (0, 0))   # inside the hole
+        self.assertEqual(self.count(top, circle((2.5, 1.5), 0.3)), (0, 1))  # across the hole's edge
+        self.assertEqual(self.count(top, circle((2.6, 1.5), 0.3)), (0, 1))
+
+    def test_sphere_over_its_pole_and_cylinder_across_its_seam(self):
+        import FreeCAD
+        import Part
+
+        sphere = Part.makeSphere(2).Faces[0]
+        for z in (1.9, 1.99, 0.0, -1.99):
+            self.assertEqual(self.count(sphere, lambda P: P[..., 2] - z), (1, 0), f"z = {z}")
+        # a tilted plane through the pole: one circle through the pole
+        n = np.array([0.3, 0.1, 1.0]) / np.linalg.norm([0.3, 0.1, 1.0])
+        self.assertEqual(self.count(sphere, lambda P: (P - np.array([0, 0, 2.0])) @ n - 1e-3), (1, 0))
+        cyl = [f for f in Part.makeCylinder(1, 4).Faces if isinstance(f.Surface, Part.Cylinder)][0]
+        self.assertEqual(self.count(cyl, lambda P: P[..., 2] - 2), (1, 0))      # round the cylinder
+        self.assertEqual(self.count(cyl, lambda P: P[..., 0] - 0.5), (0, 2))    # along it, across the seam
+        self.assertEqual(self.count(cyl, lambda P: P[..., 1] - 0.5), (0, 2))
+        cyl2 = cyl.copy()
+        cyl2.Placement = FreeCAD.Placement(FreeCAD.Vector(1, 2, 3), FreeCAD.Rotation(FreeCAD.Vector(1, 1, 0), 40))
+        self.assertEqual(self.count(cyl2, lambda P: np.linalg.norm(P - np.array(cyl2.valueAt(0, 2)), axis=-1) - 0.5),
+                         (1, 0))  # a small circle round a point of the seam
+
+
+class FuzzSubset(unittest.TestCase):
+    """One test per scenario of harness.SUBSET (generated below)."""
+
+    @classmethod
+    def tearDownClass(cls):
+        out = os.environ.get("TRACER_TEST_OUT")
+        if out and RESULTS:
+            os.makedirs(out, exist_ok=True)
+            with open(os.path.join(out, "fuzz_subset.md"), "w") as f:
+                f.write(harness.summary_table(RESULTS, "Fuzz subset (ci profile)"))
+            with open(os.path.join(out, "fuzz_subset.json"), "w") as f:
+                json.dump(RESULTS, f, indent=1, default=str)
+
+
+def _make_test(family, seed):
+    def test(self):
+        r = harness.run(family, seed, PROFILE)
+        RESULTS.append(r)
+        problems = []
+        if r.get("exception"):
+            problems.append(f"{r['exception']['type']}: {r['exception']['message']}")
+        if r.get("n_wrong"):
+            w = r["wrong_frames"][0]
+            problems.append(f"{r['n_wrong']} wrong frames of {r['checked_frames']} checked; first at t={w['time']:.6g}: "
+                            f"tracker {tuple(w['tracker'])} (closed, open) vs truth {tuple(w['truth'])}")
+        tol = r.get("tolerance", TOLERANCE) + 1e-9
+        if not r.get("exception") and r.get("worst_dev", 0) > tol:
+            problems.append(f"deviation {r['worst_dev']:.3g} > {tol:.3g} (face A {r['dev_a']:.3g}, tool {r['dev_f']:.3g}, "
+                            f"outside the face {r['dev_out']:.3g})")
+        self.assertFalse(problems, "; ".join(problems) +
+                         f" [reproduce: TRACER_FUZZ_ONLY={family}:{seed} TRACER_FUZZ_PROFILE={PROFILE}]")
+    return test
+
+
+def _name(family, seed):
+    try:
+        return harness.make_scenario(family, seed, PROFILE).name
+    except Exception:  # noqa: BLE001 - the test itself reports the construction's failure
+        return f"{family}_seed{seed}"
+
+
+for _family, _seed in harness.SUBSET:
+    setattr(FuzzSubset, "test_" + _name(_family, _seed), _make_test(_family, _seed))
+
+
+if __name__ == "__main__":
+    unittest.main()
