@@ -92,6 +92,45 @@ class TruthOnKnownCounts(unittest.TestCase):
                          (1, 0))  # a small circle round a point of the seam
 
 
+    def test_tools_lie_on_their_implicit_functions(self):
+        """Every tool's face (and a morph's target at t = 1) is the zero set of its f."""
+        for family in harness.FAMILIES:
+            for seed in range(2):
+                sc = harness.make_scenario(family, seed, PROFILE)
+                faces = [(sc.tool.face, 0.0)]
+                if sc.tool.motion == "morph":
+                    faces.append((sc.tool.target, 1.0))
+                for face, t in faces:
+                    u0, u1, v0, v1 = face.ParameterRange
+                    P = np.array([tuple(face.valueAt(u0 + (u1 - u0) * a / 6, v0 + (v1 - v0) * b / 6))
+                                  for a in range(7) for b in range(7)])
+                    err = np.abs(sc.tool.f(P, t)).max()
+                    self.assertLess(err, 1e-9 * (1 + np.abs(P).max()), f"{sc.name} at t = {t}")
+
+    def test_counts_between_exact_events(self):
+        """The scenarios with exact event times: the truth between consecutive events follows
+        the events' kinds from no curve at t = 0."""
+        step = {"create": (1, 0), "annihilate": (-1, 0), "split": (1, 0), "merge": (-1, 0),
+                "boundary_create": (0, 1), "boundary_annihilate": (0, -1),
+                "segment_closes": (1, -1), "loop_opens": (-1, 1)}
+        checked = 0
+        for seed in range(8):
+            sc = harness.make_scenario("event_frame", seed, PROFILE)
+            truth = harness.Truth(sc)
+            events = sorted(sc.face_info["events"])
+            times = [0.0] + [t for t, _ in events] + [1.0]
+            expected = (0, 0)
+            for k in range(len(times) - 1):
+                if k:
+                    d = step[events[k - 1][1]]
+                    expected = (expected[0] + d[0], expected[1] + d[1])
+                counts, stable, why = truth.at(0.5 * (times[k] + times[k + 1]))
+                if stable:
+                    checked += 1
+                    self.assertEqual(counts, expected, f"{sc.name} between t = {times[k]:.6g} and {times[k + 1]:.6g}")
+        self.assertGreater(checked, 20)
+
+
 class FuzzSubset(unittest.TestCase):
     """One test per scenario of harness.SUBSET (generated below)."""
 

@@ -190,16 +190,13 @@ class FaceGrid:
         s = g > 0
         cross_u = s[self.iu0, :] != s[self.iu1, :]          # (Cu, Nv)
         cross_v = s[:, self.jv0] != s[:, self.jv1]          # (Nu, Cv)
-        flags = np.stack([cross_u[:, self.jv0], cross_u[:, self.jv1],
-                          cross_v[self.iu0, :], cross_v[self.iu1, :]], axis=-1)
-        flags &= self.active[..., None]
-        n = flags.sum(axis=-1)
-        ci, cj = np.nonzero(n)
+        sides = (cross_u[:, self.jv0], cross_u[:, self.jv1], cross_v[self.iu0, :], cross_v[self.iu1, :])
+        ci, cj = np.nonzero((sides[0] | sides[1] | sides[2] | sides[3]) & self.active)
         if len(ci) == 0:
             return 0, 0, 0
-        f = flags[ci, cj]
+        f = np.stack([x[ci, cj] for x in sides], axis=1)
         e = self.cell_edges[ci, cj]
-        nn = n[ci, cj]
+        nn = f.sum(axis=1)
         pairs = []
         two = nn == 2
         if two.any():
