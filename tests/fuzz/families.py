@@ -23,12 +23,12 @@ from . import tools
 from .tools import unit
 
 PROFILES = {
-    "full": {"frames": 41, "grid_nodes": 40000, "grow_tolerance": 1e-6},
+    "full": {"frames": 41, "grid_nodes": 40000, "grow_tolerance": 1e-5},
     "ci": {"frames": 21, "grid_nodes": 16000, "grow_tolerance": 1e-5},
 }
 TOLERANCE = 1e-7
-# The growing sphere (NormalOffset) is tracked at a coarser tolerance: its fitted field has so
-# many cells at 1e-7 that one scenario takes minutes (README: limits).
+# The growing sphere (NormalOffset) is tracked at tolerance 1e-5: its fitted field has so
+# many cells at 1e-7 that one scenario takes minutes (1e-6: over 180 s; README: limits).
 
 
 class Scenario:
