@@ -3,7 +3,8 @@
 `check_scenario(sc)` returns a JSON-able dict:
 - exception: None, or {"type", "message"} of what Tracker(...) or run(...) raised;
 - wrong_frames: frames whose curve count (closed, open) differs from the truth where the truth
-  is stable; a frame at an exactly known event time (scenario.event_frames) shows the curves
+  is stable (ends_on_seam: the tracker's segment ends on a side of A's UV box that is a seam of
+  the closed face, where the truth has no boundary); a frame at an exactly known event time (scenario.event_frames) shows the curves
   just after the event, so it is compared with the truth a little after it in the run's
   direction (the first stable one of t + k dt, k = 1, 2, 4, ..., 32);
 - dev_a: largest |A(uv_a) + a(t) - p| over every sample p (Part's evaluation of face A at the
@@ -161,8 +162,12 @@ def check_scenario(sc, truth=None):
             continue
         out["checked_frames"] += 1
         if tuple(expected) != counts:
+            seams = {"u0", "u1"} if grid.wrap_u else set()
+            seams |= {"v0", "v1"} if grid.wrap_v else set()
+            on_seam = sorted({b for l in frame.loops for s_, b in l.ends if s_ == "A" and b in seams})
             out["wrong_frames"].append({"time": frame.time, "sample_time": ts, "truth_time": t_truth,
-                                        "truth": list(expected), "tracker": list(counts)})
+                                        "truth": list(expected), "tracker": list(counts),
+                                        "ends_on_seam": on_seam})
     out["n_wrong"] = len(out["wrong_frames"])
     out["worst_dev"] = max(out["dev_a"], out["dev_f"], out["dev_out"])
     if sc.event_times:

@@ -103,9 +103,12 @@ def failure_classes(results):
             key = f"{r['exception']['type']}: {msg[:110]}"
         elif r.get("n_wrong"):
             w = r["wrong_frames"][0]
-            key = f"wrong count (truth {tuple(w['truth'])} vs tracker {tuple(w['tracker'])} first)"
-            key = "wrong count: " + ("curves missing" if sum(w["tracker"]) < sum(w["truth"]) else
-                                     "extra curves" if sum(w["tracker"]) > sum(w["truth"]) else "closed/open mix-up")
+            if any(x.get("ends_on_seam") for x in r["wrong_frames"]):
+                key = "wrong count: segments end on the seam of a closed face (split there)"
+            else:
+                key = "wrong count: " + ("curves missing" if sum(w["tracker"]) < sum(w["truth"]) else
+                                         "extra curves" if sum(w["tracker"]) > sum(w["truth"]) else
+                                         "closed/open mix-up")
         else:
             key = "deviation above tolerance"
         groups.setdefault(key, []).append(r["name"])
