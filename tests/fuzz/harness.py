@@ -16,6 +16,8 @@ Must run inside freecadcmd (FreeCAD, Part and Tracer are imported by the functio
 them). Conventions of each part are in its module's docstring.
 """
 
+import re
+
 from .checker import check_scenario  # noqa: F401
 from .families import FAMILIES, PROFILES, make_scenario  # noqa: F401
 from .truth import FaceGrid, Truth  # noqa: F401
@@ -91,6 +93,15 @@ def summary_table(results, title=None):
     return "\n".join(lines) + "\n"
 
 
+def message_class(message):
+    """An exception message with its numbers (times, points, errors) replaced by '*', so the
+    messages of one failure class compare equal."""
+    m = message.split("\n")[0]
+    m = re.sub(r"\([^()]*\d[^()]*\)", "(*)", m)
+    m = re.sub(r"[-+]?\d+(\.\d+)?([eE][-+]?\d+)?", "*", m)
+    return m[:160]
+
+
 def failure_classes(results):
     """Failures grouped by class: exception type and message head, or 'wrong count' /
     'deviation' -> list of scenario names."""
@@ -99,8 +110,7 @@ def failure_classes(results):
         if r.get("passed"):
             continue
         if r.get("exception"):
-            msg = r["exception"]["message"].split("\n")[0]
-            key = f"{r['exception']['type']}: {msg[:110]}"
+            key = f"{r['exception']['type']}: {message_class(r['exception']['message'])}"
         elif r.get("n_wrong"):
             w = r["wrong_frames"][0]
             if any(x.get("ends_on_seam") for x in r["wrong_frames"]):

@@ -16,6 +16,8 @@ Environment:
                         longer is stopped and the scenario recorded as a 'Timeout'
   TRACER_FUZZ_JOBS      worker processes (default 1; the machine has 2 cores)
   TRACER_FUZZ_ONLY      family:seed -- run that one scenario here and print its result (JSON)
+  TRACER_FUZZ_REPORT    path of a results JSON written by a run: rewrite its markdown
+                        (TRACER_FUZZ_OUT) from it, without running anything
 
 Scenarios run in worker freecadcmd processes (this file again, with TRACER_FUZZ_WORKER set),
 so a crash or a hang in the C++ core costs one scenario, not the run: a crashed worker's
@@ -182,7 +184,7 @@ def supervise():
 harness_results = []
 
 
-def write_outputs(results, out_md, profile, seeds, families, wall):
+def write_outputs(results, out_md, profile, seeds, families, wall, write_json=True):
     n = len(results)
     title = f"Tracer fuzz table: {n} scenarios, profile '{profile}'"
     md = [harness.summary_table(results, title)]
@@ -204,11 +206,14 @@ def write_outputs(results, out_md, profile, seeds, families, wall):
         f.write("\n".join(md) + "\n")
     base = os.path.splitext(out_md)[0]
     failures = [r for r in results if not r.get("passed")]
-    compact = ("name", "family", "seed", "profile", "variant", "tool", "motion", "tolerance", "frames",
+    compact = ("name", "family", "seed", "profile", "passed", "variant", "tool", "motion", "tolerance", "frames",
                "checked_frames", "unstable_frames", "worst_dev", "cpu_tracker", "cpu_truth", "fallbacks", "stats")
     passed = [{k: r.get(k) for k in compact} for r in results if r.get("passed")]
+    if not write_json:
+        print(f"wrote {out_md}")
+        return
     with open(base + ".json", "w") as f:
-        json.dump({"profile": profile, "seeds": [seeds[0], seeds[-1]], "families": families,
+        json.dump({"profile": profile, "seeds": [seeds[0], seeds[-1]], "families": families, "wall": wall,
                    "failures": [[r["family"], r["seed"], r["name"]] for r in failures],
                    "failed_scenarios": failures, "passed_scenarios": passed}, f, indent=1, default=str)
     print("".join(md[:1]))
@@ -219,6 +224,17 @@ def main():
     if os.environ.get("TRACER_FUZZ_WORKER"):
         worker(os.environ["TRACER_FUZZ_WORKER"], os.environ["TRACER_FUZZ_WORKER_OUT"],
                os.environ.get("TRACER_FUZZ_PROFILE", "full"))
+        return
+    report = os.environ.get("TRACER_FUZZ_REPORT")
+    if report:
+        with open(report) as f:
+            data = json.load(f)
+        results = data["failed_scenarios"] + [dict(r, passed=True) for r in data["passed_scenarios"]]
+        results.sort(key=lambda r: (harness.FAMILIES.index(r["family"]), r["seed"]))
+        seeds = list(range(data["seeds"][0], data["seeds"][1] + 1))
+        wall = float(os.environ.get("TRACER_FUZZ_WALL", data.get("wall", 0)))
+        write_outputs(results, os.environ.get("TRACER_FUZZ_OUT", "fuzz_table.md"), data["profile"], seeds,
+                      data["families"], wall, write_json=False)
         return
     only = os.environ.get("TRACER_FUZZ_ONLY")
     if only:
