@@ -87,8 +87,8 @@ class Worker:
     def __init__(self, tasks, profile, tmp, index):
         self.tasks = list(tasks)
         self.profile = profile
-        self.task_path = os.path.join(tmp, f"tasks{index}.txt")
-        self.out_path = os.path.join(tmp, f"out{index}.jsonl")
+        self.tmp = tmp
+        self.spawns = 0
         self.read = 0
         self.current = None
         self.begin = None
@@ -98,6 +98,10 @@ class Worker:
         self._spawn()
 
     def _spawn(self):
+        # A fresh task and output file per process, so what a stopped worker wrote stays on disk.
+        self.spawns += 1
+        self.task_path = os.path.join(self.tmp, f"tasks{self.index}_{self.spawns}.txt")
+        self.out_path = os.path.join(self.tmp, f"out{self.index}_{self.spawns}.jsonl")
         with open(self.task_path, "w") as f:
             f.write("".join(f"{fam} {seed}\n" for fam, seed in self.tasks))
         open(self.out_path, "w").close()
@@ -165,26 +169,26 @@ def supervise():
     t_start = time.time()
     tmp = tempfile.mkdtemp(prefix="tracer_fuzz_")
     chunks = [tasks[k::jobs] for k in range(jobs)]
-    workers = [Worker(c, profile, tmp, k) for k, c in enumerate(chunks) if c]
+    every = [Worker(c, profile, tmp, k) for k, c in enumerate(chunks) if c]
+    workers = list(every)
+    written, last = 0, time.time()
+
+    def collected():
+        return sorted((r for w in every for r in w.results),
+                      key=lambda r: (harness.FAMILIES.index(r["family"]), r["seed"]))
+
     while workers:
         time.sleep(0.5)
-        workers_left = []
-        for w in workers:
-            if w.poll(timeout):
-                harness_results.extend(w.results)
-            else:
-                workers_left.append(w)
-        workers = workers_left
-    results = sorted(harness_results, key=lambda r: (harness.FAMILIES.index(r["family"]), r["seed"]))
-    wall = time.time() - t_start
-    write_outputs(results, out_md, profile, seeds, families, wall)
+        workers = [w for w in workers if not w.poll(timeout)]
+        n = sum(len(w.results) for w in every)
+        if workers and n > written and time.time() - last > 120:  # an interim table now and then
+            write_outputs(collected(), out_md, profile, seeds, families, time.time() - t_start, quiet=True)
+            written, last = n, time.time()
+    write_outputs(collected(), out_md, profile, seeds, families, time.time() - t_start)
     shutil.rmtree(tmp, ignore_errors=True)
 
 
-harness_results = []
-
-
-def write_outputs(results, out_md, profile, seeds, families, wall, write_json=True):
+def write_outputs(results, out_md, profile, seeds, families, wall, write_json=True, quiet=False):
     n = len(results)
     title = f"Tracer fuzz table: {n} scenarios, profile '{profile}'"
     md = [harness.summary_table(results, title)]
@@ -216,8 +220,9 @@ def write_outputs(results, out_md, profile, seeds, families, wall, write_json=Tr
         json.dump({"profile": profile, "seeds": [seeds[0], seeds[-1]], "families": families, "wall": wall,
                    "failures": [[r["family"], r["seed"], r["name"]] for r in failures],
                    "failed_scenarios": failures, "passed_scenarios": passed}, f, indent=1, default=str)
-    print("".join(md[:1]))
-    print(f"wrote {out_md} and {base}.json")
+    if not quiet:
+        print("".join(md[:1]))
+        print(f"wrote {out_md} and {base}.json")
 
 
 def main():
