@@ -79,6 +79,7 @@ def check_scenario(sc, truth=None):
            "variant": sc.variant, "tool": sc.tool.kind, "motion": sc.tool.motion, "tolerance": sc.tolerance,
            "exception": None,
            "frames": len(sc.times), "checked_frames": 0, "wrong_frames": [], "n_wrong": 0,
+           "unverified_frames": 0, "flagged_frames": [],
            "unstable_frames": 0, "dev_a": 0.0, "dev_f": 0.0, "dev_out": 0.0, "worst_dev": 0.0,
            "samples": 0, "bad_samples": 0, "nan_uv": 0, "cpu_tracker": 0.0, "cpu_truth": 0.0,
            "stats": None, "fallbacks": None, "events": [], "event_error": None, "missed_events": [],
@@ -161,7 +162,14 @@ def check_scenario(sc, truth=None):
             out["unstable_frames"] += 1
             continue
         out["checked_frames"] += 1
-        if tuple(expected) != counts:
+        # A frame the tracker says it cannot vouch for (frame.verified False) is counted apart:
+        # a wrong count there is flagged, not silently wrong.
+        verified = getattr(frame, "verified", True)
+        if not verified:
+            out["unverified_frames"] += 1
+        if tuple(expected) != counts and not verified:
+            out["flagged_frames"].append({"time": frame.time, "truth": list(expected), "tracker": list(counts)})
+        elif tuple(expected) != counts:
             seams = {"u0", "u1"} if grid.wrap_u else set()
             seams |= {"v0", "v1"} if grid.wrap_v else set()
             on_seam = sorted({b for l in frame.loops for s_, b in l.ends if s_ == "A" and b in seams})

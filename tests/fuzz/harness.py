@@ -61,17 +61,19 @@ def _fmt(x):
 
 def summary_table(results, title=None):
     """Markdown: one row per family (scenarios, exceptions, timeouts, scenarios with wrong
-    frames, wrong frames / checked frames, worst deviation, CPU (tracker mean and total),
+    frames, wrong frames / checked frames, frames the tracker marked unverified (and how many
+    of those were wrong: flagged, not silent), worst deviation, CPU (tracker mean and total),
     fallbacks), then a total row."""
     rows = {}
     for r in results:
         rows.setdefault(r["family"], []).append(r)
     head = ("| family | scenarios | passed | exceptions | timeouts | scenarios with wrong frames | "
-            "wrong / checked frames | worst deviation | CPU tracker mean (s) | CPU total (s) | fallbacks |")
+            "wrong / checked frames | unverified frames (wrong among them) | worst deviation | "
+            "CPU tracker mean (s) | CPU total (s) | fallbacks |")
     lines = []
     if title:
         lines += [f"# {title}", ""]
-    lines += [head, "|" + "---|" * 11]
+    lines += [head, "|" + "---|" * 12]
 
     def row(name, rs):
         exc = sum(1 for r in rs if r.get("exception") and r["exception"]["type"] != "Timeout")
@@ -84,7 +86,10 @@ def summary_table(results, title=None):
         tot = sum(r.get("cpu_tracker", 0.0) + r.get("cpu_truth", 0.0) for r in rs)
         fb = [r["fallbacks"] for r in rs if r.get("fallbacks") is not None]
         passed = sum(1 for r in rs if r.get("passed"))
-        return (f"| {name} | {len(rs)} | {passed} | {exc} | {tmo} | {wrong_sc} | {wrong} / {checked} | {_fmt(dev)} | "
+        unverified = sum(r.get("unverified_frames", 0) for r in rs)
+        flagged = sum(len(r.get("flagged_frames", [])) for r in rs)
+        return (f"| {name} | {len(rs)} | {passed} | {exc} | {tmo} | {wrong_sc} | {wrong} / {checked} | "
+                f"{unverified} ({flagged}) | {_fmt(dev)} | "
                 f"{sum(cpu) / max(1, len(cpu)):.2f} | {tot:.0f} | {sum(fb) if fb else '-'} |")
 
     for fam in sorted(rows, key=lambda f: FAMILIES.index(f) if f in FAMILIES else 99):
