@@ -85,7 +85,12 @@ class TrackFeature(NoState):
         add("App::PropertyLink", "EventSheet", "Results", "Spreadsheet of the events")
         add("App::PropertyStringList", "Events", "Results", "kind;time;x;y;z;uA;vA;uB;vB;surface;boundary per event")
         add("App::PropertyString", "Timeline", "Results", "Timeline plot (PNG)")
-        for name in ("Frames", "Curves", "TriplePoints", "EventSheet", "Events", "Timeline"):
+        add("App::PropertyFloatList", "UnverifiedTimes", "Results",
+            "Times of the frames the tracker could not vouch for (their sketches say '(unverified)')")
+        add("App::PropertyInteger", "Fallbacks", "Results",
+            "Events and evolutions recovered by seeding the curves afresh (res.stats)")
+        for name in ("Frames", "Curves", "TriplePoints", "EventSheet", "Events", "Timeline",
+                     "UnverifiedTimes", "Fallbacks"):
             obj.setEditorMode(name, 1)  # read-only in the property editor
 
     # --- inputs ---------------------------------------------------------------------------
@@ -162,11 +167,15 @@ class TrackFeature(NoState):
             else:
                 shape = res.shape(i) if frame.loops else Part.Compound([])
                 space = _fill_sketch(sketches[i], frame, shape, periods)
-            sketches[i].Label = f"{obj.Label} {stamp}" + ("" if space == "3D" else " (uv of A)")
+            sketches[i].Label = (f"{obj.Label} {stamp}" + ("" if space == "3D" else " (uv of A)")
+                                 + ("" if getattr(frame, "verified", True) else " (unverified)"))
             _set_info(sketches[i], frame.time, space)
             curves[i].Shape = shape
             curves[i].Label = f"{obj.Label} curves {stamp}"
         obj.Frames, obj.Curves, obj.TriplePoints = sketches, curves, points
+        obj.UnverifiedTimes = [f.time for f in res.frames if not getattr(f, "verified", True)]
+        stats = getattr(res, "stats", None) or {}
+        obj.Fallbacks = int(stats.get("fallbacks", 0)) + int(stats.get("evolution_reseeds", 0))
         obj.Events = [";".join(_event_fields(e, three)) for e in res.events]
         obj.EventSheet = _fill_event_sheet(obj, res, three)
         obj.Timeline = _plot(obj, res)

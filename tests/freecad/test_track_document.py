@@ -91,6 +91,35 @@ class TrackDocument(unittest.TestCase):
             self.assertAlmostEqual(float(sheet.get(f"E{row}")), 0.0, delta=1e-9)  # on the plane
         self.assertTrue(os.path.exists(track.Timeline), track.Timeline)  # matplotlib ships with FreeCAD
 
+    def test_every_frame_vouched_for(self):
+        track = self.make()
+        self.assertEqual(list(track.UnverifiedTimes), [])
+        self.assertEqual(track.Fallbacks, 0)
+        self.assertFalse(any("(unverified)" in f.Label for f in track.Frames))
+
+    def test_unverified_frames_are_marked(self):
+        # A sphere whose surface passes through a cone's apex at t = 0.4 (a frame time): the
+        # seeding cannot march the curve through the apex there, and the Track says so.
+        cone = self.doc.addObject("Part::Feature", "Cone")
+        cone.Shape = Part.makeCone(0, 1, 2)
+        ball = self.doc.addObject("Part::Feature", "Ball")
+        d = FreeCAD.Vector(-1, -0.3, 0.2).normalize()
+        L = cone.Shape.Faces[0].BoundBox.DiagonalLength
+        r = 0.25 * L
+        start = d * (L + r)
+        ball.Shape = Part.makeSphere(r, start)
+        self.doc.recompute()
+        track = Tracer.makeTrack(self.doc, faces=[(cone, "Face1"), (ball, "Face1")],
+                                 fields=[Tracer.Static(), Tracer.Translation(start * -2)], frames=41)
+        res = Tracer.Tracker(cone.Shape.Faces[0], ball.Shape.Faces[0], fieldB=Tracer.Translation(start * -2)
+                             ).run(frames=41)
+        unverified = [f.time for f in res.frames if not f.verified]
+        self.assertTrue(unverified)
+        self.assertEqual(list(track.UnverifiedTimes), unverified)
+        marked = [f.TracerTime for f in track.Frames if f.Label.endswith("(unverified)")]
+        self.assertEqual(marked, unverified)
+        self.assertGreater(track.Fallbacks, 0)
+
     def test_time_shows_the_curves_at_that_time(self):
         track = self.make(frames=5)
         track.Time = 0.5
