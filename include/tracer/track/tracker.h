@@ -53,6 +53,7 @@ struct TrackOptions {
   double maxStep = 0;                  // largest time step; 0: |t1 - t0| / 100
   double minStep = 0;                  // smallest before giving up; 0: |t1 - t0| * 1e-12
   int maxRefineIterations = 6;         // a step whose refinement needs more is retried smaller
+  long maxRejectedSteps = 400;         // per evolution between events: past it, seed afresh
   int parallelThreshold = 256;         // evolve samples in parallel (TBB) from this many on
   SeedOptions seed;                    // options of the seeding at t0
   bool events = true;                  // find and apply transition events

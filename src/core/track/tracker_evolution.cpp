@@ -224,6 +224,10 @@ void Tracker::evolve(std::vector<Loop>& loops, double& t, double target, double&
                crossHi = std::max(crossing, crossingLast);
   const double dir = t1_ > t0_ ? 1 : -1;
   const double tol = 0.1 * options_.tolerance;
+  // A budget of rejected steps per call: an evolution that keeps failing (samples on a crease
+  // of a face, a transition the search missed) would otherwise crawl on at tiny steps; past
+  // it the caller seeds afresh at the target instead.
+  long rejected = 0;
   while (dir * (target - t) > 0) {
     if (loops.empty()) {
       t = target;
@@ -251,6 +255,12 @@ void Tracker::evolve(std::vector<Loop>& loops, double& t, double target, double&
     if (!ok) {
       ++st.rejectedSteps;
       h = 0.5 * std::min(h, std::abs(dt));
+      if (++rejected > options_.maxRejectedSteps) {
+        std::ostringstream msg;
+        msg << "Tracker: the evolution from t=" << t << " to " << target << " rejected more than "
+            << options_.maxRejectedSteps << " steps";
+        throw NotConverged(msg.str());
+      }
       if (h < options_.minStep) {
         std::ostringstream msg;
         msg << "Tracker: the evolution did not converge at t=" << t
