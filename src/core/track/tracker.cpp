@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include <Standard_Failure.hxx>
@@ -41,6 +42,24 @@ bool countExplained(const std::vector<Event>& made, int before, int after) {
   for (const Event& e : made)
     if (e.kind == "degenerate") return true;
   return after == before + countChange(made);
+}
+
+// Runs f; returns what failed, or nothing if it succeeded. A cancellation, and any failure
+// where fallbacks are off, propagates.
+template <class F>
+std::optional<std::string> failureOf(F&& f, bool fallback) {
+  try {
+    f();
+    return std::nullopt;
+  } catch (const Cancelled&) {
+    throw;
+  } catch (const std::exception& ex) {
+    if (!fallback) throw;
+    return std::string(ex.what());
+  } catch (const Standard_Failure& ex) {
+    if (!fallback) throw;
+    return std::string("OCCT ") + ex.GetMessageString();
+  }
 }
 
 }  // namespace
@@ -131,18 +150,11 @@ TrackResult Tracker::run(const std::vector<double>& times, const ProgressCallbac
   transitionTimes_.clear();
   bool searched = true;  // false: the transition search failed, every frame is seeded afresh
   if (options_.events) {
-    try {
-      result.transitions = findTransitionPoints(*pair_, t0_, t1_, options_.transitions);
-    } catch (const Cancelled&) {
-      throw;
-    } catch (const std::exception& ex) {
-      if (!options_.fallback) throw;
+    if (const auto failure = failureOf(
+            [&] { result.transitions = findTransitionPoints(*pair_, t0_, t1_, options_.transitions); },
+            options_.fallback)) {
       searched = false;
-      note(std::string("transition search: ") + ex.what());
-    } catch (const Standard_Failure& ex) {
-      if (!options_.fallback) throw;
-      searched = false;
-      note(std::string("transition search: OCCT ") + ex.GetMessageString());
+      note("transition search: " + *failure);
     }
     // Steps slow down near the events that are applied (degenerate ones too: degenerate.h).
     for (size_t k = 0; k < result.transitions.size(); ++k) {
@@ -241,21 +253,10 @@ TrackResult Tracker::run(const std::vector<double>& times, const ProgressCallbac
       h = options_.maxStep;
       return;
     }
-    std::string failure;
-    try {
-      evolve(loops, t, target, h, st);
-      return;
-    } catch (const Cancelled&) {
-      throw;
-    } catch (const std::exception& ex) {
-      if (!options_.fallback) throw;
-      failure = ex.what();
-    } catch (const Standard_Failure& ex) {
-      if (!options_.fallback) throw;
-      failure = std::string("OCCT ") + ex.GetMessageString();
-    }
+    const auto failure = failureOf([&] { evolve(loops, t, target, h, st); }, options_.fallback);
+    if (!failure) return;
     ++st.evolutionReseeds;
-    note("evolution to t=" + std::to_string(target) + ": " + failure);
+    note("evolution to t=" + std::to_string(target) + ": " + *failure);
     vouched = reseed(target, loops) && loops.size() == before;
     t = target;
     h = options_.maxStep;
@@ -286,7 +287,8 @@ TrackResult Tracker::run(const std::vector<double>& times, const ProgressCallbac
     constexpr double kCloser[] = {1, 1.0 / 8, 1.0 / 64};
     for (int attempt = 0; attempt < 3; ++attempt) {
       const double off = offset * kCloser[attempt];
-      try {
+      bool applied = false;
+      const auto thrown = failureOf([&] {
         if (attempt > 0) {
           loops = saved;
           t = tSaved;
@@ -303,21 +305,16 @@ TrackResult Tracker::run(const std::vector<double>& times, const ProgressCallbac
         if (countExplained(made, before, static_cast<int>(loops.size()))) {
           if (attempt > 0) ++st.retries;
           result.events.insert(result.events.end(), made.begin(), made.end());
+          applied = true;
           return;
         }
         std::ostringstream msg;
         msg << "the surgery left " << loops.size() << " curves where its events explain "
             << before + countChange(made);
         failure = msg.str();
-      } catch (const Cancelled&) {
-        throw;
-      } catch (const std::exception& ex) {
-        if (!options_.fallback) throw;
-        failure = ex.what();
-      } catch (const Standard_Failure& ex) {
-        if (!options_.fallback) throw;
-        failure = std::string("OCCT ") + ex.GetMessageString();
-      }
+      }, options_.fallback);
+      if (applied) return;
+      if (thrown) failure = *thrown;
       if (!options_.fallback) throw NotConverged("Tracker: " + failure);
     }
     ++st.fallbacks;
