@@ -6,7 +6,9 @@
 // forms, fitting) works on one representation. The face's natural bounds (its UV box) are kept;
 // its domain is that box, unless the face's wires are not iso-lines of the box (a plane with a
 // hole, the end face of a filleted edge): then its domain is the region they bound
-// (trimmed_domain.h), and contains() tests against it.
+// (trimmed_domain.h), and contains() tests against it. A clamped B-spline face whose first and
+// last pole rows coincide (a surface of revolution built on a non-periodic circle) closes on
+// itself: it is made periodic there (the same surface), so that its seam is no boundary.
 #pragma once
 
 #include <Geom_BSplineSurface.hxx>
@@ -55,7 +57,8 @@ class Surface {
   const BezierPatches& patches() const { return *patches_; }
 
   // Wraps periodic coordinates into [lower, lower + period), and carries a point past a pole
-  // (see pole()) back into the box on the other side: v -> 2 v_pole - v, u -> u + period / 2.
+  // (see pole()) back into the box on the other side: v -> 2 v_pole - v, u -> u + period / 2,
+  // once per reflection however far past it is (across both poles of a sphere, u turns back).
   Vec2 wrap(const Vec2& s) const;
   // True where the iso-line dir = lower (end 0) or upper (end 1) is a single point, as at a
   // sphere's poles, and the other direction is periodic: curves pass over it.

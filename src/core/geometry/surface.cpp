@@ -8,6 +8,7 @@
 #include <GeomLib_Tool.hxx>
 #include <Geom_RectangularTrimmedSurface.hxx>
 #include <Precision.hxx>
+#include <Standard_Failure.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Edge.hxx>
@@ -22,6 +23,33 @@
 
 namespace tracer {
 namespace {
+
+// True if the first and last pole rows across direction dir (u: rows of constant u index) are
+// the same poles with the same weights, to rounding: the B-spline (clamped: its ends
+// interpolate those rows) then closes on itself, and dropping the last row of a periodic
+// B-spline on the same knots leaves every point where it was (Geom_BSplineSurface::SetUPeriodic).
+// Stricter than OCCT's IsUClosed (poles within Precision::Confusion, 1e-7 absolute).
+bool closesOnItself(const Handle(Geom_BSplineSurface)& s, int dir) {
+  const int nu = s->NbUPoles(), nv = s->NbVPoles();
+  const int n = dir == 0 ? nv : nu;
+  double size = 0;
+  for (int i = 1; i <= nu; ++i)
+    for (int j = 1; j <= nv; ++j) size = std::max(size, s->Pole(i, j).XYZ().Modulus());
+  const double tol = 1e-12 * std::max(size, 1e-300);
+  for (int k = 1; k <= n; ++k) {
+    const int i0 = dir == 0 ? 1 : k, j0 = dir == 0 ? k : 1;
+    const int i1 = dir == 0 ? nu : k, j1 = dir == 0 ? k : nv;
+    if (s->Pole(i0, j0).Distance(s->Pole(i1, j1)) > tol) return false;
+    if (std::abs(s->Weight(i0, j0) - s->Weight(i1, j1)) > 1e-12 * s->Weight(i0, j0)) return false;
+  }
+  // Clamped ends (the end knots of full multiplicity): the surface interpolates the end rows;
+  // and poles enough that the periodic B-spline (one row fewer) still has degree + 1.
+  const int deg = dir == 0 ? s->UDegree() : s->VDegree();
+  if ((dir == 0 ? nu : nv) < deg + 2) return false;
+  const int first = dir == 0 ? s->UMultiplicity(1) : s->VMultiplicity(1);
+  const int last = dir == 0 ? s->UMultiplicity(s->NbUKnots()) : s->VMultiplicity(s->NbVKnots());
+  return first == deg + 1 && last == deg + 1;
+}
 
 // Converts any OCCT surface restricted to [u0,u1] x [v0,v1] to an exact B-spline, keeping
 // full periods periodic so that loops may cross the seam.
@@ -43,6 +71,18 @@ Handle(Geom_BSplineSurface) toBSpline(const Handle(Geom_Surface)& surface, Param
     const bool cutV = !fullV && (box.v0 > sv0 || box.v1 < sv1 || result->IsVPeriodic());
     if (cutU || cutV) {
       result->Segment(cutU ? box.u0 : su0, cutU ? box.u1 : su1, cutV ? box.v0 : sv0, cutV ? box.v1 : sv1);
+    }
+    // A clamped B-spline that closes on itself (a surface of revolution built over a
+    // non-periodic circle) has a seam, not two boundaries: made periodic, exactly the same
+    // surface, so that curves cross it as they cross an analytic face's seam.
+    for (int dir = 0; dir < 2; ++dir) {
+      if (!(dir == 0 ? result->IsUPeriodic() : result->IsVPeriodic()) && closesOnItself(result, dir)) {
+        try {
+          dir == 0 ? result->SetUPeriodic() : result->SetVPeriodic();
+        } catch (const Standard_Failure&) {
+          // OCCT refuses (a degenerate surface): left as it is, the checks below judge it.
+        }
+      }
     }
     result->Bounds(box.u0, box.u1, box.v0, box.v1);
     return result;
@@ -224,21 +264,33 @@ Surface Surface::fromBrep(const std::string& brep) {
 
 Vec2 Surface::wrap(const Vec2& s) const {
   Vec2 r = s;
-  // Over a pole: reflect across it and turn half a period in the other direction.
+  // Over a pole: reflect across it and turn half a period in the other direction, once per
+  // reflection. With poles at both ends the reflections unfold the direction into one of
+  // period 2 L (L its extent): an odd number of them leaves the point in the mirrored half.
   for (int dir = 0; dir < 2; ++dir) {
     const int other = 1 - dir;
-    if (pole_[dir][0] && r[dir] < box_.lower(dir)) {
-      r[dir] = 2 * box_.lower(dir) - r[dir];
-      r[other] += 0.5 * period(other);
-    } else if (pole_[dir][1] && r[dir] > box_.upper(dir)) {
-      r[dir] = 2 * box_.upper(dir) - r[dir];
-      r[other] += 0.5 * period(other);
+    const double lo = box_.lower(dir), hi = box_.upper(dir), L = hi - lo;
+    bool turn = false;
+    if (pole_[dir][0] && pole_[dir][1]) {
+      if (r[dir] < lo || r[dir] > hi) {
+        double w = std::fmod(r[dir] - lo, 2 * L);
+        if (w < 0) w += 2 * L;
+        turn = w > L;
+        r[dir] = turn ? lo + (2 * L - w) : lo + w;
+      }
+    } else if (pole_[dir][0] && r[dir] < lo) {
+      r[dir] = 2 * lo - r[dir];
+      turn = true;
+    } else if (pole_[dir][1] && r[dir] > hi) {
+      r[dir] = 2 * hi - r[dir];
+      turn = true;
     }
+    if (turn) r[other] += 0.5 * period(other);
   }
   for (int dir = 0; dir < 2; ++dir) {
     if (!periodic_[dir]) continue;
     const double p = period(dir), lo = box_.lower(dir);
-    r[dir] = lo + (s[dir] - lo) - p * std::floor((s[dir] - lo) / p);
+    r[dir] = lo + (r[dir] - lo) - p * std::floor((r[dir] - lo) / p);
     if (r[dir] >= lo + p) r[dir] = lo;  // rounding can land on the upper end
   }
   return r;

@@ -70,7 +70,8 @@ std::vector<AnalyticCase> analyticCases() {
                [](const Vec3& p) { return std::hypot(p.x(), p.y()) - revolutionRho(p.z()); }, true,
                false});
   c.push_back({"prism", makePrismFace(), prismResidual, false, false});
-  // Closed in u (not periodic) with a seam edge: it wraps there.
+  // A clamped B-spline whose first and last pole rows coincide (closed, with a seam edge):
+  // periodic, it wraps there.
   c.push_back({"rational B-spline", makeFace(makeNurbsRevolution()),
                [](const Vec3& p) { return std::hypot(p.x(), p.y()) - nurbsRho(p.z()); }, true,
                false});
@@ -218,6 +219,7 @@ TEST(GeometrySurface, FromFacePeriodicFlags) {
     EXPECT_EQ(s.periodic(1), c.periodicV);
     // The period is the face's u range: 2 pi on analytic faces, 1 on the NURBS revolution.
     if (c.periodicU) {
+      // The analytic faces' angle; the B-spline's own knot range.
       EXPECT_NEAR(s.period(0), c.name == "rational B-spline" ? 1.0 : 2 * M_PI, 1e-12);
     }
     if (c.periodicV) {
@@ -372,6 +374,69 @@ TEST(GeometrySurface, WrapMapsIntoTheBoxByWholePeriods) {
   // Values in the box are unchanged.
   const Vec2 inside(1.0, 2.5);
   EXPECT_EQ(torus.wrap(inside), inside);
+}
+
+// Over a pole the parameters reflect across it and turn half a period (Surface::wrap), however
+// far past it they are: a point one reflection past the south pole, one past both poles (back
+// on the first turn), and five reflections out, on a full sphere (both v ends are poles).
+TEST(GeometrySurface, WrapOverAPoleTurnsHalfAPeriodEveryReflection) {
+  const Surface s = Surface::fromFace(makeSphereFace());
+  ASSERT_TRUE(s.pole(1, 0) && s.pole(1, 1));
+  const double v0 = s.box().v0, L = s.box().extent(1), P = s.period(0), u = s.box().u0 + 1.0;
+  auto expectWrap = [&](const Vec2& x, const Vec2& want) {
+    const Vec2 w = s.wrap(x);
+    EXPECT_NEAR(w.x(), want.x(), 1e-12) << "x = " << x.transpose();
+    EXPECT_NEAR(w.y(), want.y(), 1e-12) << "x = " << x.transpose();
+    EXPECT_TRUE(s.contains(w)) << "x = " << x.transpose();
+  };
+  for (double d : {0.1, 0.7 * L}) {
+    expectWrap(Vec2(u, v0 - d), Vec2(u + 0.5 * P, v0 + d));                // one reflection
+    expectWrap(Vec2(u, v0 + L + d), Vec2(u + 0.5 * P, v0 + L - d));         // past the north pole
+    expectWrap(Vec2(u, v0 - L - d), Vec2(u, v0 + L - d));                   // both poles: u back
+    expectWrap(Vec2(u, v0 - 4 * L - d), Vec2(u + 0.5 * P, v0 + d));         // five reflections
+  }
+}
+
+// A clamped rational B-spline of revolution whose first and last pole rows coincide closes on
+// itself in u: the Surface is periodic there (the same points as the B-spline), and its apex row
+// is a pole, as for an analytic cone.
+TEST(GeometrySurface, ClampedBSplineThatClosesOnItselfIsPeriodic) {
+  TColgp_Array2OfPnt poles(1, 7, 1, 2);
+  TColStd_Array2OfReal weights(1, 7, 1, 2);
+  for (int i = 0; i < 7; ++i) {
+    const double a = i * M_PI / 3, rho = (i % 2) ? 1.4 : 0.7;
+    poles(i + 1, 1) = gp_Pnt(0, 0, 3);
+    poles(i + 1, 2) = gp_Pnt(rho * std::cos(a), rho * std::sin(a), 0);
+    weights(i + 1, 1) = weights(i + 1, 2) = (i % 2) ? 0.5 : 1.0;
+  }
+  TColStd_Array1OfReal uk(1, 4), vk(1, 2);
+  TColStd_Array1OfInteger um(1, 4), vm(1, 2);
+  for (int i = 0; i < 4; ++i) {
+    uk(i + 1) = i;
+    um(i + 1) = (i == 0 || i == 3) ? 3 : 2;
+  }
+  vk(1) = 0;
+  vk(2) = 1;
+  vm(1) = vm(2) = 2;
+  Handle(Geom_BSplineSurface) bs = new Geom_BSplineSurface(poles, weights, uk, vk, um, vm, 2, 1);
+  ASSERT_FALSE(bs->IsUPeriodic());
+  const Surface s = Surface::fromFace(makeFace(bs));
+  EXPECT_TRUE(s.periodic(0));
+  EXPECT_FALSE(s.periodic(1));
+  EXPECT_NEAR(s.period(0), 3, 1e-15);
+  EXPECT_TRUE(s.pole(1, 0));
+  EXPECT_FALSE(s.pole(1, 1));
+  for (int i = 0; i <= 12; ++i)
+    for (double v : {0.0, 0.3, 1.0}) {
+      const double uu = 3.0 * i / 12;
+      EXPECT_TRUE(closeRel(s.point(Vec2(uu, v)), toVec(bs->Value(uu, v)), 1e-14, "point"));
+    }
+  // Just across the seam: the surface at the other end.
+  EXPECT_TRUE(closeRel(s.point(Vec2(3.1, 0.5)), toVec(bs->Value(0.1, 0.5)), 1e-14, "across"));
+  // Not closed (the last row moved): stays as it is.
+  poles(7, 2) = gp_Pnt(0.7, 0.01, 0);
+  Handle(Geom_BSplineSurface) open = new Geom_BSplineSurface(poles, weights, uk, vk, um, vm, 2, 1);
+  EXPECT_FALSE(Surface::fromFace(makeFace(open)).periodic(0));
 }
 
 // The header promises [lower, lower + period); values just below lower must not land on upper.
@@ -664,6 +729,8 @@ TEST(GeometrySurface, ConstructorErrors) {
   k(1) = 0, k(2) = 1, m(1) = m(2) = 2;
   Handle(Geom_BSplineSurface) point = new Geom_BSplineSurface(poles, k, k, m, m, 1, 1);
   EXPECT_THROW(Surface(point, ParamBox{}), DegenerateGeometry);
+  // ... also as a face: its pole rows coincide, but it is no surface that closes on itself.
+  EXPECT_THROW(Surface::fromFace(makeFace(point)), DegenerateGeometry);
   // A line swept along itself: non-zero speed, zero normal.
   poles(1, 1) = gp_Pnt(0, 0, 0), poles(1, 2) = gp_Pnt(1, 0, 0);
   poles(2, 1) = gp_Pnt(2, 0, 0), poles(2, 2) = gp_Pnt(3, 0, 0);
