@@ -26,8 +26,11 @@ using Equations = std::function<void(const VecX& x, VecX& F, MatX& J)>;
 
 // Newton onto F = 0 with minimum-norm steps, keeping coordinate `fixed` (if >= 0) unchanged.
 // Stops when a step is below tol; returns false if that does not happen in 30 iterations or
-// the Jacobian is singular.
-bool newtonProject(const Equations& eq, VecX& x, double tol, int fixed = -1);
+// the Jacobian is singular. `wrap`, if given, brings every iterate back into the domain's
+// chart (periodic directions, and across a pole, where the coordinates reflect and the
+// Jacobian of the unwrapped point would have the wrong sign).
+bool newtonProject(const Equations& eq, VecX& x, double tol, int fixed = -1,
+                   const std::function<void(VecX&)>& wrap = nullptr);
 
 // The generalised cross product of the rows of J (m x (m+1)), m = 1, 2, 3.
 VecX nullVector(const MatX& J);
@@ -41,6 +44,7 @@ class ConstrainedCurve : public OdeCurve {
   bool velocity(const VecX& x, VecX& v) const override;
   bool project(VecX& x) const override;
   void projectOnBound(VecX& x, const DomainBound& b) const override;
+  bool projectOnPlane(VecX& x, const Vec3& origin, const Vec3& normal) const override;
   double regularity(const VecX& x) const override;
   // Arc length in the state space (the uv plane) instead of on the surface.
   void setStateArcLength(bool on) { stateArc_ = on; }

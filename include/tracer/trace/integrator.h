@@ -51,6 +51,14 @@ class OdeCurve {
   }
   // Onto bound b exactly (x[b.coord] = b.value) and onto the constraint.
   virtual void projectOnBound(VecX& x, const DomainBound& b) const { x[b.coord] = b.value; }
+  // Onto the constraint with point(x) on the plane through `origin` normal to `normal` (the
+  // jump across a singular point lands so: there the parameters of one surface are
+  // ill-determined, and an unconstrained projection can fall onto the singular point itself).
+  virtual bool projectOnPlane(VecX& x, const Vec3& origin, const Vec3& normal) const {
+    (void)origin;
+    (void)normal;
+    return project(x);
+  }
   // Periodic coordinates into their period.
   virtual void wrap(VecX& x) const { (void)x; }
   // The 3D point of a state.

@@ -10,10 +10,12 @@
 
 namespace tracer {
 
-bool newtonProject(const Equations& eq, VecX& x, double tol, int fixed) {
+bool newtonProject(const Equations& eq, VecX& x, double tol, int fixed,
+                   const std::function<void(VecX&)>& wrap) {
   VecX F;
   MatX J;
   double lastStep = std::numeric_limits<double>::infinity();
+  if (wrap) wrap(x);
   for (int it = 0; it < 30; ++it) {
     eq(x, F, J);
     if (!F.allFinite() || !J.allFinite()) return false;
@@ -23,6 +25,7 @@ bool newtonProject(const Equations& eq, VecX& x, double tol, int fixed) {
     if (!lu.isInvertible()) return false;
     const VecX dx = J.transpose() * lu.solve(F);
     x -= dx;
+    if (wrap) wrap(x);
     const double step = dx.norm(), scale = 1 + x.lpNorm<Eigen::Infinity>();
     if (step <= tol * scale) return true;
     // Stalled at rounding level: as close as doubles get.
@@ -74,12 +77,30 @@ double ConstrainedCurve::residual(const VecX& x) const {
 }
 
 bool ConstrainedCurve::project(VecX& x) const {
-  return newtonProject([this](const VecX& y, VecX& F, MatX& J) { equations(y, F, J); }, x, 1e-14);
+  return newtonProject([this](const VecX& y, VecX& F, MatX& J) { equations(y, F, J); }, x, 1e-14,
+                       -1, [this](VecX& y) { wrap(y); });
 }
 
 void ConstrainedCurve::projectOnBound(VecX& x, const DomainBound& b) const {
   x[b.coord] = b.value;
   newtonProject([this](const VecX& y, VecX& F, MatX& J) { equations(y, F, J); }, x, 1e-14, b.coord);
+}
+
+bool ConstrainedCurve::projectOnPlane(VecX& x, const Vec3& origin, const Vec3& normal) const {
+  // F and the plane: dim equations in dim unknowns, a regular square system where the plane
+  // crosses the curve.
+  auto eq = [&](const VecX& y, VecX& F, MatX& J) {
+    VecX f;
+    MatX j;
+    equations(y, f, j);
+    F.resize(f.size() + 1);
+    J.resize(j.rows() + 1, j.cols());
+    F.head(f.size()) = f;
+    J.topRows(j.rows()) = j;
+    F[f.size()] = (point(y) - origin).dot(normal);
+    J.row(j.rows()) = normal.transpose() * pointJacobian(y);
+  };
+  return newtonProject(eq, x, 1e-14, -1, [this](VecX& y) { wrap(y); });
 }
 
 void appendSurfaceBounds(const Surface& s, int offset, std::vector<DomainBound>& out) {

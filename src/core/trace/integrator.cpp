@@ -7,6 +7,7 @@
 #include <functional>
 
 #include "tracer/core/error.h"
+#include "tracer/core/segment_distance.h"
 
 namespace tracer {
 namespace {
@@ -18,6 +19,9 @@ VecX toVec(const State& s) { return Eigen::Map<const VecX>(s.data(), Eigen::Inde
 State toState(const VecX& v) { return State(v.data(), v.data() + v.size()); }
 
 enum class Kind { Bound, CurveStop, Reversal, User, Close, Length };
+
+// Singular points are jumped across from this distance (relative to the curve's size) on.
+constexpr double kJumpScale = 1e-4;
 
 // The zero of fn in [a, b] where fa and fb differ in sign (toms748, a Brent-like bracketing
 // method, to full precision in t).
@@ -248,23 +252,36 @@ OdePath integrate(const OdeCurve& curve, const VecX& x0, double sign, const Trac
       return path;
     }
     double t = tb;
-    const double dt = stepper.current_time_step();
-    // A simple singular point (node) ahead: the regularity falls linearly towards 0 there and
-    // the direction field flips across it, so the stepper would stall. Extrapolate the
-    // distance to it and jump across along the chord, then continue on the same branch.
+    double dt = stepper.current_time_step();
+    // A simple singular point (node, or a pole of a parametrisation) ahead: the regularity falls
+    // linearly towards 0 there and the direction field flips across it, so the stepper would
+    // stall. Extrapolate the distance to it; approach it with steps of half that distance
+    // until it is within kJumpScale of the size (the field is smooth up to it), then jump
+    // across along the chord, a short jump whose chords are as long as the curve within
+    // rounding, and continue on the same branch.
     const double rho = curve.regularity(x1p);
     bool jumped = false;
-    double jumpLength = 0;
+    double jumpLength = 0, perState = 0;
     VecX dir, landing;
+    Vec3 travel = Vec3::Zero(), from3 = Vec3::Zero();
     if (std::isfinite(rho)) {
       rhoMax = std::max(rhoMax, rho);
       const double rel = rho / rhoMax, relPrev = rhoPrev / rhoMax;
       const double chord = (x1p - prev).norm();
       if (rel < 0.05 && rel < relPrev && chord > 0) {
         const double delta = chord * rel / (relPrev - rel);
-        if (delta < 2 * chord) {
+        // The same distance in 3D (along the last chord's ratio), and in the ODE variable.
+        const double chord3 = (curve.point(x1p) - curve.point(prev)).norm();
+        const double delta3 = delta * chord3 / chord;
+        const double ahead = curve.arcLength() ? delta3 : delta;
+        if (delta < 2 * chord && delta3 > kJumpScale * std::max(size, 1e-300) && ahead > 0) {
+          dt = std::min(dt, 0.5 * ahead);
+        } else if (delta < 2 * chord) {
           dir = (x1p - prev) / chord;
           jumpLength = delta + std::max(delta, 0.05 * chord);
+          travel = (curve.point(x1p) - curve.point(prev)) / chord3;
+          from3 = curve.point(x1p);
+          perState = chord3 / chord;
           // Land on a regular point of the curve past the node; further if the landing
           // projects onto the singular set (a pole's row of a sphere's uv box).
           for (int attempt = 0; attempt < 4 && !jumped; ++attempt) {
@@ -274,9 +291,14 @@ OdePath integrate(const OdeCurve& curve, const VecX& x0, double sign, const Trac
             for (const DomainBound& b : bounds) inside = inside && boundValue(b, xJump) > 0;
             if (!inside) break;
             // Wrapped before projecting: past a pole the unwrapped coordinates mean nothing.
+            // The landing is on the plane the same 3D distance ahead along the last chord.
             curve.wrap(xJump);
+            const bool landed = curve.projectOnPlane(xJump, from3 + jumpLength * perState * travel, travel);
             Vec3 d3;
-            if (onCurve(xJump) && direction3(xJump, d3)) {
+            // A landing on the singular point itself (Newton onto a sphere's pole) gives no
+            // direction to go on: it must be about as regular as the point the jump left.
+            if (landed && onCurve(xJump) && direction3(xJump, d3) &&
+                curve.regularity(xJump) >= 0.25 * rho) {
               if (orient * d3.dot(curve.point(xJump) - curve.point(x1p)) < 0) orient = -orient;
               jumped = true;
               landing = xJump;
@@ -285,6 +307,14 @@ OdePath integrate(const OdeCurve& curve, const VecX& x0, double sign, const Trac
         }
       }
       rhoPrev = rho;
+    }
+    // The start inside the jump (a curve seeded at, or closing over, a singular point): the
+    // jump crosses the closing plane next to the start; the curve closes there.
+    bool closesInJump = false;
+    if (jumped && detectClosing) {
+      const Vec3 a = curve.point(x1p), b = curve.point(landing);
+      closesInJump = closeValue(x1p) < 0 && closeValue(landing) >= 0 &&
+                     segmentDistance(a, b, p0) <= o.closeTol * size + 0.01 * (b - a).norm();
     }
     const VecX start = x1p;
     curve.wrap(x1p);
@@ -309,8 +339,19 @@ OdePath integrate(const OdeCurve& curve, const VecX& x0, double sign, const Trac
         Vec3 d3;
         if (i == kJumpPoints) {
           y = landing;
-        } else if (!onCurve(y) || !direction3(y, d3)) {
+        } else if (!curve.projectOnPlane(y, from3 + (jumpLength * perState * i / kJumpPoints) * travel, travel) ||
+                   !onCurve(y) || !direction3(y, d3)) {
           continue;
+        }
+        if (closesInJump && closeValue(y) >= 0) {
+          // Ends exactly at its start, as a closed curve does.
+          length += (p0 - last).norm();
+          path.states.push_back(x0);
+          path.s.push_back(t + (p0 - last).norm());
+          path.length.push_back(length);
+          path.stop = StopReason::Closed;
+          path.closed = true;
+          return path;
         }
         // The chord advances the ODE variable too (exactly for 3D arc length).
         const double chord = (curve.point(y) - last).norm();

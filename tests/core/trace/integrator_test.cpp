@@ -22,7 +22,9 @@ TEST(TraceIntegrator, SectionThroughBothPolesOfASphere) {
     EXPECT_NEAR(p.x(), 0, 1e-9);
     EXPECT_NEAR(p.norm(), 1, 1e-9);
   }
-  EXPECT_NEAR(curves[0].length, 2 * M_PI, 1e-5);  // polyline chords across the poles
+  // Each pole is approached to 1e-4 of the size and jumped across on planes normal to the
+  // curve: chords that short are as long as the arcs to rounding.
+  EXPECT_NEAR(curves[0].length, 2 * M_PI, 1e-8);
 }
 
 TEST(TraceIntegrator, PairCurveParametersLieOnBothSurfaces) {

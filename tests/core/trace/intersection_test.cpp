@@ -95,6 +95,100 @@ TEST(TraceIntersection, FromStartsByGradientFlow) {
   EXPECT_NEAR((cyl.point(y.head<2>()) - kCentre).norm(), kRadius, 1e-10);
 }
 
+// The loop where the sphere |x - c| = R cuts the cone of height h and base radius r about the
+// z axis (apex at z = h when apexTop, else at the origin), independent of the tracer: the cone
+// is unrolled onto its development (an isometry: L the slant distance from the apex, psi =
+// phi sin(alpha)), where the loop is star-shaped about the image of the cone point nearest to c.
+// On each of n rays from there the one zero of F = |C - c|^2 - R^2 (one sign change, checked)
+// is found by bisection to rounding; the polygon lengths of n, 2n and 4n such points (whose
+// error is a series in 1/n^2) are extrapolated twice (Richardson). `change` is the size of the
+// last correction, an error bound for `length`.
+struct ConeSphereLoop {
+  double length, change;
+  std::vector<Vec3> points;  // on the loop, n of them
+};
+ConeSphereLoop coneSphereLoop(double h, double r, bool apexTop, const Vec3& c, double R, int n) {
+  const double slant = std::hypot(h, r), sinA = r / slant, cosA = h / slant;
+  auto cone = [&](double L, double psi) {
+    const double phi = psi / sinA, rho = L * sinA;
+    return Vec3(rho * std::cos(phi), rho * std::sin(phi), apexTop ? h - L * cosA : L * cosA);
+  };
+  // The nearest point of the generatrix at phi_c to c, in the half-plane (rho, z).
+  const double phic = std::atan2(c.y(), c.x()), rhoc = std::hypot(c.x(), c.y());
+  const double along = rhoc * sinA + (apexTop ? h - c.z() : c.z()) * cosA;  // projection on the generatrix
+  const double Xc = along * std::cos(phic * sinA), Yc = along * std::sin(phic * sinA);
+  auto point = [&](double rho, double theta) {
+    const double X = Xc + rho * std::cos(theta), Y = Yc + rho * std::sin(theta);
+    return cone(std::hypot(X, Y), std::atan2(Y, X));
+  };
+  auto F = [&](double rho, double theta) { return (point(rho, theta) - c).squaredNorm() - R * R; };
+  auto polygon = [&](int m, std::vector<Vec3>* pts) {
+    std::vector<Vec3> q;
+    for (int i = 0; i < m; ++i) {
+      const double theta = 2 * M_PI * i / m;
+      // The first sign change outward (steps of R / 200), then no other one before the ray
+      // turns half way round the cone (where it would come back to the loop from behind).
+      EXPECT_LT(F(0, theta), 0);
+      const double step = R / 200;
+      double a = 0, b = step;
+      while (F(b, theta) < 0 && b < 4 * R) a = b, b += step;
+      EXPECT_GT(F(b, theta), 0) << "theta " << theta;
+      auto phiOf = [&](double rho) {
+        return std::atan2(Yc + rho * std::sin(theta), Xc + rho * std::cos(theta)) / sinA;
+      };
+      for (double x = b; x < 4 * R && std::abs(phiOf(x) - phic) < M_PI - 0.1; x += step)
+        EXPECT_GT(F(x, theta), 0) << "not star-shaped at theta " << theta;
+      for (int k = 0; k < 200 && b - a > 1e-17; ++k) {
+        const double mid = 0.5 * (a + b);
+        (F(mid, theta) < 0 ? a : b) = mid;
+      }
+      q.push_back(point(0.5 * (a + b), theta));
+    }
+    double sum = 0;
+    for (int i = 0; i < m; ++i) sum += (q[(i + 1) % m] - q[i]).norm();
+    if (pts) *pts = q;
+    return sum;
+  };
+  ConeSphereLoop out;
+  const double l1 = polygon(n, &out.points), l2 = polygon(2 * n, nullptr), l4 = polygon(4 * n, nullptr);
+  const double r1 = (4 * l2 - l1) / 3, r2 = (4 * l4 - l2) / 3;
+  out.length = (16 * r2 - r1) / 15;
+  out.change = std::abs(out.length - r2);
+  return out;
+}
+
+// Issue 16, defect 1: the cone (apex included, a clamped rational B-spline of revolution whose
+// u closes on itself) against a sphere: one closed loop, not an open arc with a piece missing.
+// Both orientations (apex at the top: the loop of length about 4.11 of the issue; apex at the
+// origin), and the sphere turned so that one of its poles (either) lies on the loop.
+TEST(TraceIntersection, ConeSphereLoopIsWholeOnAClampedClosedBSpline) {
+  const Vec3 c(0.35, 0.65, 1.3);
+  const double R = 0.8, h = 3, r = 0.7;
+  for (bool apexTop : {true, false}) {
+    const ConeSphereLoop truth = coneSphereLoop(h, r, apexTop, c, R, 1024);
+    ASSERT_LT(truth.change, 1e-10 * truth.length);
+    if (apexTop) EXPECT_NEAR(truth.length, 4.11, 0.01);
+    const Surface cone = Surface::fromFace(tracetest::clampedConeFace(h, r, apexTop));
+    std::vector<Vec3> axes = {Vec3::UnitZ()};
+    for (int k = 0; k < 8; ++k) {
+      const Vec3 onLoop = truth.points[(37 + k * truth.points.size() / 8) % truth.points.size()];
+      axes.push_back(onLoop - c);  // the north pole on the loop
+      axes.push_back(c - onLoop);  // the south pole
+    }
+    for (const Vec3& axis : axes) {
+      const Surface sphere = tracetest::sphereFace(c, R, axis);
+      for (int order = 0; order < 2; ++order) {
+        const auto curves = order == 0 ? intersect(cone, sphere) : intersect(sphere, cone);
+        ASSERT_EQ(curves.size(), 1u) << "apexTop " << apexTop << ", axis " << axis.transpose();
+        EXPECT_TRUE(curves[0].closed);
+        EXPECT_NEAR(curves[0].length, truth.length, 1e-6 * truth.length)
+            << "apexTop " << apexTop << ", axis " << axis.transpose() << ", order " << order;
+        for (const Vec3& p : curves[0].points) EXPECT_NEAR((p - c).norm(), R, 1e-9);
+      }
+    }
+  }
+}
+
 TEST(TraceIntersection, NoSolution) {
   const auto a = makeImplicitSphere(Vec3::Zero(), 1.0);
   const auto b = makeImplicitSphere(Vec3(5, 0, 0), 1.0);
