@@ -8,6 +8,8 @@ set(TRACER_TRACE_SOURCES
   trace/silhouette.cpp
   trace/gradient.cpp
   trace/initial_points.cpp
+  trace/surface_cells.cpp
+  trace/cell_solve.cpp
   trace/intersection.cpp
   trace/geodesic.cpp
   trace/parallel.cpp

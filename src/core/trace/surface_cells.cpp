@@ -1,0 +1,200 @@
+#include "tracer/trace/surface_cells.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "tracer/track/transition_system.h"
+
+namespace tracer {
+namespace {
+
+// Component c (0..3: w x, w y, w z, w) of a Bezier patch as a 2-variable polynomial.
+Bernstein component(const BezierPatch& p, int c) {
+  Bernstein r({p.degreeU, p.degreeV});
+  for (int i = 0; i <= p.degreeU; ++i)
+    for (int j = 0; j <= p.degreeV; ++j) r.at({i, j}) = p.pole(i, j)[c];
+  return r;
+}
+
+// Cell boundaries in [lo, hi]: the knots inside, and the ends.
+std::vector<double> breaks(const std::vector<double>& knots, double lo, double hi) {
+  std::vector<double> r = {lo};
+  for (double k : knots)
+    if (k > lo + 1e-12 * (hi - lo) && k < hi - 1e-12 * (hi - lo)) r.push_back(k);
+  r.push_back(hi);
+  return r;
+}
+
+}  // namespace
+
+std::vector<SurfaceCell> surfaceCells(const Surface& s) {
+  const BezierPatches& patches = s.patches();
+  const ParamBox& box = s.box();
+  const std::vector<double> us = breaks(patches.knots(0), box.u0, box.u1);
+  const std::vector<double> vs = breaks(patches.knots(1), box.v0, box.v1);
+  std::vector<SurfaceCell> cells;
+  for (size_t i = 0; i + 1 < us.size(); ++i) {
+    for (size_t j = 0; j + 1 < vs.size(); ++j) {
+      SurfaceCell c;
+      c.box = {us[i], us[i + 1], vs[j], vs[j + 1]};
+      const BezierPatch& p = patches.patch(patches.locateU(0.5 * (c.box.u0 + c.box.u1)),
+                                           patches.locateV(0.5 * (c.box.v0 + c.box.v1)));
+      const double a0 = (c.box.u0 - p.u0) / (p.u1 - p.u0), a1 = (c.box.u1 - p.u0) / (p.u1 - p.u0);
+      const double b0 = (c.box.v0 - p.v0) / (p.v1 - p.v0), b1 = (c.box.v1 - p.v0) / (p.v1 - p.v0);
+      auto cut = [&](int k) { return component(p, k).restricted(0, a0, a1).restricted(1, b0, b1); };
+      for (int k = 0; k < 3; ++k) c.P[k] = cut(k);
+      c.w = patches.rational() ? cut(3) : Bernstein({0, 0}, 1.0);
+      // Bounding box: the hull of the control points P / w (positive weights).
+      const Bernstein wf = c.w.elevated(c.P[0].degrees());
+      c.lo = Vec3::Constant(1e300);
+      c.hi = Vec3::Constant(-1e300);
+      for (size_t f = 0; f < wf.size(); ++f) {
+        Vec3 q;
+        for (int k = 0; k < 3; ++k) q[k] = c.P[k].coeffs()[f] / wf.coeffs()[f];
+        c.lo = c.lo.cwiseMin(q);
+        c.hi = c.hi.cwiseMax(q);
+      }
+      for (int dir = 0; dir < 2; ++dir)
+        for (int end = 0; end < 2; ++end) {
+          const double side = end == 0 ? (dir == 0 ? c.box.u0 : c.box.v0) : (dir == 0 ? c.box.u1 : c.box.v1);
+          const double bound = end == 0 ? box.lower(dir) : box.upper(dir);
+          c.pole[dir][end] = s.pole(dir, end) && std::abs(side - bound) <= 1e-12 * box.extent(dir);
+        }
+      cells.push_back(std::move(c));
+    }
+  }
+  return cells;
+}
+
+Form3 tangentForm(const SurfaceCell& c, int dir) {
+  const Bernstein wd = c.w.derivative(dir);
+  std::vector<Bernstein> t;
+  for (int k = 0; k < 3; ++k) t.push_back(c.P[k].derivative(dir) * c.w - c.P[k] * wd);
+  for (int k : {0, 1}) divideBoundaryFactors(t, k);
+  return {t[0], t[1], t[2]};
+}
+
+Form3 normalForm(const SurfaceCell& c) {
+  Bernstein Pu[3], Pv[3];
+  for (int k = 0; k < 3; ++k) {
+    Pu[k] = c.P[k].derivative(0);
+    Pv[k] = c.P[k].derivative(1);
+  }
+  auto cross = [](const Bernstein (&a)[3], const Bernstein (&b)[3], int k) {
+    const int i = (k + 1) % 3, j = (k + 2) % 3;
+    return a[i] * b[j] - a[j] * b[i];
+  };
+  const Bernstein wu = c.w.derivative(0), wv = c.w.derivative(1);
+  const bool rational = c.w.degree(0) > 0 || c.w.degree(1) > 0;
+  std::vector<Bernstein> n;
+  for (int k = 0; k < 3; ++k) {
+    if (!rational) {
+      n.push_back(cross(Pu, Pv, k));
+      continue;
+    }
+    n.push_back(c.w * cross(Pu, Pv, k) - wv * cross(Pu, c.P, k) - wu * cross(c.P, Pv, k));
+  }
+  for (int k : {0, 1}) divideBoundaryFactors(n, k);
+  return {n[0], n[1], n[2]};
+}
+
+DirectionCone directionCone(const Form3& f) {
+  DirectionCone cone;
+  const size_t m = f[0].size();
+  if (f[1].size() != m || f[2].size() != m) {
+    // Mixed degrees: raise to common ones.
+    std::vector<int> deg = f[0].degrees();
+    for (const Bernstein& p : f)
+      for (size_t k = 0; k < deg.size(); ++k) deg[k] = std::max(deg[k], p.degree(static_cast<int>(k)));
+    return directionCone({f[0].elevated(deg), f[1].elevated(deg), f[2].elevated(deg)});
+  }
+  std::vector<Vec3> v(m);
+  Vec3 sum = Vec3::Zero();
+  for (size_t i = 0; i < m; ++i) {
+    v[i] = Vec3(f[0].coeffs()[i], f[1].coeffs()[i], f[2].coeffs()[i]);
+    const double len = v[i].norm();
+    if (!(len > 0)) return cone;  // a zero coefficient: no bound
+    v[i] /= len;
+    sum += v[i];
+  }
+  if (!(sum.norm() > 1e-12 * m)) return cone;
+  cone.axis = sum.normalized();
+  double worst = 0;
+  for (const Vec3& d : v) worst = std::max(worst, std::acos(std::clamp(d.dot(cone.axis), -1.0, 1.0)));
+  // The circular cone holds the positive combinations only when it is convex.
+  cone.halfAngle = worst < 0.5 * M_PI ? worst : M_PI;
+  return cone;
+}
+
+Bernstein sideForm(const Bernstein& p, int dir, int end) { return sliceVariable(p, dir, end); }
+
+const SurfaceForms::Derived& SurfaceForms::derived(size_t cell) const {
+  std::unique_ptr<Derived>& d = derived_[cell];
+  if (!d) {
+    d = std::make_unique<Derived>();
+    for (int dir = 0; dir < 2; ++dir) {
+      d->tangent[dir] = tangentForm(cells_[cell], dir);
+      d->tangentCone[dir] = directionCone(d->tangent[dir]);
+    }
+    d->normal = normalForm(cells_[cell]);
+    d->normalCone = directionCone(d->normal);
+  }
+  return *d;
+}
+
+SurfaceForms::SurfaceForms(const Surface& s) : surface_(&s), cells_(surfaceCells(s)) {
+  derived_.resize(cells_.size());
+  const ParamBox& box = s.box();
+  const char names[2] = {'u', 'v'};
+  for (int dir = 0; dir < 2; ++dir) {
+    for (int end = 0; end < 2; ++end) {
+      if (s.pole(dir, end)) continue;
+      if (s.periodic(dir) && end == 1) continue;  // the seam once
+      const double value = end == 0 ? box.lower(dir) : box.upper(dir);
+      for (size_t i = 0; i < cells_.size(); ++i) {
+        const SurfaceCell& c = cells_[i];
+        const double side = end == 0 ? c.box.lower(dir) : c.box.upper(dir);
+        if (std::abs(side - value) > 1e-12 * box.extent(dir)) continue;
+        CellEdge e;
+        e.cell = static_cast<int>(i);
+        e.dir = dir;
+        e.end = end;
+        e.value = value;
+        e.w0 = c.box.lower(1 - dir);
+        e.w1 = c.box.upper(1 - dir);
+        for (int k = 0; k < 3; ++k) {
+          e.P[k] = sideForm(c.P[k], dir, end);
+          e.T[k] = sideForm(tangent(1 - dir, i)[k], dir, end);
+        }
+        e.w = sideForm(c.w, dir, end);
+        e.cone = directionCone(e.T);
+        e.name = std::string(1, names[dir]) + (end == 0 ? "0" : "1");
+        e.seam = s.periodic(dir);
+        edges_.push_back(std::move(e));
+      }
+    }
+  }
+  if (!s.periodic(0) && !s.periodic(1)) {
+    for (int eu = 0; eu < 2; ++eu)
+      for (int ev = 0; ev < 2; ++ev) {
+        SurfaceCorner k;
+        k.uv = Vec2(eu == 0 ? box.u0 : box.u1, ev == 0 ? box.v0 : box.v1);
+        k.point = s.point(k.uv);
+        k.name = std::string("u") + (eu == 0 ? "0" : "1") + "v" + (ev == 0 ? "0" : "1");
+        corners_.push_back(k);
+      }
+  }
+  for (int dir = 0; dir < 2; ++dir)
+    for (int end = 0; end < 2; ++end) {
+      if (!s.pole(dir, end)) continue;
+      SurfaceCorner k;
+      k.uv[dir] = end == 0 ? box.lower(dir) : box.upper(dir);
+      k.uv[1 - dir] = box.lower(1 - dir);
+      k.point = s.point(k.uv);
+      k.name = std::string(1, names[dir]) + (end == 0 ? "0" : "1");
+      k.pole = true;
+      corners_.push_back(k);
+    }
+}
+
+}  // namespace tracer
