@@ -10,6 +10,7 @@ set(TRACER_TRACE_SOURCES
   trace/initial_points.cpp
   trace/surface_cells.cpp
   trace/cell_solve.cpp
+  trace/contact_points.cpp
   trace/intersection.cpp
   trace/geodesic.cpp
   trace/parallel.cpp
