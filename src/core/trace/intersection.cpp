@@ -1,9 +1,11 @@
 #include "tracer/trace/intersection.h"
 
 #include "tracer/core/error.h"
+#include "tracer/core/segment_distance.h"
 #include "tracer/trace/constrained_curve.h"
 #include "tracer/trace/gradient.h"
 #include "tracer/trace/initial_points.h"
+#include "tracer/trace/surface_cells.h"
 
 namespace tracer {
 namespace {
@@ -65,26 +67,30 @@ std::vector<TracedCurve> intersect(const Surface& a, const ImplicitPtr& b,
 
 std::vector<TracedCurve> intersect(const Surface& a, const Surface& b, const TraceOptions& options,
                                    const std::optional<IntersectionStart>& start) {
+  if (!start) return intersectFaces(a, b, options).curves;
   PairCurve curve(a, b);
-  if (start) {
-    VecX x(4);
-    if (start->uv) {
-      x.head<2>() = *start->uv;
-      x.tail<2>() = start->uvB ? *start->uvB : closestPoint(b, a.point(*start->uv)).uv;
-    } else if (start->point) {
-      x.head<2>() = closestPoint(a, *start->point).uv;
-      x.tail<2>() = closestPoint(b, *start->point).uv;
-    } else {
-      throw InvalidInput("surface/surface intersection: the start needs a point or uv");
-    }
-    x = pairInitialPoint(a, b, x, options);
-    checkRegular(curve, x);
-    return {traceCurve(curve, x, options)};
+  VecX x(4);
+  if (start->uv) {
+    x.head<2>() = *start->uv;
+    x.tail<2>() = start->uvB ? *start->uvB : closestPoint(b, a.point(*start->uv)).uv;
+  } else if (start->point) {
+    x.head<2>() = closestPoint(a, *start->point).uv;
+    x.tail<2>() = closestPoint(b, *start->point).uv;
+  } else {
+    throw InvalidInput("surface/surface intersection: the start needs a point or uv");
   }
-  // Seeds: every node of a grid on a whose nearest node of a grid on b is within about a cell
-  // (Newton in R^4 takes them onto the curve, traceComponents skips those already traced).
-  const int n = std::max(options.grid, 2);
-  auto grid = [n](const Surface& s, std::vector<Vec2>& uv, std::vector<Vec3>& p) {
+  x = pairInitialPoint(a, b, x, options);
+  checkRegular(curve, x);
+  return {traceCurve(curve, x, options)};
+}
+
+namespace {
+
+// Seeds: every node of a grid on a whose nearest node of a grid on b is within about a cell
+// (Newton in R^4 takes them onto the curve).
+std::vector<VecX> gridSeeds(const Surface& a, const Surface& b, int grid) {
+  const int n = std::max(grid, 2);
+  auto nodes = [n](const Surface& s, std::vector<Vec2>& uv, std::vector<Vec3>& p) {
     const ParamBox& box = s.box();
     for (int i = 0; i <= n; ++i)
       for (int j = 0; j <= n; ++j) {
@@ -94,8 +100,8 @@ std::vector<TracedCurve> intersect(const Surface& a, const Surface& b, const Tra
   };
   std::vector<Vec2> uvA, uvB;
   std::vector<Vec3> pA, pB;
-  grid(a, uvA, pA);
-  grid(b, uvB, pB);
+  nodes(a, uvA, pA);
+  nodes(b, uvB, pB);
   const double cell = (a.size() + b.size()) / n;
   std::vector<VecX> seeds;
   for (size_t i = 0; i < pA.size(); ++i) {
@@ -113,7 +119,67 @@ std::vector<TracedCurve> intersect(const Surface& a, const Surface& b, const Tra
     x << uvA[i], uvB[best];
     seeds.push_back(x);
   }
-  return traceComponents(curve, seeds, cell / 2, options);
+  return seeds;
+}
+
+// True if p lies on one of the curves: within 5% of a chord's length of it (plus rounding).
+bool onTraced(const std::vector<TracedCurve>& curves, const Vec3& p, double eps) {
+  for (const TracedCurve& c : curves) {
+    if (c.points.size() == 1 && (c.points[0] - p).norm() <= eps) return true;
+    for (size_t i = 0; i + 1 < c.points.size(); ++i) {
+      const double len = (c.points[i + 1] - c.points[i]).norm();
+      if (segmentDistance(c.points[i], c.points[i + 1], p) <= 0.05 * len + eps) return true;
+    }
+  }
+  return false;
+}
+
+// Within `radius` of a pole point of s.
+bool nearPole(const Surface& s, const Vec3& p, double radius) {
+  for (int dir = 0; dir < 2; ++dir)
+    for (int end = 0; end < 2; ++end) {
+      if (!s.pole(dir, end)) continue;
+      Vec2 uv;
+      uv[dir] = end == 0 ? s.box().lower(dir) : s.box().upper(dir);
+      uv[1 - dir] = s.box().lower(1 - dir);
+      if ((s.point(uv) - p).norm() <= radius) return true;
+    }
+  return false;
+}
+
+}  // namespace
+
+StaticIntersection intersectFaces(const Surface& a, const Surface& b, const TraceOptions& options,
+                                  const ContactOptions& contactOptions) {
+  StaticIntersection out;
+  const SurfaceForms fa(a), fb(b);
+  const std::vector<ContactPoint> contacts = findContactPoints(fa, fb, contactOptions, &out.contacts);
+  std::vector<VecX> seeds = intersectionSeeds(fa, fb, SeedOptions{}, &out.seeds);
+  for (const ContactPoint& c : contacts) seeds.insert(seeds.end(), c.branches.begin(), c.branches.end());
+  const std::vector<VecX> grid = gridSeeds(a, b, options.grid);
+  seeds.insert(seeds.end(), grid.begin(), grid.end());
+
+  const PairCurve curve(a, b);
+  const double size = std::max(a.size(), b.size()), eps = 1e-9 * size;
+  const double slackA = 1e-9 * std::max(a.box().extent(0), a.box().extent(1));
+  const double slackB = 1e-9 * std::max(b.box().extent(0), b.box().extent(1));
+  VecX v(4);
+  for (const VecX& seed : seeds) {
+    VecX x = seed;
+    if (!curve.project(x)) continue;
+    curve.wrap(x);
+    if (!a.contains(x.head<2>(), slackA) || !b.contains(x.tail<2>(), slackB)) continue;
+    const Vec3 p = curve.point(x);
+    if (onTraced(out.curves, p, eps)) continue;
+    if (nearPole(a, p, 1e-6 * size) || nearPole(b, p, 1e-6 * size)) continue;
+    if (!curve.velocity(x, v)) continue;  // a singular point: its branches have other seeds
+    TracedCurve c = traceCurve(curve, x, options);
+    if (!c.closed && c.length <= eps) continue;
+    out.curves.push_back(std::move(c));
+  }
+  for (const ContactPoint& c : contacts)
+    if (c.isolated && !c.unresolved && !onTraced(out.curves, c.point, 1e-7 * size)) out.points.push_back(c);
+  return out;
 }
 
 }  // namespace tracer

@@ -11,6 +11,7 @@ set(TRACER_TRACE_SOURCES
   trace/surface_cells.cpp
   trace/cell_solve.cpp
   trace/contact_points.cpp
+  trace/intersection_seeds.cpp
   trace/intersection.cpp
   trace/geodesic.cpp
   trace/parallel.cpp

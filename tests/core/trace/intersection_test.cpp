@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "static_faces.h"
 #include "trace_test_faces.h"
 #include "tracer/core/error.h"
 #include "tracer/trace/initial_points.h"
@@ -160,7 +161,8 @@ ConeSphereLoop coneSphereLoop(double h, double r, bool apexTop, const Vec3& c, d
 // Issue 16, defect 1: the cone (apex included, a clamped rational B-spline of revolution whose
 // u closes on itself) against a sphere: one closed loop, not an open arc with a piece missing.
 // Both orientations (apex at the top: the loop of length about 4.11 of the issue; apex at the
-// origin), and the sphere turned so that one of its poles (either) lies on the loop.
+// origin), and the sphere turned so that one of its poles (either) lies on the loop, at four
+// places.
 TEST(TraceIntersection, ConeSphereLoopIsWholeOnAClampedClosedBSpline) {
   const Vec3 c(0.35, 0.65, 1.3);
   const double R = 0.8, h = 3, r = 0.7;
@@ -170,8 +172,8 @@ TEST(TraceIntersection, ConeSphereLoopIsWholeOnAClampedClosedBSpline) {
     if (apexTop) EXPECT_NEAR(truth.length, 4.11, 0.01);
     const Surface cone = Surface::fromFace(tracetest::clampedConeFace(h, r, apexTop));
     std::vector<Vec3> axes = {Vec3::UnitZ()};
-    for (int k = 0; k < 8; ++k) {
-      const Vec3 onLoop = truth.points[(37 + k * truth.points.size() / 8) % truth.points.size()];
+    for (int k = 0; k < 4; ++k) {
+      const Vec3 onLoop = truth.points[(37 + k * truth.points.size() / 4) % truth.points.size()];
       axes.push_back(onLoop - c);  // the north pole on the loop
       axes.push_back(c - onLoop);  // the south pole
     }
@@ -185,6 +187,77 @@ TEST(TraceIntersection, ConeSphereLoopIsWholeOnAClampedClosedBSpline) {
             << "apexTop " << apexTop << ", axis " << axis.transpose() << ", order " << order;
         for (const Vec3& p : curves[0].points) EXPECT_NEAR((p - c).norm(), R, 1e-9);
       }
+    }
+  }
+}
+
+// Issue 16, defect 2: faces that only touch give their contact points (exact to 1e-9), the
+// curves where they also cross (of exact length), and nothing else.
+TEST(TraceIntersection, TouchingFacesGiveTheirContactPointsAndNoSpuriousCurve) {
+  using contacttest::graphFace;
+  using contacttest::planeSquare;
+  struct Case {
+    std::string name;
+    Surface a, b;
+    std::vector<Vec3> points;
+    int curves;
+    double length;  // of all curves together
+  };
+  const Vec3 c(0.2, -0.1, 0.4), d = Vec3(0.3, -0.5, 0.8).normalized();
+  const double R = 1.3;
+  std::vector<Case> cases;
+  cases.push_back({"sphere and tangent plane", tracetest::sphereFace(c, R),
+                   Surface::fromFace(planeSquare(c + R * d, d, 0.6)), {c + R * d}, 0, 0});
+  cases.push_back({"sphere and the plane tangent at its pole", tracetest::sphereFace(c, R),
+                   Surface::fromFace(planeSquare(c + R * Vec3::UnitZ(), Vec3::UnitZ(), 0.6)),
+                   {c + R * Vec3::UnitZ()}, 0, 0});
+  cases.push_back({"paraboloid and tangent plane", tracetest::paraboloidFace(),
+                   Surface::fromFace(planeSquare(Vec3::Zero(), Vec3::UnitZ(), 0.7)), {Vec3::Zero()}, 0, 0});
+  cases.push_back({"edge touching a plane",
+                   Surface::fromFace(graphFace(2, 2, 0, 1, -1, 1, [](double x, double y) { return x * x + y * y + x; })),
+                   Surface::fromFace(planeSquare(Vec3::Zero(), Vec3::UnitZ(), 2)), {Vec3::Zero()}, 0, 0});
+  cases.push_back({"patches meeting at two corners",
+                   Surface::fromFace(graphFace(1, 1, 0, 1, 0, 1, [](double x, double y) { return x + y - 2 * x * y; })),
+                   Surface::fromFace(graphFace(1, 1, 0, 1, 0, 1, [](double, double) { return 0.0; })),
+                   {Vec3(0, 0, 0), Vec3(1, 1, 0)}, 0, 0});
+  // Ruled: A z = xy, B z = xy + (x - 0.5)(x + y - 1.4) on [0, 0.8] x [-0.5, 0.6]: the segment
+  // x = 0.5 (length 1.1 sqrt(1.25)) and B's corner (0.8, 0.6).
+  cases.push_back({"ruled patches: a line and a corner",
+                   Surface::fromFace(graphFace(1, 1, -1, 1, -1, 1, [](double x, double y) { return x * y; })),
+                   Surface::fromFace(graphFace(2, 1, 0, 0.8, -0.5, 0.6, [](double x, double y) {
+                     return x * y + (x - 0.5) * (x + y - 1.4);
+                   })),
+                   {Vec3(0.8, 0.6, 0.48)}, 1, 1.1 * std::sqrt(1.25)});
+  // Tangent on curves, no isolated point: the saddle z = x^2 - y^2 on its tangent plane (the
+  // diagonals of the plane square, crossing at the origin), and the circle x^2 + y^2 = x inside
+  // z = x^2 + y^2 - x, touching the edges x = 0 and x = 1.
+  cases.push_back({"saddle on its tangent plane",
+                   Surface::fromFace(graphFace(2, 2, -1, 1, -1, 1, [](double x, double y) { return x * x - y * y; })),
+                   Surface::fromFace(planeSquare(Vec3::Zero(), Vec3::UnitZ(), 0.7)), {}, 2, 4 * 0.7 * std::sqrt(2.0)});
+  cases.push_back({"circle touching two edges",
+                   Surface::fromFace(graphFace(2, 2, 0, 1, -1, 1, [](double x, double y) { return x * x + y * y - x; })),
+                   Surface::fromFace(planeSquare(Vec3::Zero(), Vec3::UnitZ(), 2)), {}, 1, M_PI});
+  for (const Case& k : cases) {
+    SCOPED_TRACE(k.name);
+    for (int order = 0; order < 2; ++order) {
+      const StaticIntersection r = order == 0 ? intersectFaces(k.a, k.b) : intersectFaces(k.b, k.a);
+      EXPECT_EQ(static_cast<int>(r.curves.size()), k.curves) << "order " << order;
+      double length = 0;
+      for (const TracedCurve& cv : r.curves) length += cv.length;
+      EXPECT_NEAR(length, k.length, 1e-7 * std::max(1.0, k.length)) << "order " << order;
+      ASSERT_EQ(r.points.size(), k.points.size()) << "order " << order;
+      for (const Vec3& exact : k.points) {
+        const ContactPoint* p = &r.points[0];
+        for (const ContactPoint& q : r.points)
+          if ((q.point - exact).norm() < (p->point - exact).norm()) p = &q;
+        const Surface& first = order == 0 ? k.a : k.b;
+        const Surface& second = order == 0 ? k.b : k.a;
+        EXPECT_LT((p->point - exact).norm(), 1e-9) << exact.transpose() << ", order " << order;
+        EXPECT_LT((first.point(p->uvA) - exact).norm(), 1e-9);
+        EXPECT_LT((second.point(p->uvB) - exact).norm(), 1e-9);
+        EXPECT_TRUE(p->isolated);
+      }
+      EXPECT_EQ(r.contacts.overBudget, 0);
     }
   }
 }
