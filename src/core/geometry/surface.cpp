@@ -75,6 +75,20 @@ Handle(Geom_BSplineSurface) toBSpline(const Handle(Geom_Surface)& surface, Param
     // A clamped B-spline that closes on itself (a surface of revolution built over a
     // non-periodic circle) has a seam, not two boundaries: made periodic, exactly the same
     // surface, so that curves cross it as they cross an analytic face's seam.
+    // Unclamped ends (knots beyond the bounds, as FreeCAD's setNotPeriodic leaves a circle):
+    // clamped first, the same surface on its bounds, so that its end rows are its edges.
+    const bool clampedU = result->IsUPeriodic() || (result->UMultiplicity(1) == result->UDegree() + 1 &&
+                                                    result->UMultiplicity(result->NbUKnots()) == result->UDegree() + 1);
+    const bool clampedV = result->IsVPeriodic() || (result->VMultiplicity(1) == result->VDegree() + 1 &&
+                                                    result->VMultiplicity(result->NbVKnots()) == result->VDegree() + 1);
+    if (!clampedU || !clampedV) {
+      double u0, u1, v0, v1;
+      result->Bounds(u0, u1, v0, v1);
+      Handle(Geom_BSplineSurface) clamped = Handle(Geom_BSplineSurface)::DownCast(result->Copy());
+      clamped->Segment(u0, u1, v0, v1);
+      for (int dir = 0; dir < 2; ++dir)
+        if (!(dir == 0 ? clampedU : clampedV) && closesOnItself(clamped, dir)) result = clamped;
+    }
     for (int dir = 0; dir < 2; ++dir) {
       if (!(dir == 0 ? result->IsUPeriodic() : result->IsVPeriodic()) && closesOnItself(result, dir)) {
         try {

@@ -433,6 +433,24 @@ TEST(GeometrySurface, ClampedBSplineThatClosesOnItselfIsPeriodic) {
     }
   // Just across the seam: the surface at the other end.
   EXPECT_TRUE(closeRel(s.point(Vec2(3.1, 0.5)), toVec(bs->Value(0.1, 0.5)), 1e-14, "across"));
+  // The same circle with unclamped ends (knots -1, 0, 1, 2, 3, 4 of multiplicities 1, 2, 2, 2,
+  // 2, 1: FreeCAD's setNotPeriodic leaves it so), bounds [0, 3]: periodic too.
+  TColStd_Array1OfReal uk2(1, 6);
+  TColStd_Array1OfInteger um2(1, 6);
+  for (int i = 0; i < 6; ++i) {
+    uk2(i + 1) = i - 1;
+    um2(i + 1) = (i == 0 || i == 5) ? 1 : 2;
+  }
+  Handle(Geom_BSplineSurface) unclamped = new Geom_BSplineSurface(poles, weights, uk2, vk, um2, vm, 2, 1);
+  const Surface su = Surface::fromFace(makeFace(unclamped));
+  EXPECT_TRUE(su.periodic(0));
+  EXPECT_NEAR(su.box().u0, 0, 1e-15);
+  EXPECT_NEAR(su.box().u1, 3, 1e-15);
+  for (int i = 0; i <= 12; ++i)
+    for (double v : {0.0, 0.3, 1.0}) {
+      const double uu = 3.0 * i / 12;
+      EXPECT_TRUE(closeRel(su.point(Vec2(uu, v)), toVec(unclamped->Value(uu, v)), 1e-14, "unclamped point"));
+    }
   // Not closed (the last row moved): stays as it is.
   poles(7, 2) = gp_Pnt(0.7, 0.01, 0);
   Handle(Geom_BSplineSurface) open = new Geom_BSplineSurface(poles, weights, uk, vk, um, vm, 2, 1);
