@@ -348,14 +348,61 @@ def closest_point(face, point, start_uv=None):
     return [curve]
 
 
+class ContactPoint:
+    """A point where two faces touch without crossing (an isolated point of their
+    intersection): `.kind` 'contact', `.point` (FreeCAD.Vector), `.uv` and `.uv_b` (each face's
+    own parameters), `.place` ('interior', 'edge_a', 'edge_b', 'corner_a', 'corner_b', 'edges':
+    where on the faces), `.boundary` and `.boundary_b` (the edge or corner of each face it lies
+    on, 'u0', 'u1v0', or ''), `.tangent` (the faces' normals are parallel there), `.gap` (the
+    distance between the two faces' points)."""
+
+    __slots__ = ("kind", "point", "uv", "uv_b", "place", "boundary", "boundary_b", "tangent", "gap")
+
+    def __init__(self, core_point, a, b):
+        import FreeCAD
+
+        p = tuple(core_point.point)
+        self.kind = "contact"
+        self.point = FreeCAD.Vector(*p)
+        self.uv = a.to_face([p], [core_point.uv_a])[0]
+        self.uv_b = b.to_face([p], [core_point.uv_b])[0]
+        self.place = core_point.place
+        self.boundary, self.boundary_b = core_point.boundary_a, core_point.boundary_b
+        self.tangent = core_point.tangent
+        self.gap = core_point.gap
+
+    def __repr__(self):
+        return f"<Tracer.curves.ContactPoint {self.place} at ({self.point.x:.6g}, {self.point.y:.6g}, {self.point.z:.6g})>"
+
+
+class Intersection(list):
+    """The curves of an intersection (a list of Curve), with `.points`: the isolated contact
+    points (ContactPoint) of two faces, and `.complete`: False where the faces touch along a
+    curve or over an area, which is not reported (a warning says so)."""
+
+    def __init__(self, curves=(), points=(), complete=True):
+        super().__init__(curves)
+        self.points = list(points)
+        self.complete = complete
+
+
 def intersect(shape_a, shape_b, start=None, **options):
-    """The intersection curves of two surfaces, each a face or an Implicit: every component,
-    or the one through `start` (a point near the intersection). `.uv` are on A (when A is a
-    face), `.uv_b` on B (when both are faces)."""
+    """The intersection of two surfaces, each a face or an Implicit: every component, or the
+    one through `start` (a point near the intersection). `.uv` are on A (when A is a face),
+    `.uv_b` on B (when both are faces). An Intersection (a list of Curve); for two faces
+    without a start, its `.points` are the isolated points where they only touch."""
     a, b = _surface(shape_a, "intersect: A"), _surface(shape_b, "intersect: B")
     start = None if start is None else vector3(start, "start")
-    return _curves(_core.trace_intersection(_core_of(a), _core_of(b), start, _options(**options)), a,
-                   b if isinstance(a, _Parametric) else None)
+    if start is None and isinstance(a, _Parametric) and isinstance(b, _Parametric):
+        curves, points, unresolved = _core.intersect_faces(a.core, b.core, _options(**options))
+        if unresolved:
+            import warnings
+
+            warnings.warn(f"intersect: the faces touch along a curve or over an area in {unresolved} place(s); "
+                          "such contacts are not reported", stacklevel=2)
+        return Intersection(_curves(curves, a, b), [ContactPoint(p, a, b) for p in points], not unresolved)
+    return Intersection(_curves(_core.trace_intersection(_core_of(a), _core_of(b), start, _options(**options)), a,
+                                b if isinstance(a, _Parametric) else None))
 
 
 def parallel(face, curve, distance, method="geodesic", **options):

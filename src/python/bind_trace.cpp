@@ -11,6 +11,7 @@
 
 #include "conversions.h"
 #include "tracer/core/error.h"
+#include "tracer/trace/contact_points.h"
 #include "tracer/trace/gradient.h"
 #include "tracer/trace/helix.h"
 #include "tracer/trace/intersection.h"
@@ -314,6 +315,56 @@ void bindTrace(py::module_& m) {
       "ODE: every component, or the one found by gradient flow from `start` ((x, y, z) near\n"
       "the curve, (u, v) on the parametric one, or (u1, v1, u2, v2)). `.uv` is on the first\n"
       "parametric surface (an implicit `a` with a parametric `b`: on `b`), `.uv_b` on `b`.");
+
+  py::class_<ContactPoint>(m, "ContactPoint",
+                           "A point where two faces touch (contact_points.h): isolated, or where they are\n"
+                           "tangent on an intersection curve.")
+      .def_property_readonly("point", [](const ContactPoint& c) { return toTuple(c.point); })
+      .def_property_readonly("uv_a", [](const ContactPoint& c) { return toTuple(c.uvA); },
+                             "parameters on A, as Surface.point takes them")
+      .def_property_readonly("uv_b", [](const ContactPoint& c) { return toTuple(c.uvB); })
+      .def_property_readonly(
+          "place", [](const ContactPoint& c) { return std::string(contactPlaceName(c.place)); },
+          "'interior', 'edge_a', 'edge_b', 'corner_a', 'corner_b' or 'edges'")
+      .def_readonly("boundary_a", &ContactPoint::boundaryA, "A's edge or corner ('u0', 'u1v0'), or ''")
+      .def_readonly("boundary_b", &ContactPoint::boundaryB)
+      .def_readonly("gap", &ContactPoint::gap, "distance between the two faces' points")
+      .def_readonly("tangent", &ContactPoint::tangent, "the faces' normals are parallel there")
+      .def_readonly("isolated", &ContactPoint::isolated, "no intersection curve leaves it")
+      .def_readonly("degenerate", &ContactPoint::degenerate, "classified by the ring probe")
+      .def_readonly("unresolved", &ContactPoint::unresolved, "on a contact curve or area (not classified)")
+      .def("__repr__", [](const ContactPoint& c) {
+        return "<ContactPoint " + std::string(contactPlaceName(c.place)) + (c.isolated ? " isolated" : "") +
+               " at (" + std::to_string(c.point.x()) + ", " + std::to_string(c.point.y()) + ", " +
+               std::to_string(c.point.z()) + ")>";
+      });
+
+  m.def(
+      "contact_points",
+      [](const Surface& a, const Surface& b, double tolerance) {
+        ContactOptions o;
+        o.tolerance = tolerance;
+        py::gil_scoped_release nogil;
+        return findContactPoints(a, b, o);
+      },
+      py::arg("a"), py::arg("b"), py::arg("tolerance") = ContactOptions{}.tolerance,
+      "Every contact point of two Surfaces (the subdivision solver on the tangency systems and the\n"
+      "boundaries' contacts), classified: a list of ContactPoint.");
+
+  m.def(
+      "intersect_faces",
+      [](const Surface& a, const Surface& b, std::optional<TraceOptions> options) {
+        const TraceOptions o = optionsOr(options);
+        StaticIntersection r;
+        {
+          py::gil_scoped_release nogil;
+          r = intersectFaces(a, b, o);
+        }
+        return std::make_tuple(r.curves, r.points, r.contacts.overBudget);
+      },
+      py::arg("a"), py::arg("b"), py::arg("options") = py::none(),
+      "The whole intersection of two Surfaces: (curves, isolated contact points, unresolved), where\n"
+      "unresolved > 0 counts the places the faces touch along a curve or over an area (not reported).");
 
   m.def(
       "trace_parallel",
