@@ -79,12 +79,14 @@ Bernstein Bernstein::derivative(int k) const {
   if (d == 0) return Bernstein(deg, 0.0);
   deg[k] = d - 1;
   Bernstein r(deg);
-  std::vector<int> idx(vars(), 0);
-  do {
-    std::vector<int> hi = idx;
-    ++hi[k];
-    r.at(idx) = d * (at(hi) - at(idx));
-  } while (next(idx, deg));
+  // Along k: r_j = d (c_{j+1} - c_j), the layers below k contiguous rows of the stride.
+  const size_t sk = strides_[k], outer = coeffs_.size() / (sk * (d + 1));
+  for (size_t o = 0; o < outer; ++o) {
+    const double* c = coeffs_.data() + o * sk * (d + 1);
+    double* q = r.coeffs_.data() + o * sk * d;
+    for (int j = 0; j < d; ++j)
+      for (size_t i = 0; i < sk; ++i) q[j * sk + i] = d * (c[(j + 1) * sk + i] - c[j * sk + i]);
+  }
   return r;
 }
 

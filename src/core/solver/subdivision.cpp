@@ -199,10 +199,17 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
     for (double c : p.coeffs()) scale = std::max(scale, std::abs(c));
   if (scale == 0) scale = 1;
   const VectorXd width = dhi - dlo;
-  // Derivatives of the root-level system, for Newton in local coordinates of the domain.
-  std::vector<std::vector<Bernstein>> rootDf(n);
-  for (int i = 0; i < n; ++i)
-    for (int k = 0; k < n; ++k) rootDf[i].push_back(root[i].derivative(k));
+  // Derivatives of the root-level system, for Newton in local coordinates of the domain: made
+  // when a box first needs them (a system discarded at its first box never does).
+  std::vector<std::vector<Bernstein>> rootDf;
+  auto derivatives = [&]() -> const std::vector<std::vector<Bernstein>>& {
+    if (rootDf.empty()) {
+      rootDf.resize(n);
+      for (int i = 0; i < n; ++i)
+        for (int k = 0; k < n; ++k) rootDf[i].push_back(root[i].derivative(k));
+    }
+    return rootDf;
+  };
 
   SolverStats st;
   std::vector<SolverRoot> roots;
@@ -214,14 +221,14 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
     VectorXd v;
     MatrixXd J;
     for (int it = 0; it < 30; ++it) {
-      evaluateLocal(root, rootDf, y, v, J);
+      evaluateLocal(root, derivatives(), y, v, J);
       if (v.cwiseAbs().maxCoeff() <= o.newtonTolerance * scale) break;
       Eigen::FullPivLU<MatrixXd> lu(J);
       if (lu.rank() < n) break;
       y -= lu.solve(v);
       if (!y.allFinite()) return false;
     }
-    evaluateLocal(root, rootDf, y, v, J);
+    evaluateLocal(root, derivatives(), y, v, J);
     out.x = dlo + y.cwiseProduct(width);
     out.residual = v.cwiseAbs().maxCoeff();
     return (y.array() >= -1e-9).all() && (y.array() <= 1 + 1e-9).all();
@@ -258,7 +265,7 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
     const VectorXd centre = blo + 0.5 * (bhi - blo);
     VectorXd fc;
     MatrixXd Jc;
-    evaluateLocal(root, rootDf, centre, fc, Jc);
+    evaluateLocal(root, derivatives(), centre, fc, Jc);
     Jc = Jc * (bhi - blo).asDiagonal();
     Eigen::FullPivLU<MatrixXd> lu(Jc);
     const bool preconditioned = lu.rank() == n;
