@@ -89,6 +89,7 @@ struct ContactStats {
   long systems = 0;     // cell systems given to the solver
   long roots = 0;       // roots found before filtering and merging
   long overBudget = 0;  // systems skipped past the budget
+  long boxes = 0;       // solver boxes examined
   double cpuSeconds = 0;
 };
 

@@ -43,7 +43,7 @@ struct SeedOptions {
 };
 
 struct SeedStats {
-  long systems = 0, roots = 0, overBudget = 0;
+  long systems = 0, roots = 0, overBudget = 0, boxes = 0;
   double cpuSeconds = 0;
 };
 

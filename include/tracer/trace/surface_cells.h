@@ -14,6 +14,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -56,6 +57,15 @@ struct DirectionCone {
 };
 DirectionCone directionCone(const Form3& f);
 
+// The product a(x) b(y) of forms in separate variables (x first, then y): a tensor product,
+// whose coefficients are the products of the factors' (no binomial weights, no elevation).
+Bernstein outer(const Bernstein& a, const Bernstein& b);
+// sum_k a_k(x) b_k(y).
+Bernstein outerDot(const Form3& a, const Form3& b);
+// base(x) - mu X(x) with mu over [-m, m] appended as the last variable (degree 1); base and X
+// of the same degrees.
+Bernstein minusWindow(const Bernstein& base, const Bernstein& X, double m);
+
 // The form restricted to the side (dir, end) of its cell: one variable (the running one).
 Bernstein sideForm(const Bernstein& p, int dir, int end);
 
@@ -86,6 +96,30 @@ struct SurfaceCorner {
   bool pole = false;
 };
 
+// A part of a cell: the cell's forms restricted to a sub-box of its local coordinates (the
+// derived forms so restricted are positive multiples of the part's own, which leaves the
+// systems' roots and the cones unchanged), with its own bounding box and cones. The systems on
+// a pair of cells are solved on pairs of parts: split until their boxes part or their cones
+// rule the system out (a transversal crossing has no tangency), which is cheaper than one
+// system on wide cells.
+struct CellPart {
+  size_t cell = 0;
+  ParamBox box;  // in the surface's parameters
+  Bernstein P[3], w;
+  Form3 tangent[2], normal;
+  DirectionCone tangentCone[2], normalCone;
+  Vec3 lo, hi;
+  bool pole[2][2] = {{false, false}, {false, false}};
+};
+
+// Calls solve(a', b') on parts a' of a and b' of b whose bounding boxes meet within `slack` and
+// that `possible` does not rule out (by their cones): the larger of the two (by its box) is
+// quartered, at most `depth` times along each branch, until both normal cones are narrower than
+// 0.1 radian.
+void refinePairs(const CellPart& a, const CellPart& b, double slack, int depth,
+                 const std::function<bool(const CellPart&, const CellPart&)>& possible,
+                 const std::function<void(const CellPart&, const CellPart&)>& solve);
+
 // Everything the static systems need of one surface: the cells, boundary iso-lines and corners
 // at once; each cell's tangent and normal forms and their cones when first asked for (a sheet of
 // 10^4 cells meets another face on a few of them).
@@ -101,6 +135,9 @@ class SurfaceForms {
   const Form3& normal(size_t cell) const { return derived(cell).normal; }
   const DirectionCone& tangentCone(int dir, size_t cell) const { return derived(cell).tangentCone[dir]; }
   const DirectionCone& normalCone(size_t cell) const { return derived(cell).normalCone; }
+  // The whole cell as a part; a part's four quarters (halves in u and in v).
+  CellPart part(size_t cell) const;
+  static std::array<CellPart, 4> quarters(const CellPart& p);
 
  private:
   struct Derived {

@@ -4,13 +4,13 @@
 #include <algorithm>
 #include <cmath>
 #include <ctime>
+#include <map>
 #include <tuple>
 
 #include "tracer/core/tangent_coordinates.h"
 #include "tracer/trace/cell_solve.h"
 #include "tracer/trace/constrained_curve.h"
 #include "tracer/trace/surface_cells.h"
-#include "tracer/track/transition_system.h"
 
 namespace tracer {
 
@@ -30,29 +30,15 @@ namespace {
 
 // --- forms ---------------------------------------------------------------------------------
 
-Bernstein lift(const Bernstein& p, int vars, const std::vector<int>& map) { return liftVariables(p, vars, map); }
-
-Form3 lift3(const Form3& f, int vars, const std::vector<int>& map) {
-  return {lift(f[0], vars, map), lift(f[1], vars, map), lift(f[2], vars, map)};
-}
-
-Bernstein dot(const Form3& a, const Form3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-
-Form3 cross(const Form3& a, const Form3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-
-// The largest norm of a vector form's coefficient vectors (the forms raised to common degrees):
-// a bound on its values.
+// A bound on a vector form's norm over its box: each component lies between its smallest and
+// largest coefficient.
 double maxNorm(const Form3& f) {
-  std::vector<int> deg = f[0].degrees();
-  for (const Bernstein& p : f)
-    for (size_t k = 0; k < deg.size(); ++k) deg[k] = std::max(deg[k], p.degree(static_cast<int>(k)));
-  const Form3 e = {f[0].elevated(deg), f[1].elevated(deg), f[2].elevated(deg)};
-  double m = 0;
-  for (size_t i = 0; i < e[0].size(); ++i)
-    m = std::max(m, Vec3(e[0].coeffs()[i], e[1].coeffs()[i], e[2].coeffs()[i]).norm());
-  return m;
+  double sum = 0;
+  for (const Bernstein& p : f) {
+    const double m = std::max(std::abs(p.minCoeff()), std::abs(p.maxCoeff()));
+    sum += m * m;
+  }
+  return std::sqrt(sum);
 }
 
 bool boxesMeet(const Vec3& lo1, const Vec3& hi1, const Vec3& lo2, const Vec3& hi2, double slack) {
@@ -84,6 +70,20 @@ void cellVariables(const SurfaceCell& c, std::vector<CellVariable>& vars) {
     vars.push_back(v);
   }
 }
+
+void partVariables(const CellPart& c, std::vector<CellVariable>& vars) {
+  for (int dir = 0; dir < 2; ++dir) {
+    CellVariable v;
+    v.lo = c.box.lower(dir);
+    v.hi = c.box.upper(dir);
+    v.shrinkLo = c.pole[dir][0];
+    v.shrinkHi = c.pole[dir][1];
+    vars.push_back(v);
+  }
+}
+
+// Cell pairs are split into parts at most this many times (to 1/8 of a cell).
+constexpr int kPartDepth = 3;
 
 CellVariable edgeVariable(const CellEdge& e) {
   CellVariable v;
@@ -325,6 +325,7 @@ std::vector<ContactPoint> findContactPoints(const SurfaceForms& fa, const Surfac
   auto run = [&](std::vector<Bernstein> f, const std::vector<CellVariable>& vars, auto&& toCandidate) {
     ++st.systems;
     CellSolve r = solveCells(std::move(f), vars, o.solver, o.budget);
+    st.boxes += r.overBudget ? o.budget : r.stats.boxes;
     if (r.overBudget) {
       ++st.overBudget;
       unresolved.emplace_back(regionLo, regionHi);
@@ -338,28 +339,69 @@ std::vector<ContactPoint> findContactPoints(const SurfaceForms& fa, const Surfac
     }
   };
 
-  // Interior tangencies: (u, v, u^, v^, mu).
+  // The other face's side of x - x^ = mu n^ (homogeneous: P w^ - P^ w - mu w w^ n^): w^ n^,
+  // with w^ and P^ raised to its degrees (2 variables).
+  struct HSide {
+    Form3 wn, P;
+    Bernstein w;
+    double m;  // the mu window: |mu n^| up to `window`
+  };
+  auto hSide = [&](const Bernstein (&P)[3], const Bernstein& w, const Form3& n) {
+    HSide h;
+    std::vector<int> deg = w.degrees();
+    for (int k = 0; k < 3; ++k) {
+      h.wn[k] = w * n[k];
+      for (size_t v = 0; v < deg.size(); ++v)
+        deg[v] = std::max({deg[v], h.wn[k].degree(static_cast<int>(v)), P[k].degree(static_cast<int>(v))});
+    }
+    for (int k = 0; k < 3; ++k) {
+      h.wn[k] = h.wn[k].elevated(deg);
+      h.P[k] = P[k].elevated(deg);
+    }
+    h.w = w.elevated(deg);
+    h.m = window / std::max(maxNorm(n), 1e-300);
+    return h;
+  };
+  // f_k = P_k(x) w^(y) - w(x) P^_k(y) - mu w(x) (w^ n^)_k(y), mu over [-m, m] (last).
+  auto contactEquations = [&](const Bernstein (&P)[3], const Bernstein& w, const HSide& h) {
+    std::vector<Bernstein> f;
+    const Bernstein wo = w.elevated(P[0].degrees());
+    for (int k = 0; k < 3; ++k) {
+      Bernstein base = outer(P[k], h.w);
+      base.axpy(-1.0, outer(wo, h.P[k]));
+      f.push_back(minusWindow(base, outer(wo, h.wn[k]), h.m));
+    }
+    return f;
+  };
+
+  // Interior tangencies: (u, v, u^, v^, mu), on pairs of cell parts whose normals can be
+  // parallel; the tangency equations (cheap) first, one of one sign ruling the pair out.
+  auto parallel = [](const CellPart& pa, const CellPart& pb) { return parallelPossible(pa.normalCone, pb.normalCone); };
+  // B's side per part of B (a part meets many of A's), by its cell and its box's corner.
+  std::map<std::tuple<size_t, double, double, double>, HSide> hSides;
+  auto tangency = [&](const CellPart& ca, const CellPart& cb) {
+    Bernstein tu = outerDot(ca.tangent[0], cb.normal), tv = outerDot(ca.tangent[1], cb.normal);
+    if (tu.excludesZero() || tv.excludesZero()) return;
+    const auto key = std::make_tuple(cb.cell, cb.box.u0, cb.box.v0, cb.box.u1);
+    auto it = hSides.find(key);
+    if (it == hSides.end()) it = hSides.emplace(key, hSide(cb.P, cb.w, cb.normal)).first;
+    const HSide& h = it->second;
+    std::vector<Bernstein> f = contactEquations(ca.P, ca.w, h);
+    f.push_back(tu.embedded(5, 0));
+    f.push_back(tv.embedded(5, 0));
+    std::vector<CellVariable> vars;
+    partVariables(ca, vars);
+    partVariables(cb, vars);
+    vars.push_back(muVariable(h.m));
+    region(ca.lo, ca.hi, cb.lo, cb.hi);
+    run(std::move(f), vars, [](const Eigen::VectorXd& x) { return Candidate{Vec2(x(0), x(1)), Vec2(x(2), x(3))}; });
+  };
   for (size_t i = 0; i < fa.cells().size(); ++i) {
     const SurfaceCell& ca = fa.cells()[i];
-    const std::vector<int> mA = {0, 1}, mB = {2, 3};
     for (size_t j = 0; j < fb.cells().size(); ++j) {
       const SurfaceCell& cb = fb.cells()[j];
       if (!boxesMeet(ca.lo, ca.hi, cb.lo, cb.hi, window)) continue;
-      if (!parallelPossible(fa.normalCone(i), fb.normalCone(j))) continue;
-      const double m = window / std::max(maxNorm(fb.normal(j)), 1e-300);
-      const Bernstein w = lift(ca.w, 5, mA), wh = lift(cb.w, 5, mB), mu = Bernstein::affine(5, 4, 0, 1);
-      const Form3 nh = lift3(fb.normal(j), 5, mB);
-      const Bernstein muwwh = (w * wh) * mu * (2 * m) - (w * wh) * m;  // mu over [-m, m]
-      std::vector<Bernstein> f;
-      for (int k = 0; k < 3; ++k) f.push_back(lift(ca.P[k], 5, mA) * wh - lift(cb.P[k], 5, mB) * w - muwwh * nh[k]);
-      f.push_back(dot(lift3(fa.tangent(0, i), 5, mA), nh));
-      f.push_back(dot(lift3(fa.tangent(1, i), 5, mA), nh));
-      std::vector<CellVariable> vars;
-      cellVariables(ca, vars);
-      cellVariables(cb, vars);
-      vars.push_back(muVariable(m));
-      region(ca.lo, ca.hi, cb.lo, cb.hi);
-      run(std::move(f), vars, [](const Eigen::VectorXd& x) { return Candidate{Vec2(x(0), x(1)), Vec2(x(2), x(3))}; });
+      refinePairs(fa.part(i), fb.part(j), window, kPartDepth, parallel, tangency);
     }
   }
 
@@ -375,17 +417,14 @@ std::vector<ContactPoint> findContactPoints(const SurfaceForms& fa, const Surfac
         if (!boxesMeet(co.lo, co.hi, ch.lo, ch.hi, window)) continue;
         if (!perpendicularPossible(e.cone, fh.normalCone(j))) continue;
         // (w, u^, v^, mu).
-        const std::vector<int> mO = {0}, mH = {1, 2};
-        const double m = window / std::max(maxNorm(fh.normal(j)), 1e-300);
-        const Bernstein w = lift(e.w, 4, mO), wh = lift(ch.w, 4, mH), mu = Bernstein::affine(4, 3, 0, 1);
-        const Form3 nh = lift3(fh.normal(j), 4, mH);
-        const Bernstein muwwh = (w * wh) * mu * (2 * m) - (w * wh) * m;
-        std::vector<Bernstein> f;
-        for (int k = 0; k < 3; ++k) f.push_back(lift(e.P[k], 4, mO) * wh - lift(ch.P[k], 4, mH) * w - muwwh * nh[k]);
-        f.push_back(dot(lift3(e.T, 4, mO), nh));
+        Bernstein g = outerDot(e.T, fh.normal(j));
+        if (g.excludesZero()) continue;
+        const HSide h = hSide(ch.P, ch.w, fh.normal(j));
+        std::vector<Bernstein> f = contactEquations(e.P, e.w, h);
+        f.push_back(g.embedded(4, 0));
         std::vector<CellVariable> vars = {edgeVariable(e)};
         cellVariables(ch, vars);
-        vars.push_back(muVariable(m));
+        vars.push_back(muVariable(h.m));
         region(co.lo, co.hi, ch.lo, ch.hi);
         run(std::move(f), vars, [&](const Eigen::VectorXd& x) {
           Vec2 so;
@@ -400,16 +439,16 @@ std::vector<ContactPoint> findContactPoints(const SurfaceForms& fa, const Surfac
         const SurfaceCell& ch = fh.cells()[j];
         if (!boxesMeet(k.point, k.point, ch.lo, ch.hi, window)) continue;
         // (u^, v^, mu): X w^ - P^ - mu w^ n^ = 0.
-        const double m = window / std::max(maxNorm(fh.normal(j)), 1e-300);
-        const std::vector<int> mH = {0, 1};
-        const Bernstein wh = lift(ch.w, 3, mH), mu = Bernstein::affine(3, 2, 0, 1);
-        const Bernstein muwh = wh * mu * (2 * m) - wh * m;
-        const Form3 nh = lift3(fh.normal(j), 3, mH);
+        const HSide h = hSide(ch.P, ch.w, fh.normal(j));
         std::vector<Bernstein> f;
-        for (int c = 0; c < 3; ++c) f.push_back(wh * k.point[c] - lift(ch.P[c], 3, mH) - muwh * nh[c]);
+        for (int c = 0; c < 3; ++c) {
+          Bernstein base = h.w * k.point[c];
+          base.axpy(-1.0, h.P[c]);
+          f.push_back(minusWindow(base, h.wn[c], h.m));
+        }
         std::vector<CellVariable> vars;
         cellVariables(ch, vars);
-        vars.push_back(muVariable(m));
+        vars.push_back(muVariable(h.m));
         region(k.point, k.point, ch.lo, ch.hi);
         run(std::move(f), vars, [&](const Eigen::VectorXd& x) { return make(k.uv, Vec2(x(0), x(1))); });
       }
@@ -425,13 +464,22 @@ std::vector<ContactPoint> findContactPoints(const SurfaceForms& fa, const Surfac
       if (eb.seam) continue;
       const SurfaceCell &ca = fa.cells()[ea.cell], &cb = fb.cells()[eb.cell];
       if (!boxesMeet(ca.lo, ca.hi, cb.lo, cb.hi, window)) continue;
-      const Form3 ta = lift3(ea.T, 3, {0}), tb = lift3(eb.T, 3, {1});
-      const Form3 c = cross(ta, tb);
+      Form3 c;
+      for (int k = 0; k < 3; ++k) {
+        const int i = (k + 1) % 3, j = (k + 2) % 3;
+        c[k] = outer(ea.T[i], eb.T[j]);
+        c[k].axpy(-1.0, outer(ea.T[j], eb.T[i]));
+      }
       const double m = window / std::max(maxNorm(c), 1e-300);
-      const Bernstein w = lift(ea.w, 3, {0}), wh = lift(eb.w, 3, {1}), mu = Bernstein::affine(3, 2, 0, 1);
-      const Bernstein muwwh = (w * wh) * mu * (2 * m) - (w * wh) * m;
+      const Bernstein ww = outer(ea.w, eb.w);
       std::vector<Bernstein> f;
-      for (int k = 0; k < 3; ++k) f.push_back(lift(ea.P[k], 3, {0}) * wh - lift(eb.P[k], 3, {1}) * w - muwwh * c[k]);
+      for (int k = 0; k < 3; ++k) {
+        Bernstein X = ww * c[k];
+        Bernstein base = outer(ea.P[k], eb.w) - outer(ea.w, eb.P[k]);
+        std::vector<int> deg = X.degrees();
+        for (int v = 0; v < 2; ++v) deg[v] = std::max(deg[v], base.degree(v));
+        f.push_back(minusWindow(base.elevated(deg), X.elevated(deg), m));
+      }
       region(ca.lo, ca.hi, cb.lo, cb.hi);
       run(std::move(f), {edgeVariable(ea), edgeVariable(eb), muVariable(m)}, [&](const Eigen::VectorXd& x) {
         Vec2 sa, sb;

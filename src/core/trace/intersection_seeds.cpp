@@ -5,12 +5,9 @@
 
 #include "tracer/trace/cell_solve.h"
 #include "tracer/trace/surface_cells.h"
-#include "tracer/track/transition_system.h"
 
 namespace tracer {
 namespace {
-
-Bernstein lift(const Bernstein& p, int vars, const std::vector<int>& map) { return liftVariables(p, vars, map); }
 
 bool boxesMeet(const Vec3& lo1, const Vec3& hi1, const Vec3& lo2, const Vec3& hi2, double slack) {
   return !(((lo1.array() - slack) > hi2.array()).any() || ((lo2.array() - slack) > hi1.array()).any());
@@ -20,6 +17,17 @@ bool perpendicularPossible(const DirectionCone& a, const DirectionCone& b) {
   if (a.halfAngle >= 0.5 * M_PI || b.halfAngle >= 0.5 * M_PI) return true;
   const double angle = std::acos(std::clamp(a.axis.dot(b.axis), -1.0, 1.0));
   return std::abs(angle - 0.5 * M_PI) <= a.halfAngle + b.halfAngle + 1e-9;
+}
+
+void partVariables(const CellPart& c, std::vector<CellVariable>& vars) {
+  for (int dir = 0; dir < 2; ++dir) {
+    CellVariable v;
+    v.lo = c.box.lower(dir);
+    v.hi = c.box.upper(dir);
+    v.shrinkLo = c.pole[dir][0];
+    v.shrinkHi = c.pole[dir][1];
+    vars.push_back(v);
+  }
 }
 
 void cellVariables(const SurfaceCell& c, std::vector<CellVariable>& vars) {
@@ -63,6 +71,7 @@ std::vector<VecX> intersectionSeeds(const SurfaceForms& fa, const SurfaceForms& 
   auto run = [&](std::vector<Bernstein> f, const std::vector<CellVariable>& vars, auto&& found) {
     ++st.systems;
     const CellSolve r = solveCells(std::move(f), vars, o.solver, o.budget);
+    st.boxes += r.overBudget ? o.budget : r.stats.boxes;
     if (r.overBudget) {
       ++st.overBudget;
       return;
@@ -71,16 +80,25 @@ std::vector<VecX> intersectionSeeds(const SurfaceForms& fa, const SurfaceForms& 
     for (const SolverRoot& root : r.roots) found(root.x);
   };
 
+  // P(x) w^(y) - w(x) P^(y), each side's weight raised to its numerator's degrees.
+  auto coincidence = [](const Bernstein (&P)[3], const Bernstein& w, const Bernstein (&Ph)[3], const Bernstein& wh) {
+    const Bernstein wo = w.elevated(P[0].degrees()), who = wh.elevated(Ph[0].degrees());
+    std::vector<Bernstein> f;
+    for (int k = 0; k < 3; ++k) {
+      Bernstein e = outer(P[k], who);
+      e.axpy(-1.0, outer(wo, Ph[k]));
+      f.push_back(std::move(e));
+    }
+    return f;
+  };
+
   // Boundary and seam crossings: an iso-line of O against a cell of H, (w, u^, v^).
   auto crossings = [&](const SurfaceForms& fo, const SurfaceForms& fh, bool oIsA) {
     for (const CellEdge& e : fo.edges()) {
       const SurfaceCell& co = fo.cells()[e.cell];
       for (const SurfaceCell& ch : fh.cells()) {
         if (!boxesMeet(co.lo, co.hi, ch.lo, ch.hi, slack)) continue;
-        const std::vector<int> mO = {0}, mH = {1, 2};
-        const Bernstein w = lift(e.w, 3, mO), wh = lift(ch.w, 3, mH);
-        std::vector<Bernstein> f;
-        for (int k = 0; k < 3; ++k) f.push_back(lift(e.P[k], 3, mO) * wh - lift(ch.P[k], 3, mH) * w);
+        std::vector<Bernstein> f = coincidence(e.P, e.w, ch.P, ch.w);
         CellVariable wv;
         wv.lo = e.w0;
         wv.hi = e.w1;
@@ -96,27 +114,30 @@ std::vector<VecX> intersectionSeeds(const SurfaceForms& fa, const SurfaceForms& 
   crossings(fa, fb, true);
   crossings(fb, fa, false);
 
-  // Critical points of A's u (dir 0: x_v . n^ = 0) and v (dir 1: x_u . n^ = 0), (u, v, u^, v^).
-  for (size_t i = 0; i < fa.cells().size(); ++i) {
-    const SurfaceCell& ca = fa.cells()[i];
-    for (size_t j = 0; j < fb.cells().size(); ++j) {
-      const SurfaceCell& cb = fb.cells()[j];
-      if (!boxesMeet(ca.lo, ca.hi, cb.lo, cb.hi, slack)) continue;
-      const std::vector<int> mA = {0, 1}, mB = {2, 3};
-      const Bernstein w = lift(ca.w, 4, mA), wh = lift(cb.w, 4, mB);
-      std::vector<Bernstein> common;
-      for (int k = 0; k < 3; ++k) common.push_back(lift(ca.P[k], 4, mA) * wh - lift(cb.P[k], 4, mB) * w);
-      for (int dir = 0; dir < 2; ++dir) {
-        const int along = 1 - dir;  // the tangent is along x_along where s_dir is critical
-        if (!perpendicularPossible(fa.tangentCone(along, i), fb.normalCone(j))) continue;
-        std::vector<Bernstein> f = common;
-        Bernstein g = lift(fa.tangent(along, i)[0], 4, mA) * lift(fb.normal(j)[0], 4, mB);
-        for (int k = 1; k < 3; ++k) g += lift(fa.tangent(along, i)[k], 4, mA) * lift(fb.normal(j)[k], 4, mB);
-        f.push_back(std::move(g));
-        std::vector<CellVariable> vars;
-        cellVariables(ca, vars);
-        cellVariables(cb, vars);
-        run(std::move(f), vars, [&](const Eigen::VectorXd& x) { keep(Vec2(x(0), x(1)), Vec2(x(2), x(3))); });
+  // Critical points of A's u (dir 0: x_v . n^ = 0) and v (dir 1: x_u . n^ = 0), (u, v, u^, v^),
+  // on pairs of cell parts where x_v (x_u) can be normal to n^.
+  for (int dir = 0; dir < 2; ++dir) {
+    const int along = 1 - dir;  // the tangent is along x_along where s_dir is critical
+    auto possible = [along](const CellPart& pa, const CellPart& pb) {
+      return perpendicularPossible(pa.tangentCone[along], pb.normalCone);
+    };
+    auto critical = [&](const CellPart& ca, const CellPart& cb) {
+      // The tangent condition first, cheap: of one sign, it rules the pair out.
+      Bernstein g = outerDot(ca.tangent[along], cb.normal);
+      if (g.excludesZero()) return;
+      std::vector<Bernstein> f = coincidence(ca.P, ca.w, cb.P, cb.w);
+      f.push_back(std::move(g));
+      std::vector<CellVariable> vars;
+      partVariables(ca, vars);
+      partVariables(cb, vars);
+      run(std::move(f), vars, [&](const Eigen::VectorXd& x) { keep(Vec2(x(0), x(1)), Vec2(x(2), x(3))); });
+    };
+    for (size_t i = 0; i < fa.cells().size(); ++i) {
+      const SurfaceCell& ca = fa.cells()[i];
+      for (size_t j = 0; j < fb.cells().size(); ++j) {
+        const SurfaceCell& cb = fb.cells()[j];
+        if (!boxesMeet(ca.lo, ca.hi, cb.lo, cb.hi, slack)) continue;
+        refinePairs(fa.part(i), fb.part(j), slack, 3, possible, critical);
       }
     }
   }

@@ -128,6 +128,37 @@ DirectionCone directionCone(const Form3& f) {
 
 Bernstein sideForm(const Bernstein& p, int dir, int end) { return sliceVariable(p, dir, end); }
 
+Bernstein outer(const Bernstein& a, const Bernstein& b) {
+  std::vector<int> deg = a.degrees();
+  deg.insert(deg.end(), b.degrees().begin(), b.degrees().end());
+  Bernstein r(deg);
+  const std::vector<double>& ca = a.coeffs();
+  const std::vector<double>& cb = b.coeffs();
+  std::vector<double>& cr = r.coeffs();
+  const size_t nb = cb.size();
+  for (size_t i = 0; i < ca.size(); ++i)
+    for (size_t j = 0; j < nb; ++j) cr[i * nb + j] = ca[i] * cb[j];
+  return r;
+}
+
+Bernstein outerDot(const Form3& a, const Form3& b) {
+  Bernstein r = outer(a[0], b[0]);
+  for (int k = 1; k < 3; ++k) r.axpy(1.0, outer(a[k], b[k]));
+  return r;
+}
+
+Bernstein minusWindow(const Bernstein& base, const Bernstein& X, double m) {
+  std::vector<int> deg = base.degrees();
+  deg.push_back(1);
+  Bernstein r(deg);
+  std::vector<double>& c = r.coeffs();
+  for (size_t i = 0; i < base.size(); ++i) {
+    c[2 * i] = base.coeffs()[i] + m * X.coeffs()[i];      // mu = -m
+    c[2 * i + 1] = base.coeffs()[i] - m * X.coeffs()[i];  // mu = +m
+  }
+  return r;
+}
+
 const SurfaceForms::Derived& SurfaceForms::derived(size_t cell) const {
   std::unique_ptr<Derived>& d = derived_[cell];
   if (!d) {
@@ -140,6 +171,78 @@ const SurfaceForms::Derived& SurfaceForms::derived(size_t cell) const {
     d->normalCone = directionCone(d->normal);
   }
   return *d;
+}
+
+CellPart SurfaceForms::part(size_t cell) const {
+  const SurfaceCell& c = cells_[cell];
+  CellPart p;
+  p.cell = cell;
+  p.box = c.box;
+  for (int k = 0; k < 3; ++k) p.P[k] = c.P[k];
+  p.w = c.w;
+  for (int dir = 0; dir < 2; ++dir) {
+    p.tangent[dir] = tangent(dir, cell);
+    p.tangentCone[dir] = tangentCone(dir, cell);
+  }
+  p.normal = normal(cell);
+  p.normalCone = normalCone(cell);
+  p.lo = c.lo;
+  p.hi = c.hi;
+  for (int dir = 0; dir < 2; ++dir)
+    for (int end = 0; end < 2; ++end) p.pole[dir][end] = c.pole[dir][end];
+  return p;
+}
+
+std::array<CellPart, 4> SurfaceForms::quarters(const CellPart& p) {
+  std::array<CellPart, 4> out;
+  for (int q = 0; q < 4; ++q) {
+    const int iu = q & 1, iv = q >> 1;
+    CellPart& r = out[q];
+    r.cell = p.cell;
+    const double um = 0.5 * (p.box.u0 + p.box.u1), vm = 0.5 * (p.box.v0 + p.box.v1);
+    r.box = {iu ? um : p.box.u0, iu ? p.box.u1 : um, iv ? vm : p.box.v0, iv ? p.box.v1 : vm};
+    auto cut = [&](const Bernstein& b) {
+      return b.restricted(0, 0.5 * iu, 0.5 + 0.5 * iu).restricted(1, 0.5 * iv, 0.5 + 0.5 * iv);
+    };
+    for (int k = 0; k < 3; ++k) {
+      r.P[k] = cut(p.P[k]);
+      r.normal[k] = cut(p.normal[k]);
+      for (int dir = 0; dir < 2; ++dir) r.tangent[dir][k] = cut(p.tangent[dir][k]);
+    }
+    r.w = cut(p.w);
+    for (int dir = 0; dir < 2; ++dir) r.tangentCone[dir] = directionCone(r.tangent[dir]);
+    r.normalCone = directionCone(r.normal);
+    const Bernstein wf = r.w.elevated(r.P[0].degrees());
+    r.lo = Vec3::Constant(1e300);
+    r.hi = Vec3::Constant(-1e300);
+    for (size_t f = 0; f < wf.size(); ++f) {
+      Vec3 x;
+      for (int k = 0; k < 3; ++k) x[k] = r.P[k].coeffs()[f] / wf.coeffs()[f];
+      r.lo = r.lo.cwiseMin(x);
+      r.hi = r.hi.cwiseMax(x);
+    }
+    const int idx[2] = {iu, iv};
+    for (int dir = 0; dir < 2; ++dir)
+      for (int end = 0; end < 2; ++end) r.pole[dir][end] = p.pole[dir][end] && idx[dir] == end;
+  }
+  return out;
+}
+
+void refinePairs(const CellPart& a, const CellPart& b, double slack, int depth,
+                 const std::function<bool(const CellPart&, const CellPart&)>& possible,
+                 const std::function<void(const CellPart&, const CellPart&)>& solve) {
+  if (((a.lo.array() - slack) > b.hi.array()).any() || ((b.lo.array() - slack) > a.hi.array()).any()) return;
+  if (!possible(a, b)) return;
+  constexpr double kNarrow = 0.1;
+  if (depth <= 0 || (a.normalCone.halfAngle < kNarrow && b.normalCone.halfAngle < kNarrow)) {
+    solve(a, b);
+    return;
+  }
+  if ((a.hi - a.lo).norm() >= (b.hi - b.lo).norm()) {
+    for (const CellPart& q : SurfaceForms::quarters(a)) refinePairs(q, b, slack, depth - 1, possible, solve);
+  } else {
+    for (const CellPart& q : SurfaceForms::quarters(b)) refinePairs(a, q, slack, depth - 1, possible, solve);
+  }
 }
 
 SurfaceForms::SurfaceForms(const Surface& s) : surface_(&s), cells_(surfaceCells(s)) {
