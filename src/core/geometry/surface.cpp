@@ -8,7 +8,6 @@
 #include <GeomLib_Tool.hxx>
 #include <Geom_RectangularTrimmedSurface.hxx>
 #include <Precision.hxx>
-#include <Standard_Failure.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Edge.hxx>
@@ -90,13 +89,8 @@ Handle(Geom_BSplineSurface) toBSpline(const Handle(Geom_Surface)& surface, Param
         if (!(dir == 0 ? clampedU : clampedV) && closesOnItself(clamped, dir)) result = clamped;
     }
     for (int dir = 0; dir < 2; ++dir) {
-      if (!(dir == 0 ? result->IsUPeriodic() : result->IsVPeriodic()) && closesOnItself(result, dir)) {
-        try {
-          dir == 0 ? result->SetUPeriodic() : result->SetVPeriodic();
-        } catch (const Standard_Failure&) {
-          // OCCT refuses (a degenerate surface): left as it is, the checks below judge it.
-        }
-      }
+      if (!(dir == 0 ? result->IsUPeriodic() : result->IsVPeriodic()) && closesOnItself(result, dir))
+        dir == 0 ? result->SetUPeriodic() : result->SetVPeriodic();
     }
     result->Bounds(box.u0, box.u1, box.v0, box.v1);
     return result;
