@@ -1,6 +1,8 @@
 #include "tracer/track/curve_fit.h"
 
 #include <BRepBuilderAPI_MakeEdge.hxx>
+#include <Precision.hxx>
+#include <Standard_Failure.hxx>
 #include <TopoDS_Edge.hxx>
 #include <BRepTools.hxx>
 #include <BRep_Builder.hxx>
@@ -11,6 +13,7 @@
 #include <TColgp_HArray1OfPnt.hxx>
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "tracer/core/error.h"
@@ -109,18 +112,136 @@ CurveFit fitLoop(const IntersectionPair& pair, double t, Loop& loop, double tole
   throw NotConverged("fitLoop: the fitted curve did not reach the tolerance");
 }
 
+namespace {
+
+// True if the span between two consecutive samples holds an exact intersection point near the
+// chord's middle, found on the chord's normal plane: false at a singular span (the curve turns
+// a corner there, or the surfaces are tangent) where no smooth fit can pass.
+bool spanIsRegular(const IntersectionPair& pair, double t, const Sample& a, const Sample& b, double tolerance) {
+  Sample m = pair.between(a, b, 0.5, t);
+  const Vec3 mid = 0.5 * (a.p + b.p);
+  const Vec3 along = b.p - a.p;
+  if (along.norm() <= 0) return true;
+  return pair.refineOnPlane(m, t, mid, along, 0.01 * tolerance, 20).converged;
+}
+
+// The exact samples joined by straight edges; samples closer than OCCT's confusion distance
+// are one vertex (an edge between them would be degenerate, without geometry).
+void addPolyline(BRep_Builder& builder, TopoDS_Compound& compound, const std::vector<Vec3>& pts) {
+  std::vector<gp_Pnt> kept;
+  for (const Vec3& p : pts) {
+    const gp_Pnt q(p.x(), p.y(), p.z());
+    if (kept.empty() || kept.back().Distance(q) > 2 * Precision::Confusion()) kept.push_back(q);
+  }
+  if (kept.size() < 2) return;
+  for (size_t i = 0; i + 1 < kept.size(); ++i) {
+    BRepBuilderAPI_MakeEdge edge(kept[i], kept[i + 1]);
+    if (edge.IsDone()) builder.Add(compound, edge.Edge());
+  }
+}
+
+// Adds fitLoop's curve through `loop` as one edge; false (nothing added) where the fit fails.
+bool addFitted(const IntersectionPair& pair, double t, Loop& loop, double tolerance, BRep_Builder& builder,
+               TopoDS_Compound& compound) {
+  try {
+    const CurveFit fit = fitLoop(pair, t, loop, tolerance);
+    BRepBuilderAPI_MakeEdge edge(fit.curve);
+    if (!edge.IsDone()) return false;
+    builder.Add(compound, edge.Edge());
+    return true;
+  } catch (const std::exception&) {
+  } catch (const Standard_Failure&) {
+  }
+  return false;
+}
+
+// A loop that fitLoop could not fit whole: cut at its corners (samples where the chords turn by
+// more than 45 degrees: a cone's apex, a node) and at its singular spans; each smooth run is
+// fitted alone with its end tangents left free (a polyline if even that fails), each singular
+// span is a segment between its two exact samples.
+void addPiecewise(const IntersectionPair& pair, double t, const Loop& loop, double tolerance,
+                  BRep_Builder& builder, TopoDS_Compound& compound, CompoundReport& rep) {
+  // Samples closer than a few tolerances are one (the march crowds them near a singular point).
+  std::vector<Sample> q;
+  for (const Sample& s : loop.samples)
+    if (q.empty() || (s.p - q.back().p).norm() > 50 * tolerance) q.push_back(s);
+  if (loop.closed && q.size() > 2 && (q.back().p - q.front().p).norm() <= 50 * tolerance) q.pop_back();
+  const size_t n = q.size();
+  if (n < 2) return;
+  const bool closed = loop.closed && n > 2;
+  const size_t spans = closed ? n : n - 1;
+  std::vector<bool> regular(spans), corner(n, false);
+  for (size_t i = 0; i < spans; ++i) regular[i] = spanIsRegular(pair, t, q[i], q[(i + 1) % n], tolerance);
+  for (size_t i = 0; i < n; ++i) {
+    if (!closed && (i == 0 || i + 1 == n)) continue;
+    const Vec3 in = q[i].p - q[(i + n - 1) % n].p, out = q[(i + 1) % n].p - q[i].p;
+    corner[i] = in.dot(out) < std::cos(M_PI / 4) * in.norm() * out.norm();
+  }
+  auto polyline = [&](const std::vector<Sample>& run) {
+    ++rep.polylines;
+    std::vector<Vec3> pts;
+    for (const Sample& s : run) pts.push_back(s.p);
+    addPolyline(builder, compound, pts);
+  };
+  auto fitRun = [&](std::vector<Sample> run, bool freeStart, bool freeEnd) {
+    if (run.size() < 2) return;
+    if (freeStart) run.front().tangent = Vec3::Zero();  // no tangent at a corner: let the fit choose
+    if (freeEnd) run.back().tangent = Vec3::Zero();
+    Loop piece;
+    piece.closed = false;
+    piece.samples = run;
+    if (!addFitted(pair, t, piece, tolerance, builder, compound)) polyline(run);
+  };
+  auto isCut = [&](size_t i) { return corner[i] || !regular[i] || !regular[(i + n - 1) % n]; };
+  // Closed loops are walked from a cut; one without any cut cannot be helped by cutting.
+  size_t start = 0;
+  if (closed) {
+    while (start < n && !isCut(start)) ++start;
+    if (start == n) {
+      std::vector<Sample> all = q;
+      all.push_back(q.front());
+      polyline(all);
+      return;
+    }
+  }
+  std::vector<Sample> run{q[start]};
+  bool freeStart = corner[start];
+  for (size_t k = 0; k < spans; ++k) {
+    const size_t i = (start + k) % n, j = (i + 1) % n;
+    if (!regular[i]) {
+      fitRun(run, freeStart, false);
+      addPolyline(builder, compound, {q[i].p, q[j].p});
+      run.assign(1, q[j]);
+      freeStart = corner[j];
+      continue;
+    }
+    run.push_back(q[j]);
+    if (corner[j]) {
+      fitRun(run, freeStart, true);
+      run.assign(1, q[j]);
+      freeStart = true;
+    }
+  }
+  fitRun(run, freeStart, false);
+}
+
+}  // namespace
+
 TopoDS_Compound loopsToCompound(const IntersectionPair& pair, double t, const std::vector<Loop>& loops,
-                                double tolerance) {
+                                double tolerance, CompoundReport* report) {
   BRep_Builder builder;
   TopoDS_Compound compound;
   builder.MakeCompound(compound);
+  CompoundReport rep;
   for (const Loop& l : loops) {
+    if (l.samples.size() < 2) continue;
+    ++rep.loops;
     Loop copy = l;
-    const CurveFit fit = fitLoop(pair, t, copy, tolerance);
-    BRepBuilderAPI_MakeEdge edge(fit.curve);
-    if (!edge.IsDone()) throw NotConverged("loopsToCompound: OCCT could not make an edge");
-    builder.Add(compound, edge.Edge());
+    if (addFitted(pair, t, copy, tolerance, builder, compound)) continue;
+    ++rep.piecewise;
+    addPiecewise(pair, t, l, tolerance, builder, compound, rep);
   }
+  if (report) *report = rep;
   return compound;
 }
 

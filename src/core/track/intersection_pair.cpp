@@ -53,14 +53,17 @@ Sample IntersectionPair::between(const Sample& a, const Sample& b, double f, dou
   // from the projections of the point on the chord.
   const Vec3 c = a.p + f * (b.p - a.p);
   const double gap = (b.p - a.p).norm();
-  if ((a_->point(m.s, t) - c).norm() > 0.5 * gap) {
-    m.s = a.s;
-    projectOnto(0, c, t, m.s);
-  }
-  if ((b_->point(m.sh, t) - c).norm() > 0.5 * gap) {
-    m.sh = a.sh;
-    projectOnto(1, c, t, m.sh);
-  }
+  // Projected from a's parameters, then, if that stays far (a may sit on the singular point
+  // itself: a cone's apex, where the parameters say nothing), from b's.
+  auto project = [&](int side, const DeformingSurface& S, Vec2& s, const Vec2& sa, const Vec2& sb) {
+    if ((S.point(s, t) - c).norm() <= 0.5 * gap) return;
+    s = sa;
+    if (projectOnto(side, c, t, s) && (S.point(s, t) - c).norm() <= 0.5 * gap) return;
+    s = sb;
+    projectOnto(side, c, t, s);
+  };
+  project(0, *a_, m.s, a.s, b.s);
+  project(1, *b_, m.sh, a.sh, b.sh);
   return m;
 }
 
