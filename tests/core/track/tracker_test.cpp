@@ -198,8 +198,23 @@ TEST(TrackTracker, RejectsBadInput) {
   EXPECT_THROW(tracker.run({0.5}), InvalidInput);
   EXPECT_THROW(tracker.run({0.3, 0.2}), InvalidInput);
   EXPECT_THROW(tracker.run({}), InvalidInput);
+  EXPECT_THROW(tracker.run({0.1, 0.4 + 1e-9}), InvalidInput);
   // A cancelled run says so.
   EXPECT_THROW(tracker.run(tracker.evenTimes(5), [](int, int, double) { return false; }), Cancelled);
+}
+
+// A time that rounds a few ulps past an end (t0 + (t1 - t0) k / n in floating point) is that end:
+// the frame is tracked and reported at the end itself.
+TEST(TrackTracker, TimesAnUlpPastTheEndsAreTheEnds) {
+  const TorusThroughPlane sc;
+  Tracker tracker(sc.torus(), sc.plane(), 0.1, 0.4);
+  const double past = std::nextafter(std::nextafter(0.4, 1.0), 1.0);
+  const double before = std::nextafter(0.1, 0.0);
+  const TrackResult res = tracker.run({before, 0.25, past});
+  ASSERT_EQ(res.frames.size(), 3u);
+  EXPECT_EQ(res.frames.front().time, 0.1);
+  EXPECT_EQ(res.frames.back().time, 0.4);
+  EXPECT_EQ(res.frames.back().loops.size(), 1u);  // one loop on [0.10, 0.40]
 }
 
 // Two static faces are a valid input: the torus held where the moving one is at t = 0.5
