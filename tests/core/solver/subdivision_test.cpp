@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 #include <random>
+#include <string>
 
 namespace tracer {
 namespace {
@@ -89,7 +90,10 @@ TEST_P(SolverKnownRoots, FindsEveryRootOnce) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Dimensions, SolverKnownRoots, ::testing::Values(2, 3, 4, 5, 6));
+INSTANTIATE_TEST_SUITE_P(Dimensions, SolverKnownRoots, ::testing::Values(2, 3, 4, 5, 6),
+                         [](const ::testing::TestParamInfo<int>& info) {
+                           return std::to_string(info.param) + "Variables";
+                         });
 
 TEST(SolverSubdivision, SevenVariables) {
   // Seven variables, as the triple-point system has; the second root of each factor mostly

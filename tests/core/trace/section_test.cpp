@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "trace_test_faces.h"
 #include "tracer/core/error.h"
@@ -95,7 +96,15 @@ INSTANTIATE_TEST_SUITE_P(
     Cuts, TraceSectionTorus,
     ::testing::Values(TorusCut{Vec3::UnitZ(), 0.0, 2}, TorusCut{Vec3::UnitZ(), 0.3, 2},
                       TorusCut{Vec3::UnitX(), 0.0, 2}, TorusCut{Vec3::UnitX(), 0.5, 2},
-                      TorusCut{Vec3::UnitX(), 1.8, 1}, TorusCut{Vec3::UnitX(), 2.9, 0}));
+                      TorusCut{Vec3::UnitX(), 1.8, 1}, TorusCut{Vec3::UnitX(), 2.9, 0}),
+    // Readable names: the plane's normal axis, its offset in tenths, the expected count, e.g.
+    // "NormalX_Offset18_1Curves".
+    [](const ::testing::TestParamInfo<TorusCut>& info) {
+      const TorusCut& c = info.param;
+      const char* axis = c.normal.x() != 0 ? "X" : c.normal.y() != 0 ? "Y" : "Z";
+      return std::string("Normal") + axis + "_Offset" + std::to_string(std::lround(10 * c.offset)) + "_" +
+             std::to_string(c.components) + "Curves";
+    });
 
 TEST(TraceSection, VillarceauCircles) {
   const double R = 2.0, r = 0.7, a = std::asin(r / R);
