@@ -8,9 +8,18 @@ Macro API (see README.md)::
     res = tr.run(frames=201)
 """
 
-from .fields import Static, Translation, Morph, NormalOffset, Poles, pole_counts  # noqa: F401
-from .tracking import Tracker, TrackResult, Frame, Loop, Event  # noqa: F401
-from .errors import (  # noqa: F401
+from .api import (  # noqa: F401
+    Static,
+    Translation,
+    Morph,
+    NormalOffset,
+    Poles,
+    pole_counts,
+    Tracker,
+    TrackResult,
+    Frame,
+    Loop,
+    Event,
     TracerError,
     InvalidInputError,
     DegenerateGeometryError,
@@ -18,11 +27,11 @@ from .errors import (  # noqa: F401
     CancelledError,
     UnsupportedError,
     GeometryKernelError,
+    curves,  # curves on surfaces by ODEs: Tracer.curves.section, ...
 )
-
-from .features import makeTrack, events_of  # noqa: F401,E402
-from . import curves  # noqa: F401,E402  (curves on surfaces by ODEs: Tracer.curves.section, ...)
-from .curve_features import (  # noqa: F401,E402
+from .features import (  # noqa: F401
+    makeTrack,
+    events_of,
     makeSection,
     makeGradient,
     makeClosestPoint,
@@ -32,5 +41,12 @@ from .curve_features import (  # noqa: F401,E402
     makeHelix,
     makeSilhouette,
 )
+
+# The package's layout (imports go one way, down this list):
+#   commands/  workbench commands (GUI only), read the selection, call features
+#   gui/       task panels, view providers, the time slider and timeline (GUI only)
+#   features/  parametric document objects; execute() calls one api function
+#   api/       the macro API: fields, Tracker and its results, curves on surfaces
+#   _core      the C++ core (pybind11)
 
 __version__ = "0.1.0"

@@ -14,7 +14,10 @@ target_compile_options(_core PRIVATE -Wno-deprecated-declarations)
 # Stage a complete FreeCAD Mod folder in the build tree (<build>/Mod/Tracer) so that tests and
 # the demo run against exactly what `cmake --install` installs.
 set(TRACER_STAGE_DIR ${PROJECT_BINARY_DIR}/Mod/Tracer CACHE INTERNAL "")
+# The package folder is copied afresh, so that a module moved or removed in the source does not
+# linger in the stage.
 add_custom_target(tracer_stage ALL
+  COMMAND ${CMAKE_COMMAND} -E remove_directory ${TRACER_STAGE_DIR}/Tracer
   COMMAND ${CMAKE_COMMAND} -E make_directory ${TRACER_STAGE_DIR}/Tracer
   COMMAND ${CMAKE_COMMAND} -E copy_if_different
           ${PROJECT_SOURCE_DIR}/Init.py ${PROJECT_SOURCE_DIR}/InitGui.py ${PROJECT_SOURCE_DIR}/package.xml

@@ -331,7 +331,7 @@ class CurveFeatures(unittest.TestCase):
 
     def test_one_feature_of_each_kind(self):
         made = self.make_all()
-        self.assertEqual(sorted(made), sorted(Tracer.curve_features.KINDS))
+        self.assertEqual(sorted(made), sorted(Tracer.features.curves.KINDS))
         for kind, obj in made.items():
             self.assertTrue(obj.isValid(), (kind, obj.State))
             self.assertEqual(obj.Kind, kind)
@@ -355,7 +355,7 @@ class CurveFeatures(unittest.TestCase):
         FreeCAD.closeDocument(self.doc.Name)
         self.doc = FreeCAD.openDocument(path)
         made = {o.Kind: o for o in self.doc.Objects if "Kind" in o.PropertiesList}
-        self.assertEqual(sorted(made), sorted(Tracer.curve_features.KINDS))
+        self.assertEqual(sorted(made), sorted(Tracer.features.curves.KINDS))
         self.check_all(made)
         for obj in made.values():  # the proxies came back: they recompute
             obj.touch()

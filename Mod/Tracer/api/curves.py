@@ -18,7 +18,7 @@ or `Implicit.function(fn)` for any callable `fn(x, y, z) -> (value, (gx, gy, gz)
 
 import math
 
-from . import _core
+from .. import _core
 from .errors import InvalidInputError
 from .shapes import face_of, vector3
 

@@ -4,7 +4,7 @@ InvalidInputError and DegenerateGeometryError are ValueErrors; UnsupportedError 
 NotImplementedError; all are TracerErrors.
 """
 
-from ._core import (  # noqa: F401
+from .._core import (  # noqa: F401
     TracerError,
     InvalidInputError,
     DegenerateGeometryError,

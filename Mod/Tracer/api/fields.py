@@ -5,7 +5,7 @@ A field is given without a face and is bound to its face's surface when a Tracke
 
 import math
 
-from . import _core
+from .. import _core
 from .errors import InvalidInputError
 from .shapes import surface_of, vector3
 

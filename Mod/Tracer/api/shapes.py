@@ -2,7 +2,7 @@
 
 import math
 
-from . import _core
+from .. import _core
 from .errors import InvalidInputError
 
 

@@ -17,7 +17,7 @@ indices), and `res.shape(i)` splits the fitted edges there, the three pairs' edg
 one vertex per triple point.
 """
 
-from . import _core
+from .. import _core
 from .errors import GeometryKernelError, InvalidInputError
 from .shapes import face_of, surface_of
 

@@ -14,7 +14,7 @@ import functools
 import json
 import math
 
-from . import _core
+from .. import _core
 from .errors import InvalidInputError
 from .fields import Field, Static
 from .shapes import shape_from_brep, surface_of

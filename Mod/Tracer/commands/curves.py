@@ -1,17 +1,17 @@
 """Workbench commands of the curves on surfaces (Tracer.curves): one command per curve kind.
-Imported by commands.py; registers its commands with FreeCADGui.
+Imported by Tracer.commands; registers its commands with FreeCADGui.
 
 Each command reads the selection (a face, and where the kind needs it a picked point, a second
 face, an edge or a vertex), makes the parametric feature with sensible defaults (one undo
 step) and selects it, so that its inputs can be edited in the property editor; a failure shows
 a message and leaves the document unchanged. The macro equivalent of each is the make*
-function of Tracer.curve_features that it calls.
+function of Tracer.features.curves that it calls.
 """
 
 import FreeCAD
 import FreeCADGui
 
-from .gui import icon
+from ..gui import icon
 
 
 def _selection():
@@ -82,7 +82,7 @@ class _CurveCommand:
         return self.accepts(*_selection())
 
     def Activated(self):
-        from . import curve_features as CF
+        from ..features import curves as CF
 
         doc = FreeCAD.ActiveDocument
         selection = _selection()

@@ -1,4 +1,5 @@
-"""Workbench commands. Imported lazily by InitGui.Initialize; the GUI modules and the C++ core
+"""Workbench commands of the Track: track, time slider, timeline, demo. Registered when
+Tracer.commands is imported (lazily, by InitGui.Initialize); the GUI modules and the C++ core
 are imported only when a command runs."""
 
 import os
@@ -6,7 +7,7 @@ import os
 import FreeCAD
 import FreeCADGui
 
-from .gui import icon, selected_faces, selected_tracks, tracks
+from ..gui import icon, selected_faces, selected_tracks, tracks
 
 ICONS = os.path.dirname(icon("Tracer"))
 
@@ -30,7 +31,7 @@ class TrackCommand:
         return len(selected_faces()) in (2, 3)
 
     def Activated(self):
-        from .gui.task_track import TaskTrack
+        from ..gui.task_track import TaskTrack
 
         faces = selected_faces()
         if len(faces) not in (2, 3):
@@ -56,7 +57,7 @@ class TimeSliderCommand:
         return bool(selected_tracks()) or bool(tracks(FreeCAD.ActiveDocument))
 
     def Activated(self):
-        from .gui import time_slider
+        from ..gui import time_slider
 
         chosen = selected_tracks()
         time_slider.show(chosen[0] if chosen else None)
@@ -80,7 +81,7 @@ class TimelineCommand:
         return bool(selected_tracks()) or bool(tracks(FreeCAD.ActiveDocument))
 
     def Activated(self):
-        from .gui import timeline_view
+        from ..gui import timeline_view
 
         chosen = selected_tracks() or tracks(FreeCAD.ActiveDocument)
         timeline_view.show(chosen[0])
@@ -101,7 +102,7 @@ class DemoCommand:
         return True
 
     def Activated(self):
-        from . import demo
+        from .. import demo
         import tempfile
 
         out = os.path.join(tempfile.gettempdir(), "TracerDemo")
@@ -119,7 +120,5 @@ FreeCADGui.addCommand("Tracer_TimeSlider", TimeSliderCommand())
 FreeCADGui.addCommand("Tracer_Timeline", TimelineCommand())
 FreeCADGui.addCommand("Tracer_Demo", DemoCommand())
 
-from . import curve_commands  # noqa: E402  (registers the curve commands)
-
-TOOLBAR = ["Tracer_Track", "Tracer_TimeSlider", "Tracer_Timeline", "Separator", *curve_commands.TOOLBAR, "Separator", "Tracer_Demo"]
-MENU = ["Tracer_Track", "Tracer_TimeSlider", "Tracer_Timeline", "Separator", *curve_commands.MENU, "Separator", "Tracer_Demo"]
+TOOLBAR = ["Tracer_Track", "Tracer_TimeSlider", "Tracer_Timeline"]
+MENU = list(TOOLBAR)

@@ -19,9 +19,9 @@ import math
 
 import FreeCAD
 
-from . import curves as C
+from ..api import curves as C
 from .document import NoState, linked_shape, recompute_new, transaction
-from .errors import InvalidInputError
+from ..api.errors import InvalidInputError
 
 KINDS = ("Section", "Gradient", "ClosestPoint", "Intersection", "Parallel", "IsoDistance", "Helix", "Silhouette")
 
@@ -193,25 +193,6 @@ def _common_plane(found, tolerance):
     return plane.projectPoint(points[0]), plane.Axis
 
 
-class ViewProviderCurve(NoState):
-    """Shows the Sketch as the feature's child, with the kind's icon."""
-
-    def __init__(self, vobj):
-        vobj.Proxy = self
-
-    def attach(self, vobj):
-        self.Object = vobj.Object
-
-    def getIcon(self):
-        from .gui import icon
-
-        return icon(f"Tracer_{self.Object.Kind}") if hasattr(self, "Object") else icon("Tracer")
-
-    def claimChildren(self):
-        obj = getattr(self, "Object", None)
-        return [obj.Sketch] if obj is not None and obj.Sketch is not None else []
-
-
 def make_curve(doc, kind, face, name=None, **inputs):
     """Creates and recomputes a curve feature (one undo step); returns it. On failure the
     document is left as it was and the error is raised. `inputs` are property values."""
@@ -230,6 +211,8 @@ def make_curve(doc, kind, face, name=None, **inputs):
                 value = (value[0], [value[1]])  # a link (object, 'SubName')
             setattr(obj, prop, value)
         if FreeCAD.GuiUp:
+            from ..gui.view_provider import ViewProviderCurve
+
             ViewProviderCurve(obj.ViewObject)
             vobj = obj.ViewObject
             vobj.LineColor = vobj.PointColor = (0.8, 0.1, 0.15)  # the traced curve stands out

@@ -3,7 +3,7 @@ that leaves the document as it was on failure, and persist a proxy that keeps no
 
 import contextlib
 
-from .errors import InvalidInputError
+from ..api.errors import InvalidInputError
 
 
 def linked_shape(link, what, prefix="Face", single_face=True):
@@ -58,7 +58,7 @@ def recompute_new(obj, what):
     if error is not None:
         raise error
     if not obj.isValid():
-        from .errors import TracerError
+        from ..api.errors import TracerError
 
         raise TracerError(f"{what}: the feature did not recompute: {obj.State}")
     obj.purgeTouched()  # recomputed: the next document recompute need not run it again

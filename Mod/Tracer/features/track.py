@@ -21,10 +21,10 @@ import tempfile
 
 import FreeCAD
 
-from . import fields as F
+from ..api import fields as F
 from .document import NoState, linked_shape, recompute_new, transaction
-from .errors import InvalidInputError, TracerError
-from .tracking import Tracker
+from ..api.errors import InvalidInputError, TracerError
+from ..api.tracking import Tracker
 
 FIELD_KINDS = ["Static", "Translation", "Morph", "NormalOffset"]
 EVOLUTIONS = ["zeta", "eta", "chi"]
@@ -430,7 +430,7 @@ def _fill_event_sheet(obj, res, three=False):
 
 
 def _plot(obj, res):
-    from .demo import plot_timeline
+    from ..demo import plot_timeline
 
     doc = obj.Document
     folder = os.path.dirname(doc.FileName) if doc.FileName else tempfile.gettempdir()
@@ -444,7 +444,7 @@ def _plot(obj, res):
 
 def _attach_view_provider(obj):
     try:
-        from .gui.view_provider import ViewProviderTrack
+        from ..gui.view_provider import ViewProviderTrack
     except ImportError:
         return
     ViewProviderTrack(obj.ViewObject)

@@ -244,7 +244,7 @@ class TaskTrack:
 
     # --- form <-> Track --------------------------------------------------------------------
     def _load(self, track):
-        from ..features import is_three
+        from ..features.track import is_three
 
         self._show_c(is_three(track))
         for fc, key in zip(self.faces, "ABC"):

@@ -3,12 +3,12 @@
 import FreeCAD
 import FreeCADGui
 
-from ..document import NoState
+from ..features.document import NoState
 from . import icon
 
 
 class ViewProviderTrack(NoState):
-    """Set by features.py on a Track's view object: ViewProviderTrack(obj.ViewObject)."""
+    """Set by Tracer.features.track on a Track's view object: ViewProviderTrack(obj.ViewObject)."""
 
     LINE_COLOR = (0.80, 0.11, 0.16)  # the curves at the Track's Time, in red
     LINE_WIDTH = 3.0
@@ -18,7 +18,7 @@ class ViewProviderTrack(NoState):
         vobj.Proxy = self
         self.attach(vobj)
         # A new Track (no frames yet) draws its curves thick and red; a restored one keeps its
-        # own colours (features.py builds a new view provider on every document restore).
+        # own colours (Tracer.features.track builds a new view provider on every document restore).
         try:
             if not getattr(vobj.Object, "Frames", None):
                 vobj.LineColor = self.LINE_COLOR
@@ -121,3 +121,19 @@ class ViewProviderTrack(NoState):
                 FreeCAD.Console.PrintWarning(f"Tracer: could not delete {child.Name}: {e}\n")
         return True
 
+
+class ViewProviderCurve(NoState):
+    """Shows the Sketch as the feature's child, with the kind's icon."""
+
+    def __init__(self, vobj):
+        vobj.Proxy = self
+
+    def attach(self, vobj):
+        self.Object = vobj.Object
+
+    def getIcon(self):
+        return icon(f"Tracer_{self.Object.Kind}") if hasattr(self, "Object") else icon("Tracer")
+
+    def claimChildren(self):
+        obj = getattr(self, "Object", None)
+        return [obj.Sketch] if obj is not None and obj.Sketch is not None else []

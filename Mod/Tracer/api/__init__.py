@@ -1,0 +1,18 @@
+"""The macro API: fields, trackers and their results, curves on surfaces, errors.
+
+No FreeCAD document here: these take `Part.Face` objects (or shapes) and give plain results.
+Every geometric computation happens in the C++ core (`Tracer._core`); this layer converts.
+"""
+
+from .errors import (  # noqa: F401
+    TracerError,
+    InvalidInputError,
+    DegenerateGeometryError,
+    NotConvergedError,
+    CancelledError,
+    UnsupportedError,
+    GeometryKernelError,
+)
+from .fields import Static, Translation, Morph, NormalOffset, Poles, pole_counts  # noqa: F401
+from .tracking import Tracker, TrackResult, Frame, Loop, Event  # noqa: F401
+from . import curves  # noqa: F401

@@ -1,0 +1,22 @@
+"""Parametric document features: the Track and the curve features, and the document helpers
+they share (linked shapes, transactions). Each feature's execute() reads its properties and
+calls one function of Tracer.api; view providers are attached only when the GUI is up.
+
+Documents store a feature's proxy by module and class name: the names below are re-exported so
+that documents saved when they lived in `Tracer.features` keep opening.
+"""
+
+from .track import TrackFeature, makeTrack, events_of, is_three  # noqa: F401
+from .curves import (  # noqa: F401
+    CurveFeature,
+    KINDS,
+    make_curve,
+    makeSection,
+    makeGradient,
+    makeClosestPoint,
+    makeIntersection,
+    makeParallel,
+    makeIsoDistance,
+    makeHelix,
+    makeSilhouette,
+)
