@@ -15,6 +15,7 @@ Environment:
   TRACER_FUZZ_TIMEOUT   wall seconds allowed to one scenario (default 180): a worker stuck
                         longer is stopped and the scenario recorded as a 'Timeout'
   TRACER_FUZZ_JOBS      worker processes (default 1; the machine has 2 cores)
+  TRACER_FUZZ_TASKS     a file of 'family seed' lines to run instead of SEEDS x FAMILIES
   TRACER_FUZZ_ONLY      family:seed -- run that one scenario here and print its result (JSON)
   TRACER_FUZZ_REPORT    path of a results JSON written by a run: rewrite its markdown
                         (TRACER_FUZZ_OUT) from it, without running anything
@@ -166,6 +167,9 @@ def supervise():
     seeds, families = _seeds(), _families()
     # every family early on; slow families at a stride of the seeds (harness.SEED_STRIDE)
     tasks = [(fam, seed) for seed in seeds for fam in families if seed in harness.family_seeds(fam, [seed])]
+    if os.environ.get("TRACER_FUZZ_TASKS"):  # an explicit list instead: 'family seed' a line
+        with open(os.environ["TRACER_FUZZ_TASKS"]) as f:
+            tasks = [(a, int(b)) for a, b in (line.split() for line in f if line.strip())]
     t_start = time.time()
     tmp = tempfile.mkdtemp(prefix="tracer_fuzz_")
     chunks = [tasks[k::jobs] for k in range(jobs)]
