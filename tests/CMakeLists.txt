@@ -11,6 +11,8 @@ file(GLOB_RECURSE TRACER_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 add_executable(tracer_core_tests ${TRACER_CORE_TESTS})
 target_link_libraries(tracer_core_tests PRIVATE tracer_scenarios GTest::gtest_main)
 target_compile_options(tracer_core_tests PRIVATE -Wno-deprecated-declarations)
+# Faces kept as BREP files (tests/data): failures found by the fuzz harness, kept as tests.
+target_compile_definitions(tracer_core_tests PRIVATE TRACER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(tracer_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 
 if(TRACER_BUILD_PYTHON)

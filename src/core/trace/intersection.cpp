@@ -1,5 +1,7 @@
 #include "tracer/trace/intersection.h"
 
+#include <algorithm>
+
 #include "tracer/core/error.h"
 #include "tracer/core/segment_distance.h"
 #include "tracer/trace/constrained_curve.h"
@@ -122,13 +124,28 @@ std::vector<VecX> gridSeeds(const Surface& a, const Surface& b, int grid) {
   return seeds;
 }
 
-// True if p lies on one of the curves: within 5% of a chord's length of it (plus rounding).
+// True if p lies on one of the curves: within a chord's sag of it (plus 5% of the chord and
+// rounding). The sag of a chord of length l whose ends turn the curve by theta is about
+// l theta / 8; theta is taken as the larger turn at the chord's two ends, and doubled, so that a
+// point of a curved stretch between two samples is not taken for a new curve.
 bool onTraced(const std::vector<TracedCurve>& curves, const Vec3& p, double eps) {
+  auto turn = [](const Vec3& d0, const Vec3& d1) {
+    const double n = d0.norm() * d1.norm();
+    return n > 0 ? std::acos(std::clamp(d0.dot(d1) / n, -1.0, 1.0)) : 0.0;
+  };
   for (const TracedCurve& c : curves) {
-    if (c.points.size() == 1 && (c.points[0] - p).norm() <= eps) return true;
-    for (size_t i = 0; i + 1 < c.points.size(); ++i) {
-      const double len = (c.points[i + 1] - c.points[i]).norm();
-      if (segmentDistance(c.points[i], c.points[i + 1], p) <= 0.05 * len + eps) return true;
+    const auto& q = c.points;
+    const size_t n = q.size();
+    if (n == 1 && (q[0] - p).norm() <= eps) return true;
+    for (size_t i = 0; i + 1 < n; ++i) {
+      const Vec3 d = q[i + 1] - q[i];
+      double theta = 0;
+      if (i > 0) theta = std::max(theta, turn(q[i] - q[i - 1], d));
+      else if (c.closed && n > 2) theta = std::max(theta, turn(q[n - 1] - q[n - 2], d));
+      if (i + 2 < n) theta = std::max(theta, turn(d, q[i + 2] - q[i + 1]));
+      else if (c.closed && n > 2) theta = std::max(theta, turn(d, q[1] - q[0]));
+      const double len = d.norm();
+      if (segmentDistance(q[i], q[i + 1], p) <= len * (0.05 + theta / 4) + eps) return true;
     }
   }
   return false;
@@ -177,8 +194,25 @@ StaticIntersection intersectFaces(const Surface& a, const Surface& b, const Trac
     if (!c.closed && c.length <= eps) continue;
     out.curves.push_back(std::move(c));
   }
+  // Around an isolated contact the faces stay within the trace's tolerance of each other on a
+  // small disk (their gap grows as the square of the distance), and a seed there traces a tiny
+  // curve that stops as Singular, or dithers there until its step budget runs out: that is the
+  // contact point, not a curve. (An isolated contact has no real curve through it; a real curve
+  // passing within 1e-3 of the size of it without ever leaving that ball is not told apart.)
+  std::vector<const ContactPoint*> isolated;
   for (const ContactPoint& c : contacts)
-    if (c.isolated && !c.unresolved && !onTraced(out.curves, c.point, 1e-7 * size)) out.points.push_back(c);
+    if (c.isolated && !c.unresolved) isolated.push_back(&c);
+  auto aroundContact = [&](const TracedCurve& c) {
+    for (const ContactPoint* k : isolated) {
+      double far = 0;
+      for (const Vec3& p : c.points) far = std::max(far, (p - k->point).norm());
+      if (far <= 1e-3 * size) return true;
+    }
+    return false;
+  };
+  out.curves.erase(std::remove_if(out.curves.begin(), out.curves.end(), aroundContact), out.curves.end());
+  for (const ContactPoint* c : isolated)
+    if (!onTraced(out.curves, c->point, 1e-7 * size)) out.points.push_back(*c);
   return out;
 }
 

@@ -9,8 +9,14 @@
 //    apex: one loop each, of known length.
 #include <gtest/gtest.h>
 
+#include <BRepTools.hxx>
+#include <BRep_Builder.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopoDS.hxx>
+
 #include <cmath>
 #include <random>
+#include <string>
 
 #include "static_faces.h"
 #include "trace_test_faces.h"
@@ -146,10 +152,53 @@ TEST(TraceIntersectionFamily, TangentAtAKnownPoint) {
     const Vec3 cb = ca + (k % 2 ? ra - rb : ra + rb) * d;
     check(intersectFaces(tracetest::sphereFace(ca, ra), tracetest::sphereFace(cb, rb)), ca + ra * d, "spheres");
   }
+  // Small spheres touching a curved B-spline sheet at random points, from above and below (the
+  // harness's static family found seeds near such a contact tracing tiny curves that stay
+  // within the tolerance disk around it, hiding the point). The bump's curvature is below 1.5;
+  // a sphere of radius 0.2 bends away faster and touches at p only.
+  const Surface sheet = Surface::fromFace(bumpSheetFace(10, {{4, 4, 1.5}}));
+  for (int k = 0; k < 6; ++k) {
+    const Vec2 uv(3 + 1.5 * u(rng), 3 + 1.5 * u(rng));
+    const SurfaceD1 d = sheet.d1(uv);
+    const Vec3 n = d.normal().normalized();
+    const double r = 0.2, side = k % 2 ? -1.0 : 1.0;
+    check(intersectFaces(sheet, tracetest::sphereFace(d.p + side * r * n, r)), d.p, "sheet/sphere");
+  }
   EXPECT_EQ(missed, 0);
   EXPECT_EQ(spurious, 0);
   EXPECT_LT(worst, 1e-9);
   std::cout << "tangent family: worst point error " << worst << "\n";
+}
+
+// Two cases of the harness's static family (tests/fuzz/static_pairs.py, seeds 9 and 37): a small
+// sphere tangent to a random bumpy periodic B-spline torus at a known point. Seeds near the
+// contact traced tiny curves inside the tolerance disk around it (stopping as singular, or
+// dithering until their step budget ran out), and those hid the contact point.
+TEST(TraceIntersectionFamily, SphereTangentToABumpyTorusGivesOnlyItsPoint) {
+  struct Case {
+    const char* file;
+    Vec3 centre;
+    double radius;
+    Vec3 contact;
+  };
+  const Case cases[] = {
+      {"static_tangent_seed9.brep", Vec3(-2.48996387777031, -1.1540874513925796, -2.5966738520749146),
+       0.23828267118190605, Vec3(-2.3430387416578395, -1.2657736646521662, -2.7473981883038414)},
+      {"static_tangent_seed37.brep", Vec3(-0.9179966161171403, -1.0974270507381114, -1.3030010692354772),
+       0.20089343684082397, Vec3(-1.0249574725991768, -0.9859934666236958, -1.1745483367703295)}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.file);
+    TopoDS_Shape shape;
+    BRep_Builder builder;
+    ASSERT_TRUE(BRepTools::Read(shape, (std::string(TRACER_TEST_DATA) + "/" + c.file).c_str(), builder));
+    TopExp_Explorer it(shape, TopAbs_FACE);
+    ASSERT_TRUE(it.More());
+    const Surface torus = Surface::fromFace(TopoDS::Face(it.Current()));
+    const StaticIntersection r = intersectFaces(torus, tracetest::sphereFace(c.centre, c.radius));
+    EXPECT_TRUE(r.curves.empty()) << r.curves.size() << " curves";
+    ASSERT_EQ(r.points.size(), 1u);
+    EXPECT_LT((r.points[0].point - c.contact).norm(), 1e-9);
+  }
 }
 
 TEST(TraceIntersectionFamily, CrossingNearAPoleOrAnApex) {
