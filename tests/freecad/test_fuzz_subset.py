@@ -94,7 +94,7 @@ class TruthOnKnownCounts(unittest.TestCase):
 
     def test_tools_lie_on_their_implicit_functions(self):
         """Every tool's face (and a morph's target at t = 1) is the zero set of its f."""
-        for family in harness.FAMILIES:
+        for family in harness.TRACK_FAMILIES:
             for seed in range(2):
                 sc = harness.make_scenario(family, seed, PROFILE)
                 faces = [(sc.tool.face, 0.0)]
@@ -152,14 +152,17 @@ def _make_test(family, seed):
         problems = []
         if r.get("exception"):
             problems.append(f"{r['exception']['type']}: {r['exception']['message']}")
-        if r.get("n_wrong"):
+        if r.get("wrong_frames"):
             w = r["wrong_frames"][0]
             problems.append(f"{r['n_wrong']} wrong frames of {r['checked_frames']} checked; first at t={w['time']:.6g}: "
                             f"tracker {tuple(w['tracker'])} (closed, open) vs truth {tuple(w['truth'])}")
+        for what in ("missed_points", "spurious_points"):
+            if r.get(what):
+                problems.append(f"{len(r[what])} {what.replace('_', ' ')}: {r[what][0]}")
         tol = r.get("tolerance", TOLERANCE) + 1e-9
         if not r.get("exception") and r.get("worst_dev", 0) > tol:
-            problems.append(f"deviation {r['worst_dev']:.3g} > {tol:.3g} (face A {r['dev_a']:.3g}, tool {r['dev_f']:.3g}, "
-                            f"outside the face {r['dev_out']:.3g})")
+            problems.append(f"deviation {r['worst_dev']:.3g} > {tol:.3g} (face A {r.get('dev_a', 0):.3g}, "
+                            f"tool {r.get('dev_f', 0):.3g}, outside the face {r.get('dev_out', 0):.3g})")
         self.assertFalse(problems, "; ".join(problems) +
                          f" [reproduce: TRACER_FUZZ_ONLY={family}:{seed} TRACER_FUZZ_PROFILE={PROFILE}]")
     return test
@@ -167,7 +170,7 @@ def _make_test(family, seed):
 
 def _name(family, seed):
     try:
-        return harness.make_scenario(family, seed, PROFILE).name
+        return harness.scenario_name(family, seed, PROFILE)
     except Exception:  # noqa: BLE001 - the test itself reports the construction's failure
         return f"{family}_seed{seed}"
 

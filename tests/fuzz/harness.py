@@ -18,16 +18,21 @@ them). Conventions of each part are in its module's docstring.
 
 import re
 
+from . import static_pairs
 from .checker import check_scenario  # noqa: F401
-from .families import FAMILIES, PROFILES, make_scenario  # noqa: F401
+from .families import FAMILIES as TRACK_FAMILIES, PROFILES, make_scenario  # noqa: F401
 from .truth import FaceGrid, Truth  # noqa: F401
+
+# Every family: the tracking families (families.py), then the static one (static_pairs.py:
+# curves.intersect and contact points, no motion).
+FAMILIES = list(TRACK_FAMILIES) + [static_pairs.FAMILY]
 
 # Families too slow to run at every seed of a bulk run: only the seeds divisible by the
 # stride run (the growing sphere's NormalOffset field makes a scenario take 10-60 s).
 SEED_STRIDE = {"growing_sphere": 5}
 
 # The CI subset (tests/freecad/test_fuzz_subset.py): four seeds of every family (two of the
-# slow growing sphere), fixed.
+# slow growing sphere; the static family's four seeds are its four kinds), fixed.
 SUBSET = [(family, seed) for family in FAMILIES for seed in range(2 if family in SEED_STRIDE else 4)]
 
 
@@ -38,9 +43,18 @@ def family_seeds(family, seeds):
     return [s for s in seeds if s % stride == 0]
 
 
+def scenario_name(family, seed, profile="full"):
+    """The scenario's name (family, tool, motion, variant and seed), without running it."""
+    if family == static_pairs.FAMILY:
+        return static_pairs.make_scenario(seed, profile).name
+    return make_scenario(family, seed, profile).name
+
+
 def run(family, seed, profile="full"):
     """Builds, tracks and checks one scenario; a failure to build the scenario itself is
     reported as an exception of type 'ScenarioError'."""
+    if family == static_pairs.FAMILY:
+        return static_pairs.run(seed, profile)
     try:
         sc = make_scenario(family, seed, profile)
     except Exception as e:  # noqa: BLE001
@@ -116,6 +130,10 @@ def failure_classes(results):
             continue
         if r.get("exception"):
             key = f"{r['exception']['type']}: {message_class(r['exception']['message'])}"
+        elif r.get("missed_points"):
+            key = "contact point missed (static)"
+        elif r.get("spurious_points"):
+            key = "spurious contact point (static)"
         elif r.get("n_wrong"):
             w = r["wrong_frames"][0]
             if any(x.get("ends_on_seam") for x in r["wrong_frames"]):

@@ -158,6 +158,11 @@ class Plane(Tool):
             reach = float(morph_to[3]) if len(morph_to) > 3 else self.size
             speed = np.linalg.norm(np.asarray(centre1, float) - np.array(self.face.CenterOfMass)) + abs(angle) * reach
             super().__init__("morph", speed)
+        elif velocity is None:  # a static plane (the static family)
+            import Tracer
+
+            self.field = Tracer.Static()
+            super().__init__("static", 0.0)
         else:
             self.field = _field_translation(self.v)
             super().__init__("translation", abs(np.dot(self.v, self.n)))
@@ -193,7 +198,7 @@ class Plane(Tool):
              "normal": self.n.tolist(), "size": self.size}
         if self.motion == "translation":
             d["velocity"] = self.v.tolist()
-        else:
+        elif self.motion == "morph":
             d["morph_to"] = list(self.morph)
         return d
 
