@@ -8,6 +8,7 @@ add_library(tracer_core STATIC
   geometry/surface.cpp
   geometry/fit_surface.cpp
   geometry/offset_field.cpp
+  geometry/rigid_motion.cpp
   geometry/deforming_surface.cpp
   geometry/boundary.cpp
   geometry/piecewise_fit.cpp
@@ -18,6 +19,7 @@ add_library(tracer_core STATIC
   track/loop.cpp
   track/march.cpp
   track/seed.cpp
+  track/motion_forms.cpp
   track/transition_system.cpp
   track/transition.cpp
   track/degenerate.cpp

@@ -1,44 +1,69 @@
-// A deforming surface X(s,t) = x(s) + t U(s): a base surface and its offset field.
+// A deforming surface X(s,t) = x(s) + t U(s): a base surface and its offset field; or, with a
+// rigid motion g(t) (rigid_motion.h), X(s,t) = g(t) (x(s) + t U(s)): the face moves rigidly
+// while it deforms in its own (moving) frame. Motions combine with Static, NormalOffset and
+// Poles fields (defined on the face itself); a Translation (use a Screw or Placements) or a
+// Morph with a motion is refused.
 #pragma once
 
 #include <Geom_BSplineSurface.hxx>
 
+#include <initializer_list>
+#include <vector>
+
 #include "tracer/geometry/offset_field.h"
+#include "tracer/geometry/rigid_motion.h"
 #include "tracer/geometry/surface.h"
 
 namespace tracer {
 
-// X, its first derivatives X_0 = x_u + t U_u, X_1 = x_v + t U_v, and U.
+// X, its first derivatives X_0 = x_u + t U_u, X_1 = x_v + t U_v, and U = X_t (the velocity;
+// the offset field itself unless the surface moves rigidly).
 struct DeformedD1 {
   Vec3 X, X0, X1, U;
   Vec3 normal() const { return X0.cross(X1); }  // N, not normalised
 };
-// Adds the second derivatives X_00, X_01, X_11 and U_0, U_1.
+// Adds the second derivatives X_00, X_01, X_11 and U_0 = X_t0, U_1 = X_t1.
 struct DeformedD2 : DeformedD1 {
   Vec3 X00, X01, X11, U0, U1;
 };
 
 class DeformingSurface {
  public:
-  // Throws DegenerateGeometry if the field is tangent to the base everywhere.
-  DeformingSurface(Surface base, OffsetFieldPtr field);
+  // Throws DegenerateGeometry if the motion is tangent to the base everywhere, InvalidInput
+  // for a motion combined with a Translation or a Morph field.
+  DeformingSurface(Surface base, OffsetFieldPtr field, RigidMotionPtr motion = nullptr);
 
   const Surface& base() const { return base_; }
   const OffsetField& field() const { return *field_; }
   const OffsetFieldPtr& fieldPtr() const { return field_; }
-  bool isStatic() const { return field_->kind() == FieldKind::Static; }
+  // The rigid motion, or null.
+  const RigidMotion* motion() const { return motion_.get(); }
+  const RigidMotionPtr& motionPtr() const { return motion_; }
+  bool isStatic() const { return field_->kind() == FieldKind::Static && !motion_; }
+
+  // x(s) + t U(s), before the rigid motion (the whole X without one): the face in its own frame.
+  DeformedD1 bodyD1(const Vec2& s, double t) const;
 
   Vec3 point(const Vec2& s, double t) const;
   DeformedD1 d1(const Vec2& s, double t) const;
   DeformedD2 d2(const Vec2& s, double t) const;
 
-  // X(., t) as a B-spline parametrised like the base: exact for static and translated
-  // surfaces, fitted within `tolerance` otherwise. Used for static intersection seeds.
+  // X(., t) as a B-spline parametrised like the base: exact for static, translated and rigidly
+  // moved surfaces, fitted within `tolerance` otherwise. Used for static intersection seeds.
   Handle(Geom_BSplineSurface) snapshot(double t, double tolerance) const;
 
  private:
+  DeformedD2 bodyD2(const Vec2& s, double t) const;
+  Handle(Geom_BSplineSurface) bodySnapshot(double t, double tolerance) const;
+
   Surface base_;
   OffsetFieldPtr field_;
+  RigidMotionPtr motion_;
 };
+
+// The times where the event systems of these surfaces break their time range [lo, hi]
+// (rigid_motion.h's breaks of every moving one), lo and hi included, sorted: {lo, hi} for
+// surfaces without rigid motion.
+std::vector<double> timePieces(std::initializer_list<const DeformingSurface*> surfaces, double lo, double hi);
 
 }  // namespace tracer

@@ -7,8 +7,9 @@
 //  - a trimming edge (trimmed_domain.h) is a composition X(c(w), t) that is no polynomial in
 //    general (a circle on a plane is rational, on a bicubic of degree 18): its position x(c(w))
 //    and field U(c(w)) are approximated within `tolerance` by polynomial pieces in w
-//    (geometry/piecewise_fit.h), N = x + t U and D = 1. Roots found on such pieces are
-//    polished by Newton on the exact composition.
+//    (geometry/piecewise_fit.h), N = x + t U and D = 1 (then moved by a rigid motion's exact
+//    forms, motion_forms.h). Roots found on such pieces are polished by Newton on the exact
+//    composition.
 #pragma once
 
 #include <vector>

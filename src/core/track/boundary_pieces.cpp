@@ -7,6 +7,7 @@
 
 #include "tracer/core/error.h"
 #include "tracer/geometry/piecewise_fit.h"
+#include "tracer/track/motion_forms.h"
 
 namespace tracer {
 namespace {
@@ -36,8 +37,9 @@ std::vector<EdgePiece> trimPieces(const DeformingSurface& s, const BoundaryCurve
   const double reach = std::max({std::abs(t0), std::abs(t1), 1e-300});
   Eigen::VectorXd tol(6);
   tol << Eigen::Vector3d::Constant(tolerance), Eigen::Vector3d::Constant(tolerance / reach);
+  // In the face's own frame (before a rigid motion, which moves the forms exactly below).
   const auto f = [&](double w) {
-    const DeformedD1 d = s.d1(c.point(w), 0);
+    const DeformedD1 d = s.bodyD1(c.point(w), 0);
     Eigen::VectorXd r(6);
     r << d.X, d.U;
     return r;
@@ -57,6 +59,7 @@ std::vector<EdgePiece> trimPieces(const DeformingSurface& s, const BoundaryCurve
       }
     }
     p.D = Bernstein({0, 0}, 1.0);
+    if (const RigidMotion* m = s.motion()) applyMotion(motionForms(*m, t0, t1), p.N, p.D, 2, 1);
     boundingBox(p);
     out.push_back(p);
   }

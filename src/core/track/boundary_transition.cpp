@@ -11,6 +11,7 @@
 #include "tracer/core/tangent_coordinates.h"
 #include "tracer/track/boundary_end.h"
 #include "tracer/track/boundary_pieces.h"
+#include "tracer/track/motion_forms.h"
 #include "tracer/track/transition_system.h"
 
 namespace tracer {
@@ -205,6 +206,25 @@ bool boxesOverlap(const Vec3& alo, const Vec3& ahi, const Vec3& blo, const Vec3&
 std::vector<BoundaryPoint> findBoundaryPoints(const IntersectionPair& pair, double t0, double t1,
                                               const SolverOptions& o, BoundaryStats* statsOut) {
   const double lo = std::min(t0, t1), hi = std::max(t0, t1);
+  // A rigid motion's systems hold on its time pieces only: each on its own, merged.
+  if (const std::vector<double> cuts = timePieces({&pair.a(), &pair.b()}, lo, hi); cuts.size() > 2) {
+    std::vector<BoundaryPoint> all;
+    BoundaryStats sum;
+    for (size_t i = 0; i + 1 < cuts.size(); ++i) {
+      BoundaryStats st;
+      for (BoundaryPoint& p : findBoundaryPoints(pair, cuts[i], cuts[i + 1], o, &st))
+        if (std::none_of(all.begin(), all.end(), [&](const BoundaryPoint& q) {
+              return q.kind == p.kind && std::abs(q.t - p.t) <= 1e-9 * (hi - lo) &&
+                     (q.point - p.point).norm() <= 1e-7 * pair.size();
+            }))
+          all.push_back(std::move(p));
+      sum.systems += st.systems;
+      sum.roots += st.roots;
+      sum.parallel += st.parallel;
+    }
+    if (statsOut) *statsOut = sum;
+    return all;
+  }
   BoundaryStats st;
   std::vector<BoundaryPoint> points;
   const double size = pair.size();
@@ -343,15 +363,21 @@ std::vector<BoundaryPoint> findBoundaryPoints(const IntersectionPair& pair, doub
     const std::vector<BoundaryVertex> vertices = boundaryVertices(O.base());
     for (size_t vi = 0; vi < vertices.size(); ++vi) {
       const BoundaryVertex& v = vertices[vi];
-      // The corner moves on a straight line, X = x + t U: exact degree-1 forms in t.
-      const DeformedD1 x = O.d1(v.s, 0);
+      // The corner moves on a straight line, X = x + t U: exact degree-1 forms in t (then
+      // moved by a rigid motion's exact forms).
+      const DeformedD1 x = O.bodyD1(v.s, 0);
       Bernstein Nc[3];
       for (int k = 0; k < 3; ++k) {
         Nc[k] = Bernstein({1});
         Nc[k].coeffs() = {x.X[k] + lo * x.U[k], x.X[k] + hi * x.U[k]};
       }
-      const Vec3 clo = (x.X + lo * x.U).cwiseMin(x.X + hi * x.U);
-      const Vec3 chi = (x.X + lo * x.U).cwiseMax(x.X + hi * x.U);
+      if (const RigidMotion* m = O.motion()) applyMotion(motionForms(*m, lo, hi), Nc, Bernstein({0}, 1.0), 1, 0);
+      Vec3 clo = Vec3::Constant(1e300), chi = Vec3::Constant(-1e300);
+      for (size_t f = 0; f < Nc[0].size(); ++f) {
+        const Vec3 q(Nc[0].coeffs()[f], Nc[1].coeffs()[f], Nc[2].coeffs()[f]);
+        clo = clo.cwiseMin(q);
+        chi = chi.cwiseMax(q);
+      }
       const std::vector<Bernstein> No = lifted(Nc, 3, {2});
       for (const DeformedCell& cb : cells[1 - side]) {
         if (!boxesOverlap(clo, chi, cb.lo, cb.hi, slack)) continue;

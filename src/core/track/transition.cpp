@@ -117,6 +117,28 @@ void classifyTransition(const IntersectionPair& pair, TransitionPoint& p, double
 std::vector<TransitionPoint> findTransitionPoints(const IntersectionPair& pair, double t0, double t1,
                                                   const TransitionOptions& o, TransitionStats* statsOut) {
   const double lo = std::min(t0, t1), hi = std::max(t0, t1);
+  // A rigid motion's systems hold on its time pieces only (motion_forms.h): each piece on its
+  // own, the points merged (one on a piece's end is found from both sides).
+  if (const std::vector<double> cuts = timePieces({&pair.a(), &pair.b()}, lo, hi); cuts.size() > 2) {
+    std::vector<TransitionPoint> all;
+    TransitionStats sum;
+    for (size_t i = 0; i + 1 < cuts.size(); ++i) {
+      TransitionStats st;
+      for (TransitionPoint& p : findTransitionPoints(pair, cuts[i], cuts[i + 1], o, &st))
+        if (std::none_of(all.begin(), all.end(), [&](const TransitionPoint& q) {
+              return q.type == p.type && std::abs(q.t - p.t) <= 1e-9 * (hi - lo) &&
+                     (q.point - p.point).norm() <= 1e-7 * pair.size();
+            }))
+          all.push_back(std::move(p));
+      for (auto [to, from] : {std::pair{&sum.cellPairs, st.cellPairs}, {&sum.pairsConeCulled, st.pairsConeCulled},
+                              {&sum.pairsSolved, st.pairsSolved}, {&sum.rootsFound, st.rootsFound},
+                              {&sum.rootSetPairs, st.rootSetPairs}, {&sum.singularRoots, st.singularRoots}})
+        *to += from;
+      sum.solver += st.solver;
+    }
+    if (statsOut) *statsOut = sum;
+    return all;
+  }
   const std::vector<DeformedCell> ca = deformedCells(pair.a(), lo, hi);
   const std::vector<DeformedCell> cb = deformedCells(pair.b(), lo, hi);
   TransitionStats st;

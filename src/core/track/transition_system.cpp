@@ -1,9 +1,13 @@
 #include "tracer/track/transition_system.h"
 
 #include <algorithm>
+#include <memory>
 #include <set>
 
+#include <stdexcept>
+
 #include "tracer/core/error.h"
+#include "tracer/track/motion_forms.h"
 
 namespace tracer {
 namespace {
@@ -141,6 +145,14 @@ std::vector<DeformedCell> deformedCells(const DeformingSurface& s, double t0, do
   }
   const std::vector<double> us = finish(bu, box.u0, box.u1), vs = finish(bv, box.v0, box.v1);
   const Bernstein tLocal = Bernstein::affine(3, 2, t0, t1);
+  // A rigid motion: the body's forms moved by the motion's forms on [t0, t1] (motion_forms.h),
+  // which the callers keep within one time piece (timePieces).
+  std::unique_ptr<MotionForms> motion;
+  if (const RigidMotion* m = s.motion()) {
+    if (!m->breaks(std::min(t0, t1), std::max(t0, t1)).empty())
+      throw std::logic_error("deformedCells: a rigid motion's time range must lie in one of its time pieces");
+    motion = std::make_unique<MotionForms>(motionForms(*m, t0, t1));
+  }
 
   std::vector<DeformedCell> cells;
   for (size_t i = 0; i + 1 < us.size(); ++i) {
@@ -180,6 +192,7 @@ std::vector<DeformedCell> deformedCells(const DeformingSurface& s, double t0, do
           break;
         }
       }
+      if (motion) applyMotion(*motion, c.N, c.D, 3, 2);
       // X over the cell and the time range lies in the hull of the control points N / D at
       // t0 and t1 (X is a convex combination in t for fixed s; weights are positive).
       const Bernstein Ds = c.D.elevated(c.N[0].degrees());

@@ -214,6 +214,22 @@ std::vector<TripleVector> solveTripleSystems(const TripleSurfaces& s, double t0,
                                              bool withTime, const SolverOptions& options,
                                              TripleSolveStats* statsOut) {
   const double lo = withTime ? std::min(t0, t1) : t0, hi = withTime ? std::max(t0, t1) : t0;
+  // A rigid motion's systems hold on its time pieces only (motion_forms.h): each on its own.
+  if (const std::vector<double> cuts = timePieces({&s.a(), &s.b(), &s.c()}, lo, hi); withTime && cuts.size() > 2) {
+    std::vector<TripleVector> all;
+    TripleSolveStats sum;
+    for (size_t i = 0; i + 1 < cuts.size(); ++i) {
+      TripleSolveStats st;
+      const std::vector<TripleVector> part = solveTripleSystems(s, cuts[i], cuts[i + 1], true, options, &st);
+      all.insert(all.end(), part.begin(), part.end());
+      for (auto [to, from] : {std::pair{&sum.cellTriples, st.cellTriples}, {&sum.triplesSolved, st.triplesSolved},
+                              {&sum.triplesEvent, st.triplesEvent}, {&sum.roots, st.roots}})
+        *to += from;
+      sum.solver += st.solver;
+    }
+    if (statsOut) *statsOut = sum;
+    return all;
+  }
   const std::vector<DeformedCell> cells[3] = {deformedCells(s.a(), lo, hi), deformedCells(s.b(), lo, hi),
                                               deformedCells(s.c(), lo, hi)};
   std::vector<Vec3B> normals[3];
