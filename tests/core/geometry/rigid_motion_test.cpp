@@ -105,7 +105,7 @@ TEST(RigidMotion, DeformingSurfaceDerivativesMatchFiniteDifferences) {
       makeScrewMotion(Vec3(0, 1, 0), Vec3(1, 0, 1), -2.0, 0.7, 0, 1),
       makePlacementMotion({0, 0.4, 1}, keys)};
   for (const RigidMotionPtr& m : motions) {
-    for (const OffsetFieldPtr& f : {makeStaticField(), makeNormalOffsetField(base, 0.2, 1e-9)}) {
+    for (const OffsetFieldPtr& f : {makeStaticField(), makeNormalOffsetField(base, 0.2, 1e-7)}) {
       const DeformingSurface X(base, f, m);
       const double h = 1e-5;
       for (double t : {0.1, 0.55, 0.9}) {
