@@ -86,6 +86,11 @@ void bindTriple(py::module_& m) {
            }),
            py::arg("surface_a"), py::arg("field_a"), py::arg("surface_b"), py::arg("field_b"), py::arg("surface_c"),
            py::arg("field_c"), py::arg("options") = TripleTrackOptions())
+      .def(py::init([](std::shared_ptr<DeformingSurface> a, std::shared_ptr<DeformingSurface> b,
+                       std::shared_ptr<DeformingSurface> c, const TripleTrackOptions& o) {
+             return std::make_unique<TripleTracker>(a, b, c, o);
+           }),
+           py::arg("a"), py::arg("b"), py::arg("c"), py::arg("options") = TripleTrackOptions())
       .def("run", [](const TripleTracker& t, const std::vector<double>& times, py::object progress) {
         const TripleProgress cb = progressCallback(progress);
         py::gil_scoped_release release;

@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <array>
 #include <sstream>
 
 #include "conversions.h"
@@ -195,10 +196,35 @@ PYBIND11_MODULE(_core, m) {
     return std::make_tuple(base.bspline()->NbUPoles(), base.bspline()->NbVPoles());
   }, py::arg("base"), "Rows and columns of poles a pole field on this surface needs.");
 
+  py::class_<RigidMotion, std::shared_ptr<RigidMotion>>(m, "RigidMotion",
+                                                        "A rigid motion g(t) of a face: rotation, screw or keyframed placements.")
+      .def("apply", [](const RigidMotion& g, const Tuple3& y, double t) { return toTuple(g.at(t).apply(toVec3(y))); },
+           py::arg("point"), py::arg("t"), "g(t) applied to a point of the face as given.")
+      .def("__repr__", &RigidMotion::describe);
+  // Angles in radians here (the Python package converts FreeCAD's degrees).
+  m.def("rotation_motion", [](const Tuple3& c, const Tuple3& k, double angle, double t0, double t1) {
+    return std::const_pointer_cast<RigidMotion>(makeRotationMotion(toVec3(c), toVec3(k), angle, t0, t1));
+  }, py::arg("center"), py::arg("axis"), py::arg("angle"), py::arg("t0"), py::arg("t1"));
+  m.def("screw_motion", [](const Tuple3& c, const Tuple3& k, double angle, double advance, double t0, double t1) {
+    return std::const_pointer_cast<RigidMotion>(makeScrewMotion(toVec3(c), toVec3(k), angle, advance, t0, t1));
+  }, py::arg("center"), py::arg("axis"), py::arg("angle"), py::arg("advance"), py::arg("t0"), py::arg("t1"));
+  // Placements as (3 rows of the rotation matrix, translation).
+  m.def("placement_motion", [](const std::vector<double>& times,
+                               const std::vector<std::pair<std::array<Tuple3, 3>, Tuple3>>& placements) {
+    std::vector<Rigid> g;
+    for (const auto& [rows, p] : placements) {
+      Rigid r;
+      for (int i = 0; i < 3; ++i) r.R.row(i) = toVec3(rows[i]).transpose();
+      r.p = toVec3(p);
+      g.push_back(r);
+    }
+    return std::const_pointer_cast<RigidMotion>(makePlacementMotion(times, g));
+  }, py::arg("times"), py::arg("placements"));
+
   py::class_<DeformingSurface, std::shared_ptr<DeformingSurface>>(m, "DeformingSurface")
-      .def(py::init([](const Surface& base, std::shared_ptr<OffsetField> field) {
-        return std::make_shared<DeformingSurface>(base, field);
-      }), py::arg("base"), py::arg("field"))
+      .def(py::init([](const Surface& base, std::shared_ptr<OffsetField> field, std::shared_ptr<RigidMotion> motion) {
+        return std::make_shared<DeformingSurface>(base, field, motion);
+      }), py::arg("base"), py::arg("field"), py::arg("motion") = nullptr)
       .def("point", [](const DeformingSurface& d, double u, double v, double t) {
         return toTuple(d.point({u, v}, t));
       }, py::arg("u"), py::arg("v"), py::arg("t"))

@@ -13,6 +13,6 @@ from .errors import (  # noqa: F401
     UnsupportedError,
     GeometryKernelError,
 )
-from .fields import Static, Translation, Morph, NormalOffset, Poles, pole_counts  # noqa: F401
+from .fields import Static, Translation, Morph, NormalOffset, Poles, Rotation, Screw, Placements, pole_counts  # noqa: F401
 from .tracking import Tracker, TrackResult, Frame, Loop, Event  # noqa: F401
 from . import curves  # noqa: F401

@@ -1,4 +1,5 @@
-"""Offset fields U(s) of the generalized offsets X(s,t) = x(s) + t U(s).
+"""Offset fields U(s) of the generalized offsets X(s,t) = x(s) + t U(s), and rigid motions
+X(s,t) = g(t) (x(s) + t U(s)) (Rotation, Screw, Placements).
 
 A field is given without a face and is bound to its face's surface when a Tracker is made.
 """
@@ -16,6 +17,10 @@ class Field:
     def build(self, base, tolerance):
         """The core OffsetField on `base` (a core Surface)."""
         raise NotImplementedError
+
+    def surface(self, base, tolerance, t0, t1):
+        """The core DeformingSurface of `base` under this field over the run [t0, t1]."""
+        return _core.DeformingSurface(base, self.build(base, tolerance))
 
     def to_dict(self):
         raise NotImplementedError
@@ -124,6 +129,150 @@ class Poles(Field):
         rows = len(self.poles)
         cols = len(self.poles[0]) if rows else 0
         return f"Poles({rows}x{cols})"
+
+
+def _number(x, what):
+    try:
+        v = float(x)
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"{what}: expected a number, got {x!r}") from None
+    if not math.isfinite(v):
+        raise InvalidInputError(f"{what} is NaN or infinite")
+    return v
+
+
+class _Motion(Field):
+    """A rigid motion g(t) of the face, with an optional deformation in the face's own frame
+    (Static, NormalOffset or Poles): X(s,t) = g(t) (x(s) + t U(s))."""
+
+    _name = "Motion"
+
+    def _set_deformation(self, deformation):
+        deformation = Static() if deformation is None else deformation
+        if isinstance(deformation, Translation):
+            raise InvalidInputError(f"{self._name}: a Translation cannot be combined with a rigid motion; a turn "
+                                    "with a slide along its axis is a Screw, any other path is Placements")
+        if not isinstance(deformation, (Static, NormalOffset, Poles)):
+            raise InvalidInputError(f"{self._name}: deformation must be Static(), NormalOffset(d) or Poles(rows), "
+                                    f"not {deformation!r}")
+        self.deformation = deformation
+
+    def build(self, base, tolerance):
+        return self.deformation.build(base, tolerance)
+
+    def motion(self, t0, t1):
+        raise NotImplementedError
+
+    def surface(self, base, tolerance, t0, t1):
+        return _core.DeformingSurface(base, self.build(base, tolerance), self.motion(t0, t1))
+
+    def _extra(self):
+        return "" if isinstance(self.deformation, Static) else f", deformation={self.deformation!r}"
+
+
+class Rotation(_Motion):
+    """Turns the face by `angle` degrees (right hand) about the axis through `center` along
+    `axis`, uniformly over the run: by angle (t - t0) / (t1 - t0) at time t, the face as given
+    at t0. `deformation`: an optional NormalOffset or Poles field in the face's own frame."""
+
+    _name = "Rotation"
+
+    def __init__(self, center, axis, angle, deformation=None):
+        self.center = vector3(center, "Rotation center")
+        self.axis = vector3(axis, "Rotation axis")
+        if self.axis == (0.0, 0.0, 0.0):
+            raise InvalidInputError("Rotation: the axis is the zero vector")
+        self.angle = _number(angle, "Rotation angle")
+        if self.angle == 0:
+            raise InvalidInputError("Rotation: the angle is zero; use Static() for no motion")
+        self._set_deformation(deformation)
+
+    def motion(self, t0, t1):
+        return _core.rotation_motion(self.center, self.axis, math.radians(self.angle), t0, t1)
+
+    def to_dict(self):
+        return {"kind": "Rotation", "center": list(self.center), "axis": list(self.axis), "angle": self.angle,
+                "deformation": self.deformation.to_dict()}
+
+    def __repr__(self):
+        return "Rotation(({:g}, {:g}, {:g}), ({:g}, {:g}, {:g}), {:g}{})".format(
+            *self.center, *self.axis, self.angle, self._extra())
+
+
+class Screw(_Motion):
+    """Rotation plus a slide of `advance` (length) along the axis over the run, in proportion
+    to the turn: a drill, a screw."""
+
+    _name = "Screw"
+
+    def __init__(self, center, axis, angle, advance, deformation=None):
+        self.center = vector3(center, "Screw center")
+        self.axis = vector3(axis, "Screw axis")
+        if self.axis == (0.0, 0.0, 0.0):
+            raise InvalidInputError("Screw: the axis is the zero vector")
+        self.angle = _number(angle, "Screw angle")
+        self.advance = _number(advance, "Screw advance")
+        if self.angle == 0 and self.advance == 0:
+            raise InvalidInputError("Screw: the angle and the advance are both zero; use Static() for no motion")
+        self._set_deformation(deformation)
+
+    def motion(self, t0, t1):
+        return _core.screw_motion(self.center, self.axis, math.radians(self.angle), self.advance, t0, t1)
+
+    def to_dict(self):
+        return {"kind": "Screw", "center": list(self.center), "axis": list(self.axis), "angle": self.angle,
+                "advance": self.advance, "deformation": self.deformation.to_dict()}
+
+    def __repr__(self):
+        return "Screw(({:g}, {:g}, {:g}), ({:g}, {:g}, {:g}), {:g}, {:g}{})".format(
+            *self.center, *self.axis, self.angle, self.advance, self._extra())
+
+
+def _rigid(p, j):
+    """(rotation rows, translation) of a FreeCAD.Placement or FreeCAD.Matrix (conversion only)."""
+    m = p.toMatrix() if hasattr(p, "toMatrix") else p
+    try:
+        rows = tuple((float(getattr(m, f"A{i}1")), float(getattr(m, f"A{i}2")), float(getattr(m, f"A{i}3")))
+                     for i in (1, 2, 3))
+        move = (float(m.A14), float(m.A24), float(m.A34))
+    except (AttributeError, TypeError, ValueError):
+        raise InvalidInputError(f"Placements: placement {j} is not a FreeCAD.Placement or Matrix: {p!r}") from None
+    return rows, move
+
+
+class Placements(_Motion):
+    """Keyframed rigid motion: at times[j] the face has placement placements[j]
+    (FreeCAD.Placement); the face as given is at placements[0]. Between keyframes the screw
+    motion that carries one placement into the next (Chasles), turning by at most a half
+    turn; before the first and after the last keyframe the end screws continue."""
+
+    _name = "Placements"
+
+    def __init__(self, times, placements, deformation=None):
+        try:
+            self.times = [_number(t, "Placements time") for t in times]
+            placements = list(placements)
+        except TypeError:
+            raise InvalidInputError("Placements: expected a list of times and a list of placements") from None
+        if len(self.times) != len(placements):
+            raise InvalidInputError(f"Placements: {len(self.times)} times but {len(placements)} placements")
+        if len(self.times) < 2:
+            raise InvalidInputError("Placements: at least two keyframes are needed")
+        self.placements = placements
+        self._rigid = [_rigid(p, j) for j, p in enumerate(placements)]
+        self._set_deformation(deformation)
+        self._core = _core.placement_motion(self.times, self._rigid)  # checks the keyframes now
+
+    def motion(self, t0, t1):
+        return self._core
+
+    def to_dict(self):
+        return {"kind": "Placements", "times": list(self.times),
+                "placements": [[list(r) for r in rows] + [list(p)] for rows, p in self._rigid],
+                "deformation": self.deformation.to_dict()}
+
+    def __repr__(self):
+        return f"Placements({len(self.times)} keyframes{self._extra()})"
 
 
 def pole_counts(face):

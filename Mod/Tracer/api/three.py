@@ -523,11 +523,11 @@ class ThreeTracker:
         first = next(p for p in self._pairs if not isinstance(p, tuple))
         self.t0, self.t1, self.tolerance = first.t0, first.t1, first.tolerance
         bases = [surface_of(f, name) for f, name in zip(faces, ("faceA", "faceB", "faceC"))]
-        built = [field.build(base, self.tolerance) for field, base in zip(fields, bases)]
+        built = [field.surface(base, self.tolerance, self.t0, self.t1) for field, base in zip(fields, bases)]
         opts = _core.TripleTrackOptions()
         opts.tolerance = self.tolerance
         self._bases = bases
-        self._core = _core.TripleTracker(bases[0], built[0], bases[1], built[1], bases[2], built[2], opts)
+        self._core = _core.TripleTracker(built[0], built[1], built[2], opts)
 
     def run(self, frames=None, times=None, progress=None):
         """Frames at `frames` evenly spaced times from t0 to t1, or at `times`. progress(done,

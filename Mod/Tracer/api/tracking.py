@@ -316,7 +316,8 @@ class Tracker:
     """Tracks the intersection curves of two deforming faces over [t0, t1].
 
     Each face deforms as X(s,t) = x(s) + t U(s) with its field (Static, Translation, Morph,
-    NormalOffset or Poles). Options: tolerance (|X^ - X| of every sample), evolution
+    NormalOffset or Poles), or moves rigidly (Rotation, Screw, Placements: X = g(t)(x + t U),
+    with an optional NormalOffset or Poles deformation in the face's frame). Options: tolerance (|X^ - X| of every sample), evolution
     ('zeta', 'eta' or 'chi'), max_spacing, min_spacing, max_turning (sampling bounds),
     max_step (largest time step), events (find and apply topological events, default True),
     boundaries (find and apply the boundary events of open faces, default True),
@@ -346,7 +347,7 @@ class Tracker:
             if not isinstance(f, Field):
                 raise InvalidInputError(
                     f"{name}: expected a Tracer field (Static, Translation, Morph, NormalOffset, "
-                    f"Poles), got {type(f).__name__}")
+                    f"Poles, Rotation, Screw, Placements), got {type(f).__name__}")
         self.t0, self.t1 = self._number(t0, "t0"), self._number(t1, "t1")
         if self.t0 == self.t1:
             raise InvalidInputError("t1 == t0: the time range is empty")
@@ -361,8 +362,8 @@ class Tracker:
                 raise InvalidInputError(f"unknown option {key!r}; known: {', '.join(self._OPTIONS)}")
             setattr(opts, key, value)
         baseA, baseB = surface_of(faceA, "faceA"), surface_of(faceB, "faceB")
-        self._a = _core.DeformingSurface(baseA, fieldA.build(baseA, self.tolerance))
-        self._b = _core.DeformingSurface(baseB, fieldB.build(baseB, self.tolerance))
+        self._a = fieldA.surface(baseA, self.tolerance, self.t0, self.t1)
+        self._b = fieldB.surface(baseB, self.tolerance, self.t0, self.t1)
         self._core = _core.Tracker(self._a, self._b, self.t0, self.t1, opts)
 
     @staticmethod

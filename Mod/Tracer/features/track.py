@@ -26,7 +26,8 @@ from .document import NoState, linked_shape, recompute_new, transaction
 from ..api.errors import InvalidInputError, TracerError
 from ..api.tracking import Tracker
 
-FIELD_KINDS = ["Static", "Translation", "Morph", "NormalOffset"]
+FIELD_KINDS = ["Static", "Translation", "Morph", "NormalOffset", "Rotation", "Screw", "Placements"]
+MOTION_KINDS = ("Rotation", "Screw", "Placements")
 EVOLUTIONS = ["zeta", "eta", "chi"]
 EVENT_COLUMNS = ["Time", "Kind", "X", "Y", "Z", "uA", "vA", "uB", "vB", "Surface", "Boundary"]
 EVENT_CELLS = "ABCDEFGHIJK"
@@ -70,7 +71,17 @@ class TrackFeature(NoState):
             add("App::PropertyVector", f"Vector{side}", group, "Translation over [T0, T1]",
                 FreeCAD.Vector(0, 0, 0))
             add("App::PropertyLinkSub", f"Target{side}", group, "Morph target face")
-            add("App::PropertyFloat", f"Distance{side}", group, "Normal offset distance over [T0, T1]", 0.0)
+            add("App::PropertyFloat", f"Distance{side}", group, "Normal offset distance over [T0, T1] (with a "
+                "Rotation, Screw or Placements: the face also offsets along its normals, in its own frame)", 0.0)
+            add("App::PropertyVector", f"Center{side}", group, "Rotation or Screw: a point on the axis",
+                FreeCAD.Vector(0, 0, 0))
+            add("App::PropertyVector", f"Axis{side}", group, "Rotation or Screw: the axis direction",
+                FreeCAD.Vector(0, 0, 1))
+            add("App::PropertyFloat", f"Angle{side}", group, "Rotation or Screw: the turn over [T0, T1], degrees", 0.0)
+            add("App::PropertyFloat", f"Advance{side}", group, "Screw: the slide along the axis over [T0, T1]", 0.0)
+            add("App::PropertyFloatList", f"KeyTimes{side}", group, "Placements: the keyframes' times")
+            add("App::PropertyPlacementList", f"KeyPlacements{side}", group,
+                "Placements: the face's placement at each keyframe (the face as linked is at the first)")
         add("App::PropertyFloat", "T0", "Time", "Start time", 0.0)
         add("App::PropertyFloat", "T1", "Time", "End time", 1.0)
         add("App::PropertyInteger", "FrameCount", "Time", "Frames from T0 to T1 inclusive", 21)
@@ -104,6 +115,16 @@ class TrackFeature(NoState):
             return F.Translation(getattr(obj, f"Vector{side}"))
         if kind == "NormalOffset":
             return F.NormalOffset(getattr(obj, f"Distance{side}"))
+        if kind in MOTION_KINDS:
+            distance = getattr(obj, f"Distance{side}")
+            deformation = F.NormalOffset(distance) if distance else None
+            if kind == "Placements":
+                return F.Placements(getattr(obj, f"KeyTimes{side}"), getattr(obj, f"KeyPlacements{side}"),
+                                    deformation=deformation)
+            center, axis, angle = getattr(obj, f"Center{side}"), getattr(obj, f"Axis{side}"), getattr(obj, f"Angle{side}")
+            if kind == "Rotation":
+                return F.Rotation(center, axis, angle, deformation=deformation)
+            return F.Screw(center, axis, angle, getattr(obj, f"Advance{side}"), deformation=deformation)
         target = getattr(obj, f"Target{side}")
         return F.Morph(_linked_face(target, f"Morph target of face {side}"))
 
@@ -500,6 +521,24 @@ def makeTrack(doc, faces, fields, t0=0.0, t1=1.0, frames=21, tolerance=1e-7, evo
                 setattr(obj, f"Vector{side}", FreeCAD.Vector(*field.vector))
             elif kind == "NormalOffset":
                 setattr(obj, f"Distance{side}", field.distance)
+            elif kind in MOTION_KINDS:
+                deformation = field.deformation
+                if not isinstance(deformation, (F.Static, F.NormalOffset)):
+                    raise InvalidInputError(f"makeTrack: a Track holds a {kind} with a NormalOffset deformation "
+                                            f"at most, not {deformation!r}")
+                if isinstance(deformation, F.NormalOffset):
+                    setattr(obj, f"Distance{side}", deformation.distance)
+                if kind == "Placements":
+                    setattr(obj, f"KeyTimes{side}", list(field.times))
+                    setattr(obj, f"KeyPlacements{side}", [FreeCAD.Placement(FreeCAD.Matrix(
+                        *rows[0], move[0], *rows[1], move[1], *rows[2], move[2], 0, 0, 0, 1))
+                        for rows, move in field._rigid])
+                else:
+                    setattr(obj, f"Center{side}", FreeCAD.Vector(*field.center))
+                    setattr(obj, f"Axis{side}", FreeCAD.Vector(*field.axis))
+                    setattr(obj, f"Angle{side}", field.angle)
+                    if kind == "Screw":
+                        setattr(obj, f"Advance{side}", field.advance)
             elif kind == "Morph":
                 if field.link is None:
                     raise InvalidInputError("makeTrack: give the Morph target as (object, 'FaceN')")
