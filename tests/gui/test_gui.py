@@ -539,6 +539,77 @@ def run_three():
     FreeCAD.closeDocument(doc.Name)
 
 
+def run_rotation():
+    """A Rotation Track through the task panel: a plate turning once about z against a sphere
+    (the events at the analytic angles, as in test_rigid_motion.py), the Time slider's shape on
+    the turned plate, the edit panel showing the rotation."""
+    import math
+    from Tracer.gui import is_track, task_track
+
+    doc = FreeCAD.newDocument("TracerRotationGui")
+    plate = doc.addObject("Part::Plane", "Plate")
+    plate.Length, plate.Width = 2, 2
+    plate.Placement = FreeCAD.Placement(FreeCAD.Vector(), FreeCAD.Rotation(FreeCAD.Vector(0, 1, 0), -90))
+    sphere = doc.addObject("Part::Sphere", "Sphere")
+    sphere.Radius = 0.5
+    sphere.Placement.Base = FreeCAD.Vector(1.2, 0, 0.3)
+    doc.recompute()
+    select_faces(doc, plate, sphere)
+    FreeCADGui.runCommand("Tracer_Track")
+    pump(200)
+    panel = task_track.TaskTrack.current
+    if not check("rotation: task panel open", panel is not None):
+        return
+    form = panel.form
+    check("the field list offers Rotation, Screw and Placements",
+          all(form.fieldA.findData(k) >= 0 for k in ("Rotation", "Screw", "Placements")))
+    form.fieldA.setCurrentIndex(form.fieldA.findData("Rotation"))
+    fa = panel.faces[0]
+    check("rotation page shown", form.stackA.currentWidget() is fa.motionPage and fa.angle.isVisible()
+          and not fa.advance.isVisible())
+    for b, v in zip(fa.axis, (0, 0, 1)):
+        b.setValue(v)
+    fa.angle.setValue(360)
+    form.fieldB.setCurrentIndex(form.fieldB.findData("Static"))
+    form.frames.setValue(13)
+    form.t0.setValue(0.0)
+    form.t1.setValue(1.0)
+    form.tolerance.setText("1e-8")
+    pump(100)
+    form.grab().save(os.path.join(OUT, "panel_rotation.png"))
+    ok = panel.accept()
+    pump(200)
+    check("rotation accept succeeds", ok is True)
+    found = [o for o in doc.Objects if is_track(o)]
+    if not check("one Rotation Track", len(found) == 1 and found[0].FieldA == "Rotation"):
+        return
+    track = found[0]
+    exact = [("create", (math.pi + math.acos(5 / 12)) / (2 * math.pi)),
+             ("loop_opens", (math.pi + math.acos(1 / 3)) / (2 * math.pi)),
+             ("segment_closes", (2 * math.pi - math.acos(1 / 3)) / (2 * math.pi)),
+             ("annihilate", (2 * math.pi - math.acos(5 / 12)) / (2 * math.pi))]
+    import Tracer
+
+    events = Tracer.events_of(track)
+    check("rotation events at the analytic angles", [e["kind"] for e in events] == [k for k, _ in exact]
+          and all(abs(e["time"] - t) < 1e-9 for e, (_, t) in zip(events, exact)), events)
+    track.Time = 0.7
+    doc.recompute()
+    n = FreeCAD.Vector(math.cos(2 * math.pi * 0.7), math.sin(2 * math.pi * 0.7), 0)
+    check("the Track at t = 0.7 lies on the turned plate", track.Shape.Vertexes
+          and max(abs(v.Point.dot(n)) for v in track.Shape.Vertexes) < 1e-6)
+    guidoc = FreeCADGui.getDocument(doc.Name)
+    guidoc.setEdit(track.Name, 0)
+    pump(200)
+    panel = task_track.TaskTrack.current
+    if check("edit panel of the Rotation Track", panel is not None and panel.track == track):
+        check("edit panel shows the rotation", panel.form.fieldA.itemData(panel.form.fieldA.currentIndex())
+              == "Rotation" and abs(panel.faces[0].angle.value() - 360) < 1e-9)
+        panel.reject()
+        pump(100)
+    FreeCAD.closeDocument(doc.Name)
+
+
 def run_curves():
     """The curve commands on a prepared selection: each makes its feature, with a sketch where
     the curve is planar; a screenshot of the curves on the model."""
@@ -599,6 +670,7 @@ def main():
     try:
         run()
         run_three()
+        run_rotation()
         run_curves()
     except Exception:
         traceback.print_exc()

@@ -23,13 +23,21 @@ FIELDS = [
     ("Translation", "Translation", 1),
     ("NormalOffset", "Normal offset", 2),
     ("Morph", "Morph into a face", 3),
+    ("Rotation", "Rotation", 4),  # page 4: the motion page, made in FaceControls
+    ("Screw", "Screw motion", 4),
+    ("Placements", "Keyframed placements", 4),
 ]
+MOTION_KINDS = ("Rotation", "Screw", "Placements")
 FIELD_TIPS = {
     "Static": "The face does not move: U = 0",
     "Translation": "A rigid translation: X(s,t) = x(s) + t v",
     "NormalOffset": "An offset along the unit normal: X(s,t) = x(s) + t d n(s)",
     "Morph": "The face becomes another face at time 1: U = y(s) - x(s) on the two faces' "
              "normalised parameter boxes",
+    "Rotation": "The face turns by the angle about the axis through the centre, uniformly over [T0, T1]",
+    "Screw": "The face turns about the axis and slides along it by the advance, uniformly over [T0, T1]",
+    "Placements": "The face follows the object's placements at the given times (the screw motion "
+                  "between consecutive ones); the face as linked is at the first",
 }
 EVOLUTIONS = [
     ("zeta", "zeta: the velocity decomposed in face A's basis {U, X_u, X_v} (the paper's Algorithm 1)"),
@@ -105,10 +113,93 @@ class FaceControls:
             self.field.setItemData(i, FIELD_TIPS[value], QtCore.Qt.ToolTipRole)
         self.field.currentIndexChanged.connect(self._kind_changed)
         self.face = None  # (object, 'FaceN')
+        self.keyframes = []  # Placements: FreeCAD.Placement of the face's object, one per time
+        self._make_motion_page()
+
+    def _make_motion_page(self):
+        """Page 4 of the stack: centre, axis, angle, advance (Screw) and keyframes (Placements)."""
+        page = QtGui.QWidget()
+        layout = QtGui.QFormLayout(page)
+
+        def spins(values, lo=-1e6, hi=1e6, decimals=4):
+            row = QtGui.QHBoxLayout()
+            boxes = []
+            for v in values:
+                b = QtGui.QDoubleSpinBox()
+                b.setRange(lo, hi)
+                b.setDecimals(decimals)
+                b.setValue(v)
+                row.addWidget(b)
+                boxes.append(b)
+            return row, boxes
+
+        row, self.center = spins((0, 0, 0))
+        layout.addRow("Centre", row)
+        row, self.axis = spins((0, 0, 1))
+        layout.addRow("Axis", row)
+        self.angle = QtGui.QDoubleSpinBox()
+        self.angle.setRange(-36000, 36000)
+        self.angle.setDecimals(4)
+        self.angle.setValue(90)
+        self.angle.setSuffix(" deg")
+        self.advance = QtGui.QDoubleSpinBox()
+        self.advance.setRange(-1e6, 1e6)
+        self.advance.setDecimals(4)
+        self.angleLabel, self.advanceLabel = QtGui.QLabel("Angle"), QtGui.QLabel("Advance")
+        layout.addRow(self.angleLabel, self.angle)
+        layout.addRow(self.advanceLabel, self.advance)
+        self.keyTimes = QtGui.QLineEdit()
+        self.keyTimes.setToolTip("The keyframes' times, comma separated, one per placement")
+        self.keyAdd = QtGui.QPushButton("Add the object's placement")
+        self.keyAdd.setToolTip("Records the face's object's current Placement as the next keyframe "
+                               "(move the object between clicks)")
+        self.keyClear = QtGui.QPushButton("Clear")
+        self.keyCount = QtGui.QLabel()
+        buttons = QtGui.QHBoxLayout()
+        for w in (self.keyAdd, self.keyClear, self.keyCount):
+            buttons.addWidget(w)
+        self.timesLabel, self.keysLabel = QtGui.QLabel("Times"), QtGui.QLabel("Placements")
+        layout.addRow(self.timesLabel, self.keyTimes)
+        layout.addRow(self.keysLabel, buttons)
+        self.keyAdd.clicked.connect(self._add_keyframe)
+        self.keyClear.clicked.connect(lambda: self.set_keyframes([], []))
+        self.motionRows = {"Rotation": [self.angleLabel, self.angle] + self.center + self.axis,
+                           "Screw": [self.angleLabel, self.angle, self.advanceLabel, self.advance] + self.center + self.axis,
+                           "Placements": [self.timesLabel, self.keyTimes, self.keysLabel, self.keyAdd, self.keyClear,
+                                          self.keyCount]}
+        self.motionPage = page
+        self.stack.addWidget(page)
+        self.set_keyframes([], [])
+
+    def _add_keyframe(self):
+        if not self.face or self.face[0] is None:
+            return
+        self.keyframes.append(FreeCAD.Placement(self.face[0].Placement))
+        self.keyCount.setText(f"{len(self.keyframes)} placements")
+
+    def set_keyframes(self, times, placements):
+        self.keyframes = [FreeCAD.Placement(p) for p in placements]
+        self.keyTimes.setText(", ".join(f"{t:g}" for t in times))
+        self.keyCount.setText(f"{len(self.keyframes)} placements")
+
+    def key_times(self):
+        text = self.keyTimes.text().strip()
+        try:
+            return [float(v) for v in text.replace(";", ",").split(",") if v.strip()]
+        except ValueError:
+            raise ValueError(f"Face {self.key}: the keyframe times must be numbers, got {text!r}") from None
+
+    def _show_motion_rows(self, kind):
+        shown = set(map(id, self.motionRows.get(kind, [])))
+        for rows in self.motionRows.values():
+            for w in rows:
+                w.setVisible(id(w) in shown)
 
     def _kind_changed(self, index):
         page = FIELDS[index][2] if 0 <= index < len(FIELDS) else 0
         self.stack.setCurrentIndex(page)
+        if page == 4:
+            self._show_motion_rows(FIELDS[index][0])
         # The stack takes the height of the page shown, not of its tallest page.
         for i in range(self.stack.count()):
             policy = QtGui.QSizePolicy.Preferred if i == page else QtGui.QSizePolicy.Ignored
@@ -191,6 +282,14 @@ class FaceControls:
             if target is None:
                 raise ValueError(f"Face {self.key}: choose the face to morph into")
             return Tracer.Morph(target)  # (object, 'FaceN'): the Track links it
+        centre = FreeCAD.Vector(*(b.value() for b in self.center))
+        axis = FreeCAD.Vector(*(b.value() for b in self.axis))
+        if kind == "Rotation":
+            return Tracer.Rotation(centre, axis, self.angle.value())
+        if kind == "Screw":
+            return Tracer.Screw(centre, axis, self.angle.value(), self.advance.value())
+        if kind == "Placements":
+            return Tracer.Placements(self.key_times(), self.keyframes)
         return Tracer.Static()
 
 
@@ -258,6 +357,13 @@ class TaskTrack:
             v = getattr(track, "Vector" + key)
             fc.set_vector(v if v.Length > 0 else FreeCAD.Vector(0, 0, -1))  # a start for a static face
             fc.distance.setValue(getattr(track, "Distance" + key) or 1.0)
+            for boxes, name in ((fc.center, "Center"), (fc.axis, "Axis")):
+                v = getattr(track, name + key)
+                for b, c in zip(boxes, (v.x, v.y, v.z)):
+                    b.setValue(c)
+            fc.angle.setValue(getattr(track, "Angle" + key) or 90.0)
+            fc.advance.setValue(getattr(track, "Advance" + key))
+            fc.set_keyframes(getattr(track, "KeyTimes" + key), getattr(track, "KeyPlacements" + key))
             fc.fill_targets(self.doc, preferred=_link_sub(getattr(track, "Target" + key)))
         self.form.t0.setValue(track.T0)
         self.form.t1.setValue(track.T1)
@@ -395,14 +501,29 @@ class TaskTrack:
                 new["Distance" + key] = fc.distance.value()
             elif fc.kind() == "Morph":
                 new["Target" + key] = fc.target_value()
+            elif fc.kind() in MOTION_KINDS:
+                spec = fc.field_spec()  # checks the inputs (raises Tracer's errors)
+                if fc.kind() == "Placements":
+                    new["KeyTimes" + key] = list(spec.times)
+                    new["KeyPlacements" + key] = list(fc.keyframes)
+                else:
+                    new["Center" + key] = FreeCAD.Vector(*spec.center)
+                    new["Axis" + key] = FreeCAD.Vector(*spec.axis)
+                    new["Angle" + key] = spec.angle
+                    if fc.kind() == "Screw":
+                        new["Advance" + key] = spec.advance
         changes = {}
         for prop, value in new.items():
             old = getattr(track, prop)
             if prop.startswith(("Face", "Target")):
                 same = _link_sub(old) == value
                 value = (value[0], [value[1]]) if value else None
-            elif prop.startswith("Vector"):
+            elif prop.startswith(("Vector", "Center", "Axis")):
                 same = (old - value).Length <= 1e-4  # the spin boxes' 4 decimals
+            elif prop.startswith("KeyPlacements"):
+                same = len(old) == len(value) and all(
+                    (a.Base - b.Base).Length <= 1e-9 and abs(a.Rotation.Angle - b.Rotation.Angle) <= 1e-12
+                    and (a.Rotation.Axis - b.Rotation.Axis).Length <= 1e-12 for a, b in zip(old, value))
             elif prop in ("T0", "T1"):
                 same = abs(old - value) <= 0.6e-6  # 6 decimals
             elif prop.startswith("Distance"):
