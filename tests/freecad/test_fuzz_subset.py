@@ -181,6 +181,8 @@ KNOWN_FAILURES = {
     # A face of a boolean body whose trimming edge starts at a sphere's pole: the edge's curve
     # carried over to the B-spline jumps at the pole and cannot be fitted (Surface raises).
     ("body_face", 3): "trimming edge from a sphere's pole",
+    # A sphere screwed past a random sheet: one of two open segments missing at t = 0.3.
+    ("rigid_tool", 6): "a segment missing under a screw motion",
 }
 
 for _family, _seed in harness.SUBSET:

@@ -56,8 +56,8 @@ class Scenario:
     def name(self):
         """Readable, identifier-safe: family, tool kind, motion and time variant, seed."""
         parts = [self.family, self.tool.kind]
-        if self.tool.motion in ("normal_offset", "morph"):
-            parts.append({"normal_offset": "grow", "morph": "morph"}[self.tool.motion])
+        if self.tool.motion in ("normal_offset", "morph", "rotation", "screw"):
+            parts.append({"normal_offset": "grow", "morph": "morph", "rotation": "turn", "screw": "screw"}[self.tool.motion])
         if self.variant != "forward":
             parts.append(self.variant)
         return "_".join(parts) + f"_seed{self.seed}"
@@ -209,6 +209,10 @@ def _motion_family(family, seed, profile):
     elif family == "morph_tool":
         sc.tool = tools.morphing_tool(rng, c, L)
         _time_variant(sc, rng, frames, allow=("forward", "reverse", "window"))
+    elif family == "rigid_tool":
+        sc.tool, reach = tools.rigid_tool(rng, c, L)
+        _time_variant(sc, rng, frames, allow=("forward", "reverse", "window"))
+        sc.tool.set_run(sc.t0, sc.t1, reach)
     elif family == "reverse_time":
         sc.tool = tools.sweeping_tool(rng.choice(tools.TOOL_KINDS), rng, c, L)
         sc.variant = "reverse"
@@ -352,7 +356,8 @@ def _exact_family(family, seed, profile):
     return sc
 
 
-FAMILIES = list(FACE_FAMILIES) + ["growing_sphere", "morph_tool", "reverse_time", "event_frame", "tangent_t0"]
+FAMILIES = list(FACE_FAMILIES) + ["growing_sphere", "morph_tool", "rigid_tool", "reverse_time", "event_frame",
+                                  "tangent_t0"]
 
 
 def make_scenario(family, seed, profile="full"):
@@ -361,7 +366,7 @@ def make_scenario(family, seed, profile="full"):
         raise ValueError(f"unknown profile {profile!r}; known: {', '.join(PROFILES)}")
     if family in FACE_FAMILIES:
         return _face_family(family, seed, profile)
-    if family in ("growing_sphere", "morph_tool", "reverse_time"):
+    if family in ("growing_sphere", "morph_tool", "rigid_tool", "reverse_time"):
         return _motion_family(family, seed, profile)
     if family in ("event_frame", "tangent_t0"):
         return _exact_family(family, seed, profile)

@@ -348,3 +348,75 @@ def morphing_tool(rng, centre, diag):
     p0 = c + n0 * rng.uniform(-0.2, 0.2) * L
     p1 = c + n0 * rng.uniform(-0.2, 0.2) * L
     return Plane(p0, n0, 4.5 * L, morph_to=(p1, axis, angle, L))
+
+
+def _axis_rotation(k, angle):
+    """Rotation matrix by `angle` (radians, right hand) about the unit axis k (Rodrigues)."""
+    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    return np.eye(3) + math.sin(angle) * K + (1 - math.cos(angle)) * (K @ K)
+
+
+class RigidTool(Tool):
+    """A static tool (its face and exact f at its t = 0 place) carried by a screw motion: it turns
+    by angle (t - t0) / (t1 - t0) about the axis k through c and slides by advance times the
+    same fraction along k, as Tracer.Rotation and Tracer.Screw define it (set_run gives t0, t1).
+    f_t(P) = f_0(g(t)^-1 P), g(t) x = c + R(theta) (x - c) + a k."""
+
+    def __init__(self, base, centre, axis, angle, advance=0.0):
+        self.base = base
+        self.kind = base.kind
+        self.face = base.face
+        self.c = np.asarray(centre, float)
+        self.k = unit(axis)
+        self.angle = float(angle)  # radians
+        self.advance = float(advance)
+        self.t0, self.t1 = 0.0, 1.0
+        super().__init__("screw" if advance else "rotation", 0.0)
+
+    def set_run(self, t0, t1, reach):
+        """The run's times (the motion is spread over them) and the largest distance of a point
+        of interest from the axis (for the speed)."""
+        import Tracer
+
+        self.t0, self.t1 = float(t0), float(t1)
+        span = abs(self.t1 - self.t0)
+        self.speed = (abs(self.angle) * reach + abs(self.advance)) / span
+        deg = math.degrees(self.angle)
+        if self.advance:
+            self.field = Tracer.Screw(vec(self.c), vec(self.k), deg, self.advance)
+        else:
+            self.field = Tracer.Rotation(vec(self.c), vec(self.k), deg)
+
+    def _fraction(self, t):
+        return (t - self.t0) / (self.t1 - self.t0)
+
+    def f(self, P, t):
+        s = self._fraction(t)
+        R = _axis_rotation(self.k, self.angle * s)
+        # g^-1 P = c + R^T (P - c - a k); for row vectors, (P - ...) @ R applies R^T.
+        back = self.c + (np.asarray(P, float) - self.c - s * self.advance * self.k) @ R
+        return self.base.f(back, 0.0)
+
+    def describe(self):
+        return {"kind": self.kind, "motion": self.motion, "base": self.base.describe(), "centre": self.c.tolist(),
+                "axis": self.k.tolist(), "angle_deg": math.degrees(self.angle), "advance": self.advance}
+
+
+def rigid_tool(rng, centre, diag):
+    """A sphere swung round an axis near face A (its circle passing over the face), or a plane
+    turning about an axis lying in it (a hinge), by 90 to 300 degrees, with a screw advance half
+    the time. Returns the tool and the reach (largest distance from the axis that matters)."""
+    k = unit([rng.gauss(0, 1) for _ in range(3)])
+    c = np.asarray(centre, float) + diag * np.array([rng.uniform(-0.2, 0.2) for _ in range(3)])
+    angle = math.radians(rng.uniform(90, 300)) * rng.choice([-1, 1])
+    advance = rng.uniform(-0.4, 0.4) * diag if rng.random() < 0.5 else 0.0
+    e = perpendicular(k, rng)
+    if rng.random() < 0.6:
+        rho = rng.uniform(0.25, 0.6) * diag
+        base = Sphere(c + rho * e - 0.5 * advance * k, rng.uniform(0.15, 0.35) * diag)
+        reach = rho + base.r0
+    else:
+        # The plane through the axis (normal e, perpendicular to k), started a quarter turn off.
+        base = Plane(c - 0.5 * advance * k, e, 4.5 * diag)
+        reach = 2.5 * diag
+    return RigidTool(base, c, k, angle, advance), reach
