@@ -97,7 +97,8 @@ class TruthOnKnownCounts(unittest.TestCase):
         for family in harness.TRACK_FAMILIES:
             for seed in range(2):
                 sc = harness.make_scenario(family, seed, PROFILE)
-                faces = [(sc.tool.face, 0.0)]
+                # A rigid tool's face is where it is at the run's t0 (the turn starts there).
+                faces = [(sc.tool.face, sc.tool.t0 if sc.tool.motion in ("rotation", "screw") else 0.0)]
                 if sc.tool.motion == "morph":
                     faces.append((sc.tool.target, 1.0))
                 for face, t in faces:
@@ -178,9 +179,6 @@ def _name(family, seed):
 # Open failure classes of the subset, kept visible: each must still fail (an unexpected
 # success fails the run, so a fix removes its line here).
 KNOWN_FAILURES = {
-    # A face of a boolean body whose trimming edge starts at a sphere's pole: the edge's curve
-    # carried over to the B-spline jumps at the pole and cannot be fitted (Surface raises).
-    ("body_face", 3): "trimming edge from a sphere's pole",
     # A sphere screwed past a random sheet: one of two open segments missing at t = 0.3.
     ("rigid_tool", 6): "a segment missing under a screw motion",
 }

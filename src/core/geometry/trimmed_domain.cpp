@@ -77,22 +77,36 @@ Handle(Geom2d_Curve) pcurveOnBSpline(const TopoDS_Edge& edge, const TopoDS_Face&
   const ParamBox& box = surface.box();
   GeomAPI_ProjectPointOnSurf project;
   project.Init(surface.bspline(), box.u0, box.u1, box.v0, box.v1);
-  const auto located = [&](double w) {
-    const gp_Pnt2d uv = pc->Value(w);
-    const gp_Pnt target = own->Value(uv.X(), uv.Y());
-    project.Perform(target);
-    if (!project.IsDone() || project.NbPoints() == 0)
-      throw DegenerateGeometry("Surface: a trimming curve cannot be located on the face's B-spline");
-    double u, v;
-    project.LowerDistanceParameters(u, v);
-    Vec2 s(u, v);
-    // Gauss-Newton to full precision (the projection stops at its own tolerance).
-    const Vec3 q(target.X(), target.Y(), target.Z());
-    for (int it = 0; it < 4; ++it) {
+  // The B-spline's parameters of the face's own surface point at its parameters uv.
+  const auto gaussNewton = [&](Vec2& s, const Vec3& q, int iterations) {
+    for (int it = 0; it < iterations; ++it) {
       const SurfaceD1 d = surface.d1(s);
       Eigen::Matrix<double, 3, 2> J;
       J << d.du, d.dv;
-      s += (J.transpose() * J).ldlt().solve(J.transpose() * (q - d.p));
+      const Vec2 step = (J.transpose() * J).ldlt().solve(J.transpose() * (q - d.p));
+      if (!step.allFinite()) return;
+      s += step;
+      for (int dir = 0; dir < 2; ++dir)
+        if (!surface.periodic(dir)) s[dir] = std::clamp(s[dir], box.lower(dir), box.upper(dir));
+    }
+  };
+  const double located3d = 1e-10 * surface.size();
+  const auto locatedAt = [&](const gp_Pnt2d& uv) {
+    const gp_Pnt target = own->Value(uv.X(), uv.Y());
+    const Vec3 q(target.X(), target.Y(), target.Z());
+    // The conversion to a B-spline keeps the box and reparametrises each direction mildly, so
+    // Gauss-Newton from the own parameters mostly lands at once; OCCT's projection (slow: it
+    // grids the surface) only where it does not.
+    Vec2 s(std::clamp(uv.X(), box.u0, box.u1), std::clamp(uv.Y(), box.v0, box.v1));
+    gaussNewton(s, q, 12);
+    if (!((surface.point(s) - q).norm() <= located3d)) {
+      project.Perform(target);
+      if (!project.IsDone() || project.NbPoints() == 0)
+        throw DegenerateGeometry("Surface: a trimming curve cannot be located on the face's B-spline");
+      double u, v;
+      project.LowerDistanceParameters(u, v);
+      s = Vec2(u, v);
+      gaussNewton(s, q, 4);  // to full precision (the projection stops at its own tolerance)
     }
     // On a periodic direction the projection may land a period away (on the seam, either
     // side): the conversion keeps the box's ends, so the right value is the one nearest to
@@ -102,6 +116,27 @@ Handle(Geom2d_Curve) pcurveOnBSpline(const TopoDS_Edge& edge, const TopoDS_Face&
       const double p = surface.period(dir), ownValue = dir == 0 ? uv.X() : uv.Y();
       s[dir] -= p * std::round((s[dir] - ownValue) / p);
     }
+    return s;
+  };
+  // On a pole row of the B-spline (a sphere's pole) the other parameter is arbitrary, and the
+  // projection picks any, so that an edge running from the pole (or the degenerate edge along
+  // it) would jump there. The conversion to the B-spline keeps the directions of the face's own
+  // parameters and changes the angle along the pole row only as a function of itself, so that
+  // parameter is the one of the own surface's point a little off the pole (1e-4 of the box
+  // inward, where the projection fixes it to within rounding over that distance).
+  const auto located = [&](double w) {
+    const gp_Pnt2d uv = pc->Value(w);
+    Vec2 s = locatedAt(uv);
+    for (int dir = 0; dir < 2; ++dir)
+      for (int end = 0; end < 2; ++end) {
+        const double bound = end == 0 ? box.lower(dir) : box.upper(dir);
+        if (!surface.pole(dir, end) || std::abs(s[dir] - bound) > 1e-7 * box.extent(dir)) continue;
+        gp_Pnt2d off = uv;
+        const double shift = (end == 0 ? 1 : -1) * 1e-4 * box.extent(dir);
+        if (dir == 0) off.SetX(uv.X() + shift);
+        else off.SetY(uv.Y() + shift);
+        s[1 - dir] = locatedAt(off)[1 - dir];
+      }
     Eigen::VectorXd r(2);
     r << s.x(), s.y();
     return r;

@@ -1,6 +1,15 @@
 // The domain of a face trimmed inside its UV box: inside tests against the analytic region,
 // boundary edges, their inward normals and the vertices between them.
 #include <gtest/gtest.h>
+#include <BRepTopAdaptor_FClass2d.hxx>
+#include <BRepTools.hxx>
+#include <BRep_Builder.hxx>
+#include <BRep_Tool.hxx>
+#include <GeomAPI_ProjectPointOnSurf.hxx>
+#include <TopExp_Explorer.hxx>
+#include <optional>
+#include <random>
+#include <string>
 
 #include <BRepBuilderAPI_MakeEdge.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
@@ -86,6 +95,47 @@ TEST(GeometryTrimmedDomain, EdgesNormalsAndVertices) {
       EXPECT_TRUE(c.covers(c.parameterOf(v.s + 1e-3 * v.along[i]))) << v.name;
     }
   }
+}
+
+// A face of a boolean body (the fuzz harness's body_face seed 3): a sphere cut so that a
+// trimming edge runs along a meridian from the pole. On the sphere's B-spline the pole row's
+// angle is arbitrary, and the edge's located parameters jumped there: the face could not be
+// built. Its inside test now agrees with OCCT's classifier of the face itself.
+TEST(GeometryTrimmedDomain, EdgeFromASpherePoleOfABooleanBody) {
+  TopoDS_Shape shape;
+  BRep_Builder builder;
+  ASSERT_TRUE(BRepTools::Read(shape, (std::string(TRACER_TEST_DATA) + "/body_face_pole_edge.brep").c_str(), builder));
+  TopExp_Explorer it(shape, TopAbs_FACE);
+  ASSERT_TRUE(it.More());
+  const TopoDS_Face face = TopoDS::Face(it.Current());
+  std::optional<Surface> built;
+  ASSERT_NO_THROW(built.emplace(Surface::fromFace(face)));
+  const Surface& s = *built;
+  const Handle(Geom_Surface) own = BRep_Tool::Surface(face);
+  GeomAPI_ProjectPointOnSurf project;
+  double u0, u1, v0, v1;
+  own->Bounds(u0, u1, v0, v1);
+  project.Init(own, u0, u1, v0, v1);
+  BRepTopAdaptor_FClass2d classify(face, 1e-9);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> f(0, 1);
+  int compared = 0, mismatched = 0;
+  for (int k = 0; k < 600; ++k) {
+    const Vec2 uv(s.box().u0 + f(rng) * s.box().extent(0), s.box().v0 + f(rng) * s.box().extent(1));
+    const Vec3 p = s.point(uv);
+    project.Perform(gp_Pnt(p.x(), p.y(), p.z()));
+    ASSERT_TRUE(project.IsDone() && project.NbPoints() > 0);
+    double a, b;
+    project.LowerDistanceParameters(a, b);
+    const TopAbs_State state = classify.Perform(gp_Pnt2d(a, b));
+    if (state == TopAbs_ON) continue;
+    // Away from the boundary only (a classifier's tolerance band is not the question here).
+    if (s.contains(uv, 1e-6) != s.contains(uv, -1e-6)) continue;
+    ++compared;
+    mismatched += s.contains(uv) != (state == TopAbs_IN);
+  }
+  EXPECT_GT(compared, 400);
+  EXPECT_EQ(mismatched, 0);
 }
 
 }  // namespace
