@@ -40,7 +40,24 @@ from .features import (  # noqa: F401
     makeIsoDistance,
     makeHelix,
     makeSilhouette,
+    export_step,
+    export_events_csv,
+    samples_of,
 )
+
+
+def export_animation(track, path, **options):
+    """Renders the 3D view at every frame of `track` into an animated GIF (or MP4); needs the
+    GUI (FreeCAD, or `xvfb-run freecad macro.py`). See Tracer.gui.animation.export_animation."""
+    import FreeCAD
+
+    if not FreeCAD.GuiUp:
+        raise UnsupportedError("export_animation renders the 3D view: run it in FreeCAD's GUI "
+                               "(under Xvfb for a macro: xvfb-run -a freecad macro.py), not in freecadcmd")
+    from .gui.animation import export_animation as export
+
+    return export(track, path, **options)
+
 
 # The package's layout (imports go one way, down this list):
 #   commands/  workbench commands (GUI only), read the selection, call features

@@ -7,6 +7,8 @@ that documents saved when they lived in `Tracer.features` keep opening.
 """
 
 from .track import TrackFeature, makeTrack, events_of, is_three  # noqa: F401
+from .export import export_step, export_events_csv  # noqa: F401
+from .samples import samples_of  # noqa: F401
 from .curves import (  # noqa: F401
     CurveFeature,
     KINDS,

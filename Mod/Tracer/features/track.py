@@ -17,11 +17,11 @@ Macro equivalent of the Track command::
 
 import math
 import os
-import tempfile
 
 import FreeCAD
 
 from ..api import fields as F
+from . import preferences, samples
 from .document import NoState, linked_shape, recompute_new, transaction
 from ..api.errors import InvalidInputError, TracerError
 from ..api.tracking import Tracker
@@ -89,6 +89,9 @@ class TrackFeature(NoState):
             "Times of the frames the tracker could not vouch for (their sketches say '(unverified)')")
         add("App::PropertyInteger", "Fallbacks", "Results",
             "Events and evolutions recovered by seeding the curves afresh (res.stats)")
+        add("App::PropertyInteger", "SketchEvery", "Results", "Every k-th frame (and the last) gets a "
+            "sketch and a 3D curve feature: 1 every frame, 0 none (Time shows any time)", 1)
+        samples.add_property(obj)  # every frame's samples, one file
         for name in ("Frames", "Curves", "TriplePoints", "EventSheet", "Events", "Timeline",
                      "UnverifiedTimes", "Fallbacks"):
             obj.setEditorMode(name, 1)  # read-only in the property editor
@@ -145,33 +148,34 @@ class TrackFeature(NoState):
         periods = (surface.UPeriod() if surface.isUPeriodic() else 0.0,
                    surface.VPeriod() if surface.isVPeriodic() else 0.0)
         sketches, curves, points = list(obj.Frames), list(obj.Curves), list(obj.TriplePoints)
-        for children, keep in ((sketches, len(res.frames)), (curves, len(res.frames)),
-                               (points, len(res.frames) if three else 0)):
+        chosen = preferences.sketched_frames(len(res.frames), obj.SketchEvery)
+        for children, keep in ((sketches, len(chosen)), (curves, len(chosen)), (points, len(chosen) if three else 0)):
             while len(children) > keep:
                 doc.removeObject(children.pop().Name)
-        for i, frame in enumerate(res.frames):
+        for slot, i in enumerate(chosen):  # slot: the child's place, i: the frame's
+            frame = res.frames[i]
             stamp = f"t={frame.time:.{decimals}f}"
-            if i >= len(sketches):
+            if slot >= len(sketches):
                 sketches.append(doc.addObject("Sketcher::SketchObject", f"{obj.Name}Frame"))
-            if i >= len(curves):
-                curves.append(doc.addObject("Part::Feature", f"{obj.Name}Curves"))
+            if slot >= len(curves):
+                curves.append(_new_curve_feature(doc, f"{obj.Name}Curves"))
             if three:
                 edges = res.edges(i) if frame.loops else []
                 shape = Part.makeCompound([e for _, e in edges])
-                space = _fill_three_sketch(sketches[i], frame, periods)
-                _set_pairs(curves[i], "Pair of faces of each edge of Shape", [_pair_name(p) for p, _ in edges])
-                if i >= len(points):
+                space = _fill_three_sketch(sketches[slot], frame, periods)
+                _set_pairs(curves[slot], "Pair of faces of each edge of Shape", [_pair_name(p) for p, _ in edges])
+                if slot >= len(points):
                     points.append(_new_point_feature(doc, f"{obj.Name}TriplePoints"))
-                points[i].Shape = Part.makeCompound([Part.Vertex(p.point) for p in frame.triple_points])
-                points[i].Label = f"{obj.Label} triple points {stamp}"
+                points[slot].Shape = Part.makeCompound([Part.Vertex(p.point) for p in frame.triple_points])
+                points[slot].Label = f"{obj.Label} triple points {stamp}"
             else:
                 shape = res.shape(i) if frame.loops else Part.Compound([])
-                space = _fill_sketch(sketches[i], frame, shape, periods)
-            sketches[i].Label = (f"{obj.Label} {stamp}" + ("" if space == "3D" else " (uv of A)")
-                                 + ("" if getattr(frame, "verified", True) else " (unverified)"))
-            _set_info(sketches[i], frame.time, space)
-            curves[i].Shape = shape
-            curves[i].Label = f"{obj.Label} curves {stamp}"
+                space = _fill_sketch(sketches[slot], frame, shape, periods)
+            sketches[slot].Label = (f"{obj.Label} {stamp}" + ("" if space == "3D" else " (uv of A)")
+                                    + ("" if getattr(frame, "verified", True) else " (unverified)"))
+            _set_info(sketches[slot], frame.time, space)
+            curves[slot].Shape = shape
+            curves[slot].Label = f"{obj.Label} curves {stamp}"
         obj.Frames, obj.Curves, obj.TriplePoints = sketches, curves, points
         obj.UnverifiedTimes = [f.time for f in res.frames if not getattr(f, "verified", True)]
         stats = getattr(res, "stats", None) or {}
@@ -179,6 +183,7 @@ class TrackFeature(NoState):
         obj.Events = [";".join(_event_fields(e, three)) for e in res.events]
         obj.EventSheet = _fill_event_sheet(obj, res, three)
         obj.Timeline = _plot(obj, res)
+        samples.write(obj, res)
         for child in sketches + curves + points + [obj.EventSheet]:
             child.recompute()
             child.purgeTouched()
@@ -199,7 +204,7 @@ class TrackFeature(NoState):
         obj.Shape = res.shape(index) if res.frames[index].loops else Part.Compound([])
 
     def onChanged(self, obj, prop):
-        if prop == "Time" and "Restore" not in obj.State and obj.Frames:
+        if prop == "Time" and "Restore" not in obj.State and (obj.Frames or getattr(obj, "Samples", "")):
             try:
                 self._show_time(obj)
             except TracerError as e:
@@ -267,6 +272,15 @@ def _set_pairs(child, doc, names):
         child.addProperty("App::PropertyStringList", "TracerPairs", "Tracer", doc)
         child.setEditorMode("TracerPairs", 1)
     child.TracerPairs = names
+
+
+def _new_curve_feature(doc, name):
+    """A frame's 3D curve feature, drawn in the preferences' frame curve colour and width."""
+    feature = doc.addObject("Part::Feature", name)
+    if FreeCAD.GuiUp and feature.ViewObject is not None:
+        feature.ViewObject.LineColor = preferences.rgb(preferences.value("FrameCurveColor"))
+        feature.ViewObject.LineWidth = preferences.value("LineWidth")
+    return feature
 
 
 def _new_point_feature(doc, name):
@@ -433,7 +447,9 @@ def _plot(obj, res):
     from ..demo import plot_timeline
 
     doc = obj.Document
-    folder = os.path.dirname(doc.FileName) if doc.FileName else tempfile.gettempdir()
+    folder = preferences.timeline_folder(doc.FileName)  # None: no plot (the preferences say so)
+    if folder is None:
+        return ""
     path = os.path.join(folder, f"{doc.Name}_{obj.Name}_timeline.png")
     try:
         return plot_timeline(res, path)
@@ -469,9 +485,17 @@ def events_of(track):
     return out
 
 
-def makeTrack(doc, faces, fields, t0=0.0, t1=1.0, frames=21, tolerance=1e-7, evolution="zeta", name="Track"):
+def makeTrack(doc, faces, fields, t0=0.0, t1=1.0, frames=None, tolerance=None, evolution=None, name="Track",
+              sketch_every=None):
     """Creates and recomputes a Track in `doc` (one undo step); returns it. On failure the
-    document is left as it was and the error is raised."""
+    document is left as it was and the error is raised. `frames`, `tolerance`, `evolution` and
+    `sketch_every` (1: a sketch and a 3D curve feature for every frame, k: every k-th and the
+    last, 0: none) not given are Tracer's preferences (21, 1e-7, 'zeta', 1 unless changed)."""
+    prefs = preferences.get()
+    frames = prefs["Frames"] if frames is None else frames
+    tolerance = prefs["Tolerance"] if tolerance is None else tolerance
+    evolution = prefs["Evolution"] if evolution is None else evolution
+    sketch_every = preferences.sketch_every() if sketch_every is None else sketch_every
     if doc is None:
         raise InvalidInputError("makeTrack: no document")
     if not faces or len(faces) not in (2, 3):
@@ -487,6 +511,8 @@ def makeTrack(doc, faces, fields, t0=0.0, t1=1.0, frames=21, tolerance=1e-7, evo
             raise InvalidInputError(f"makeTrack: face {k + 1} ({o.Label}.{sub}) is given twice")
     if evolution not in EVOLUTIONS:
         raise InvalidInputError(f"makeTrack: evolution must be one of {EVOLUTIONS}")
+    if isinstance(sketch_every, bool) or not isinstance(sketch_every, int) or sketch_every < 0:
+        raise InvalidInputError(f"makeTrack: sketch_every must be an integer >= 0, got {sketch_every!r}")
     with transaction(doc, "Track"):
         obj = doc.addObject("Part::FeaturePython", name)
         TrackFeature(obj)
@@ -506,6 +532,7 @@ def makeTrack(doc, faces, fields, t0=0.0, t1=1.0, frames=21, tolerance=1e-7, evo
                 setattr(obj, f"Target{side}", (field.link[0], [field.link[1]]))
         obj.T0, obj.T1, obj.FrameCount = float(t0), float(t1), int(frames)
         obj.Tolerance, obj.Evolution = float(tolerance), evolution
+        obj.SketchEvery = sketch_every
         obj.Time = float(t0)
         if FreeCAD.GuiUp:
             _attach_view_provider(obj)
