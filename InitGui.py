@@ -33,3 +33,16 @@ class TracerWorkbench(FreeCADGui.Workbench):
 
 
 FreeCADGui.addWorkbench(TracerWorkbench())
+
+
+def _add_preferences_page():
+    """Edit -> Preferences -> Tracer, available before the workbench is first activated."""
+    try:
+        from Tracer.gui import preferences_page
+
+        preferences_page.register()
+    except Exception as e:  # never break FreeCAD's start-up
+        FreeCAD.Console.PrintWarning(f"Tracer: no preferences page: {e}\n")
+
+
+_add_preferences_page()

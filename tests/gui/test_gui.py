@@ -224,7 +224,7 @@ def run():
     menu = QtGui.QMenu()
     vp.setupContextMenu(track.ViewObject, menu)
     check("context menu: Edit Track, Time slider, Timeline plot",
-          [a.text() for a in menu.actions()] == ["Edit Track...", "Time slider", "Timeline plot"],
+          [a.text() for a in menu.actions()][:3] == ["Edit Track...", "Time slider", "Timeline plot"],
           [a.text() for a in menu.actions()])
 
     # --- the time slider ---------------------------------------------------------------------

@@ -201,7 +201,9 @@ class TrackFeature(NoState):
         if res is None or index is None or not is_three(obj):
             tracker = tracker or self.tracker(obj)
             res, index = tracker.run(times=[t]), 0
-        obj.Shape = res.shape(index) if res.frames[index].loops else Part.Compound([])
+        # No curves: a null shape, which Part's view provider draws as nothing (an empty compound
+        # would leave the last curves drawn).
+        obj.Shape = res.shape(index) if res.frames[index].loops else Part.Shape()
 
     def onChanged(self, obj, prop):
         if prop == "Time" and "Restore" not in obj.State and (obj.Frames or getattr(obj, "Samples", "")):

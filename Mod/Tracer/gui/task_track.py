@@ -232,7 +232,17 @@ class TaskTrack:
                 if self.doc is not None:
                     fc.fill_targets(self.doc, preferred=other)
             self._show_c(three)
+            self._load_preferences()
         TaskTrack.current = self
+
+    def _load_preferences(self):
+        """A new Track's frames, tolerance and evolution field: Tracer's preferences."""
+        from ..features import preferences
+
+        p = preferences.get()
+        self.form.frames.setValue(p["Frames"])
+        self.form.tolerance.setText(f"{p['Tolerance']:g}")
+        self.form.evolution.setCurrentIndex(max(self.form.evolution.findData(p["Evolution"]), 0))
 
     def _show_c(self, three):
         self.form.groupC.setChecked(three)

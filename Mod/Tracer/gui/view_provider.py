@@ -10,20 +10,23 @@ from . import icon
 class ViewProviderTrack(NoState):
     """Set by Tracer.features.track on a Track's view object: ViewProviderTrack(obj.ViewObject)."""
 
-    LINE_COLOR = (0.80, 0.11, 0.16)  # the curves at the Track's Time, in red
-    LINE_WIDTH = 3.0
     POINT_SIZE = 10.0  # a three-face Track's triple points
 
     def __init__(self, vobj):
         vobj.Proxy = self
         self.attach(vobj)
-        # A new Track (no frames yet) draws its curves thick and red; a restored one keeps its
-        # own colours (Tracer.features.track builds a new view provider on every document restore).
+        # A new Track (not computed yet) draws its curves in the preferences' colour and width
+        # (thick and red unless changed); a restored one keeps its own (Tracer.features.track
+        # builds a new view provider on every document restore).
         try:
-            if not getattr(vobj.Object, "Frames", None):
-                vobj.LineColor = self.LINE_COLOR
-                vobj.PointColor = self.LINE_COLOR
-                vobj.LineWidth = self.LINE_WIDTH
+            obj = vobj.Object
+            if not getattr(obj, "Frames", None) and not getattr(obj, "Samples", ""):
+                from ..features import preferences
+
+                color = preferences.rgb(preferences.value("CurveColor"))
+                vobj.LineColor = color
+                vobj.PointColor = color
+                vobj.LineWidth = preferences.value("LineWidth")
                 vobj.PointSize = self.POINT_SIZE
         except Exception:
             pass
@@ -104,6 +107,9 @@ class ViewProviderTrack(NoState):
 
         timeline.triggered.connect(show_timeline)
         menu.addAction(timeline)
+        from . import share_menu
+
+        share_menu.add_actions(menu, obj)  # exports: STEP, CSV, animation
 
     def onDelete(self, vobj, subelements):
         """Deleting the Track also deletes what it generated (frames, curves, triple points,
