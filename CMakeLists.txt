@@ -46,3 +46,8 @@ install(DIRECTORY Mod/Tracer/ DESTINATION "${_mod}/Tracer"
 if(TRACER_BUILD_PYTHON)
   install(TARGETS _core LIBRARY DESTINATION "${_mod}/Tracer")
 endif()
+
+# --- the Debian package (scripts/package): the same Mod folder in FreeCAD's system Mod folder
+if(TRACER_BUILD_PYTHON)
+  include(cmake/Packaging.cmake)
+endif()

@@ -359,6 +359,8 @@ def _add_uv_curve(sketch, uv, closed, periods):
 def _fill_sketch(sketch, frame, shape, periods=(0.0, 0.0)):
     """Loops as B-spline geometry: in their plane when planar, else in face A's (u, v) plane.
     Returns '3D' or 'uv'."""
+    import Part
+
     sketch.deleteAllGeometry()
     if not frame.loops:
         sketch.Placement = FreeCAD.Placement()
@@ -371,7 +373,9 @@ def _fill_sketch(sketch, frame, shape, periods=(0.0, 0.0)):
         sketch.Placement = placement
         inverse = placement.inverse().toMatrix()
         for edge in shape.Edges:
-            curve = edge.Curve.copy()
+            # A loop fitted in pieces (a tiny loop at its creation time) has line segments too:
+            # every piece goes in as a B-spline over the edge's own range.
+            curve = (edge.Curve if isinstance(edge.Curve, Part.BSplineCurve) else edge.toNurbs().Edges[0].Curve).copy()
             curve.transform(inverse)
             for k, p in enumerate(curve.getPoles(), start=1):
                 curve.setPole(k, FreeCAD.Vector(p.x, p.y, 0), curve.getWeight(k))

@@ -1,0 +1,212 @@
+"""The Debian package: built by CPack from a build tree, then installed into a clean place and
+used from there (registered in CMakeLists.txt as package.deb; run by /usr/bin/python3):
+
+1. the .deb's control fields (Depends: freecad-python3 and the OCCT and TBB runtime libraries
+   dpkg-shlibdeps found) and its files (the Mod folder in /usr/share/freecad/Mod/Tracer, the
+   module, no byte code);
+2. extracted with dpkg -x into a temporary root, linked as the only Tracer of a fresh HOME:
+   `import Tracer` comes from there, the demo runs, and a document test passes;
+3. as root (CI) with no freecad-tracer installed before: dpkg -i, the same three checks with a
+   fresh HOME that has no Mod folder at all (FreeCAD finds the system copy), then dpkg -r, after
+   which none of the package's files nor /usr/share/freecad/Mod/Tracer is left. Anything that
+   was installed before is left alone (the step is skipped, and says so).
+
+    /usr/bin/python3 tests/package/test_package.py --build build --source . --out /tmp/pkg
+Exit 0 on success, 1 on failure, 77 (skipped) without dpkg-deb or cpack.
+"""
+
+import argparse
+import glob
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+SKIP = 77
+PACKAGE = "freecad-tracer"
+SYSTEM_MOD = "/usr/share/freecad/Mod/Tracer"
+SHARED_DIRS = {"usr", "usr/share", "usr/share/freecad", "usr/share/freecad/Mod"}  # FreeCAD's own
+REQUIRED = ["Init.py", "InitGui.py", "package.xml", "Tracer/__init__.py", "Tracer/features/track.py",
+            "Tracer/gui/preferences_page.py", "Resources/ui/preferences.ui", "Resources/icons/Tracer.svg"]
+NEEDED_DEPENDS = ["freecad-python3", "python3-numpy", "libocct-foundation-7.6", "libocct-modeling-data-7.6",
+                  "libocct-modeling-algorithms-7.6", "libtbb12"]
+
+failures = []
+
+
+def check(name, ok, detail=""):
+    print(f"{'PASS' if ok else 'FAIL'}: {name}{'' if ok or not detail else ' -- ' + str(detail)}", flush=True)
+    if not ok:
+        failures.append(name)
+    return ok
+
+
+def run(cmd, env=None, check_status=True):
+    print("$ " + " ".join(cmd), flush=True)
+    done = subprocess.run(cmd, env=env, text=True, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+    if check_status and done.returncode != 0:
+        print(done.stdout[-4000:])
+        raise RuntimeError(f"{cmd[0]} failed with status {done.returncode}")
+    return done
+
+
+def dpkg(args):
+    """dpkg with a few retries while another dpkg or apt holds the lock."""
+    for attempt in range(30):
+        done = run(["dpkg"] + args, check_status=False)
+        if done.returncode == 0:
+            return done
+        if "lock" not in done.stdout:
+            print(done.stdout[-4000:])
+            raise RuntimeError(f"dpkg {' '.join(args)} failed")
+        time.sleep(2)
+    raise RuntimeError(f"dpkg {' '.join(args)}: the dpkg lock stayed taken")
+
+
+def build_deb(build, out):
+    shutil.rmtree(out, ignore_errors=True)
+    os.makedirs(out)
+    run(["cpack", "-G", "DEB", "--config", os.path.join(build, "CPackConfig.cmake"), "-B", out])
+    debs = glob.glob(os.path.join(out, "*.deb"))
+    if len(debs) != 1:
+        raise RuntimeError(f"cpack made {len(debs)} packages in {out}")
+    return debs[0]
+
+
+def package_entries(deb):
+    """(files, directories) of the package, as paths relative to / without './'."""
+    files, dirs = [], []
+    for line in run(["dpkg-deb", "-c", deb]).stdout.splitlines():
+        mode, path = line.split()[0], line.split()[-1]
+        path = path[2:].rstrip("/") if path.startswith("./") else path.rstrip("/")
+        if path:
+            (dirs if mode.startswith("d") else files).append(path)
+    return files, dirs
+
+
+def check_package(deb):
+    fields = run(["dpkg-deb", "-f", deb, "Package", "Depends"]).stdout
+    check("package name", f"Package: {PACKAGE}" in fields, fields)
+    depends = fields.split("Depends:", 1)[-1]
+    names = {d.strip().split()[0] for d in depends.replace("|", ",").split(",") if d.strip()}
+    check("Depends: FreeCAD, NumPy and the OCCT and TBB libraries the module links",
+          all(n in names for n in NEEDED_DEPENDS), sorted(names))
+    files, dirs = package_entries(deb)
+    mod = SYSTEM_MOD.lstrip("/")
+    check("every file in FreeCAD's system Mod folder", all(f.startswith(mod + "/") for f in files),
+          [f for f in files if not f.startswith(mod + "/")])
+    check("the Mod folder's files", all(f"{mod}/{r}" in files for r in REQUIRED),
+          [r for r in REQUIRED if f"{mod}/{r}" not in files])
+    check("the C++ module", any(f.startswith(f"{mod}/Tracer/_core") and f.endswith(".so") for f in files))
+    check("no byte code in the package", not any("__pycache__" in f or f.endswith(".pyc") for f in files))
+    return files, dirs
+
+
+CHECK_SCRIPT = r'''
+import os
+import sys
+
+import Tracer
+from Tracer import demo
+
+expected = os.path.realpath(os.environ["TRACER_EXPECT_DIR"])
+found = os.path.realpath(Tracer.__file__)
+print("Tracer imported from", found)
+if not found.startswith(expected + os.sep):
+    raise SystemExit(f"Tracer comes from {found}, not from {expected}")
+import Tracer._core  # noqa: F401  (the C++ module of the installed copy)
+if not os.path.realpath(Tracer._core.__file__).startswith(expected + os.sep):
+    raise SystemExit(f"Tracer._core comes from {Tracer._core.__file__}")
+path, res = demo.run(os.environ["TRACER_DEMO_OUT"], frames=11, log=lambda s: None)
+wrong = [f.time for f in res.frames if demo.exact_loop_count(f.time) not in (None, len(f.loops))]
+if wrong or not os.path.isfile(path):
+    raise SystemExit(f"demo: wrong loop counts at {wrong}, document {path}")
+print("demo ran:", path)
+'''
+
+
+def freecad_checks(label, home, expect_dir, source, out):
+    """`import Tracer` from expect_dir, the demo, and a document test, in freecadcmd."""
+    os.makedirs(out, exist_ok=True)
+    script = os.path.join(out, "check_installed.py")
+    with open(script, "w") as f:
+        f.write(CHECK_SCRIPT)
+    env = dict(os.environ, HOME=home, MPLBACKEND="Agg", TRACER_EXPECT_DIR=expect_dir,
+               TRACER_DEMO_OUT=os.path.join(out, "demo"), TRACER_RUN=script)
+    fcrun = os.path.join(source, "scripts", "fcrun.py")
+    done = run(["freecadcmd", fcrun], env=env, check_status=False)
+    ok = check(f"{label}: import Tracer from the installed copy, and the demo", done.returncode == 0, done.stdout[-3000:])
+    if ok:
+        print("\n".join(l for l in done.stdout.splitlines() if l.startswith(("Tracer imported", "demo ran"))))
+    env.update(TRACER_RUN=os.path.join(source, "tests", "freecad", "run_unittest.py"),
+               TRACER_TEST_MODULE=os.path.join(source, "tests", "freecad", "test_track_document.py"),
+               TRACER_TEST_OUT=os.path.join(out, "test"))
+    done = run(["freecadcmd", fcrun], env=env, check_status=False)
+    summary = [l for l in done.stdout.splitlines() if " passed, " in l]
+    check(f"{label}: the document test test_track_document against the installed copy", done.returncode == 0,
+          done.stdout[-3000:])
+    print(summary[-1] if summary else "(no summary)")
+
+
+def installed_status():
+    done = subprocess.run(["dpkg-query", "-W", "-f=${Status}", PACKAGE], text=True, capture_output=True)
+    return done.stdout.strip() if done.returncode == 0 else ""
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--build", required=True)
+    parser.add_argument("--source", required=True)
+    parser.add_argument("--out", required=True)
+    args = parser.parse_args()
+    for tool in ("dpkg-deb", "cpack", "freecadcmd"):
+        if shutil.which(tool) is None:
+            print(f"SKIP: no {tool}")
+            return SKIP
+    out = os.path.abspath(args.out)
+    deb = build_deb(os.path.abspath(args.build), os.path.join(out, "deb"))
+    print("package:", deb, os.path.getsize(deb), "bytes")
+    files, dirs = check_package(deb)
+
+    # 2. Extracted into a temporary root, the only Tracer of a fresh HOME.
+    scratch = tempfile.mkdtemp(prefix="tracer_package_")
+    try:
+        root = os.path.join(scratch, "root")
+        run(["dpkg", "-x", deb, root])
+        home = os.path.join(scratch, "home")
+        mods = os.path.join(home, ".local", "share", "FreeCAD", "Mod")
+        os.makedirs(mods)
+        os.symlink(root + SYSTEM_MOD, os.path.join(mods, "Tracer"))
+        freecad_checks("dpkg -x", home, root + SYSTEM_MOD, os.path.abspath(args.source), os.path.join(out, "extracted"))
+
+        # 3. A real install, as root only, when nothing of ours is installed already.
+        before = installed_status()
+        if os.geteuid() != 0:
+            print("SKIP (step 3): not root, so no dpkg -i (the CI runs as root)")
+        elif before or os.path.exists(SYSTEM_MOD) or os.environ.get("TRACER_PACKAGE_INSTALL", "1") == "0":
+            print(f"SKIP (step 3): {PACKAGE} is installed already ({before or SYSTEM_MOD}); left alone")
+        else:
+            try:
+                dpkg(["-i", deb])
+                check("dpkg -i installs it", installed_status() == "install ok installed", installed_status())
+                bare = os.path.join(scratch, "bare-home")  # no Mod folder: FreeCAD's system one only
+                os.makedirs(bare)
+                freecad_checks("dpkg -i", bare, SYSTEM_MOD, os.path.abspath(args.source), os.path.join(out, "installed"))
+            finally:
+                dpkg(["-r", PACKAGE])
+            left = [p for p in files + [d for d in dirs if d not in SHARED_DIRS] if os.path.lexists("/" + p)]
+            check("dpkg -r leaves none of the package's files", not left, left[:20])
+            check("dpkg -r leaves no Tracer folder (byte code included)", not os.path.exists(SYSTEM_MOD))
+            check("dpkg -r: not installed any more", installed_status() in ("", "unknown ok not-installed",
+                                                                           "deinstall ok not-installed"),
+                  installed_status())
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
+    print(f"{'FAILED: ' + ', '.join(failures) if failures else 'all passed'}")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
