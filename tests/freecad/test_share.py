@@ -183,7 +183,7 @@ class Share(unittest.TestCase):
         for q in track.Shape.Edges[0].discretize(30):
             self.assertLessEqual(off_surfaces(q, 0.5), 1.01 * TOL)
         with self.assertRaises(Tracer.InvalidInputError):
-            self.make(frames=3, sketch_every=-1)
+            self.make(frames=3, sketch_every=-2)
 
     def test_a_sketch_at_the_creation_time(self):
         # 1001 frames put one at t = 0.075 exactly, where the new loop is so small that its
@@ -233,6 +233,9 @@ class Share(unittest.TestCase):
         self.assertEqual(preferences.sketched_frames(10, 3), [0, 3, 6, 9])
         self.assertEqual(preferences.sketched_frames(11, 3), [0, 3, 6, 9, 10])
         self.assertEqual(preferences.sketched_frames(5, 0), [])
+        self.assertEqual(preferences.sketched_frames(101, -1), list(range(101)))  # auto
+        self.assertEqual(preferences.sketched_frames(1001, -1), list(range(0, 1001, 10)))
+        self.assertEqual(len(preferences.sketched_frames(1002, -1)), 92)  # k = 11: 0, 11, ..., 1001 (the last)
 
 
 if __name__ == "__main__":

@@ -15,7 +15,8 @@ import FreeCAD
 
 PATH = "User parameter:BaseApp/Preferences/Mod/Tracer"
 EVOLUTIONS = ("zeta", "eta", "chi")
-SKETCH_MODES = ("all", "every", "none")  # every frame, every k-th frame, none
+SKETCH_MODES = ("auto", "all", "every", "none")  # auto (below), every frame, every k-th frame, none
+AUTO_SKETCHES = 101  # auto: every frame up to this many frames, else every k-th, about this many
 TIMELINE_PLACES = ("document", "folder", "none")  # beside the document, in a folder, no plot
 
 # name: (kind, default). Colours are FreeCAD's packed 0xRRGGBBAA (what Gui::PrefColorButton
@@ -27,7 +28,7 @@ DEFAULTS = {
     "CurveColor": ("color", 0xCC1C29FF),   # the Track's curves at its Time (red)
     "FrameCurveColor": ("color", 0x1A66CCFF),  # each frame's 3D curve feature (blue)
     "LineWidth": ("float", 3.0),           # both, in pixels
-    "SketchMode": ("string", "all"),       # which frames get a sketch and a 3D curve feature
+    "SketchMode": ("string", "auto"),      # which frames get a sketch and a 3D curve feature
     "SketchEvery": ("int", 10),            # k of SketchMode 'every'
     "TimelinePlace": ("string", "document"),  # where the timeline PNG goes
     "TimelineFolder": ("string", ""),      # the folder of TimelinePlace 'folder'
@@ -108,15 +109,19 @@ def packed(color):
 
 
 def sketch_every():
-    """The SketchEvery a new Track gets: 1 (every frame), k (every k-th) or 0 (none)."""
+    """The SketchEvery a new Track gets: -1 (auto), 1 (every frame), k (every k-th) or 0 (none)."""
     mode = value("SketchMode")
-    return {"all": 1, "none": 0}.get(mode, value("SketchEvery"))
+    return {"auto": -1, "all": 1, "none": 0}.get(mode, value("SketchEvery"))
 
 
 def sketched_frames(count, every):
     """Indices of the frames that get a sketch and a 3D curve feature among `count` frames:
-    all for every = 1, none for 0, else 0, k, 2k, ... and always the last frame."""
-    if every <= 0 or count <= 0:
+    all for every = 1, none for 0, else 0, k, 2k, ... and always the last frame. every = -1
+    (auto): all up to AUTO_SKETCHES frames, else k = ceil((count - 1) / (AUTO_SKETCHES - 1)),
+    so a 1001-frame Track gets 101 sketches (its Time shows the curves at any time)."""
+    if every < 0:
+        every = 1 if count <= AUTO_SKETCHES else -(-(count - 1) // (AUTO_SKETCHES - 1))
+    if every == 0 or count <= 0:
         return []
     chosen = list(range(0, count, every))
     if chosen[-1] != count - 1:

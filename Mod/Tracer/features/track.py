@@ -90,7 +90,8 @@ class TrackFeature(NoState):
         add("App::PropertyInteger", "Fallbacks", "Results",
             "Events and evolutions recovered by seeding the curves afresh (res.stats)")
         add("App::PropertyInteger", "SketchEvery", "Results", "Every k-th frame (and the last) gets a "
-            "sketch and a 3D curve feature: 1 every frame, 0 none (Time shows any time)", 1)
+            "sketch and a 3D curve feature: 1 every frame, 0 none (Time shows any time), -1 every frame "
+            "up to 101 frames, else about 101 of them", 1)
         samples.add_property(obj)  # every frame's samples, one file
         for name in ("Frames", "Curves", "TriplePoints", "EventSheet", "Events", "Timeline",
                      "UnverifiedTimes", "Fallbacks"):
@@ -496,7 +497,8 @@ def makeTrack(doc, faces, fields, t0=0.0, t1=1.0, frames=None, tolerance=None, e
     """Creates and recomputes a Track in `doc` (one undo step); returns it. On failure the
     document is left as it was and the error is raised. `frames`, `tolerance`, `evolution` and
     `sketch_every` (1: a sketch and a 3D curve feature for every frame, k: every k-th and the
-    last, 0: none) not given are Tracer's preferences (21, 1e-7, 'zeta', 1 unless changed)."""
+    last, 0: none, -1: every frame up to 101 frames, else about 101) not given are Tracer's
+    preferences (21, 1e-7, 'zeta', -1 unless changed)."""
     prefs = preferences.get()
     frames = prefs["Frames"] if frames is None else frames
     tolerance = prefs["Tolerance"] if tolerance is None else tolerance
@@ -517,8 +519,8 @@ def makeTrack(doc, faces, fields, t0=0.0, t1=1.0, frames=None, tolerance=None, e
             raise InvalidInputError(f"makeTrack: face {k + 1} ({o.Label}.{sub}) is given twice")
     if evolution not in EVOLUTIONS:
         raise InvalidInputError(f"makeTrack: evolution must be one of {EVOLUTIONS}")
-    if isinstance(sketch_every, bool) or not isinstance(sketch_every, int) or sketch_every < 0:
-        raise InvalidInputError(f"makeTrack: sketch_every must be an integer >= 0, got {sketch_every!r}")
+    if isinstance(sketch_every, bool) or not isinstance(sketch_every, int) or sketch_every < -1:
+        raise InvalidInputError(f"makeTrack: sketch_every must be an integer >= -1, got {sketch_every!r}")
     with transaction(doc, "Track"):
         obj = doc.addObject("Part::FeaturePython", name)
         TrackFeature(obj)

@@ -15,7 +15,8 @@ from PySide import QtGui
 from ..features import preferences
 from . import ui_file
 
-SKETCH_MODES = [("all", "every frame"), ("every", "every k-th frame"), ("none", "no frame")]
+SKETCH_MODES = [("auto", "every frame, at most about 101"), ("all", "every frame"), ("every", "every k-th frame"),
+                ("none", "no frame")]
 TIMELINE_PLACES = [("document", "beside the document"), ("folder", "in the folder below"), ("none", "nowhere (no plot)")]
 EVOLUTIONS = [("zeta", "zeta (face A's basis)"), ("eta", "eta (face B's basis)"), ("chi", "chi (front propagation)")]
 GROUP = "Tracer"
