@@ -97,6 +97,41 @@ class Share(unittest.TestCase):
         with self.assertRaisesRegex(Tracer.InvalidInputError, "recompute"):
             Tracer.export_events_csv(track, os.path.join(self.tmp, "x.csv"))
 
+    def test_three_faces_step_and_csv(self):
+        # Three planes, the third sliding: the pairs' lines meet at one triple point. The STEP
+        # export of a Track without frame features runs the three-face tracker again; the CSV
+        # has the pair and face C's columns.
+        V = FreeCAD.Vector
+        planes = {"A": (V(0, 0, 0), V(0, 0, 1)), "B": (V(0.3, 0, 0), V(1, -0.1, 0)), "C": (V(0, -1, 0), V(0, 1, -1))}
+        objs = {}
+        for name, (origin, normal) in planes.items():
+            objs[name] = self.doc.addObject("Part::Feature", f"Plane{name}")
+            objs[name].Shape = Part.Plane(origin, normal).toShape(-4, 4, -4, 4)
+        self.doc.recompute()
+        motion = V(0, 1, 0.2)
+        track = Tracer.makeTrack(self.doc, faces=[(objs[k], "Face1") for k in "ABC"],
+                                 fields=[Tracer.Static(), Tracer.Static(), Tracer.Translation(motion)],
+                                 t0=0.0, t1=1.0, frames=3, tolerance=TOL, sketch_every=0)
+        files = Tracer.export_step(track, os.path.join(self.tmp, "three"), per_frame=True)
+        for (t, loops), f in zip(Tracer.samples_of(track), files):
+            compound = Part.read(f)
+            self.assertEqual({l.pair for l in loops}, {("A", "B"), ("A", "C"), ("B", "C")})
+            self.assertGreaterEqual(len(compound.Edges), 3)
+            for loop in loops:
+                for p in loop.points[::9]:
+                    d = Part.Vertex(FreeCAD.Vector(*p)).distToShape(compound)[0]
+                    self.assertLessEqual(d, 1.01 * TOL, f"t={t}")
+            # the triple point (an independent answer) is a vertex of the exported curves
+            y = -1 + 0.8 * t
+            exact = V(0.3 + 0.1 * y, y, 0)
+            self.assertLessEqual(min((v.Point - exact).Length for v in compound.Vertexes), 1e-7)
+        path = os.path.join(self.tmp, "three.csv")
+        Tracer.export_events_csv(track, path)
+        with open(path, newline="") as f:
+            rows = list(csv.reader(f))
+        self.assertEqual(rows[0][-3:], ["pair", "uC", "vC"])
+        self.assertEqual([r[:2] for r in rows[1:]], [line.split(";")[:2] for line in track.Events])
+
     # --- CSV -------------------------------------------------------------------------------
     def test_csv_rows_are_the_events(self):
         track = self.make()

@@ -55,6 +55,18 @@ class DialogDriver:
             w.reject()
 
 
+def reset_preferences():
+    """Tracer's preferences back to their defaults, in memory and in the shared test HOME's
+    user.cfg (the preferences dialog writes the file on OK; other tests read it)."""
+    try:
+        from Tracer.features import preferences
+
+        preferences.reset()
+        FreeCAD.saveParameter()
+    except Exception:
+        traceback.print_exc()
+
+
 def red_pixels(image):
     """Pixels of the Track's red curves (0.80, 0.11, 0.16) in an RGB image."""
     return {(x, y) for (x, y), (r, g, b) in zip(((x, y) for y in range(image.height) for x in range(image.width)),
@@ -139,7 +151,7 @@ def run_preferences():
               (curve.LineColor, curve.LineWidth))
         check("the timeline image is in the chosen folder", os.path.dirname(track.Timeline) == timelines
               and os.path.isfile(track.Timeline), track.Timeline)
-    preferences.reset()  # FreeCAD writes its parameters when it quits
+    reset_preferences()
     FreeCAD.closeDocument(doc.Name)
 
 
@@ -255,12 +267,7 @@ def main():
         traceback.print_exc()
         check("test ran without an exception", False, traceback.format_exc())
     finally:
-        try:
-            from Tracer.features import preferences
-
-            preferences.reset()
-        except Exception:
-            pass
+        reset_preferences()
     print(f"{len(passed)} passed, {len(failed)} failed")
     if failed:
         print("failed: " + ", ".join(failed))

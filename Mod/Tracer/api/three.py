@@ -215,7 +215,10 @@ def split_edge(edge, loop, vertices):
         if ia is not None:
             swaps.append((e.Vertexes[0], vertices[ia]))
         if ib is not None and not (ia is not None and ib == ia and len(e.Vertexes) == 1):
-            swaps.append((e.Vertexes[-1], vertices[ib]))
+            # An edge's last vertex is REVERSED in it; replaceShape keeps the new vertex's own
+            # orientation, so the shared vertex goes in reversed (else the edge is invalid, two
+            # FORWARD vertices, and OCCT's STEP writer refuses it).
+            swaps.append((e.Vertexes[-1], vertices[ib].reversed()))
         pieces.append(e.replaceShape(swaps) if swaps else e)
     return pieces
 

@@ -18,6 +18,7 @@ import os
 import FreeCAD
 
 from ..api.errors import InvalidInputError
+from . import samples
 from .track import EVENT_COLUMNS, THREE_EVENT_COLUMNS, TrackFeature, _time_decimals, is_three
 
 CSV_COLUMNS = ["kind", "time", "x", "y", "z", "uA", "vA", "uB", "vB", "surface", "boundary"]
@@ -33,8 +34,16 @@ def _check_track(track, what):
 
 
 def frame_times(track):
-    """The Track's frame times (T0 to T1, FrameCount of them), as its tracker computes them."""
-    return list(track.Proxy.tracker(track).times(track.FrameCount))
+    """The Track's frame times (T0 to T1, FrameCount of them): those of its samples file, else
+    as its tracker spaces them (a document saved before the samples file existed)."""
+    arrays = samples.read_arrays(track)
+    if arrays is not None and len(arrays["times"]) == track.FrameCount:
+        return [float(t) for t in arrays["times"]]
+    tracker = track.Proxy.tracker(track)
+    if hasattr(tracker, "times"):
+        return list(tracker.times(track.FrameCount))
+    n = track.FrameCount  # a three-face tracker spaces them so (Tracer.api.three.ThreeTracker.run)
+    return [track.T0 + (track.T1 - track.T0) * k / max(n - 1, 1) for k in range(n)]
 
 
 def frame_shapes(track, progress=None):
