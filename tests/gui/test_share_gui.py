@@ -246,6 +246,14 @@ def run_animation():
         mp4 = os.path.join(OUT, "animation.mp4")
         Tracer.export_animation(track, mp4, width=320, height=240)
         check("MP4 written", os.path.getsize(mp4) > 1000)
+        import shutil
+        import subprocess
+
+        if shutil.which("ffprobe"):
+            probe = subprocess.run(["ffprobe", "-v", "error", "-count_frames", "-select_streams", "v:0", "-show_entries",
+                                    "stream=nb_read_frames,codec_name", "-of", "csv=p=0", mp4],
+                                   capture_output=True, text=True).stdout.strip()
+            check("MP4: H.264, one video frame per Track frame", probe == "h264,11", probe)
     else:
         try:
             Tracer.export_animation(track, os.path.join(OUT, "x.mp4"))

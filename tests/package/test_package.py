@@ -5,7 +5,8 @@ used from there (registered in CMakeLists.txt as package.deb; run by /usr/bin/py
    dpkg-shlibdeps found) and its files (the Mod folder in /usr/share/freecad/Mod/Tracer, the
    module, no byte code);
 2. extracted with dpkg -x into a temporary root, linked as the only Tracer of a fresh HOME:
-   `import Tracer` comes from there, the demo runs, and a document test passes;
+   `import Tracer` comes from there, the demo runs, and (unless step 3 runs it) a document
+   test passes;
 3. as root (CI) with no freecad-tracer installed before: dpkg -i, the same three checks with a
    fresh HOME that has no Mod folder at all (FreeCAD finds the system copy), then dpkg -r, after
    which none of the package's files nor /usr/share/freecad/Mod/Tracer is left. Anything that
@@ -127,8 +128,8 @@ print("demo ran:", path)
 '''
 
 
-def freecad_checks(label, home, expect_dir, source, out):
-    """`import Tracer` from expect_dir, the demo, and a document test, in freecadcmd."""
+def freecad_checks(label, home, expect_dir, source, out, document_test=True):
+    """`import Tracer` from expect_dir, the demo, and (document_test) a document test, in freecadcmd."""
     os.makedirs(out, exist_ok=True)
     script = os.path.join(out, "check_installed.py")
     with open(script, "w") as f:
@@ -140,6 +141,8 @@ def freecad_checks(label, home, expect_dir, source, out):
     ok = check(f"{label}: import Tracer from the installed copy, and the demo", done.returncode == 0, done.stdout[-3000:])
     if ok:
         print("\n".join(l for l in done.stdout.splitlines() if l.startswith(("Tracer imported", "demo ran"))))
+    if not document_test:
+        return
     env.update(TRACER_RUN=os.path.join(source, "tests", "freecad", "run_unittest.py"),
                TRACER_TEST_MODULE=os.path.join(source, "tests", "freecad", "test_track_document.py"),
                TRACER_TEST_OUT=os.path.join(out, "test"))
@@ -179,14 +182,20 @@ def main():
         mods = os.path.join(home, ".local", "share", "FreeCAD", "Mod")
         os.makedirs(mods)
         os.symlink(root + SYSTEM_MOD, os.path.join(mods, "Tracer"))
-        freecad_checks("dpkg -x", home, root + SYSTEM_MOD, os.path.abspath(args.source), os.path.join(out, "extracted"))
+        # 3. below runs the document test from the system Mod folder; without it, it runs here.
+        before = installed_status()
+        real = (os.geteuid() == 0 and not before and not os.path.exists(SYSTEM_MOD)
+                and os.environ.get("TRACER_PACKAGE_INSTALL", "1") != "0")
+        freecad_checks("dpkg -x", home, root + SYSTEM_MOD, os.path.abspath(args.source), os.path.join(out, "extracted"),
+                       document_test=not real)
 
         # 3. A real install, as root only, when nothing of ours is installed already.
-        before = installed_status()
         if os.geteuid() != 0:
             print("SKIP (step 3): not root, so no dpkg -i (the CI runs as root)")
-        elif before or os.path.exists(SYSTEM_MOD) or os.environ.get("TRACER_PACKAGE_INSTALL", "1") == "0":
-            print(f"SKIP (step 3): {PACKAGE} is installed already ({before or SYSTEM_MOD}); left alone")
+        elif os.environ.get("TRACER_PACKAGE_INSTALL", "1") == "0":
+            print("SKIP (step 3): TRACER_PACKAGE_INSTALL=0, so no dpkg -i")
+        elif not real:
+            print(f"SKIP (step 3): {PACKAGE} is installed already ({before or SYSTEM_MOD + ' exists'}); left alone")
         else:
             try:
                 dpkg(["-i", deb])
