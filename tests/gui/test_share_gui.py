@@ -168,8 +168,7 @@ def run_animation():
     track = Tracer.makeTrack(doc, faces=[(torus, "Face1"), (plane, "Face1")],
                              fields=[Tracer.Translation(FreeCAD.Vector(*demo.MOTION)), Tracer.Static()],
                              t0=0.0, t1=1.0, frames=11, tolerance=1e-7)
-    for child in list(track.Frames) + list(track.Curves):
-        child.ViewObject.Visibility = False  # the Track's own curves, at each time, only
+    visible = [c.ViewObject.Visibility for c in list(track.Frames) + list(track.Curves)]
     torus.ViewObject.Transparency = 50
     guidoc = FreeCADGui.getDocument(doc.Name)
     view = guidoc.ActiveView
@@ -203,6 +202,9 @@ def run_animation():
     check("progress after every frame", seen == list(range(1, 12)), seen)
     check("the Track's Time is restored", track.Time == time_before and "Touched" not in track.State,
           (track.Time, track.State))
+    check("the frame sketches and curves are shown again (hidden while rendering)",
+          [c.ViewObject.Visibility for c in list(track.Frames) + list(track.Curves)] == visible
+          and all(c.ViewObject.RootNode.getChild(2).whichChild.getValue() != -1 for c in track.Curves))
     check("the torus is back in place", abs(torus.ViewObject.RootNode.getChild(0).translation.getValue()[2]) < 1e-12)
     if not result:
         return
@@ -263,6 +265,64 @@ def run_animation():
     FreeCAD.closeDocument(doc.Name)
 
 
+def run_rotation_animation():
+    """A plate turning once about z against a sphere: the animation turns the plate's display
+    by the motion at each frame time (checked against the analytic rotation), and the images
+    at two times differ."""
+    from PIL import Image, ImageChops
+
+    import Tracer
+    from Tracer.gui import animation
+
+    doc = FreeCAD.newDocument("TracerRotationAnimation")
+    plate = doc.addObject("Part::Plane", "Plate")
+    plate.Length, plate.Width = 2, 2
+    rest = FreeCAD.Placement(FreeCAD.Vector(), FreeCAD.Rotation(FreeCAD.Vector(0, 1, 0), -90))
+    plate.Placement = rest
+    sphere = doc.addObject("Part::Sphere", "Sphere")
+    sphere.Radius = 0.5
+    sphere.Placement.Base = FreeCAD.Vector(1.2, 0, 0.3)
+    doc.recompute()
+    track = Tracer.makeTrack(doc, faces=[(plate, "Face1"), (sphere, "Face1")],
+                             fields=[Tracer.Rotation(FreeCAD.Vector(), FreeCAD.Vector(0, 0, 1), 360), Tracer.Static()],
+                             t0=0.0, t1=1.0, frames=5, tolerance=1e-7)
+    motions = animation._Motions(track)
+    check("rotation: the plate's display is moved, the sphere's not", len(motions.moves) == 1)
+    node = plate.ViewObject.RootNode.getChild(0)
+    worst = 0.0
+    for t in (0.25, 0.6):
+        motions.at(t)
+        shown = FreeCAD.Placement(FreeCAD.Vector(*node.translation.getValue().getValue()),
+                                  FreeCAD.Rotation(*node.rotation.getValue().getValue()))
+        want = FreeCAD.Placement(FreeCAD.Vector(), FreeCAD.Rotation(FreeCAD.Vector(0, 0, 1), 360 * t)).multiply(rest)
+        for corner in (FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(2, 0, 0), FreeCAD.Vector(0, 2, 0)):
+            worst = max(worst, (shown.multVec(corner) - want.multVec(corner)).Length)
+    motions.restore()
+    check("rotation: the display turned by 360 t about z", worst < 1e-6, worst)
+    back = FreeCAD.Rotation(*node.rotation.getValue().getValue())
+    check("rotation: the display is back at rest",
+          max((back.multVec(v) - rest.Rotation.multVec(v)).Length for v in (FreeCAD.Vector(1, 0, 0),
+                                                                           FreeCAD.Vector(0, 1, 0))) < 1e-6,
+          (back.Q, rest.Rotation.Q))
+    guidoc = FreeCADGui.getDocument(doc.Name)
+    guidoc.ActiveView.viewIsometric()
+    guidoc.ActiveView.fitAll()
+    pump(100)
+    path = os.path.join(OUT, "rotation.gif")
+    result = Tracer.export_animation(track, path, width=300, height=225)
+    gif = Image.open(path)
+    check("rotation: one GIF image per frame", gif.n_frames == 5, gif.n_frames)
+    images = []
+    for k in range(gif.n_frames):
+        gif.seek(k)
+        images.append(gif.convert("RGB").crop((0, 30, 300, 225)))
+    images[1].save(os.path.join(OUT, "rotation_frame1.png"))
+    diff = ImageChops.difference(images[1], images[2]).convert("L").point(lambda v: 255 if v > 40 else 0)
+    check("rotation: images at t = 0.25 and t = 0.5 differ (the plate turned)",
+          sum(1 for v in diff.getdata() if v) > 300, result["curves"])
+    FreeCAD.closeDocument(doc.Name)
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
     try:
@@ -271,6 +331,7 @@ def main():
         pump()
         run_preferences()
         run_animation()
+        run_rotation_animation()
     except Exception:
         traceback.print_exc()
         check("test ran without an exception", False, traceback.format_exc())

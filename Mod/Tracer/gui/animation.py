@@ -7,10 +7,11 @@ MP4 through ffmpeg, where it is installed)::
     # from a macro without a screen: xvfb-run -a freecad macro.py
 
 Each frame sets the Track's Time (its shape becomes the curves at exactly that time, as the
-time slider does) and moves the displayed part: a face that translates (field Translation)
-has its object's display moved by t v, through the object's Coin transform only, so the
-document is not changed and nothing recomputes. Faces that morph or offset along their normals
-are shown at rest (limit: their deformed surfaces are not drawn). The images come from
+time slider does) and moves the displayed part: a face that moves rigidly (Translation: by
+t v; Rotation, Screw, Placements: by the motion g(t)) has its object's display moved so,
+through the object's Coin transform only, so the document is not changed and nothing
+recomputes. Faces that morph or offset along their normals are shown at rest (limit: their
+deformed surfaces are not drawn, nor a normal offset riding on a rigid motion). The images come from
 View3DInventor.saveImage (off-screen, so the window may be hidden or under Xvfb); the text is
 drawn with Pillow's ImageDraw, the GIF written by Pillow. Afterwards the Track's Time and the
 displays are as they were.
@@ -65,15 +66,17 @@ def caption(image, text, size):
 
 
 class _Motions:
-    """Moves the displays of the Track's translating faces' objects to time t (their Coin
-    transforms only) and puts them back."""
+    """Moves the displays of the objects whose faces move rigidly (Translation, Rotation, Screw,
+    Placements) to time t, through their Coin transforms only, and puts them back."""
+
+    RIGID = ("Translation", "Rotation", "Screw", "Placements")
 
     def __init__(self, track):
-        self.moves = []  # (transform node, base translation, translation vector per unit time)
+        self.moves = []  # (transform node, placement at rest, t -> FreeCAD.Placement of the motion)
         seen = set()
         for side in "ABC":
             link = getattr(track, f"Face{side}", None)
-            if not link or link[0] is None or getattr(track, f"Field{side}") != "Translation":
+            if not link or link[0] is None or getattr(track, f"Field{side}", "") not in self.RIGID:
                 continue
             obj = link[0]
             if obj.Name in seen or obj.ViewObject is None:
@@ -81,8 +84,29 @@ class _Motions:
             seen.add(obj.Name)
             node = self._transform(obj.ViewObject)
             if node is not None:
-                base = node.translation.getValue().getValue()
-                self.moves.append((node, base, getattr(track, f"Vector{side}")))
+                rest = FreeCAD.Placement(FreeCAD.Vector(*node.translation.getValue().getValue()),
+                                         FreeCAD.Rotation(*node.rotation.getValue().getValue()))
+                self.moves.append((node, rest, self.motion_of(track, side)))
+
+    @staticmethod
+    def motion_of(track, side):
+        """t -> the rigid motion g(t) of the face as a FreeCAD.Placement: t v for a Translation
+        (X = x + t v), else the core's motion, read off where it takes the origin and the unit
+        points (a conversion: g(y) = R y + b)."""
+        field = track.Proxy.field_of(track, side)
+        if getattr(track, f"Field{side}") == "Translation":
+            v = FreeCAD.Vector(*field.vector)
+            return lambda t: FreeCAD.Placement(v * t, FreeCAD.Rotation())
+        motion = field.motion(track.T0, track.T1)
+
+        def at(t):
+            b = FreeCAD.Vector(*motion.apply((0.0, 0.0, 0.0), t))
+            cols = [FreeCAD.Vector(*motion.apply(e, t)) - b for e in ((1.0, 0, 0), (0, 1.0, 0), (0, 0, 1.0))]
+            m = FreeCAD.Matrix(cols[0].x, cols[1].x, cols[2].x, b.x, cols[0].y, cols[1].y, cols[2].y, b.y,
+                               cols[0].z, cols[1].z, cols[2].z, b.z, 0, 0, 0, 1)
+            return FreeCAD.Placement(m)
+
+        return at
 
     @staticmethod
     def _transform(vobj):
@@ -95,13 +119,48 @@ class _Motions:
             return None
         return node
 
+    @staticmethod
+    def _set(node, placement):
+        node.translation.setValue(*placement.Base)
+        node.rotation.setValue(*placement.Rotation.Q)  # (x, y, z, w), as Coin's SbRotation
+
     def at(self, t):
-        for node, (x, y, z), v in self.moves:
-            node.translation.setValue(x + t * v.x, y + t * v.y, z + t * v.z)
+        for node, rest, motion in self.moves:
+            self._set(node, motion(t).multiply(rest))
 
     def restore(self):
-        for node, base, _ in self.moves:
-            node.translation.setValue(*base)
+        for node, rest, _ in self.moves:
+            self._set(node, rest)
+
+
+class _HiddenChildren:
+    """Hides the displays of the Track's frame sketches, frame curves and triple points (the
+    curves at other times) while the frames render, through their display-mode switches only,
+    and shows them again."""
+
+    def __init__(self, track):
+        self.switches = []
+        for name in ("Frames", "Curves", "TriplePoints"):
+            for child in getattr(track, name, None) or []:
+                switch = self._switch(getattr(child, "ViewObject", None))
+                if switch is not None and switch.whichChild.getValue() != -1:
+                    self.switches.append((switch, switch.whichChild.getValue()))
+                    switch.whichChild = -1
+
+    @staticmethod
+    def _switch(vobj):
+        try:
+            root = vobj.RootNode
+            for i in range(root.getNumChildren()):
+                if root.getChild(i).getTypeId().getName().getString() == "Switch":
+                    return root.getChild(i)
+        except Exception:
+            pass
+        return None
+
+    def restore(self):
+        for switch, child in self.switches:
+            switch.whichChild = child
 
 
 class _Progress:
@@ -145,9 +204,10 @@ def _loop_counts(track, times):
 
 
 def render_frames(track, folder, width=640, height=480, background="Current", font_size=None,
-                  progress=None):
+                  progress=None, hide_frames=True):
     """Renders every frame of `track` into PNG files in `folder` (frame_00000.png, ...), each
-    with 't = ...   curves: N' written on it. Returns [(path, time, curve count), ...]."""
+    with 't = ...   curves: N' written on it; `hide_frames` hides the frame sketches and curves
+    (the curves at other times) meanwhile. Returns [(path, time, curve count), ...]."""
     from PIL import Image
 
     guidoc = FreeCADGui.getDocument(track.Document.Name)
@@ -158,6 +218,7 @@ def render_frames(track, folder, width=640, height=480, background="Current", fo
     counts = _loop_counts(track, times)
     font_size = font_size or max(12, height // 24)
     motions = _Motions(track)
+    hidden = _HiddenChildren(track) if hide_frames else None
     old_time = track.Time
     was_touched = "Touched" in track.State
     bar = _Progress(len(times), progress)
@@ -179,6 +240,8 @@ def render_frames(track, folder, width=640, height=480, background="Current", fo
     finally:
         bar.stop()
         motions.restore()
+        if hidden is not None:
+            hidden.restore()
         track.Time = old_time
         if not was_touched:
             track.purgeTouched()
@@ -212,11 +275,12 @@ def write_mp4(folder, path, fps):
 
 
 def export_animation(track, path, width=640, height=480, fps=10, background="Current", fit=False,
-                     font_size=None, progress=None):
+                     font_size=None, progress=None, hide_frames=True):
     """Renders the 3D view at every frame of `track` (FrameCount images, T0 to T1) into `path`:
     an animated GIF (.gif) or, where ffmpeg is installed, an MP4 (.mp4). `fit` fits the view to
     the scene first (at the Track's current time); else the camera is as the user left it.
-    Returns a dict: path, frames, times, curve counts."""
+    `hide_frames`: the Track's frame sketches and curves are not drawn (only the curves at each
+    frame's time). Returns a dict: path, frames, times, curve counts."""
     if not FreeCAD.GuiUp:
         raise UnsupportedError("export_animation renders the 3D view: run it in FreeCAD's GUI "
                                "(or under Xvfb: xvfb-run -a freecad macro.py)")
@@ -237,7 +301,7 @@ def export_animation(track, path, width=640, height=480, fps=10, background="Cur
     folder = tempfile.mkdtemp(prefix="tracer_animation_")
     partial = os.path.join(folder, "animation" + kind)  # moved to `path` once whole
     try:
-        frames = render_frames(track, folder, width, height, background, font_size, progress)
+        frames = render_frames(track, folder, width, height, background, font_size, progress, hide_frames)
         if kind == ".gif":
             write_gif([p for p, _, _ in frames], partial, fps)
         else:
