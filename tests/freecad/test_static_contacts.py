@@ -191,6 +191,24 @@ class TouchingFaces(unittest.TestCase):
         up = V(0, 0, 1)
         self.check(sphere, plane_square(c + up * r, up, 0.6), [c + up * r], what="at the pole")
 
+    def test_a_static_tracker_frame_gives_the_contact_points(self):
+        # Two static faces are a valid Tracker input: every frame has the contact point, exact.
+        import Tracer
+
+        c, r = V(0.2, -0.1, 0.4), 1.3
+        sphere = Part.makeSphere(r, c).Faces[0]
+        d = V(0.3, -0.5, 0.8).normalize()
+        exact = c + d * r
+        res = Tracer.Tracker(sphere, plane_square(exact, d, 0.6)).run(frames=3)
+        for f in res.frames:
+            self.assertEqual(f.loop_count, 0)
+            self.assertEqual(len(f.points), 1)
+            self.assertEqual(f.points[0].kind, "contact")
+            self.assertLess((f.points[0].point - exact).Length, 1e-9)
+        # A moving face has no frame points: its contacts are events.
+        moving = Tracer.Tracker(sphere, plane_square(exact, d, 0.6), fieldB=Tracer.Translation(d * 0.1)).run(frames=2)
+        self.assertEqual([f.points for f in moving.frames], [[], []])
+
     def test_a_flat_patch_on_an_elliptic_one(self):
         bowl = graph_face(2, 2, -1, 1, -1, 1, lambda x, y: x * x + 0.5 * y * y + 0.3 * x * y)
         self.check(bowl, plane_square(V(0, 0, 0), V(0, 0, 1), 0.7), [V(0, 0, 0)], what="bowl")

@@ -127,13 +127,17 @@ class Frame:
     except for a frame at an event's very time, which shows the curves just after it.
     `loop_count` is len(loops) without making them. `loops` are made from the C++ result when
     first asked for (and kept): a frame whose loops are never asked for costs nothing more.
-    Every per-frame field of the C++ frame is an attribute (see TrackResult.frame_fields)."""
+    Every per-frame field of the C++ frame is an attribute (see TrackResult.frame_fields).
+    `points`: where two static faces only touch, their isolated contact points
+    (Tracer.curves.ContactPoint, kind 'contact', the same at every time); [] for moving faces,
+    whose tangencies happen at event times (res.events), not at frame times."""
 
-    __slots__ = ("time", "sample_time", "_core", "_fields", "_index", "_loops")
+    __slots__ = ("time", "sample_time", "points", "_core", "_fields", "_index", "_loops")
 
-    def __init__(self, core, fields, index):
+    def __init__(self, core, fields, index, points=()):
         self._core, self._fields, self._index = core, fields, index
         self.time, self.sample_time = fields["time"][index], fields["sample_time"][index]
+        self.points = list(points)
         self._loops = None
 
     @property
@@ -223,11 +227,11 @@ class TrackResult:
     tracker's counters, `core_seconds` and `core_cpu_seconds` the wall and CPU time of the C++
     run (the rest of Tracker.run's time is this result's making)."""
 
-    def __init__(self, core_result, tolerance):
+    def __init__(self, core_result, tolerance, contact_points=()):
         self._core = core_result
         self.tolerance = tolerance
         self._frame_fields = fields = core_result.frame_fields()
-        self.frames = [Frame(core_result, fields, i) for i in range(len(fields["time"]))]
+        self.frames = [Frame(core_result, fields, i, contact_points) for i in range(len(fields["time"]))]
         self.stats = core_result.stats
         self.core_seconds = core_result.core_seconds
         self.core_cpu_seconds = core_result.core_cpu_seconds
@@ -355,6 +359,8 @@ class Tracker:
         if self.tolerance <= 0:
             raise InvalidInputError("tolerance must be positive")
         self.fieldA, self.fieldB = fieldA, fieldB
+        self._faces = (faceA, faceB)
+        self._contacts = None
         opts = _core.TrackOptions()
         opts.tolerance = self.tolerance
         for key, value in options.items():
@@ -397,7 +403,22 @@ class Tracker:
             times = [self._number(t, "time") for t in times]
             if not times:
                 raise InvalidInputError("run: times is empty")
-        return TrackResult(self._core.run(times, progress), self.tolerance)
+        res = self._core.run(times, progress)
+        return TrackResult(res, self.tolerance, self.contact_points())
+
+    def contact_points(self):
+        """Two static faces: the isolated points where they only touch (Tracer.curves.intersect's
+        .points, by the subdivision solver on the tangency system), computed once. [] when a face
+        moves: a moving contact is an event (res.events), at its exact time."""
+        if self._contacts is None:
+            both_static = isinstance(self.fieldA, Static) and isinstance(self.fieldB, Static)
+            if both_static:
+                from . import curves
+
+                self._contacts = list(curves.intersect(*self._faces).points)
+            else:
+                self._contacts = []
+        return self._contacts
 
     def __repr__(self):
         return (f"<Tracer.Tracker {self.fieldA!r} x {self.fieldB!r} on [{self.t0:g}, {self.t1:g}], "

@@ -32,6 +32,7 @@ struct SeedReport {
   int gridCurves = 0;    // curves traced from grid seeds: the ones OCCT's seeds missed
   bool intssFailed = false;  // GeomAPI_IntSS failed (the grid's and the boundaries' seeds only)
   int failedMarches = 0;     // seeds whose curve could not be marched, on no curve marched
+  int specks = 0;  // tiny curves round a contact point, no deeper than the tolerance: dropped
   // True if nothing failed: every seed's curve is in the result.
   bool complete() const { return !intssFailed && failedMarches == 0; }
 };

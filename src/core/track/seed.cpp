@@ -268,6 +268,27 @@ std::vector<Loop> seedLoops(const IntersectionPair& pair, double t, const MarchO
   for (const Vec3& p : failed)
     if (std::none_of(loops.begin(), loops.end(), [&](const Loop& l) { return loopCovers(l, p, coverTol); }))
       ++rep.failedMarches;
+  // Where the faces touch (tangent at a point), they stay within the march's tolerance of each
+  // other on a small disk around the contact, and seeds there march tiny curves: specks, not
+  // curves. A loop of radius rho whose normals turn by at most theta across it is a cap of depth
+  // about theta rho / 2 (the gap grows as the square of the distance); one no deeper than the
+  // tracking tolerance cannot be told from a contact point, and is dropped.
+  const double depthTol = 10 * march.tolerance;
+  auto speck = [&](const Loop& l) {
+    Vec3 c = Vec3::Zero();
+    for (const Sample& q : l.samples) c += q.p;
+    c /= static_cast<double>(std::max<size_t>(1, l.samples.size()));
+    double rho = 0, theta = 0;
+    for (const Sample& q : l.samples) {
+      rho = std::max(rho, (q.p - c).norm());
+      const Vec3 na = pair.a().d1(q.s, t).normal().normalized(), nb = pair.b().d1(q.sh, t).normal().normalized();
+      theta = std::max(theta, std::asin(std::min(1.0, na.cross(nb).norm())));
+    }
+    return rho <= 1e-3 * pair.size() && 0.5 * theta * rho <= depthTol;
+  };
+  const size_t before = loops.size();
+  loops.erase(std::remove_if(loops.begin(), loops.end(), speck), loops.end());
+  rep.specks = static_cast<int>(before - loops.size());
   if (report) *report = rep;
   return loops;
 }
