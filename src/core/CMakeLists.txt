@@ -29,6 +29,11 @@ add_library(tracer_core STATIC
   track/tracker_evolution.cpp
   track/tracker_surgery.cpp
   track/curve_fit.cpp
+  track/shape_side.cpp
+  track/swept_box.cpp
+  track/wire_join.cpp
+  track/contact_events.cpp
+  track/shape_tracker.cpp
   ${TRACER_TRACE_SOURCES}
   ${TRACER_TRIPLE_SOURCES}
 )

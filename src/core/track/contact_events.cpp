@@ -1,0 +1,151 @@
+#include "tracer/track/contact_events.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tracer {
+
+int curveCountChange(const Event& e) {
+  if (e.kind == "degenerate")
+    return e.curvesBefore >= 0 && e.curvesAfter >= 0 ? e.curvesAfter - e.curvesBefore : 0;
+  static const char* up[] = {"create", "split", "boundary_create", "boundary_split", "vertex_create"};
+  static const char* down[] = {"annihilate", "merge", "boundary_annihilate", "boundary_merge", "vertex_annihilate"};
+  for (const char* k : up)
+    if (e.kind == k) return 1;
+  for (const char* k : down)
+    if (e.kind == k) return -1;
+  return 0;
+}
+
+ContactSummary contactEvents(const std::vector<const TrackResult*>& pairs, const std::vector<double>& times,
+                             double t0, double t1) {
+  ContactSummary out;
+  if (times.empty()) return out;
+  const double dir = t1 >= t0 ? 1 : -1;
+  const double range = std::abs(t1 - t0);
+  const double atEvent = 1e-12 * range;  // as the tracker: events this close to a frame come before it
+  const double simultaneous = 1e-9 * range;
+
+  struct Timed {
+    double t;
+    int pair, index, change;
+  };
+  std::vector<Timed> events;
+  for (int p = 0; p < static_cast<int>(pairs.size()); ++p)
+    for (int k = 0; k < static_cast<int>(pairs[p]->events.size()); ++k) {
+      const Event& e = pairs[p]->events[k];
+      events.push_back({e.time, p, k, curveCountChange(e)});
+    }
+  std::stable_sort(events.begin(), events.end(),
+                   [dir](const Timed& a, const Timed& b) { return dir * a.t < dir * b.t; });
+
+  // Counts at t0: each pair's first frame less the changes of the events before it.
+  std::vector<int> count(pairs.size(), 0);
+  for (int p = 0; p < static_cast<int>(pairs.size()); ++p) {
+    int c = pairs[p]->frames.empty() ? 0 : static_cast<int>(pairs[p]->frames.front().loops.size());
+    for (const Timed& e : events)
+      if (e.pair == p && dir * (e.t - times.front()) <= atEvent) c -= e.change;
+    count[p] = std::max(c, 0);
+  }
+  auto total = [&] {
+    int n = 0;
+    for (int c : count) n += c;
+    return n;
+  };
+  bool inContact = total() > 0;
+  ContactInterval open;
+  if (inContact) {
+    out.contact = true;
+    out.firstContact = t0;
+    open.begin = t0;
+    open.fromStart = true;
+    for (const TrackResult* r : pairs)
+      if (!r->frames.empty() && !r->frames.front().loops.empty() && !r->frames.front().loops.front().samples.empty()) {
+        out.firstPoint = r->frames.front().loops.front().samples.front().p;
+        break;
+      }
+  }
+  auto begin = [&](double t, const Vec3& p, int pair, int index, bool exact) {
+    out.events.push_back({"contact_begin", t, p, pair, index, exact});
+    if (!out.contact) {
+      out.contact = true;
+      out.firstContact = t;
+      out.firstPoint = p;
+    }
+    open = ContactInterval();
+    open.begin = t;
+    inContact = true;
+  };
+  auto end = [&](double t, const Vec3& p, int pair, int index, bool exact) {
+    out.events.push_back({"contact_end", t, p, pair, index, exact});
+    open.end = t;
+    out.intervals.push_back(open);
+    inContact = false;
+  };
+
+  size_t next = 0;
+  for (size_t i = 0; i < times.size(); ++i) {
+    while (next < events.size() && dir * (events[next].t - times[i]) <= atEvent) {
+      // Events at (nearly) one time, in every pair, change the contact once.
+      size_t last = next;
+      while (last + 1 < events.size() && std::abs(events[last + 1].t - events[next].t) <= simultaneous &&
+             dir * (events[last + 1].t - times[i]) <= atEvent)
+        ++last;
+      const bool before = total() > 0;
+      int firstUp = -1, lastDown = -1;
+      for (size_t k = next; k <= last; ++k) {
+        count[events[k].pair] = std::max(0, count[events[k].pair] + events[k].change);
+        if (events[k].change > 0 && firstUp < 0) firstUp = static_cast<int>(k);
+        if (events[k].change < 0) lastDown = static_cast<int>(k);
+      }
+      const bool after = total() > 0;
+      if (!before && after) {
+        const Timed& e = events[firstUp >= 0 ? firstUp : next];
+        begin(e.t, pairs[e.pair]->events[e.index].point, e.pair, e.index, true);
+      } else if (before && !after) {
+        const Timed& e = events[lastDown >= 0 ? lastDown : last];
+        end(e.t, pairs[e.pair]->events[e.index].point, e.pair, e.index, true);
+      }
+      next = last + 1;
+    }
+    // The frame's own counts: where they differ, the frame is right (it is what is reported).
+    bool differs = false;
+    for (int p = 0; p < static_cast<int>(pairs.size()); ++p) {
+      const int c = static_cast<int>(pairs[p]->frames[i].loops.size());
+      if (c != count[p]) differs = true;
+      count[p] = c;
+    }
+    if (differs) ++out.mismatches;
+    const bool now = total() > 0;
+    if (now != inContact) {
+      Vec3 point = Vec3::Zero();
+      for (const TrackResult* r : pairs)
+        if (!r->frames[i].loops.empty() && !r->frames[i].loops.front().samples.empty()) {
+          point = r->frames[i].loops.front().samples.front().p;
+          break;
+        }
+      if (now)
+        begin(times[i], point, -1, -1, false);
+      else
+        end(times[i], point, -1, -1, false);
+    }
+  }
+  // Events after the last frame (up to t1).
+  while (next < events.size()) {
+    const bool before = total() > 0;
+    const Timed& e = events[next];
+    count[e.pair] = std::max(0, count[e.pair] + e.change);
+    const bool after = total() > 0;
+    if (!before && after) begin(e.t, pairs[e.pair]->events[e.index].point, e.pair, e.index, true);
+    if (before && !after) end(e.t, pairs[e.pair]->events[e.index].point, e.pair, e.index, true);
+    ++next;
+  }
+  if (inContact) {
+    open.end = t1;
+    open.toEnd = true;
+    out.intervals.push_back(open);
+  }
+  return out;
+}
+
+}  // namespace tracer
