@@ -34,6 +34,7 @@ add_library(tracer_core STATIC
   track/wire_join.cpp
   track/contact_events.cpp
   track/shape_tracker.cpp
+  track/wire_shape.cpp
   ${TRACER_TRACE_SOURCES}
   ${TRACER_TRIPLE_SOURCES}
 )

@@ -7,7 +7,7 @@ endif()
 find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
 find_package(pybind11 CONFIG REQUIRED)
 
-pybind11_add_module(_core module.cpp bind_trace.cpp bind_triple.cpp)
+pybind11_add_module(_core module.cpp bind_trace.cpp bind_triple.cpp bind_shape.cpp)
 target_link_libraries(_core PRIVATE tracer_core)
 target_compile_options(_core PRIVATE -Wno-deprecated-declarations)
 

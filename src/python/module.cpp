@@ -110,6 +110,8 @@ std::vector<std::pair<std::string, std::string>> endNames(const PyTrackResult& r
 void bindTrace(py::module_& m);
 // bind_triple.cpp: triple points of three surfaces.
 void bindTriple(py::module_& m);
+// bind_shape.cpp: whole shapes (many faces on either side).
+void bindShape(py::module_& m);
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "Tracer C++ core: deforming-surface intersection tracking (conversions only).";
@@ -196,9 +198,9 @@ PYBIND11_MODULE(_core, m) {
   }, py::arg("base"), "Rows and columns of poles a pole field on this surface needs.");
 
   py::class_<DeformingSurface, std::shared_ptr<DeformingSurface>>(m, "DeformingSurface")
-      .def(py::init([](const Surface& base, std::shared_ptr<OffsetField> field) {
-        return std::make_shared<DeformingSurface>(base, field);
-      }), py::arg("base"), py::arg("field"))
+      .def(py::init([](const Surface& base, std::shared_ptr<OffsetField> field, bool requireTransversal) {
+        return std::make_shared<DeformingSurface>(base, field, requireTransversal);
+      }), py::arg("base"), py::arg("field"), py::arg("require_transversal") = true)
       .def("point", [](const DeformingSurface& d, double u, double v, double t) {
         return toTuple(d.point({u, v}, t));
       }, py::arg("u"), py::arg("v"), py::arg("t"))
@@ -410,4 +412,5 @@ PYBIND11_MODULE(_core, m) {
 
   bindTrace(m);
   bindTriple(m);
+  bindShape(m);
 }

@@ -20,8 +20,11 @@ struct DeformedD2 : DeformedD1 {
 
 class DeformingSurface {
  public:
-  // Throws DegenerateGeometry if the field is tangent to the base everywhere.
-  DeformingSurface(Surface base, OffsetFieldPtr field);
+  // Throws DegenerateGeometry if the field is tangent to the base everywhere, unless
+  // `requireTransversal` is false: a face of a moving solid may slide in itself (a box's side
+  // face under a translation along it), where only its boundary moves; its curves are then
+  // tracked like any other's (the evolution uses only U^ - U), with ends moving along its edges.
+  DeformingSurface(Surface base, OffsetFieldPtr field, bool requireTransversal = true);
 
   const Surface& base() const { return base_; }
   const OffsetField& field() const { return *field_; }

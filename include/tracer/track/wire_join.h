@@ -50,10 +50,14 @@ struct JoinReport {
   int unjoined = 0;
 };
 
-// @param[in] distance  how far apart two ends may be to be joined (model units); the edges' own
-//                      tolerances are added
+// @param[in] distance     how far apart two ends may be to be joined (model units); the edges'
+//                         own tolerances are added
+// @param[in] eventSlack   how much further apart the ends of two pairs shown at different sample
+//                         times may be: near a boundary event the ends move as the square root of
+//                         the time, so the motion bound |dt| |U| does not cover them (the tracker's
+//                         surgery radius does: the ends born at an event lie within it)
 std::vector<Wire> joinWires(const std::vector<PairCurves>& pairs, const ShapeSide& a, const ShapeSide& b,
-                            double distance, JoinReport* report = nullptr);
+                            double distance, JoinReport* report = nullptr, double eventSlack = 0);
 
 // The samples of a wire in order: the pieces' samples, each join's repeated point once (a closed
 // wire does not repeat its first sample).

@@ -7,10 +7,10 @@
 
 namespace tracer {
 
-DeformingSurface::DeformingSurface(Surface base, OffsetFieldPtr field)
+DeformingSurface::DeformingSurface(Surface base, OffsetFieldPtr field, bool requireTransversal)
     : base_(std::move(base)), field_(std::move(field)) {
   if (!field_) throw InvalidInput("DeformingSurface: no offset field");
-  checkTransversal(base_, *field_);
+  if (requireTransversal) checkTransversal(base_, *field_);
 }
 
 Vec3 DeformingSurface::point(const Vec2& s, double t) const {

@@ -234,13 +234,14 @@ ShapeTrackResult ShapeTracker::run(const std::vector<double>& times, const Progr
   const auto joinClock = std::chrono::steady_clock::now();
   const double distance =
       options_.joinDistance > 0 ? options_.joinDistance : 100 * options_.track.tolerance;
+  const double eventSlack = options_.track.eventRadius * std::min(a_->size(), b_->size());
   out.frames.resize(nt);
   for (size_t i = 0; i < nt; ++i) {
     ShapeFrame& f = out.frames[i];
     f.time = times[i];
     const std::vector<PairCurves> curves = out.curves(i);
     JoinReport rep;
-    f.wires = joinWires(curves, *a_, *b_, distance, &rep);
+    f.wires = joinWires(curves, *a_, *b_, distance, &rep, eventSlack);
     f.unjoined = rep.unjoined;
     f.verified = rep.unjoined == 0;
     for (size_t p = 0; p < np; ++p) f.verified = f.verified && out.pairResults[p].frames[i].verified;

@@ -22,7 +22,7 @@ struct End {
 }  // namespace
 
 std::vector<Wire> joinWires(const std::vector<PairCurves>& pairs, const ShapeSide& a, const ShapeSide& b,
-                            double distance, JoinReport* report) {
+                            double distance, JoinReport* report, double eventSlack) {
   JoinReport local;
   JoinReport& rep = report ? *report : local;
   std::vector<Wire> wires;
@@ -85,7 +85,8 @@ std::vector<Wire> joinWires(const std::vector<PairCurves>& pairs, const ShapeSid
         }
         if (!shared) continue;
         const double d = (e1.point - e2.point).norm();
-        const double slack = std::abs(e1.time - e2.time) * 2 * std::max(e1.speed, e2.speed);
+        const double dt = std::abs(e1.time - e2.time);
+        const double slack = dt > 0 ? std::max(dt * 2 * std::max(e1.speed, e2.speed), eventSlack) : 0;
         if (d <= distance + slack) candidates.emplace_back(d, group[x], group[y]);
       }
   }

@@ -281,3 +281,53 @@ TEST(ShapeTracker, BadInputIsRefused) {
 
 }  // namespace
 }  // namespace tracer
+
+namespace tracer {
+namespace {
+
+// The box moves and the sphere stands still: the box's faces parallel to the motion slide in
+// themselves (only their edges move). Relative to the box the scene is the moving-sphere one, so
+// the exact wires are those of the sphere at c0 - t v seen from the box, shifted by t v.
+TEST(ShapeTracker, SlidingFacesOfAMovingBoxAreTracked) {
+  const Vec3 v(2, 0, 0), c(3, 0.2, 0.3);
+  std::vector<std::shared_ptr<const DeformingSurface>> faces;
+  const TopoDS_Shape box = BRepPrimAPI_MakeBox(2, 2, 2).Shape();
+  for (const TopoDS_Face& f : ShapeSide::facesOf(box))
+    faces.push_back(std::make_shared<DeformingSurface>(Surface::fromFace(f), makeTranslationField(v), false));
+  const auto boxSide = std::make_shared<ShapeSide>(box, std::move(faces));
+  const SphereAtBox still{c, Vec3::Zero()};
+  const auto sphere = side(BRepPrimAPI_MakeSphere(gp_Pnt(c.x(), c.y(), c.z()), kR).Shape(), nullptr);
+  ShapeTrackOptions o;
+  o.track.tolerance = kTol;
+  const ShapeTracker tracker(sphere, boxSide, 0, 1, o);
+  const ShapeTrackResult res = tracker.run(tracker.evenTimes(51));
+  const SphereAtBox relative{c, -v};  // the sphere as the box sees it
+  int three = 0;
+  for (size_t i = 0; i < res.frames.size(); ++i) {
+    const ShapeFrame& f = res.frames[i];
+    const std::vector<PairCurves> curves = res.curves(i);
+    double at = f.time;
+    for (const PairCurves& pc : curves)
+      if (!pc.loops->empty() && pc.sampleTime != f.time) at = pc.sampleTime;
+    std::vector<std::pair<int, bool>> got;
+    for (const Wire& w : f.wires) {
+      got.push_back({static_cast<int>(w.pieces.size()), w.closed});
+      three += w.pieces.size() == 3;
+      for (const WirePiece& p : w.pieces)
+        for (const Sample& q : (*curves[p.pair].loops)[p.loop].samples) {
+          const double ts = curves[p.pair].sampleTime;
+          EXPECT_NEAR((q.p - c).norm(), kR, kTol) << "t=" << f.time;
+          EXPECT_LE(boxDistance(q.p - ts * v), kTol) << "t=" << f.time;
+        }
+    }
+    std::sort(got.begin(), got.end());
+    EXPECT_EQ(got, exactWires(exactArcs(relative.centre(at)))) << "t=" << f.time;
+    EXPECT_TRUE(f.verified) << "t=" << f.time;
+  }
+  EXPECT_GT(three, 5);
+  ASSERT_TRUE(res.contact.contact);
+  EXPECT_NEAR(res.contact.firstContact, 0.25, 1e-9);
+}
+
+}  // namespace
+}  // namespace tracer

@@ -1,0 +1,18 @@
+// The wires of a whole-shape frame (shape_tracker.h) as OCCT wires: each piece fitted within the
+// tolerance (curve_fit.h), consecutive pieces sharing one vertex at their join, so that a closed
+// wire of the intersection is a closed TopoDS_Wire.
+#pragma once
+
+#include <TopoDS_Compound.hxx>
+
+#include "tracer/track/shape_tracker.h"
+
+namespace tracer {
+
+// A compound of one TopoDS_Wire per wire of frame `frame`. The vertex at a join is the mean of
+// the two pieces' end points, with a tolerance covering both (they are within the join
+// distance). Where OCCT cannot make a piece's edge into the wire, the wire's edges go into the
+// compound loose (`loose` counts them).
+TopoDS_Compound wiresToCompound(const ShapeTrackResult& result, size_t frame, double tolerance, int* loose = nullptr);
+
+}  // namespace tracer
