@@ -114,12 +114,7 @@ void bindShape(py::module_& m) {
       .def_readonly("core_cpu_seconds", &PyShapeResult::coreCpuSeconds)
       .def("__len__", [](const PyShapeResult& r) { return r.result.frames.size(); })
       .def("frame_fields", [](const PyShapeResult& r) {
-        py::dict out;
-        for (const Field<ShapeFrame>& f : kShapeFrameFields) {
-          py::list values(r.result.frames.size());
-          for (size_t i = 0; i < r.result.frames.size(); ++i) values[i] = f.get(r.result.frames[i]);
-          out[f.name] = values;
-        }
+        py::dict out = toLists(r.result.frames, kShapeFrameFields);
         py::list loops(r.result.frames.size());
         for (size_t i = 0; i < r.result.frames.size(); ++i) {
           size_t n = 0;

@@ -11,6 +11,7 @@
 #include <ctime>
 #include <functional>
 #include <tuple>
+#include <vector>
 
 #include "tracer/core/types.h"
 
@@ -52,6 +53,18 @@ template <class T, std::size_t N>
 pybind11::dict toDict(const T& value, const Field<T> (&fields)[N]) {
   pybind11::dict d;
   for (const Field<T>& f : fields) d[f.name] = f.get(value);
+  return d;
+}
+
+// The same fields over a list of structs: name -> list of values (per-frame scalars).
+template <class T, std::size_t N>
+pybind11::dict toLists(const std::vector<T>& items, const Field<T> (&fields)[N]) {
+  pybind11::dict d;
+  for (const Field<T>& f : fields) {
+    pybind11::list values(items.size());
+    for (std::size_t i = 0; i < items.size(); ++i) values[i] = f.get(items[i]);
+    d[f.name] = values;
+  }
   return d;
 }
 

@@ -318,15 +318,7 @@ PYBIND11_MODULE(_core, m) {
       .def_readonly("core_cpu_seconds", &PyTrackResult::coreCpuSeconds,
                     "Process CPU time of the C++ run (every thread), seconds.")
       .def("__len__", [](const PyTrackResult& r) { return r.result.frames.size(); })
-      .def("frame_fields", [](const PyTrackResult& r) {
-        py::dict out;
-        for (const Field<Frame>& f : kFrameFields) {
-          py::list values(r.result.frames.size());
-          for (size_t i = 0; i < r.result.frames.size(); ++i) values[i] = f.get(r.result.frames[i]);
-          out[f.name] = values;
-        }
-        return out;
-      }, "Per-frame scalars (time, sample_time, loop_count, ...): name -> list over the frames.")
+      .def("frame_fields", [](const PyTrackResult& r) { return toLists(r.result.frames, kFrameFields); }, "Per-frame scalars (time, sample_time, loop_count, ...): name -> list over the frames.")
       .def("frame_loops", [](const PyTrackResult& r, size_t i) {
         // Per loop: (points, closed, ends): points an n x 3 read-only float64 array.
         py::list out;

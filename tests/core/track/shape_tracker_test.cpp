@@ -140,6 +140,15 @@ double boxDistance(const Vec3& p) {
   return inner;
 }
 
+// The time a frame's curves show: a frame at an event's very time shows that pair's curves just
+// after it (its sampleTime).
+double shownTime(const std::vector<PairCurves>& curves, double time) {
+  double at = time;
+  for (const PairCurves& pc : curves)
+    if (!pc.loops->empty() && pc.sampleTime != time) at = pc.sampleTime;
+  return at;
+}
+
 // Runs the scenario and checks every frame against the exact wires.
 void checkFrames(const SphereAtBox& sc, int frames, int* withTwoFaces = nullptr, int* withThreeFaces = nullptr) {
   ShapeTrackOptions o;
@@ -149,11 +158,8 @@ void checkFrames(const SphereAtBox& sc, int frames, int* withTwoFaces = nullptr,
   ASSERT_EQ(res.frames.size(), static_cast<size_t>(frames));
   for (size_t i = 0; i < res.frames.size(); ++i) {
     const ShapeFrame& f = res.frames[i];
-    // A frame at an event's very time shows that pair's curves just after it (sampleTime).
     const std::vector<PairCurves> curves = res.curves(i);
-    double at = f.time;
-    for (const PairCurves& pc : curves)
-      if (!pc.loops->empty() && pc.sampleTime != f.time) at = pc.sampleTime;
+    const double at = shownTime(curves, f.time);
     const Vec3 c = sc.centre(at);
     const std::vector<Arc> arcs = exactArcs(c);
     const std::vector<std::pair<int, bool>> want = exactWires(arcs);
@@ -306,9 +312,7 @@ TEST(ShapeTracker, SlidingFacesOfAMovingBoxAreTracked) {
   for (size_t i = 0; i < res.frames.size(); ++i) {
     const ShapeFrame& f = res.frames[i];
     const std::vector<PairCurves> curves = res.curves(i);
-    double at = f.time;
-    for (const PairCurves& pc : curves)
-      if (!pc.loops->empty() && pc.sampleTime != f.time) at = pc.sampleTime;
+    const double at = shownTime(curves, f.time);
     std::vector<std::pair<int, bool>> got;
     for (const Wire& w : f.wires) {
       got.push_back({static_cast<int>(w.pieces.size()), w.closed});
