@@ -328,7 +328,15 @@ class Tracker:
 
     def __new__(cls, faceA, faceB, *args, faceC=None, fieldC=None, **kwargs):
         """With faceC (and fieldC), the tracker of three faces: the curves of each pair and the
-        triple points (Tracer.three.ThreeTracker)."""
+        triple points (Tracer.api.three.ThreeTracker). With a shape of many faces (a solid, a
+        shell, a compound) or a list of faces on either side, the tracker of whole objects
+        (Tracer.api.objects.ObjectTracker)."""
+        from .objects import ObjectTracker, is_object
+
+        if is_object(faceA) or is_object(faceB):
+            if faceC is not None:
+                raise InvalidInputError("faceC: three faces only; whole objects are tracked two at a time")
+            return ObjectTracker(faceA, faceB, *args, **kwargs)
         if faceC is None:
             return super().__new__(cls)
         from .three import ThreeTracker
@@ -354,16 +362,21 @@ class Tracker:
         if self.tolerance <= 0:
             raise InvalidInputError("tolerance must be positive")
         self.fieldA, self.fieldB = fieldA, fieldB
+        opts = self._track_options(options)
+        baseA, baseB = surface_of(faceA, "faceA"), surface_of(faceB, "faceB")
+        self._a = _core.DeformingSurface(baseA, fieldA.build(baseA, self.tolerance))
+        self._b = _core.DeformingSurface(baseB, fieldB.build(baseB, self.tolerance))
+        self._core = _core.Tracker(self._a, self._b, self.t0, self.t1, opts)
+
+    def _track_options(self, options):
+        """The core TrackOptions of the keyword options (and self.tolerance)."""
         opts = _core.TrackOptions()
         opts.tolerance = self.tolerance
         for key, value in options.items():
             if key not in self._OPTIONS:
                 raise InvalidInputError(f"unknown option {key!r}; known: {', '.join(self._OPTIONS)}")
             setattr(opts, key, value)
-        baseA, baseB = surface_of(faceA, "faceA"), surface_of(faceB, "faceB")
-        self._a = _core.DeformingSurface(baseA, fieldA.build(baseA, self.tolerance))
-        self._b = _core.DeformingSurface(baseB, fieldB.build(baseB, self.tolerance))
-        self._core = _core.Tracker(self._a, self._b, self.t0, self.t1, opts)
+        return opts
 
     @staticmethod
     def _number(x, name):
@@ -388,15 +401,17 @@ class Tracker:
 
         progress(done, total, t) is called after each frame; returning False cancels the run
         (CancelledError)."""
+        return TrackResult(self._core.run(self._run_times(frames, times), progress), self.tolerance)
+
+    def _run_times(self, frames, times):
         if (frames is None) == (times is None):
             raise InvalidInputError("run: give either frames=N or times=[...]")
         if times is None:
-            times = self.times(frames)
-        else:
-            times = [self._number(t, "time") for t in times]
-            if not times:
-                raise InvalidInputError("run: times is empty")
-        return TrackResult(self._core.run(times, progress), self.tolerance)
+            return self.times(frames)
+        times = [self._number(t, "time") for t in times]
+        if not times:
+            raise InvalidInputError("run: times is empty")
+        return times
 
     def __repr__(self):
         return (f"<Tracer.Tracker {self.fieldA!r} x {self.fieldB!r} on [{self.t0:g}, {self.t1:g}], "
