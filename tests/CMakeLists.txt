@@ -9,7 +9,7 @@ target_link_libraries(tracer_scenarios PUBLIC tracer_core TKPrim)
 # One gtest executable for the core; its sources mirror src/core/<module>/.
 file(GLOB_RECURSE TRACER_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
 add_executable(tracer_core_tests ${TRACER_CORE_TESTS})
-target_link_libraries(tracer_core_tests PRIVATE tracer_scenarios GTest::gtest_main)
+target_link_libraries(tracer_core_tests PRIVATE tracer_scenarios TKFillet GTest::gtest_main)
 target_compile_options(tracer_core_tests PRIVATE -Wno-deprecated-declarations)
 gtest_discover_tests(tracer_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 

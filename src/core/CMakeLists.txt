@@ -29,6 +29,7 @@ add_library(tracer_core STATIC
   track/tracker_evolution.cpp
   track/tracker_surgery.cpp
   track/curve_fit.cpp
+  track/solver_seeds.cpp
   track/shape_side.cpp
   track/swept_box.cpp
   track/wire_join.cpp

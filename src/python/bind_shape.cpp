@@ -20,6 +20,8 @@
 namespace py = pybind11;
 using namespace tracer;
 
+py::dict trackStatsDict(const TrackStats& s);  // module.cpp
+
 namespace {
 
 using namespace tracer::python;
@@ -110,6 +112,8 @@ void bindShape(py::module_& m) {
         return out;
       }, "The tracked face pairs: (face of A, face of B, t0, t1 of the part of the run they are tracked on).")
       .def_property_readonly("stats", [](const PyShapeResult& r) { return toDict(r.result.stats, kShapeStats); })
+      .def("pair_stats", [](const PyShapeResult& r, size_t p) { return trackStatsDict(r.pair(p).stats); },
+           py::arg("pair"), "Pair p's tracker counters (as TrackResult.stats).")
       .def_readonly("core_seconds", &PyShapeResult::coreSeconds)
       .def_readonly("core_cpu_seconds", &PyShapeResult::coreCpuSeconds)
       .def("__len__", [](const PyShapeResult& r) { return r.result.frames.size(); })

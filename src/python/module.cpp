@@ -71,6 +71,7 @@ const Field<TrackStats> kTrackStats[] = {
     {"seed_grid_points", [](const TrackStats& s) { return pyValue(s.seed.gridPoints); }},
     {"seed_grid_curves", [](const TrackStats& s) { return pyValue(s.seed.gridCurves); }},
     {"seed_complete", [](const TrackStats& s) { return pyValue(s.seed.complete()); }},
+    {"seed_solver_backup", [](const TrackStats& s) { return pyValue(s.seed.solverBackup); }},
     {"fallbacks", [](const TrackStats& s) { return pyValue(s.fallbacks); }},
     {"retries", [](const TrackStats& s) { return pyValue(s.retries); }},
     {"evolution_reseeds", [](const TrackStats& s) { return pyValue(s.evolutionReseeds); }},
@@ -105,6 +106,9 @@ std::vector<std::pair<std::string, std::string>> endNames(const PyTrackResult& r
 }
 
 }  // namespace
+
+// A TrackStats as the dict res.stats gives (bind_shape.cpp: each face pair's).
+py::dict trackStatsDict(const TrackStats& s) { return toDict(s, kTrackStats); }
 
 // bind_trace.cpp: curves on surfaces by ODEs.
 void bindTrace(py::module_& m);
@@ -313,7 +317,7 @@ PYBIND11_MODULE(_core, m) {
         }
         return out;
       })
-      .def_property_readonly("stats", [](const PyTrackResult& r) { return toDict(r.result.stats, kTrackStats); })
+      .def_property_readonly("stats", [](const PyTrackResult& r) { return trackStatsDict(r.result.stats); })
       .def_readonly("core_seconds", &PyTrackResult::coreSeconds, "Wall time of the C++ run, seconds.")
       .def_readonly("core_cpu_seconds", &PyTrackResult::coreCpuSeconds,
                     "Process CPU time of the C++ run (every thread), seconds.")

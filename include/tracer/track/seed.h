@@ -31,9 +31,13 @@ struct SeedReport {
   int gridPoints = 0;    // refined grid seeds among the seed points
   int gridCurves = 0;    // curves traced from grid seeds: the ones OCCT's seeds missed
   bool intssFailed = false;  // GeomAPI_IntSS failed (the grid's and the boundaries' seeds only)
+  // IntSS failed and the subdivision solver's seeds (solver_seeds.h) were found instead
+  // (solverPoints of them), which reach every component.
+  bool solverBackup = false;
+  int solverPoints = 0;
   int failedMarches = 0;     // seeds whose curve could not be marched, on no curve marched
   // True if nothing failed: every seed's curve is in the result.
-  bool complete() const { return !intssFailed && failedMarches == 0; }
+  bool complete() const { return (!intssFailed || solverBackup) && failedMarches == 0; }
 };
 
 // @return the curves at time t, each resampled to `march.spacing`.

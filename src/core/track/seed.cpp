@@ -20,6 +20,7 @@
 #include "tracer/core/error.h"
 #include "tracer/core/segment_distance.h"
 #include "tracer/track/boundary_end.h"
+#include "tracer/track/solver_seeds.h"
 
 namespace tracer {
 namespace {
@@ -228,6 +229,18 @@ std::vector<Loop> seedLoops(const IntersectionPair& pair, double t, const MarchO
       if (!pair.refine(q, t, march.tolerance, 20).converged) continue;
       if (!pair.a().base().contains(q.s) || !pair.b().base().contains(q.sh)) continue;
       seeds.push_back(q);
+    }
+  }
+  // Where IntSS (or the boundaries' seeds) failed, the subdivision solver's seeds stand in:
+  // they reach every component, so the seeding is complete again if they are found.
+  if (rep.intssFailed) {
+    try {
+      const std::vector<Sample> backup = solverSeeds(pair, t, march.tolerance);
+      seeds.insert(seeds.end(), backup.begin(), backup.end());
+      rep.solverBackup = true;
+      rep.solverPoints = static_cast<int>(backup.size());
+    } catch (const Standard_Failure&) {
+    } catch (const Error&) {
     }
   }
   const size_t fromOcct = seeds.size();
