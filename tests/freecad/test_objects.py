@@ -1,0 +1,201 @@
+"""Whole objects: two solids from Part operations, one translating through the other, tracked
+with Tracer.Tracker(shapeA, shapeB) over 101 frames, checked against FreeCAD itself:
+
+- every frame's wires against `shapeA.section(shapeB)` sorted by `Part.sortEdges`, wherever that
+  section is valid (its wires closed: the boundaries of two solids meet in closed curves; its
+  edges on both shapes);
+- where the section is not valid, the tracer's wires are shown right independently: they are
+  closed, every section point lies on one of them, and their own points lie on both shapes;
+- every point of every wire within the tolerance of both shapes (distToShape on the two faces
+  its piece lies on);
+- the first contact against a bisection on BRepExtrema's distance of the two shapes.
+"""
+
+import unittest
+
+import FreeCAD
+import Part
+
+import Tracer
+
+V = FreeCAD.Vector
+TOL = 1e-7
+
+
+def filleted_box():
+    box = Part.makeBox(2, 2, 2)
+    return box.makeFillet(0.3, box.Edges)
+
+
+def holed_cylinder():
+    """A tube (a cylinder with a coaxial hole) on an axis oblique to every face of the box."""
+    tube = Part.makeCylinder(0.6, 3, V(0, 0, 0), V(0, 0, 1)).cut(Part.makeCylinder(0.25, 3, V(0, 0, 0), V(0, 0, 1)))
+    tube.rotate(V(0, 0, 0), V(1, 1, 0), 35)
+    tube.translate(V(-1.5, 1.1, 0.2))
+    return tube
+
+
+def loft():
+    circles = [Part.Wire(Part.makeCircle(r, c)) for r, c in ((1.0, V(0, 0, 0)), (0.6, V(0.2, 0, 1.5)),
+                                                              (0.9, V(0, 0.1, 3)))]
+    return Part.makeLoft(circles, True)
+
+
+def revolved():
+    """A stepped part of revolution (planes, cylinders, a cone) on a tilted axis."""
+    pts = [V(0, 0, 0), V(1.0, 0, 0), V(1.0, 0, 0.4), V(0.6, 0, 0.8), V(0.6, 0, 1.6), V(0, 0, 1.6), V(0, 0, 0)]
+    part = Part.Face(Part.makePolygon(pts)).revolve(V(0, 0, 0), V(0, 0, 1), 360)
+    part.rotate(V(0, 0, 0), V(1, 0.3, 0), 25)
+    part.translate(V(-3.2, 0.1, 0.4))
+    return part
+
+
+def wire_closed(edges):
+    """True if the edges (one group of Part.sortEdges) make a closed wire; False where OCCT
+    cannot make them a wire at all."""
+    try:
+        return Part.Wire(edges).isClosed()
+    except Part.OCCError:
+        return False
+
+
+def surface_distance(face, p):
+    """Distance from p to the face's (untrimmed) surface, by OCCT's projection."""
+    u, v = face.Surface.parameter(p)
+    return (face.Surface.value(u, v) - p).Length
+
+
+def polygon_distance(wires, q):
+    """Distance from q to the nearest of the closed sample polygons of `wires`."""
+    import numpy
+
+    best = float("inf")
+    x = numpy.array([q.x, q.y, q.z])
+    for w in wires:
+        a = w.array
+        b = numpy.roll(a, -1, axis=0)
+        d = b - a
+        tau = numpy.clip(((x - a) * d).sum(1) / numpy.maximum((d * d).sum(1), 1e-300), 0, 1)
+        best = min(best, float(numpy.sqrt((((a + tau[:, None] * d) - x) ** 2).sum(1)).min()))
+    return best
+
+
+def first_contact_by_bisection(a, b, v, t_apart, t_touching, steps=40):
+    """The time a.translated(v t) first touches b, by bisection on OCCT's distance."""
+    lo, hi = t_apart, t_touching
+    for _ in range(steps):
+        mid = 0.5 * (lo + hi)
+        if a.translated(v * mid).distToShape(b)[0] > 1e-9:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+class ObjectsThroughEachOther(unittest.TestCase):
+    def check(self, a, b, v, frames=101):
+        self.assertGreater(len(a.Faces), 1)
+        self.assertGreater(len(b.Faces), 1)
+        tr = Tracer.Tracker(a, b, fieldA=Tracer.Translation(v), t0=0.0, t1=1.0, tolerance=TOL)
+        res = tr.run(frames=frames)
+        self.assertEqual(len(res.frames), frames)
+        compared = decided = nonempty = points = 0
+        for i, f in enumerate(res.frames):
+            moved = a.translated(v * f.time)
+            self.assertTrue(f.verified, f"t={f.time}")
+            for w in f.wires:
+                # The boundaries of two solids in general position meet in closed curves.
+                self.assertTrue(w.closed, f"t={f.time}: {w}")
+                for piece in w.pieces:
+                    faces = (moved.Faces[piece.faces[0]], b.Faces[piece.faces[1]])
+                    for p in piece.points:
+                        # On both faces' surfaces (OCCT's projection), and every fourth frame
+                        # within both faces (distToShape: their trimmed regions).
+                        for face in faces:
+                            self.assertLessEqual(surface_distance(face, p), 2 * TOL, f"t={f.time}")
+                            if i % 4 == 0:
+                                self.assertLessEqual(face.distToShape(Part.Vertex(p))[0], 2 * TOL, f"t={f.time}")
+                        points += 1
+            nonempty += bool(f.wires)
+            sec = moved.section(b)
+            groups = Part.sortEdges(sec.Edges) if sec.Edges else []
+            section_closed = [wire_closed(g) for g in groups]
+            # Valid within its own tolerance: every edge's middle on both shapes.
+            mids = [(Part.Vertex(e.valueAt(0.5 * (e.FirstParameter + e.LastParameter))), max(2 * e.Tolerance, 1e-6))
+                    for g in groups for e in g]
+            on_both = all(moved.distToShape(m)[0] <= tol and b.distToShape(m)[0] <= tol for m, tol in mids)
+            if all(section_closed) and on_both:
+                self.assertEqual(len(f.wires), len(groups), f"t={f.time}")
+                compared += 1
+                continue
+            # The section is not valid (an open wire: a piece missing). The tracer's wires are
+            # closed and on both shapes (checked above); every section point lies on one.
+            decided += 1
+            for g in groups:
+                for e in g:
+                    for k in range(5):
+                        q = e.valueAt(e.FirstParameter + (e.LastParameter - e.FirstParameter) * k / 4)
+                        # Within the sample polygon's chord error of a tracer wire.
+                        self.assertLess(polygon_distance(f.wires, q), 5e-3, f"t={f.time}")
+        self.assertGreater(nonempty, frames // 3)
+        self.assertGreater(compared, frames // 3)
+        # First contact: the tracer's exact time against bisection on OCCT's distance.
+        self.assertIsNotNone(res.first_contact)
+        t1 = res.first_contact
+        self.assertGreater(a.translated(v * max(t1 - 1e-4, 0)).distToShape(b)[0], 0)
+        exact = first_contact_by_bisection(a, b, v, max(t1 - 0.02, 0.0), min(t1 + 0.02, 1.0))
+        self.assertAlmostEqual(t1, exact, delta=1e-6)
+        self.assertEqual(res.contact_events[0].kind, "contact_begin")
+        self.assertAlmostEqual(res.contact_intervals[0].begin, t1, delta=1e-12)
+        return res, compared, decided, points
+
+    def test_filleted_box_and_holed_cylinder(self):
+        res, compared, decided, points = self.check(holed_cylinder(), filleted_box(), V(4.5, 0.4, 0.3))
+        # The tube passes through: contact ends before t = 1 (it has left the box).
+        self.assertFalse(res.contact_intervals[-1].to_end)
+        print(f"\nfilleted box x tube: {compared} frames compared with section, {decided} decided "
+              f"independently, {points} points checked, {len(res.pairs)} of {res.stats['pairs']} pairs tracked, "
+              f"{res.core_seconds:.2f} s")
+
+    def test_loft_and_revolved_part(self):
+        res, compared, decided, points = self.check(revolved(), loft(), V(6.0, -0.3, 0.5))
+        print(f"\nloft x revolved: {compared} frames compared with section, {decided} decided independently, "
+              f"{points} points checked, {len(res.pairs)} of {res.stats['pairs']} pairs tracked, {res.core_seconds:.2f} s")
+
+
+class ObjectInput(unittest.TestCase):
+    def test_list_of_faces_and_one_face(self):
+        box = Part.makeBox(2, 2, 2)
+        sphere = Part.makeSphere(0.5, V(3, 1, 1))
+        v = V(-2, 0, 0)
+        # A list of faces: the box's faces, which share its edges.
+        res = Tracer.Tracker(sphere, list(box.Faces), fieldA=Tracer.Translation(v), t0=0, t1=1).run(frames=11)
+        self.assertAlmostEqual(res.first_contact, 0.25, delta=1e-9)
+        self.assertEqual(res.wire_counts()[4], 1)  # t = 0.4: one circle on the face x = 2
+        self.assertTrue(res.frames[4].wires[0].closed)
+        # One face on each side keeps the two-face tracker and its result.
+        one = Tracer.Tracker(sphere.Faces[0], box.Faces[1], fieldA=Tracer.Translation(v), t0=0, t1=1)
+        self.assertIsInstance(one, Tracer.Tracker)
+        self.assertIsInstance(one.run(frames=3), Tracer.TrackResult)
+
+    def test_bad_input_names_the_problem(self):
+        box = Part.makeBox(2, 2, 2)
+        sphere = Part.makeSphere(0.5, V(3, 1, 1))
+        with self.assertRaisesRegex(Tracer.InvalidInputError, r"shapeB\[1\]: expected a Part.Face"):
+            Tracer.Tracker(sphere, [box.Faces[0], box.Edges[0]])
+        with self.assertRaisesRegex(Tracer.InvalidInputError, "list of faces is empty"):
+            Tracer.Tracker(sphere, [])
+        with self.assertRaisesRegex(Tracer.InvalidInputError, "holds no face"):
+            Tracer.Tracker(box, Part.Compound([box.Edges[0], box.Edges[1]]))
+        with self.assertRaisesRegex(Tracer.InvalidInputError, "3 fields given for 6 faces"):
+            Tracer.Tracker(sphere, box, fieldB=[Tracer.Static()] * 3)
+        with self.assertRaisesRegex(Tracer.InvalidInputError, "Morph is made for one face"):
+            Tracer.Tracker(sphere, box, fieldB=Tracer.Morph(box.Faces[0]))
+        with self.assertRaisesRegex(Tracer.InvalidInputError, "faceC"):
+            Tracer.Tracker(sphere, box, faceC=box.Faces[0])
+        with self.assertRaisesRegex(Tracer.InvalidInputError, "t1 == t0"):
+            Tracer.Tracker(sphere, box, t0=1, t1=1)
+
+
+if __name__ == "__main__":
+    unittest.main()
