@@ -22,7 +22,9 @@ class TrackCommand:
             "ToolTip": "Track the intersection curves of two deforming faces through time.\n"
                        "Select two faces (in the 3D view, or two single-face objects), then "
                        "choose how each face moves.\nWith three faces selected (Ctrl-click), "
-                       "track the curves of each pair and the triple points where all three meet.",
+                       "track the curves of each pair and the triple points where all three meet.\n"
+                       "Select two whole objects (solids, bodies: in the tree) to track their "
+                       "intersection as wires across their faces and when they first touch.",
         }
 
     def IsActive(self):

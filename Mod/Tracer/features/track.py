@@ -13,6 +13,11 @@ Macro equivalent of the Track command::
     track3 = Tracer.makeTrack(doc, faces=[(a, 'Face1'), (b, 'Face1'), (c, 'Face1')],
                               fields=[Tracer.Static(), Tracer.Static(), Tracer.Translation(v)])
     track3.TriplePoints          # one vertex compound per frame
+    # Whole objects: link an object (no sub-element) on either side; its faces all move
+    trackO = Tracer.makeTrack(doc, faces=[(sphere, ''), (body, '')],
+                              fields=[Tracer.Translation(v), Tracer.Static()])
+    trackO.Curves[i]             # the frame's wires (closed ones are closed TopoDS_Wires)
+    trackO.FirstContact, trackO.ContactIntervals
 """
 
 import math
@@ -32,12 +37,20 @@ EVENT_COLUMNS = ["Time", "Kind", "X", "Y", "Z", "uA", "vA", "uB", "vB", "Surface
 EVENT_CELLS = "ABCDEFGHIJK"
 THREE_EVENT_COLUMNS = EVENT_COLUMNS + ["Pair", "uC", "vC"]  # a three-face Track's sheet
 THREE_EVENT_CELLS = "ABCDEFGHIJKLMN"
+OBJECT_EVENT_COLUMNS = EVENT_COLUMNS + ["Faces"]  # a Track of whole objects: (face of A)-(face of B)
+OBJECT_EVENT_CELLS = "ABCDEFGHIJKL"
 NAN = float("nan")
 
 
 def _linked_face(link, what):
     """The face a PropertyLinkSub value (obj, ['FaceN']) points to."""
     return linked_shape(link, what)
+
+
+def _linked_side(link, what):
+    """What a side of a Track links: a face (obj, ['FaceN']), or a whole object (obj, []): its
+    shape, with all its faces."""
+    return linked_shape(link, what, single_face=False)
 
 
 def _time_decimals(t0, t1, frames):
@@ -63,6 +76,7 @@ class TrackFeature(NoState):
         for side in ("A", "B", "C"):
             group = f"Surface {side}"
             add("App::PropertyLinkSub", f"Face{side}", group, f"Face {side}: (object, 'FaceN')" +
+                (", or a whole object (object, no sub-element): all its faces" if side != "C" else "") +
                 (" (optional: a third face; the Track then follows the three pairs' curves and their"
                  " triple points)" if side == "C" else ""))
             add("App::PropertyEnumeration", f"Field{side}", group, "How the face deforms")
@@ -89,8 +103,12 @@ class TrackFeature(NoState):
             "Times of the frames the tracker could not vouch for (their sketches say '(unverified)')")
         add("App::PropertyInteger", "Fallbacks", "Results",
             "Events and evolutions recovered by seeding the curves afresh (res.stats)")
+        add("App::PropertyString", "FirstContact", "Results",
+            "Whole objects: the time the two first touch ('' if they never do)")
+        add("App::PropertyStringList", "ContactIntervals", "Results",
+            "Whole objects: 'begin;end' of every interval of contact")
         for name in ("Frames", "Curves", "TriplePoints", "EventSheet", "Events", "Timeline",
-                     "UnverifiedTimes", "Fallbacks"):
+                     "UnverifiedTimes", "Fallbacks", "FirstContact", "ContactIntervals"):
             obj.setEditorMode(name, 1)  # read-only in the property editor
 
     # --- inputs ---------------------------------------------------------------------------
@@ -108,8 +126,8 @@ class TrackFeature(NoState):
         return F.Morph(_linked_face(target, f"Morph target of face {side}"))
 
     def tracker(self, obj):
-        faceA = _linked_face(obj.FaceA, "Face A")
-        faceB = _linked_face(obj.FaceB, "Face B")
+        faceA = _linked_side(obj.FaceA, "Face A")
+        faceB = _linked_side(obj.FaceB, "Face B")
         three = {}
         if is_three(obj):
             three = {"faceC": _linked_face(obj.FaceC, "Face C"), "fieldC": self.field_of(obj, "C")}
@@ -140,10 +158,13 @@ class TrackFeature(NoState):
 
         doc = obj.Document
         three = is_three(obj)
+        objects = hasattr(res, "first_contact")  # an ObjectTrackResult
         decimals = _time_decimals(obj.T0, obj.T1, obj.FrameCount)
-        surface = _linked_face(obj.FaceA, "Face A").Surface
-        periods = (surface.UPeriod() if surface.isUPeriodic() else 0.0,
-                   surface.VPeriod() if surface.isVPeriodic() else 0.0)
+        periods = (0.0, 0.0)
+        if not objects:
+            surface = _linked_face(obj.FaceA, "Face A").Surface
+            periods = (surface.UPeriod() if surface.isUPeriodic() else 0.0,
+                       surface.VPeriod() if surface.isVPeriodic() else 0.0)
         sketches, curves, points = list(obj.Frames), list(obj.Curves), list(obj.TriplePoints)
         for children, keep in ((sketches, len(res.frames)), (curves, len(res.frames)),
                                (points, len(res.frames) if three else 0)):
@@ -164,10 +185,15 @@ class TrackFeature(NoState):
                     points.append(_new_point_feature(doc, f"{obj.Name}TriplePoints"))
                 points[i].Shape = Part.makeCompound([Part.Vertex(p.point) for p in frame.triple_points])
                 points[i].Label = f"{obj.Label} triple points {stamp}"
+            elif objects:
+                shape = res.shape(i) if frame.wire_count else Part.Compound([])
+                space = _fill_object_sketch(sketches[i], frame, shape)
+                _set_wire_faces(curves[i], frame)
             else:
                 shape = res.shape(i) if frame.loops else Part.Compound([])
                 space = _fill_sketch(sketches[i], frame, shape, periods)
-            sketches[i].Label = (f"{obj.Label} {stamp}" + ("" if space == "3D" else " (uv of A)")
+            suffix = {"3D": "", "uv": " (uv of A)", "none": " (not planar: see its curves)"}[space]
+            sketches[i].Label = (f"{obj.Label} {stamp}" + suffix
                                  + ("" if getattr(frame, "verified", True) else " (unverified)"))
             _set_info(sketches[i], frame.time, space)
             curves[i].Shape = shape
@@ -176,8 +202,10 @@ class TrackFeature(NoState):
         obj.UnverifiedTimes = [f.time for f in res.frames if not getattr(f, "verified", True)]
         stats = getattr(res, "stats", None) or {}
         obj.Fallbacks = int(stats.get("fallbacks", 0)) + int(stats.get("evolution_reseeds", 0))
-        obj.Events = [";".join(_event_fields(e, three)) for e in res.events]
-        obj.EventSheet = _fill_event_sheet(obj, res, three)
+        obj.Events = [";".join(_event_fields(e, three, objects)) for e in res.events]
+        obj.FirstContact = repr(res.first_contact) if objects and res.first_contact is not None else ""
+        obj.ContactIntervals = [f"{c.begin!r};{c.end!r}" for c in res.contact_intervals] if objects else []
+        obj.EventSheet = _fill_event_sheet(obj, res, three, objects)
         obj.Timeline = _plot(obj, res)
         for child in sketches + curves + points + [obj.EventSheet]:
             child.recompute()
@@ -196,7 +224,9 @@ class TrackFeature(NoState):
         if res is None or index is None or not is_three(obj):
             tracker = tracker or self.tracker(obj)
             res, index = tracker.run(times=[t]), 0
-        obj.Shape = res.shape(index) if res.frames[index].loops else Part.Compound([])
+        frame = res.frames[index]
+        empty = not (frame.wire_count if hasattr(frame, "wire_count") else frame.loops)
+        obj.Shape = Part.Compound([]) if empty else res.shape(index)
 
     def onChanged(self, obj, prop):
         if prop == "Time" and "Restore" not in obj.State and obj.Frames:
@@ -226,6 +256,11 @@ class _Progress:
             self.indicator = None
 
     def __call__(self, done, total, t):
+        if total != self.total and self.indicator is not None:
+            # Whole objects report the face pairs' frames: restart on their count.
+            self.indicator.stop()
+            self.indicator.start("Tracer: tracking", total)
+        self.total = total
         if done == total or done % max(1, total // 10) == 0:
             FreeCAD.Console.PrintMessage(f"Tracer: frame {done}/{total}, t={t:.6g}\n")
         if self.indicator is not None:
@@ -245,9 +280,50 @@ def _set_info(sketch, time, space):
     if "TracerTime" not in sketch.PropertiesList:
         sketch.addProperty("App::PropertyFloat", "TracerTime", "Tracer", "Time of this frame")
         sketch.addProperty("App::PropertyString", "TracerSpace", "Tracer",
-                           "'3D': the sketch lies in the loops' plane; 'uv A': in face A's (u, v) plane")
+                           "'3D': the sketch lies in the loops' plane; 'uv A': in face A's (u, v) plane; "
+                           "'none': whole objects' wires that lie in no plane (the frame's curves hold them)")
     sketch.TracerTime = time
-    sketch.TracerSpace = "3D" if space == "3D" else "uv A"
+    sketch.TracerSpace = {"3D": "3D", "uv": "uv A"}.get(space, "none")
+
+
+def _set_wire_faces(curves, frame):
+    """Per wire of a whole-objects frame, the faces of its pieces ('A3/B7 A4/B7': shape.Faces
+    indices from 1, as FreeCAD names them), in a TracerWireFaces property."""
+    if "TracerWireFaces" not in curves.PropertiesList:
+        curves.addProperty("App::PropertyStringList", "TracerWireFaces", "Tracer",
+                           "Per wire of Shape, the faces of its pieces: 'A<i>/B<j>' (FaceN numbering)")
+        curves.setEditorMode("TracerWireFaces", 1)
+    curves.TracerWireFaces = [" ".join(f"A{a + 1}/B{b + 1}" for a, b in w.faces) for w in frame.wires]
+
+
+def _fill_object_sketch(sketch, frame, shape):
+    """A whole-objects frame: its wires in their plane when they lie in one ('3D'); else the
+    sketch stays empty ('none': a sketch is planar, and the wires run over several faces, so
+    there is no one face's (u, v) plane for them; the frame's curves feature holds them)."""
+    sketch.deleteAllGeometry()
+    sketch.Placement = FreeCAD.Placement()
+    if not frame.wire_count:
+        return "3D"
+    plane = _plane_of(shape)
+    if plane is None:
+        return "none"
+    _fill_planar(sketch, shape, plane, frame.wires[0].points[0])
+    return "3D"
+
+
+def _fill_planar(sketch, shape, plane, point):
+    """The shape's edges into the sketch, placed in `plane` (through its projection of point)."""
+    normal = plane.Axis
+    origin = plane.projectPoint(point)
+    placement = FreeCAD.Placement(origin, FreeCAD.Rotation(FreeCAD.Vector(0, 0, 1), normal))
+    sketch.Placement = placement
+    inverse = placement.inverse().toMatrix()
+    for edge in shape.Edges:
+        curve = edge.Curve.copy()
+        curve.transform(inverse)
+        for k, p in enumerate(curve.getPoles(), start=1):
+            curve.setPole(k, FreeCAD.Vector(p.x, p.y, 0), curve.getWeight(k))
+        sketch.addGeometry(curve, False)
 
 
 def is_three(obj):
@@ -349,17 +425,7 @@ def _fill_sketch(sketch, frame, shape, periods=(0.0, 0.0)):
         return "3D"
     plane = _plane_of(shape)
     if plane is not None:
-        normal = plane.Axis
-        origin = plane.projectPoint(frame.loops[0].points[0])
-        placement = FreeCAD.Placement(origin, FreeCAD.Rotation(FreeCAD.Vector(0, 0, 1), normal))
-        sketch.Placement = placement
-        inverse = placement.inverse().toMatrix()
-        for edge in shape.Edges:
-            curve = edge.Curve.copy()
-            curve.transform(inverse)
-            for k, p in enumerate(curve.getPoles(), start=1):
-                curve.setPole(k, FreeCAD.Vector(p.x, p.y, 0), curve.getWeight(k))
-            sketch.addGeometry(curve, False)
+        _fill_planar(sketch, shape, plane, frame.loops[0].points[0])
         return "3D"
     sketch.Placement = FreeCAD.Placement()
     for loop in frame.loops:
@@ -388,10 +454,18 @@ def _winds(uv, periods):
     return abs(du) > 1e-9 or abs(dv) > 1e-9
 
 
-def _event_fields(e, three=False):
+def _event_fields(e, three=False, objects=False):
     """An event as the strings of Track.Events: kind;time;x;y;z;uA;vA;uB;vB;surface;boundary,
     and for a three-face Track ;pair;uC;vC. There the uv columns are each face's own (nan for a
-    face not in the event's pair) and `surface` names the face(s) by their letters."""
+    face not in the event's pair) and `surface` names the face(s) by their letters. A Track of
+    whole objects appends ;faces: the event's face pair as 'i-j' (FaceN numbers; '' for a
+    contact event seen at a frame), and its contact events have no uv (nan)."""
+    if objects:
+        faces = f"{e.faces[0] + 1}-{e.faces[1] + 1}" if e.faces else ""
+        uv_a, uv_b = getattr(e, "uv_a", (NAN, NAN)), getattr(e, "uv_b", (NAN, NAN))
+        return [e.kind, repr(e.time), repr(e.point.x), repr(e.point.y), repr(e.point.z), repr(uv_a[0]),
+                repr(uv_a[1]), repr(uv_b[0]), repr(uv_b[1]), getattr(e, "surface", ""), getattr(e, "boundary", ""),
+                faces]
     if not three:
         uvs, surface, pair = (e.uv_a, e.uv_b, (NAN, NAN)), e.surface, ""
     elif len(e.pair) == 3:  # a triple event
@@ -408,24 +482,40 @@ def _event_fields(e, three=False):
     return out
 
 
-def _fill_event_sheet(obj, res, three=False):
+def _fill_event_sheet(obj, res, three=False, objects=False):
     doc = obj.Document
     sheet = obj.EventSheet
     if sheet is None:
         sheet = doc.addObject("Spreadsheet::Sheet", f"{obj.Name}Events")
     sheet.Label = f"{obj.Label} events"
     sheet.clearAll()
-    columns, cells = (THREE_EVENT_COLUMNS, THREE_EVENT_CELLS) if three else (EVENT_COLUMNS, EVENT_CELLS)
+    columns, cells = ((THREE_EVENT_COLUMNS, THREE_EVENT_CELLS) if three else
+                      (OBJECT_EVENT_COLUMNS, OBJECT_EVENT_CELLS) if objects else (EVENT_COLUMNS, EVENT_CELLS))
     for col, title in zip(cells, columns):
         sheet.set(f"{col}1", title)
+    row = 1
     for row, e in enumerate(res.events, start=2):
-        fields = _event_fields(e, three)
+        fields = _event_fields(e, three, objects)
         values = [fields[1], f"'{fields[0]}"] + fields[2:9] + [f"'{v}" for v in fields[9:11]]
         if three:
             values += [f"'{fields[11]}"] + fields[12:14]
+        if objects:
+            values += [f"'{fields[11]}"]
         for col, value in zip(cells, values):
             if value not in ("''", "nan"):  # the boundary's face and curve ('' inside)
                 sheet.set(f"{col}{row}", value)
+    if objects:
+        # Below the events: when the objects touch.
+        row += 2
+        sheet.set(f"A{row}", "'Contact intervals")
+        sheet.set(f"B{row}", "'First contact")
+        if res.first_contact is not None:
+            sheet.set(f"C{row}", repr(res.first_contact))
+        sheet.set(f"A{row + 1}", "Begin")
+        sheet.set(f"B{row + 1}", "End")
+        for k, c in enumerate(res.contact_intervals, start=row + 2):
+            sheet.set(f"A{k}", repr(c.begin))
+            sheet.set(f"B{k}", repr(c.end))
     return sheet
 
 
@@ -465,6 +555,8 @@ def events_of(track):
         if len(fields) >= 13:
             event["pair"] = fields[10]
             event["uv_c"] = (float(fields[11]), float(fields[12]))
+        elif len(fields) == 11:  # a Track of whole objects: the event's face pair, 'i-j'
+            event["faces"] = fields[10]
         out.append(event)
     return out
 
@@ -479,10 +571,12 @@ def makeTrack(doc, faces, fields, t0=0.0, t1=1.0, frames=21, tolerance=1e-7, evo
     if not fields or len(fields) != len(faces):
         raise InvalidInputError(f"makeTrack: give one field per face ({len(faces)} faces, "
                                 f"{len(fields or [])} fields)")
+    # A bare object, or (object, ''), links the whole object (all its faces).
+    faces = [(f, "") if not isinstance(f, (tuple, list)) else (f[0], f[1] or "") for f in faces]
     for k, (o, sub) in enumerate(faces):
-        if o is None or o.Document != doc:
+        if o is None or getattr(o, "Document", None) != doc:
             raise InvalidInputError(f"makeTrack: face {k + 1} is not in the document")
-        _linked_face((o, [sub] if sub else []), f"face {k + 1}")
+        _linked_side((o, [sub] if sub else []), f"face {k + 1}")
         if (o, sub) in [tuple(f) for f in faces[:k]]:
             raise InvalidInputError(f"makeTrack: face {k + 1} ({o.Label}.{sub}) is given twice")
     if evolution not in EVOLUTIONS:
@@ -491,7 +585,7 @@ def makeTrack(doc, faces, fields, t0=0.0, t1=1.0, frames=21, tolerance=1e-7, evo
         obj = doc.addObject("Part::FeaturePython", name)
         TrackFeature(obj)
         for side, (o, sub), field in zip("ABC", faces, fields):
-            setattr(obj, f"Face{side}", (o, [sub]))
+            setattr(obj, f"Face{side}", (o, [sub] if sub else []))
             kind = type(field).__name__
             if kind not in FIELD_KINDS:
                 raise InvalidInputError(f"makeTrack: a Track cannot hold a {kind} field yet")

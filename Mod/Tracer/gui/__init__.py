@@ -81,6 +81,8 @@ def face_label(obj, sub):
         return "(no face)"
     text = f"{obj.Label}: {sub}" if sub else obj.Label
     try:
+        if not sub and len(obj.Shape.Faces) > 1:
+            return text + f" (whole object, {len(obj.Shape.Faces)} faces)"
         face = obj.Shape.getElement(sub) if sub else obj.Shape.Faces[0]
         text += f" ({type(face.Surface).__name__})"
     except Exception:
@@ -90,7 +92,8 @@ def face_label(obj, sub):
 
 def selected_faces():
     """Faces selected in the 3D view or the tree, in selection order, as (object, 'FaceN'):
-    each selected face sub-element, and each whole object whose shape is a single face."""
+    each selected face sub-element, and each whole object whose shape is a single face; a whole
+    object of more than one face (a solid, a body) as (object, ''): all its faces."""
     import FreeCADGui
 
     faces = []
@@ -104,6 +107,8 @@ def selected_faces():
             try:
                 if shape is not None and len(shape.Faces) == 1:
                     faces.append((obj, "Face1"))
+                elif shape is not None and len(shape.Faces) > 1:
+                    faces.append((obj, ""))
             except Exception:
                 pass
     return faces

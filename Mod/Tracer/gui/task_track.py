@@ -400,7 +400,8 @@ class TaskTrack:
             old = getattr(track, prop)
             if prop.startswith(("Face", "Target")):
                 same = _link_sub(old) == value
-                value = (value[0], [value[1]]) if value else None
+                # (object, ''): a whole object, linked without a sub-element.
+                value = (value[0], [value[1]] if value[1] else []) if value else None
             elif prop.startswith("Vector"):
                 same = (old - value).Length <= 1e-4  # the spin boxes' 4 decimals
             elif prop in ("T0", "T1"):

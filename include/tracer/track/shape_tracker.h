@@ -78,8 +78,9 @@ class ShapeTracker {
                ShapeTrackOptions options = {});
 
   // Frames at `times` (in [t0, t1], from t0 towards t1). progress(done, total, time) is called
-  // (from one thread at a time) as the pairs' frames are made, with total = frames x pairs, and
-  // once at the end with (total, total, t1); return false to cancel (Cancelled is thrown).
+  // on the calling thread only, as the pairs' frames it tracks are made (done counts every
+  // thread's, of total = the pairs' frames), and once at the end with (total, total, last
+  // time); return false to cancel (Cancelled is thrown).
   ShapeTrackResult run(const std::vector<double>& times, const ProgressCallback& progress = {}) const;
 
   std::vector<double> evenTimes(int frames) const;

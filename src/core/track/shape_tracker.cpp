@@ -11,7 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
-#include <mutex>
+#include <thread>
 #include <sstream>
 
 #include "tracer/core/error.h"
@@ -135,13 +135,14 @@ ShapeTrackResult ShapeTracker::run(const std::vector<double>& times, const Progr
     totalFrames += static_cast<long>(pt.times.size());
   }
 
-  std::mutex progressMutex;
+  // The caller's progress runs on the calling thread only (which takes its share of the
+  // pairs): a GUI's progress bar must not be touched from TBB's worker threads.
+  const std::thread::id caller = std::this_thread::get_id();
   std::atomic<long> done{0};
   std::atomic<bool> cancelled{false};
   auto report = [&](double t) {
     const long d = ++done;
-    if (!progress || cancelled) return !cancelled;
-    std::lock_guard<std::mutex> lock(progressMutex);
+    if (!progress || cancelled || std::this_thread::get_id() != caller) return !cancelled;
     if (!progress(static_cast<int>(d), static_cast<int>(totalFrames), t)) cancelled = true;
     return !cancelled.load();
   };
