@@ -539,6 +539,82 @@ def run_three():
     FreeCAD.closeDocument(doc.Name)
 
 
+def run_objects():
+    """Two whole objects selected in the tree (a box and a sphere): the Track command tracks
+    their intersection as wires across the box's faces, with the first contact and the contact
+    intervals in the event sheet; one undo step; it recomputes when the box changes."""
+    from Tracer.gui import is_track, task_track
+
+    doc = FreeCAD.newDocument("TracerObjectsGui")
+    box = doc.addObject("Part::Box", "Box")
+    box.Length = box.Width = box.Height = 2
+    box.ViewObject.Transparency = 60
+    sphere = doc.addObject("Part::Sphere", "Sphere")
+    sphere.Radius = 0.5
+    sphere.Placement.Base = FreeCAD.Vector(3, 0.2, 1)
+    doc.recompute()
+    FreeCADGui.Selection.clearSelection()
+    FreeCADGui.Selection.addSelection(doc.Name, sphere.Name)
+    FreeCADGui.Selection.addSelection(doc.Name, box.Name)
+    pump(100)
+    check("Tracer_Track active with two whole objects", command_active("Tracer_Track"))
+    FreeCADGui.runCommand("Tracer_Track")
+    pump(200)
+    panel = task_track.TaskTrack.current
+    if not check("task panel open for two objects", panel is not None):
+        return
+    form = panel.form
+    check("the box shows as a whole object", "whole object, 6 faces" in form.faceB.text(), form.faceB.text())
+    form.fieldA.setCurrentIndex(form.fieldA.findData("Translation"))
+    for spin, value in zip((form.vectorAx, form.vectorAy, form.vectorAz), (-2.0, 0.0, 0.0)):
+        spin.setValue(value)
+    form.fieldB.setCurrentIndex(form.fieldB.findData("Static"))
+    form.frames.setValue(11)
+    form.t0.setValue(0.0)
+    form.t1.setValue(1.0)
+    pump(100)
+    ok = panel.accept()
+    pump(200)
+    check("objects accept succeeds", ok is True)
+    found = [o for o in doc.Objects if is_track(o)]
+    if not check("one Track of objects", len(found) == 1, [o.Name for o in doc.Objects]):
+        return
+    track = found[0]
+    # The sphere has one face: it links that face, as before; the box, whole.
+    check("it links the box as a whole object", track.FaceA[0] == sphere and track.FaceB[0] == box
+          and not [x for x in track.FaceB[1] if x], (track.FaceA, track.FaceB))
+    # The sphere's centre x = 3 - 2 t: it first touches the face x = 2 at t = 0.25.
+    check("first contact at the exact time", track.FirstContact and abs(float(track.FirstContact) - 0.25) < 1e-9,
+          track.FirstContact)
+    check("one contact interval from 0.25", len(track.ContactIntervals) == 1
+          and abs(float(track.ContactIntervals[0].split(";")[0]) - 0.25) < 1e-9, list(track.ContactIntervals))
+    wires = track.Curves[4].Shape.Wires  # t = 0.4: the circle crosses the edge y = 0
+    check("t = 0.4: one closed wire across two faces", len(wires) == 1 and wires[0].isClosed()
+          and len(track.Curves[4].TracerWireFaces[0].split()) == 2, list(track.Curves[4].TracerWireFaces))
+    sheet = track.EventSheet
+    cells = [sheet.getContents(f"A{r}") for r in range(1, 40)]
+    check("the event sheet has the contact intervals", "Contact intervals" in "".join(cells), cells)
+    check("its Faces column", sheet.getContents("L1") == "Faces", sheet.getContents("L1"))
+    screenshot(FreeCADGui.getDocument(doc.Name), "objects.png", 1000, 700)
+    # One undo step: undo removes the Track and all it made.
+    name = track.Name
+    doc.undo()
+    pump(100)
+    check("undo removes the Track of objects", not [o for o in doc.Objects if o.Name.startswith(name)],
+          [o.Name for o in doc.Objects])
+    doc.redo()
+    pump(100)
+    track = next((o for o in doc.Objects if is_track(o)), None)
+    if check("redo brings it back", track is not None):
+        # It follows the box: a longer box is met earlier, at (3 - 0.5 - 2.2) / 2 = 0.15.
+        box.Length = 2.2
+        doc.recompute()
+        pump(100)
+        check("the Track recomputes when the box changes", track.isValid() and track.FirstContact
+              and abs(float(track.FirstContact) - 0.15) < 1e-9, track.FirstContact)
+    FreeCAD.closeDocument(doc.Name)
+
+
 def run_curves():
     """The curve commands on a prepared selection: each makes its feature, with a sketch where
     the curve is planar; a screenshot of the curves on the model."""
@@ -599,6 +675,7 @@ def main():
     try:
         run()
         run_three()
+        run_objects()
         run_curves()
     except Exception:
         traceback.print_exc()
