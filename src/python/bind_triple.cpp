@@ -6,6 +6,7 @@
 #include <pybind11/stl.h>
 
 #include "conversions.h"
+#include "tracer/triple/triple_cut.h"
 #include "tracer/triple/triple_tracker.h"
 
 namespace py = pybind11;
@@ -31,9 +32,70 @@ const Field<TripleTrackStats> kTripleStats[] = {
     {"event_solver_boxes", [](const TripleTrackStats& s) { return pyValue(s.eventSolve.solver.boxes); }},
 };
 
+using Rows = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// The rows of an n x K array as vectors (K = 2 or 3).
+template <class V>
+std::vector<V> fromRows(const Rows& a, const char* what) {
+  constexpr int K = V::RowsAtCompileTime;
+  if (a.ndim() != 2 || a.shape(1) != K)
+    throw py::value_error(std::string(what) + ": expected an n x " + std::to_string(K) + " array");
+  std::vector<V> out(a.shape(0));
+  const double* d = a.data();
+  for (size_t i = 0; i < out.size(); ++i)
+    for (int k = 0; k < K; ++k) out[i](k) = d[K * i + k];
+  return out;
+}
+
 }  // namespace
 
 void bindTriple(py::module_& m) {
+  m.def("attach_triple_points", [](const std::vector<std::tuple<int, bool, Rows, Rows, Rows>>& curves,
+                                   const std::vector<std::tuple<Tuple3, Tuple2, Tuple2, Tuple2, int>>& marks,
+                                   double same) {
+    std::vector<PairPolyline> c;
+    for (const auto& [pair, closed, points, uv1, uv2] : curves) {
+      if (pair < 0 || pair > 2) throw py::value_error("attach_triple_points: pair must be 0 (A-B), 1 (A-C) or 2 (B-C)");
+      PairPolyline pl;
+      pl.pair = pair;
+      pl.closed = closed;
+      pl.points = fromRows<Vec3>(points, "points");
+      pl.uvFirst = fromRows<Vec2>(uv1, "uv_first");
+      pl.uvSecond = fromRows<Vec2>(uv2, "uv_second");
+      if (pl.uvFirst.size() != pl.points.size() || pl.uvSecond.size() != pl.points.size())
+        throw py::value_error("attach_triple_points: a curve's points and (u, v) rows differ in number");
+      c.push_back(std::move(pl));
+    }
+    std::vector<TripleMark> p;
+    for (const auto& [point, a, b, cc, id] : marks) p.push_back({toVec3(point), {toVec2(a), toVec2(b), toVec2(cc)}, id});
+    const std::vector<std::vector<TripleVertex>> vertices = attachTriplePoints(c, p, same);
+    // Per curve: None if it took no triple point, else (points, uv_first, uv_second, vertices).
+    py::list out;
+    for (size_t i = 0; i < c.size(); ++i) {
+      if (vertices[i].empty()) {
+        out.append(py::none());
+        continue;
+      }
+      const PairPolyline& pl = c[i];
+      std::vector<std::pair<int, int>> v;
+      for (const TripleVertex& x : vertices[i]) v.emplace_back(x.sample, x.id);
+      out.append(py::make_tuple(
+          rowArray<3>(pl.points.size(), [&](size_t k, double* r) { r[0] = pl.points[k].x(), r[1] = pl.points[k].y(), r[2] = pl.points[k].z(); }),
+          rowArray<2>(pl.points.size(), [&](size_t k, double* r) { r[0] = pl.uvFirst[k].x(), r[1] = pl.uvFirst[k].y(); }),
+          rowArray<2>(pl.points.size(), [&](size_t k, double* r) { r[0] = pl.uvSecond[k].x(), r[1] = pl.uvSecond[k].y(); }),
+          v));
+    }
+    return out;
+  }, py::arg("curves"), py::arg("points"), py::arg("same") = 1e-12,
+     "Triple points put into the nearest curve of each pair (triple_cut.h). curves: (pair 0/1/2 for A-B/A-C/B-C, "
+     "closed, points n x 3, uv_first n x 2, uv_second n x 2); points: (point, uv_a, uv_b, uv_c, id).");
+  m.def("pieces_between", [](int samples, bool closed, const std::vector<std::pair<int, int>>& vertices) {
+    std::vector<TripleVertex> v;
+    for (const auto& [k, id] : vertices) v.push_back({k, id});
+    return piecesBetween(samples, closed, v);
+  }, py::arg("samples"), py::arg("closed"), py::arg("vertices"),
+     "Sample ranges (first, last) of a curve's pieces between its vertices (sample, id).");
+
   py::class_<TripleTrackOptions>(m, "TripleTrackOptions", "Options of TripleTracker.")
       .def(py::init<>())
       .def_readwrite("tolerance", &TripleTrackOptions::tolerance,

@@ -20,6 +20,7 @@ one vertex per triple point.
 from .. import _core
 from .errors import GeometryKernelError, InvalidInputError
 from .shapes import face_of, surface_of
+from .tracking import _tuples, _vectors
 
 PAIRS = (("A", "B"), ("A", "C"), ("B", "C"))
 
@@ -117,69 +118,37 @@ class PairLoop:
         pts = self.points + (self.points[:1] if self.closed else [])
         return sum((b - a).Length for a, b in zip(pts, pts[1:]))
 
-    def add_vertex(self, point, uv_first, uv_second, ident, index, replace):
-        """Puts the triple point `point` at sample `index` (in place of that sample if
-        `replace`, else before it) and records it as a vertex."""
-        points, uv_a, uv_b = self._own()
-        if replace:
-            points[index], uv_a[index], uv_b[index] = point, uv_first, uv_second
-        else:
-            points.insert(index, point)
-            uv_a.insert(index, uv_first)
-            uv_b.insert(index, uv_second)
-            self.vertices = [(k + 1 if k >= index else k, i) for k, i in self.vertices]
-        self.vertices = sorted(self.vertices + [(index, ident)])
-        self._arrays = None
+    def set_samples(self, points, uv_first, uv_second, vertices):
+        """The curve's samples with its triple points put in (arrays: n x 3, n x 2, n x 2) and
+        its vertices, (sample index, triple point id) in sample order."""
+        self._arrays = [points, uv_first, uv_second]
+        self._lists = (_vectors(points), _tuples(uv_first), _tuples(uv_second))
+        self.vertices = [tuple(v) for v in vertices]
 
     def __repr__(self):
         return f"<Tracer.PairLoop {self.pair[0]}{self.pair[1]} {self.loop!r}, {len(self.vertices)} triple vertices>"
 
 
-def _nearest_segment(points, closed, p):
-    """(distance, k, tau) of the polyline segment points[k] -> points[k + 1] (the closing one
-    too for a closed loop) nearest to p, tau in [0, 1] along it."""
-    n = len(points)
-    best = (float("inf"), 0, 0.0)
-    for k in range(n if closed else n - 1):
-        a, b = points[k], points[(k + 1) % n]
-        d = b - a
-        l2 = d.dot(d)
-        tau = 0.0 if l2 == 0 else min(max((p - a).dot(d) / l2, 0.0), 1.0)
-        dist = (a + d * tau - p).Length
-        if dist < best[0]:
-            best = (dist, k, tau)
-    return best
-
-
 def attach_triple_vertices(loops, triple_points, same=1e-12):
-    """Inserts each triple point into the nearest curve of each pair (see PairLoop). A curve
-    takes it when the point lies within a quarter of the nearest segment's length of the
-    sample polygon (the polygon's sag there is far smaller); a sample closer than `same`
-    (relative to the segment) is replaced by it."""
-    for tp in triple_points:
-        uvs = {"A": tuple(tp.uv_a), "B": tuple(tp.uv_b), "C": tuple(tp.uv_c)}
-        for pair in PAIRS:
-            best = None
-            for loop in loops:
-                if loop.pair != pair or len(loop) < 2:
-                    continue
-                dist, k, tau = _nearest_segment(loop.points, loop.closed, tp.point)
-                if best is None or dist < best[0]:
-                    best = (dist, k, tau, loop)
-            if best is None:
-                continue
-            dist, k, tau, loop = best
-            n = len(loop.points)
-            seg = (loop.points[(k + 1) % n] - loop.points[k]).Length
-            if dist > 0.25 * seg:
-                continue
-            first, second = uvs[pair[0]], uvs[pair[1]]
-            if (tp.point - loop.points[k]).Length <= same * max(seg, 1.0):
-                loop.add_vertex(tp.point, first, second, tp.id, k, True)
-            elif (tp.point - loop.points[(k + 1) % n]).Length <= same * max(seg, 1.0):
-                loop.add_vertex(tp.point, first, second, tp.id, (k + 1) % n, True)
-            else:
-                loop.add_vertex(tp.point, first, second, tp.id, k + 1, False)
+    """Inserts each triple point into the nearest curve of each pair (see PairLoop), in the C++
+    core (triple_cut.h): a curve takes it when the point lies within a quarter of the nearest
+    segment's length of the sample polygon (the polygon's sag there is far smaller); a sample
+    closer than `same` (relative to the segment) is replaced by it."""
+    import numpy
+
+    def uv(loop, a):
+        # A curve traced without (u, v) (none given) carries NaN there.
+        return a if len(a) == len(loop) else numpy.full((len(loop), 2), numpy.nan)
+
+    taking = [l for l in loops if len(l) >= 2]
+    curves = [(PAIRS.index(l.pair), l.closed, l.array, uv(l, l.uv_a_array), uv(l, l.uv_b_array)) for l in taking]
+    marks = [((p.point.x, p.point.y, p.point.z), tuple(p.uv_a), tuple(p.uv_b), tuple(p.uv_c), p.id)
+             for p in triple_points]
+    if not curves or not marks:
+        return
+    for loop, made in zip(taking, _core.attach_triple_points(curves, marks, same)):
+        if made is not None:
+            loop.set_samples(*made)
 
 
 def split_edge(edge, loop, vertices):

@@ -355,18 +355,17 @@ def _new_point_feature(doc, name):
 
 def _pieces(seq, closed, cuts):
     """Sub-sequences of `seq` from each vertex index in `cuts` (sorted) to the next (round the
-    end of a closed sequence); for an open one also from its start and to its end."""
+    end of a closed sequence); for an open one also from its start and to its end (the core's
+    piecesBetween, triple_cut.h)."""
+    from .. import _core
+
     n = len(seq)
-    if not cuts:
-        return [list(seq)]
-    if closed:
-        out = []
-        for j, a in enumerate(cuts):
-            b = cuts[j + 1] if j + 1 < len(cuts) else cuts[0] + n
-            out.append([seq[k % n] for k in range(a, b + 1)])
-        return out
-    bounds = [0] + list(cuts) + [n - 1]
-    return [list(seq[a:b + 1]) for a, b in zip(bounds, bounds[1:]) if b > a]
+    out = []
+    for a, b in _core.pieces_between(n, closed, [(k, -1) for k in cuts]):
+        if closed and cuts and b <= a:
+            b += n  # round the end (one vertex: the whole loop, back to it)
+        out.append([seq[k % n] for k in range(a, b + 1)])
+    return out
 
 
 def _fill_three_sketch(sketch, frame, periods):

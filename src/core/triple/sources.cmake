@@ -6,4 +6,5 @@ set(TRACER_TRIPLE_SOURCES
   triple/triple_events.cpp
   triple/triple_march.cpp
   triple/triple_tracker.cpp
+  triple/triple_cut.cpp
 )
