@@ -335,7 +335,7 @@ class ObjectTracker:
             shape, brep = _shape_of(shape, name)
             bases = _core.shape_surfaces(brep)
             fields = _fields_for(field, len(bases), "fieldA" if name == "shapeA" else "fieldB")
-            surfaces = [_core.DeformingSurface(b, f.build(b, self.tolerance), require_transversal=False)
+            surfaces = [f.surface(b, self.tolerance, self.t0, self.t1, require_transversal=False)
                         for b, f in zip(bases, fields)]
             sides.append((shape, fields, _core.ShapeSide(brep, surfaces)))
         (self.shapeA, self.fieldA, self._a), (self.shapeB, self.fieldB, self._b) = sides

@@ -7,7 +7,8 @@
 // (interval arithmetic), with box(x) the face's own box (OCCT's BRepBndLib, which bounds a
 // B-spline by its poles) and box(U): exact for static and translated faces, the poles' box of
 // B-spline fields (convex hull property), box(target) - box(base) for a morph. A field of
-// another kind gets no box: its face meets everything (never culled), which is safe.
+// another kind, or a face under a rigid motion (rigid_motion.h), gets no box: its face meets
+// everything (never culled), which is safe but costs the pairs.
 #pragma once
 
 #include <TopoDS_Face.hxx>

@@ -19,7 +19,8 @@ Box3 polesBox(const BezierPatches& patches) {
 
 // A box holding U(s) over the face, or an empty box with `known` false.
 Box3 fieldBox(const DeformingSurface& surface, bool& known) {
-  known = true;
+  known = !surface.motion();  // a rigid motion's sweep is not bounded here: never culled
+  if (!known) return Box3();
   const OffsetField& f = surface.field();
   Box3 b;
   switch (f.kind()) {

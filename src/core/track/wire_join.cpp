@@ -56,7 +56,7 @@ std::vector<Wire> joinWires(const std::vector<PairCurves>& pairs, const ShapeSid
           const DeformingSurface& oth = *sides[1 - e.side]->surface(e.other);
           const Vec2& s = e.side == 0 ? q.s : q.sh;
           const Vec2& so = e.side == 0 ? q.sh : q.s;
-          e.speed = own.field().value(s).norm() + oth.field().value(so).norm();
+          e.speed = own.d1(s, pc.sampleTime).U.norm() + oth.d1(so, pc.sampleTime).U.norm();  // |X_t|
           e.edges = sides[e.side]->edgesAt(e.face, own.base().point(s), distance);
         }
         ends.push_back(std::move(e));

@@ -299,7 +299,7 @@ TEST(ShapeTracker, SlidingFacesOfAMovingBoxAreTracked) {
   std::vector<std::shared_ptr<const DeformingSurface>> faces;
   const TopoDS_Shape box = BRepPrimAPI_MakeBox(2, 2, 2).Shape();
   for (const TopoDS_Face& f : ShapeSide::facesOf(box))
-    faces.push_back(std::make_shared<DeformingSurface>(Surface::fromFace(f), makeTranslationField(v), false));
+    faces.push_back(std::make_shared<DeformingSurface>(Surface::fromFace(f), makeTranslationField(v), nullptr, false));
   const auto boxSide = std::make_shared<ShapeSide>(box, std::move(faces));
   const SphereAtBox still{c, Vec3::Zero()};
   const auto sphere = side(BRepPrimAPI_MakeSphere(gp_Pnt(c.x(), c.y(), c.z()), kR).Shape(), nullptr);
