@@ -178,6 +178,30 @@ class ObjectInput(unittest.TestCase):
         self.assertIsInstance(one, Tracer.Tracker)
         self.assertIsInstance(one.run(frames=3), Tracer.TrackResult)
 
+    def test_rotating_bar_through_a_sphere(self):
+        """A whole solid under a rigid motion: a bar turning 180 degrees about z sweeps through a
+        sphere at 90 degrees. Contact is one interval, symmetric about t = 0.5, its begin at
+        the time bisection on OCCT's distance gives."""
+        bar = Part.makeBox(2, 0.4, 0.4, V(0.3, -0.2, -0.2))
+        sphere = Part.makeSphere(0.3, V(0, 1.5, 0))
+        res = Tracer.Tracker(bar, sphere, fieldA=Tracer.Rotation(V(0, 0, 0), V(0, 0, 1), 180),
+                             t0=0, t1=1, tolerance=TOL).run(frames=21)
+        self.assertEqual(len(res.contact_intervals), 1, res.contact_intervals)
+        begin, end = res.contact_intervals[0][:2]
+        self.assertAlmostEqual(begin + end, 1.0, delta=1e-9)
+
+        def turned(t):
+            b = bar.copy()
+            b.rotate(V(0, 0, 0), V(0, 0, 1), 180 * t)
+            return b
+
+        lo, hi = begin - 0.02, begin + 0.02
+        for _ in range(40):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if turned(mid).distToShape(sphere)[0] > 1e-9 else (lo, mid)
+        self.assertAlmostEqual(res.first_contact, 0.5 * (lo + hi), delta=1e-6)
+        self.assertEqual(res.stats["unverified_frames"], 0)
+
     def test_bad_input_names_the_problem(self):
         box = Part.makeBox(2, 2, 2)
         sphere = Part.makeSphere(0.5, V(3, 1, 1))

@@ -5,8 +5,10 @@
 // Each pair's curve count is carried through its events (+1 for a creation, -1 for an
 // annihilation, the fresh seeds' count for a degenerate event) and set again from its frames at
 // every frame; the total over all pairs is the shapes' curve count. Where a frame's count differs
-// from the carried one (a change no event explained: an evolution that was seeded afresh), a
-// change of contact seen there is reported at the frame's time with `exact` false.
+// from the carried one (a change no event explained: an evolution that was seeded afresh, an
+// event group whose kinds miscount), a change of contact seen there is reported at the frame's
+// time with `exact` false, and a break of contact (or a touch) the events made since the
+// previous frame that the frame contradicts is dropped.
 //
 // Contact is the surfaces meeting: a shape lying wholly inside the other (a sphere deep in a box)
 // has no intersection curves and is not in contact by this measure.

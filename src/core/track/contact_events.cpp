@@ -117,6 +117,27 @@ ContactSummary contactEvents(const std::vector<const TrackResult*>& pairs, const
     }
     if (differs) ++out.mismatches;
     const bool now = total() > 0;
+    // Where the frame's counts differ from the carried ones, the change of contact the events
+    // made since the previous frame is not to be trusted: if the frame is back in the state the
+    // previous frame had, that change is dropped (the frames, which are what is reported, show
+    // no break).
+    const double previous = i > 0 ? times[i - 1] : t0;
+    if (differs && now != inContact && !out.events.empty() && out.events.back().exact &&
+        dir * (out.events.back().time - previous) > 0) {
+      const ContactEvent last = out.events.back();
+      if (last.kind == "contact_end" && now && !out.intervals.empty()) {
+        out.events.pop_back();
+        open = out.intervals.back();
+        out.intervals.pop_back();
+        inContact = true;
+      } else if (last.kind == "contact_begin" && !now) {
+        out.events.pop_back();
+        inContact = false;
+        const bool earlier = std::any_of(out.events.begin(), out.events.end(),
+                                         [](const ContactEvent& e) { return e.kind == "contact_begin"; });
+        if (!earlier && out.intervals.empty()) out.contact = false;
+      }
+    }
     if (now != inContact) {
       Vec3 point = Vec3::Zero();
       for (const TrackResult* r : pairs)
