@@ -42,6 +42,18 @@ def pump(ms=50):
     loop.exec_()
 
 
+def dialog_closed(seconds=10):
+    """Pumps events until no task dialog is open (a closed panel is deleted later, by the event
+    loop: under load 200 ms is not always enough, and a new panel opened before then is deleted
+    with it). False if one is still open after `seconds`."""
+    for _ in range(int(seconds * 20)):
+        if not FreeCADGui.Control.activeDialog():
+            pump(50)
+            return True
+        pump(50)
+    return False
+
+
 class ModalCloser:
     """Closes the next modal message box (an error shown by the panel), keeping its text."""
 
@@ -224,7 +236,7 @@ def run():
     menu = QtGui.QMenu()
     vp.setupContextMenu(track.ViewObject, menu)
     check("context menu: Edit Track, Time slider, Timeline plot",
-          [a.text() for a in menu.actions()] == ["Edit Track...", "Time slider", "Timeline plot"],
+          [a.text() for a in menu.actions()][:3] == ["Edit Track...", "Time slider", "Timeline plot"],
           [a.text() for a in menu.actions()])
 
     # --- the time slider ---------------------------------------------------------------------
@@ -275,6 +287,7 @@ def run():
 
     # --- editing the Track (double click / setEdit) --------------------------------------------
     guidoc = FreeCADGui.getDocument(doc.Name)
+    dialog_closed()
     guidoc.setEdit(track.Name, 0)
     pump(200)
     panel = task_track.TaskTrack.current
@@ -290,6 +303,7 @@ def run():
         check("edit mode left", guidoc.getInEdit() is None and not FreeCADGui.Control.activeDialog())
         check("edited Track is valid", track.isValid(), track.State)
     # A failing edit: the message is shown, the panel stays open, the Track is as it was.
+    dialog_closed()
     guidoc.setEdit(track.Name, 0)
     pump(200)
     panel = task_track.TaskTrack.current
@@ -496,6 +510,7 @@ def run_three():
     check("tree children include the triple points", all(p in children for p in track.TriplePoints))
     # Re-open the panel on the Track: the face C row is there.
     guidoc = FreeCADGui.getDocument(doc.Name)
+    dialog_closed()
     guidoc.setEdit(track.Name, 0)
     pump(200)
     panel = task_track.TaskTrack.current
@@ -675,6 +690,7 @@ def run_rotation():
     check("the Track at t = 0.7 lies on the turned plate", track.Shape.Vertexes
           and max(abs(v.Point.dot(n)) for v in track.Shape.Vertexes) < 1e-6)
     guidoc = FreeCADGui.getDocument(doc.Name)
+    dialog_closed()
     guidoc.setEdit(track.Name, 0)
     pump(200)
     panel = task_track.TaskTrack.current

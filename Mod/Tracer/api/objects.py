@@ -138,14 +138,14 @@ class _PairView:
 
 class PairLoop(Loop):
     """A curve of one face pair (every attribute of Tracer.Loop: uv_a is on the pair's face of
-    A, uv_b on its face of B), with `faces`: (face of A, face of B), and `pair`, its index in
-    ObjectTrackResult.pairs."""
+    A, uv_b on its face of B), with `faces`: (face of A, face of B), and `pair_index`, its
+    index in ObjectTrackResult.pairs."""
 
-    __slots__ = ("faces", "pair")
+    __slots__ = ("faces", "pair_index")
 
     def __init__(self, view, frame, index, array, closed, ends, faces, pair):
         super().__init__(view, frame, index, array, closed, ends)
-        self.faces, self.pair = faces, pair
+        self.faces, self.pair_index = faces, pair
 
     def __repr__(self):
         return f"<Tracer.PairLoop faces {self.faces} {super().__repr__()}>"
