@@ -31,6 +31,13 @@ add_library(tracer_core STATIC
   track/tracker_evolution.cpp
   track/tracker_surgery.cpp
   track/curve_fit.cpp
+  track/solver_seeds.cpp
+  track/shape_side.cpp
+  track/swept_box.cpp
+  track/wire_join.cpp
+  track/contact_events.cpp
+  track/shape_tracker.cpp
+  track/wire_shape.cpp
   ${TRACER_TRACE_SOURCES}
   ${TRACER_TRIPLE_SOURCES}
 )

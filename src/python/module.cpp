@@ -72,6 +72,7 @@ const Field<TrackStats> kTrackStats[] = {
     {"seed_grid_points", [](const TrackStats& s) { return pyValue(s.seed.gridPoints); }},
     {"seed_grid_curves", [](const TrackStats& s) { return pyValue(s.seed.gridCurves); }},
     {"seed_complete", [](const TrackStats& s) { return pyValue(s.seed.complete()); }},
+    {"seed_solver_backup", [](const TrackStats& s) { return pyValue(s.seed.solverBackup); }},
     {"fallbacks", [](const TrackStats& s) { return pyValue(s.fallbacks); }},
     {"retries", [](const TrackStats& s) { return pyValue(s.retries); }},
     {"evolution_reseeds", [](const TrackStats& s) { return pyValue(s.evolutionReseeds); }},
@@ -107,10 +108,15 @@ std::vector<std::pair<std::string, std::string>> endNames(const PyTrackResult& r
 
 }  // namespace
 
+// A TrackStats as the dict res.stats gives (bind_shape.cpp: each face pair's).
+py::dict trackStatsDict(const TrackStats& s) { return toDict(s, kTrackStats); }
+
 // bind_trace.cpp: curves on surfaces by ODEs.
 void bindTrace(py::module_& m);
 // bind_triple.cpp: triple points of three surfaces.
 void bindTriple(py::module_& m);
+// bind_shape.cpp: whole shapes (many faces on either side).
+void bindShape(py::module_& m);
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "Tracer C++ core: deforming-surface intersection tracking (conversions only).";
@@ -222,9 +228,10 @@ PYBIND11_MODULE(_core, m) {
   }, py::arg("times"), py::arg("placements"));
 
   py::class_<DeformingSurface, std::shared_ptr<DeformingSurface>>(m, "DeformingSurface")
-      .def(py::init([](const Surface& base, std::shared_ptr<OffsetField> field, std::shared_ptr<RigidMotion> motion) {
-        return std::make_shared<DeformingSurface>(base, field, motion);
-      }), py::arg("base"), py::arg("field"), py::arg("motion") = nullptr)
+      .def(py::init([](const Surface& base, std::shared_ptr<OffsetField> field, std::shared_ptr<RigidMotion> motion,
+                       bool requireTransversal) {
+        return std::make_shared<DeformingSurface>(base, field, motion, requireTransversal);
+      }), py::arg("base"), py::arg("field"), py::arg("motion") = nullptr, py::arg("require_transversal") = true)
       .def("point", [](const DeformingSurface& d, double u, double v, double t) {
         return toTuple(d.point({u, v}, t));
       }, py::arg("u"), py::arg("v"), py::arg("t"))
@@ -337,20 +344,12 @@ PYBIND11_MODULE(_core, m) {
         }
         return out;
       })
-      .def_property_readonly("stats", [](const PyTrackResult& r) { return toDict(r.result.stats, kTrackStats); })
+      .def_property_readonly("stats", [](const PyTrackResult& r) { return trackStatsDict(r.result.stats); })
       .def_readonly("core_seconds", &PyTrackResult::coreSeconds, "Wall time of the C++ run, seconds.")
       .def_readonly("core_cpu_seconds", &PyTrackResult::coreCpuSeconds,
                     "Process CPU time of the C++ run (every thread), seconds.")
       .def("__len__", [](const PyTrackResult& r) { return r.result.frames.size(); })
-      .def("frame_fields", [](const PyTrackResult& r) {
-        py::dict out;
-        for (const Field<Frame>& f : kFrameFields) {
-          py::list values(r.result.frames.size());
-          for (size_t i = 0; i < r.result.frames.size(); ++i) values[i] = f.get(r.result.frames[i]);
-          out[f.name] = values;
-        }
-        return out;
-      }, "Per-frame scalars (time, sample_time, loop_count, ...): name -> list over the frames.")
+      .def("frame_fields", [](const PyTrackResult& r) { return toLists(r.result.frames, kFrameFields); }, "Per-frame scalars (time, sample_time, loop_count, ...): name -> list over the frames.")
       .def("frame_loops", [](const PyTrackResult& r, size_t i) {
         // Per loop: (points, closed, ends): points an n x 3 read-only float64 array.
         py::list out;
@@ -436,4 +435,5 @@ PYBIND11_MODULE(_core, m) {
 
   bindTrace(m);
   bindTriple(m);
+  bindShape(m);
 }

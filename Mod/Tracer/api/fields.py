@@ -18,9 +18,10 @@ class Field:
         """The core OffsetField on `base` (a core Surface)."""
         raise NotImplementedError
 
-    def surface(self, base, tolerance, t0, t1):
-        """The core DeformingSurface of `base` under this field over the run [t0, t1]."""
-        return _core.DeformingSurface(base, self.build(base, tolerance))
+    def surface(self, base, tolerance, t0, t1, require_transversal=True):
+        """The core DeformingSurface of `base` under this field over the run [t0, t1].
+        require_transversal=False lets the face slide in itself (a face of a moving solid)."""
+        return _core.DeformingSurface(base, self.build(base, tolerance), require_transversal=require_transversal)
 
     def to_dict(self):
         raise NotImplementedError
@@ -163,8 +164,9 @@ class _Motion(Field):
     def motion(self, t0, t1):
         raise NotImplementedError
 
-    def surface(self, base, tolerance, t0, t1):
-        return _core.DeformingSurface(base, self.build(base, tolerance), self.motion(t0, t1))
+    def surface(self, base, tolerance, t0, t1, require_transversal=True):
+        return _core.DeformingSurface(base, self.build(base, tolerance), self.motion(t0, t1),
+                                      require_transversal=require_transversal)
 
     def _extra(self):
         return "" if isinstance(self.deformation, Static) else f", deformation={self.deformation!r}"

@@ -31,7 +31,12 @@ class DeformingSurface {
  public:
   // Throws DegenerateGeometry if the motion is tangent to the base everywhere, InvalidInput
   // for a motion combined with a Translation or a Morph field.
-  DeformingSurface(Surface base, OffsetFieldPtr field, RigidMotionPtr motion = nullptr);
+  // With `requireTransversal` false neither is checked: a face of a moving solid may slide in
+  // itself (a box's side face under a translation along it, a cylinder turning about its axis),
+  // where only its boundary moves; its curves are then tracked like any other's (the evolution
+  // uses only U^ - U), with ends moving along its edges.
+  DeformingSurface(Surface base, OffsetFieldPtr field, RigidMotionPtr motion = nullptr,
+                   bool requireTransversal = true);
 
   const Surface& base() const { return base_; }
   const OffsetField& field() const { return *field_; }

@@ -42,7 +42,8 @@ void checkMotionTransversal(const DeformingSurface& s) {
 
 }  // namespace
 
-DeformingSurface::DeformingSurface(Surface base, OffsetFieldPtr field, RigidMotionPtr motion)
+DeformingSurface::DeformingSurface(Surface base, OffsetFieldPtr field, RigidMotionPtr motion,
+                                   bool requireTransversal)
     : base_(std::move(base)), field_(std::move(field)), motion_(std::move(motion)) {
   if (!field_) throw InvalidInput("DeformingSurface: no offset field");
   if (motion_) {
@@ -53,11 +54,12 @@ DeformingSurface::DeformingSurface(Surface base, OffsetFieldPtr field, RigidMoti
                          "path of placements is Placements");
     if (k == FieldKind::Morph)
       throw InvalidInput("a rigid motion (" + motion_->describe() + ") cannot be combined with a Morph");
+    if (!requireTransversal) return;
     if (k != FieldKind::Static) checkTransversal(base_, *field_);
     checkMotionTransversal(*this);
     return;
   }
-  checkTransversal(base_, *field_);
+  if (requireTransversal) checkTransversal(base_, *field_);
 }
 
 Vec3 DeformingSurface::point(const Vec2& s, double t) const {
