@@ -34,3 +34,9 @@ add_executable(triple_events_bench triple_events.cpp)
 target_include_directories(triple_events_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/core/triple)
 target_link_libraries(triple_events_bench PRIVATE ${TRACER_BENCH_SCENARIOS})
 target_compile_options(triple_events_bench PRIVATE -Wall -Wextra -Wno-deprecated-declarations)
+
+# One tracked run of two BREP faces (bench/cases.py exports the table's cases): its phases,
+# the transition and boundary searches alone; for `perf record`.
+add_executable(profile_case profile_case.cpp)
+target_link_libraries(profile_case PRIVATE tracer_core)
+target_compile_options(profile_case PRIVATE -Wall -Wextra -Wno-deprecated-declarations)

@@ -77,6 +77,11 @@ const Field<TrackStats> kTrackStats[] = {
     {"seeded_frames", [](const TrackStats& s) { return pyValue(s.seededFrames); }},
     {"unverified_frames", [](const TrackStats& s) { return pyValue(s.unverifiedFrames); }},
     {"fallback_reasons", [](const TrackStats& s) { return pyValue(s.fallbackReasons); }},
+    {"search_seconds", [](const TrackStats& s) { return pyValue(s.searchSeconds); }},
+    {"boundary_seconds", [](const TrackStats& s) { return pyValue(s.boundarySeconds); }},
+    {"seed_seconds", [](const TrackStats& s) { return pyValue(s.seedSeconds); }},
+    {"evolve_seconds", [](const TrackStats& s) { return pyValue(s.evolveSeconds); }},
+    {"run_seconds", [](const TrackStats& s) { return pyValue(s.runSeconds); }},
 };
 
 // Per-frame scalars, one line per field: TrackResult.frame_fields() gives each as a list over

@@ -58,6 +58,10 @@ struct TransitionOptions {
   // Skip the cell pairs whose normal cones hold no parallel normals, before their system is
   // built (false: every pair whose bounding boxes meet is solved, as a check).
   bool normalCones = true;
+  // Two rigidly translating (or static) surfaces: solve the four equations in (s, s^) with t
+  // eliminated (transition_system.h, translationSystem) and recover t at each root (false: the
+  // general five equations in (s, s^, t), as a check; the same points).
+  bool eliminateTime = true;
 };
 
 struct TransitionStats {
@@ -69,9 +73,12 @@ struct TransitionStats {
   long singularRoots = 0;  // roots at singular points of a parametrisation, dropped (limit:
                            // a real transition exactly at a sphere's pole is dropped too)
   SolverStats solver;      // summed over pairs
+  bool timeEliminated = false;  // the search solved translationSystem (t eliminated)
 };
 
-// Every transition point with t in [min(t0,t1), max(t0,t1)], sorted by time. Uncertified
+// Every transition point with t in [min(t0,t1), max(t0,t1)], sorted by time. The cell pairs
+// are solved in parallel (TBB); the result does not depend on the number of threads (the
+// pairs' roots are merged in pair order). Uncertified
 // candidates where the system's Jacobian is singular (an isolated degenerate point) are polished
 // and merged into one Degenerate point; a root set of positive dimension gives one Degenerate
 // point per time (degenerate.h).

@@ -4,6 +4,7 @@
 #include "tracer/track/tracker.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <optional>
 #include <sstream>
@@ -11,6 +12,7 @@
 #include <Standard_Failure.hxx>
 
 #include "tracer/core/error.h"
+#include "tracer/core/timer.h"
 #include "tracer/track/degenerate.h"
 #include "tracer/track/events.h"
 
@@ -110,6 +112,8 @@ TrackResult Tracker::run(const std::vector<double>& times, const ProgressCallbac
 
   TrackResult result;
   TrackStats& st = result.stats;
+  const auto started = std::chrono::steady_clock::now();
+  auto finished = [&] { st.runSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(); };
   MarchOptions march;
   march.spacing = options_.spacing;
   march.tolerance = 0.1 * options_.tolerance;  // like evolution: margin below the tolerance
@@ -121,6 +125,7 @@ TrackResult Tracker::run(const std::vector<double>& times, const ProgressCallbac
   // curve marched whole); false if the seeding cannot vouch for them.
   auto reseed = [&](double at, std::vector<Loop>& out, SeedReport* report = nullptr) {
     SeedReport rep;
+    const ScopedSeconds timer(st.seedSeconds);
     out = seedLoops(*pair_, at, march, options_.seed, &rep);
     if (report) *report = rep;
     return rep.complete();
@@ -137,6 +142,7 @@ TrackResult Tracker::run(const std::vector<double>& times, const ProgressCallbac
     std::vector<Loop> loops;
     const bool ok = reseed(t0_, loops, &st.seed);
     for (int i = 0; i < total; ++i) frame(i, loops, times[i], ok);
+    finished();
     return result;
   }
 
@@ -151,7 +157,10 @@ TrackResult Tracker::run(const std::vector<double>& times, const ProgressCallbac
   bool searched = true;  // false: the transition search failed, every frame is seeded afresh
   if (options_.events) {
     if (const auto failure = failureOf(
-            [&] { result.transitions = findTransitionPoints(*pair_, t0_, t1_, options_.transitions); },
+            [&] {
+              const ScopedSeconds timer(st.searchSeconds);
+              result.transitions = findTransitionPoints(*pair_, t0_, t1_, options_.transitions);
+            },
             options_.fallback)) {
       searched = false;
       note("transition search: " + *failure);
@@ -170,6 +179,7 @@ TrackResult Tracker::run(const std::vector<double>& times, const ProgressCallbac
       const bool contact = std::any_of(result.transitions.begin(), result.transitions.end(),
                                        [](const TransitionPoint& p) { return p.dimension > 0; });
       try {
+        const ScopedSeconds timer(st.boundarySeconds);
         result.boundaryPoints = findBoundaryPoints(*pair_, t0_, t1_, options_.transitions.solver);
       } catch (const Cancelled&) {
         throw;
@@ -200,6 +210,7 @@ TrackResult Tracker::run(const std::vector<double>& times, const ProgressCallbac
       ++st.seededFrames;
       frame(i, loops, times[i], ok);
     }
+    finished();
     return result;
   }
   // The offset dt_p of each event: from the surgery radius, then small enough that no frame,
@@ -355,6 +366,7 @@ TrackResult Tracker::run(const std::vector<double>& times, const ProgressCallbac
     advance(times[i]);
     frame(i, loops, t, vouched);
   }
+  finished();
   return result;
 }
 

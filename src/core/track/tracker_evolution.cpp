@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "tracer/core/error.h"
+#include "tracer/core/timer.h"
 #include "tracer/track/boundary_end.h"
 #include "tracer/track/tracker.h"
 
@@ -219,6 +220,7 @@ void Tracker::trimToDomains(std::vector<Loop>& loops, double t) const {
 
 void Tracker::evolve(std::vector<Loop>& loops, double& t, double target, double& h, TrackStats& st,
                      double crossing, double crossingLast) const {
+  const ScopedSeconds timer(st.evolveSeconds);
   if (std::isnan(crossingLast)) crossingLast = crossing;
   const double crossLo = std::min(crossing, crossingLast),
                crossHi = std::max(crossing, crossingLast);

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "tracer/core/error.h"
+#include "tracer/core/timer.h"
 #include "tracer/core/segment_distance.h"
 #include "tracer/core/tangent_coordinates.h"
 #include "tracer/track/boundary_end.h"
@@ -44,7 +45,10 @@ Event Tracker::applyEvent(const TransitionPoint& p, double offset, std::vector<L
     // point (the topology after it is then the static intersection's, marched whole).
     e.kind = "degenerate";
     e.curvesBefore = static_cast<int>(loops.size());
-    loops = seedLoops(*pair_, after, march, options_.seed);
+    {
+      const ScopedSeconds timer(st.seedSeconds);
+      loops = seedLoops(*pair_, after, march, options_.seed);
+    }
     for (Loop& l : seedNearDegenerate(*pair_, p, after, loops, march)) loops.push_back(std::move(l));
     t = after;
     e.curvesAfter = static_cast<int>(loops.size());

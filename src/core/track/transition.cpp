@@ -1,12 +1,18 @@
 #include "tracer/track/transition.h"
 
 #include <Eigen/Dense>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <utility>
 
 #include "tracer/core/error.h"
 #include "tracer/core/tangent_coordinates.h"
 #include "tracer/track/degenerate.h"
+#include "tracer/trace/surface_cells.h"
 #include "tracer/track/transition_system.h"
 
 namespace tracer {
@@ -68,6 +74,13 @@ bool mayBeParallel(const NormalCone& a, const NormalCone& b) {
   return between <= a.angle + b.angle + 1e-9;
 }
 
+// The same for the cones of surface_cells.h (halfAngle pi: no bound).
+bool mayBeParallel(const DirectionCone& a, const DirectionCone& b) {
+  if (a.halfAngle >= 0.5 * M_PI || b.halfAngle >= 0.5 * M_PI) return true;
+  const double between = std::acos(std::clamp(std::abs(a.axis.dot(b.axis)), 0.0, 1.0));
+  return between <= a.halfAngle + b.halfAngle + 1e-9;
+}
+
 }  // namespace
 
 std::string toString(TransitionType type) {
@@ -114,18 +127,90 @@ void classifyTransition(const IntersectionPair& pair, TransitionPoint& p, double
   p.point = 0.5 * (x.X + y.X);
 }
 
-std::vector<TransitionPoint> findTransitionPoints(const IntersectionPair& pair, double t0, double t1,
-                                                  const TransitionOptions& o, TransitionStats* statsOut) {
-  const double lo = std::min(t0, t1), hi = std::max(t0, t1);
+namespace {
+
+// A root of one cell pair's system, in the pair's parameters and time.
+struct RawRoot {
+  Vec2 s, sh;
+  double t = 0;
+  bool certified = false;
+};
+
+// What one cell pair gave (the part of the search that runs in parallel): its roots, or the
+// points of a root set of positive dimension found on it, and the solver's counts; an error
+// (the pair budget ran out) is kept to be thrown in pair order.
+struct PairOutcome {
+  std::vector<RawRoot> roots;
+  bool rootSet = false;
+  std::vector<RootSetPoint> found;
+  SolverStats solver;
+  std::exception_ptr error;
+};
+
+// Solves f on [dlo, dhi] under the set budget; past it, explores A's cell box for a root set of
+// positive dimension and solves in full (under the pair budget) only where there is none.
+// Returns the solver's roots; out.rootSet and out.found are set where a root set was found.
+std::vector<SolverRoot> solveBudgeted(const std::vector<Bernstein>& f, const Eigen::VectorXd& dlo,
+                                      const Eigen::VectorXd& dhi, const IntersectionPair& pair, const ParamBox& boxA,
+                                      double lo, double hi, const TransitionOptions& o, PairOutcome& out) {
+  SolverStats ss;
+  SolverOptions budgeted = o.solver;
+  budgeted.maxBoxes = std::min(o.solver.maxBoxes, o.setBudget);
+  try {
+    std::vector<SolverRoot> roots = solvePolynomialSystem(f, dlo, dhi, budgeted, &ss);
+    out.solver += ss;
+    return roots;
+  } catch (const NotConverged&) {
+  }
+  out.solver += ss;
+  std::vector<RootSetPoint> found = exploreRootSet(pair, boxA, lo, hi);
+  if (!rootSets(pair, found, 1e-8 * (hi - lo)).empty()) {
+    out.rootSet = true;
+    out.found = std::move(found);
+    return {};
+  }
+  ss = SolverStats{};
+  SolverOptions full = o.solver;
+  full.maxBoxes = std::min(o.solver.maxBoxes, o.pairBudget);
+  std::vector<SolverRoot> roots = solvePolynomialSystem(f, dlo, dhi, full, &ss);
+  out.solver += ss;
+  return roots;
+}
+
+// Runs job(k, outcome[k]) for k < n in parallel (TBB); the outcomes are in job order whatever
+// the threads, so that what is made of them is the same.
+template <class Job>
+std::vector<PairOutcome> runJobs(size_t n, const Job& job) {
+  std::vector<PairOutcome> out(n);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t k = r.begin(); k != r.end(); ++k) {
+      try {
+        job(k, out[k]);
+      } catch (...) {
+        out[k].error = std::current_exception();
+      }
+    }
+  });
+  return out;
+}
+
+// The box growth of one variable of a cell: a sliver either way, a pole side shrunk.
+void sliver(bool poleLo, bool poleHi, double& lower, double& upper) {
+  lower = poleLo ? kCellGrowth : -kCellGrowth;
+  upper = poleHi ? 1 - kCellGrowth : 1 + kCellGrowth;
+}
+
+// The general search: the five equations in (s, s^, t) on every pair of deformed cells whose
+// boxes over the time range meet and whose normal cones allow parallel normals.
+std::vector<PairOutcome> generalSearch(const IntersectionPair& pair, double lo, double hi, const TransitionOptions& o,
+                                       TransitionStats& st) {
   const std::vector<DeformedCell> ca = deformedCells(pair.a(), lo, hi);
   const std::vector<DeformedCell> cb = deformedCells(pair.b(), lo, hi);
-  TransitionStats st;
-  std::vector<TransitionPoint> points;
-  std::vector<RootSetPoint> setPoints;  // found on pairs that hold a root set
   const double slack = 1e-9 * pair.size();
   // Normal cones, made on first use (only cells whose boxes meet another's need one).
   std::vector<NormalCone> coneA(ca.size()), coneB(cb.size());
   std::vector<bool> hasA(ca.size(), false), hasB(cb.size(), false);
+  std::vector<std::pair<size_t, size_t>> jobs;
   for (size_t ia = 0; ia < ca.size(); ++ia) {
     const DeformedCell& a = ca[ia];
     for (size_t ib = 0; ib < cb.size(); ++ib) {
@@ -141,135 +226,220 @@ std::vector<TransitionPoint> findTransitionPoints(const IntersectionPair& pair, 
         }
       }
       ++st.pairsSolved;
-      Eigen::VectorXd dlo(5), dhi(5);
-      dlo << a.box.u0, a.box.v0, b.box.u0, b.box.v0, lo;
-      dhi << a.box.u1, a.box.v1, b.box.u1, b.box.v1, hi;
-      // A root on a cell boundary (a knot, often where symmetric geometry puts it) is decided by
-      // rounding in the boundary coefficients: solve on the box grown by a sliver, and merge.
-      // A side on a pole row is shrunk instead: there the equations hold along the whole row
-      // (its u is arbitrary), a root set of positive dimension that is no transition (limit: a
-      // transition exactly at a pole is not found).
-      std::vector<Bernstein> f = transitionSystem(a, b);
-      const Surface* owner[5] = {&pair.a().base(), &pair.a().base(), &pair.b().base(), &pair.b().base(), nullptr};
-      for (int k = 0; k < 5; ++k) {
-        const double w = dhi(k) - dlo(k);
-        double lower = -kCellGrowth, upper = 1 + kCellGrowth;
-        if (owner[k]) {
-          const int dir = k % 2;
-          const ParamBox& box = owner[k]->box();
-          if (owner[k]->pole(dir, 0) && std::abs(dlo(k) - box.lower(dir)) <= 1e-12 * w) lower = kCellGrowth;
-          if (owner[k]->pole(dir, 1) && std::abs(dhi(k) - box.upper(dir)) <= 1e-12 * w) upper = 1 - kCellGrowth;
-        }
-        for (Bernstein& p : f) p = p.restricted(k, lower, upper);
-        const double lo0 = dlo(k);
-        dlo(k) = lo0 + lower * w;
-        dhi(k) = lo0 + upper * w;
+      jobs.emplace_back(ia, ib);
+    }
+  }
+  return runJobs(jobs.size(), [&](size_t k, PairOutcome& out) {
+    const DeformedCell& a = ca[jobs[k].first];
+    const DeformedCell& b = cb[jobs[k].second];
+    Eigen::VectorXd dlo(5), dhi(5);
+    dlo << a.box.u0, a.box.v0, b.box.u0, b.box.v0, lo;
+    dhi << a.box.u1, a.box.v1, b.box.u1, b.box.v1, hi;
+    // A root on a cell boundary (a knot, often where symmetric geometry puts it) is decided by
+    // rounding in the boundary coefficients: solve on the box grown by a sliver, and merge.
+    // A side on a pole row is shrunk instead: there the equations hold along the whole row
+    // (its u is arbitrary), a root set of positive dimension that is no transition (limit: a
+    // transition exactly at a pole is not found).
+    std::vector<Bernstein> f = transitionSystem(a, b);
+    const Surface* owner[5] = {&pair.a().base(), &pair.a().base(), &pair.b().base(), &pair.b().base(), nullptr};
+    for (int v = 0; v < 5; ++v) {
+      const double w = dhi(v) - dlo(v);
+      double lower = -kCellGrowth, upper = 1 + kCellGrowth;
+      if (owner[v]) {
+        const int dir = v % 2;
+        const ParamBox& box = owner[v]->box();
+        sliver(owner[v]->pole(dir, 0) && std::abs(dlo(v) - box.lower(dir)) <= 1e-12 * w,
+               owner[v]->pole(dir, 1) && std::abs(dhi(v) - box.upper(dir)) <= 1e-12 * w, lower, upper);
       }
-      // A root set of positive dimension (a contact along a curve or over an area) makes the
-      // solver chase it box by box: past a budget, explore the pair for such a set, and solve it
-      // in full only where there is none.
-      SolverStats ss;
-      std::vector<SolverRoot> roots;
-      {
-        SolverOptions budgeted = o.solver;
-        budgeted.maxBoxes = std::min(o.solver.maxBoxes, o.setBudget);
-        bool over = false;
-        try {
-          roots = solvePolynomialSystem(f, dlo, dhi, budgeted, &ss);
-        } catch (const NotConverged&) {
-          over = true;
-        }
-        st.solver += ss;
-        if (over) {
-          const std::vector<RootSetPoint> found = exploreRootSet(pair, a.box, lo, hi);
-          if (!rootSets(pair, found, 1e-8 * (hi - lo)).empty()) {
-            ++st.rootSetPairs;
-            setPoints.insert(setPoints.end(), found.begin(), found.end());
-            // Regular roots the exploration met on the way are transitions too (limit: others
-            // on this pair are not searched for).
-            for (const RootSetPoint& r : found) {
-              if (r.rank < 5) continue;
-              TransitionPoint p;
-              p.s = r.s;
-              p.sh = r.sh;
-              p.t = r.t;
-              try {
-                classifyTransition(pair, p, o.degenerateRatio);
-              } catch (const DegenerateGeometry&) {
-                continue;
-              }
-              if (std::none_of(points.begin(), points.end(), [&](const TransitionPoint& q) {
-                    return std::abs(q.t - p.t) <= 1e-9 * (hi - lo) && (q.point - p.point).norm() <= 1e-7 * pair.size();
-                  }))
-                points.push_back(p);
-            }
-            continue;
-          }
-          ss = SolverStats{};
-          SolverOptions full = o.solver;
-          full.maxBoxes = std::min(o.solver.maxBoxes, o.pairBudget);
-          roots = solvePolynomialSystem(f, dlo, dhi, full, &ss);
-          st.solver += ss;
-        }
-      }
-      for (const SolverRoot& r : roots) {
-        ++st.rootsFound;
-        if (r.x(4) < lo - 1e-12 * (hi - lo) || r.x(4) > hi + 1e-12 * (hi - lo)) continue;
-        if (!pair.a().base().contains(Vec2(r.x(0), r.x(1)), 1e-12) ||
-            !pair.b().base().contains(Vec2(r.x(2), r.x(3)), 1e-12))
+      for (Bernstein& p : f) p = p.restricted(v, lower, upper);
+      const double lo0 = dlo(v);
+      dlo(v) = lo0 + lower * w;
+      dhi(v) = lo0 + upper * w;
+    }
+    for (const SolverRoot& r : solveBudgeted(f, dlo, dhi, pair, a.box, lo, hi, o, out))
+      out.roots.push_back({Vec2(r.x(0), r.x(1)), Vec2(r.x(2), r.x(3)), r.x(4), r.certified});
+  });
+}
+
+// True if both fields are rigid translations (or static), with relative motion W = U_A - U_B
+// not zero: then the search eliminates t (translationSystem).
+bool rigidTranslations(const IntersectionPair& pair, Vec3& W) {
+  for (const DeformingSurface* s : {&pair.a(), &pair.b()}) {
+    const FieldKind k = s->field().kind();
+    if (k != FieldKind::Static && k != FieldKind::Translation) return false;
+  }
+  W = pair.a().field().constant() - pair.b().field().constant();
+  return W.norm() > 0;
+}
+
+// The hull of a cell's control points in the frame of the rows of R.
+void frameBox(const SurfaceCell& c, const Eigen::Matrix3d& R, Vec3& lo, Vec3& hi) {
+  const Bernstein wf = c.w.elevated(c.P[0].degrees());
+  lo = Vec3::Constant(1e300);
+  hi = Vec3::Constant(-1e300);
+  for (size_t f = 0; f < wf.size(); ++f) {
+    const Vec3 y = R * Vec3(c.P[0].coeffs()[f], c.P[1].coeffs()[f], c.P[2].coeffs()[f]) / wf.coeffs()[f];
+    lo = lo.cwiseMin(y);
+    hi = hi.cwiseMax(y);
+  }
+}
+
+// Two translating surfaces: the four equations in (s, s^) without t (translationSystem) on the
+// pairs of cells whose projections along W overlap, whose offset along W is crossed within the
+// time range (together: their boxes swept over the range meet, in a frame along W), and whose
+// normal cones allow parallel normals; t recovered at each root.
+std::vector<PairOutcome> translationSearch(const IntersectionPair& pair, const Vec3& W, double lo, double hi,
+                                           const TransitionOptions& o, TransitionStats& st) {
+  const SurfaceForms fa(pair.a().base()), fb(pair.b().base());
+  const double slack = 1e-9 * pair.size(), speed = W.norm();
+  const Vec3 d = W / speed, e1 = d.unitOrthogonal(), e2 = d.cross(e1);
+  Eigen::Matrix3d R;
+  R.row(0) = e1;
+  R.row(1) = e2;
+  R.row(2) = d;
+  std::vector<Vec3> loA(fa.cells().size()), hiA(fa.cells().size()), loB(fb.cells().size()), hiB(fb.cells().size());
+  for (size_t i = 0; i < fa.cells().size(); ++i) frameBox(fa.cells()[i], R, loA[i], hiA[i]);
+  for (size_t i = 0; i < fb.cells().size(); ++i) frameBox(fb.cells()[i], R, loB[i], hiB[i]);
+  std::vector<std::pair<size_t, size_t>> jobs;
+  for (size_t ia = 0; ia < fa.cells().size(); ++ia) {
+    for (size_t ib = 0; ib < fb.cells().size(); ++ib) {
+      ++st.cellPairs;
+      // x^ - x = t W: equal in e1, e2; along d, (x^ - x).d / |W| in [lo, hi].
+      if (loA[ia].x() - slack > hiB[ib].x() || loB[ib].x() - slack > hiA[ia].x() ||
+          loA[ia].y() - slack > hiB[ib].y() || loB[ib].y() - slack > hiA[ia].y() ||
+          loB[ib].z() - hiA[ia].z() > hi * speed + slack || hiB[ib].z() - loA[ia].z() < lo * speed - slack)
+        continue;
+      // (The cones are made here, before the jobs run: the forms are cached on first use.)
+      if (o.normalCones) {
+        if (!mayBeParallel(fa.normalCone(ia), fb.normalCone(ib))) {
+          ++st.pairsConeCulled;
           continue;
-        TransitionPoint p;
-        p.s = Vec2(r.x(0), r.x(1));
-        p.sh = Vec2(r.x(2), r.x(3));
-        p.t = r.x(4);
-        p.certified = r.certified;
-        // At a singular point of a parametrisation (a sphere's pole) X_0 x X_1 = 0 and the
-        // triple products vanish whatever the tangent planes do: keep only roots where both
-        // normals exist and are parallel.
-        {
-          const DeformedD1 x = pair.a().d1(p.s, p.t), y = pair.b().d1(p.sh, p.t);
-          const Vec3 n = x.normal(), nh = y.normal();
-          const double scale = x.X0.norm() * x.X1.norm() * y.X0.norm() * y.X1.norm();
-          if (!(n.norm() * nh.norm() > 1e-8 * scale)) {
-            ++st.singularRoots;
-            continue;
-          }
-          if (n.normalized().cross(nh.normalized()).norm() > 1e-6) continue;
         }
-        // An uncertified candidate where the Jacobian is singular is a degenerate point (the
-        // solver leaves several near it, at its stall width): polish it onto the point itself
-        // (Gauss-Newton converges there too, if linearly), and merge the cluster.
-        int rank = 5;
-        if (!p.certified) {
-          Vec2 s = p.s, sh = p.sh;
-          double t = p.t;
-          int rk = 5;
-          if (polishTransition(pair, s, sh, t, &rk) && pair.a().base().contains(s, 1e-12) &&
-              pair.b().base().contains(sh, 1e-12)) {
-            p.s = s;
-            p.sh = sh;
-            p.t = t;
-            rank = rk;
-          } else {
-            s = p.s;
-            sh = p.sh;
-            t = p.t;
-            polishTransition(pair, s, sh, t, &rank, 1e300);  // the rank at the candidate only
-          }
-        }
-        classifyTransition(pair, p, o.degenerateRatio);
-        if (rank < 5 || (!p.certified && transitionSingularity(pair, p.s, p.sh, p.t) < 1e-4))
-          p.type = TransitionType::Degenerate;
-        // Roots on a cell boundary are found from both cells: merge by point and time.
-        // (Degenerate candidates polish only linearly: a coarser merge.)
-        const bool degenerate = p.type == TransitionType::Degenerate;
-        const bool duplicate = std::any_of(points.begin(), points.end(), [&](const TransitionPoint& q) {
-          if ((q.type == TransitionType::Degenerate) != degenerate) return false;
-          return std::abs(q.t - p.t) <= (degenerate ? 1e-6 : 1e-9) * (hi - lo) &&
-                 (q.point - p.point).norm() <= (degenerate ? 1e-4 : 1e-7) * pair.size();
-        });
-        if (!duplicate) points.push_back(p);
+      } else {
+        fa.normal(ia);
+        fb.normal(ib);
       }
+      ++st.pairsSolved;
+      jobs.emplace_back(ia, ib);
+    }
+  }
+  return runJobs(jobs.size(), [&](size_t k, PairOutcome& out) {
+    const size_t ia = jobs[k].first, ib = jobs[k].second;
+    const SurfaceCell& a = fa.cells()[ia];
+    const SurfaceCell& b = fb.cells()[ib];
+    double local0[4], local1[4];
+    Eigen::VectorXd dlo(4), dhi(4);
+    for (int v = 0; v < 4; ++v) {
+      const SurfaceCell& c = v < 2 ? a : b;
+      const int dir = v % 2;
+      sliver(c.pole[dir][0], c.pole[dir][1], local0[v], local1[v]);
+      const double w = c.box.extent(dir);
+      dlo(v) = c.box.lower(dir) + local0[v] * w;
+      dhi(v) = c.box.lower(dir) + local1[v] * w;
+    }
+    const Form3 tangents[2] = {fa.tangent(0, ia), fa.tangent(1, ia)};
+    const std::vector<Bernstein> f = translationSystem(a, tangents, b, fb.normal(ib), e1, e2, local0, local1);
+    for (const SolverRoot& r : solveBudgeted(f, dlo, dhi, pair, a.box, lo, hi, o, out)) {
+      RawRoot q{Vec2(r.x(0), r.x(1)), Vec2(r.x(2), r.x(3)), 0, r.certified};
+      q.t = (pair.b().base().point(q.sh) - pair.a().base().point(q.s)).dot(W) / (speed * speed);
+      out.roots.push_back(q);
+    }
+  });
+}
+
+}  // namespace
+
+std::vector<TransitionPoint> findTransitionPoints(const IntersectionPair& pair, double t0, double t1,
+                                                  const TransitionOptions& o, TransitionStats* statsOut) {
+  const double lo = std::min(t0, t1), hi = std::max(t0, t1);
+  TransitionStats st;
+  Vec3 W;
+  st.timeEliminated = o.eliminateTime && rigidTranslations(pair, W);
+  const std::vector<PairOutcome> outcomes =
+      st.timeEliminated ? translationSearch(pair, W, lo, hi, o, st) : generalSearch(pair, lo, hi, o, st);
+  std::vector<TransitionPoint> points;
+  std::vector<RootSetPoint> setPoints;  // found on pairs that hold a root set
+  for (const PairOutcome& out : outcomes) {
+    if (out.error) std::rethrow_exception(out.error);
+    st.solver += out.solver;
+    if (out.rootSet) {
+      ++st.rootSetPairs;
+      setPoints.insert(setPoints.end(), out.found.begin(), out.found.end());
+      // Regular roots the exploration met on the way are transitions too (limit: others
+      // on this pair are not searched for).
+      for (const RootSetPoint& r : out.found) {
+        if (r.rank < 5) continue;
+        TransitionPoint p;
+        p.s = r.s;
+        p.sh = r.sh;
+        p.t = r.t;
+        try {
+          classifyTransition(pair, p, o.degenerateRatio);
+        } catch (const DegenerateGeometry&) {
+          continue;
+        }
+        if (std::none_of(points.begin(), points.end(), [&](const TransitionPoint& q) {
+              return std::abs(q.t - p.t) <= 1e-9 * (hi - lo) && (q.point - p.point).norm() <= 1e-7 * pair.size();
+            }))
+          points.push_back(p);
+      }
+      continue;
+    }
+    for (const RawRoot& r : out.roots) {
+      ++st.rootsFound;
+      if (r.t < lo - 1e-12 * (hi - lo) || r.t > hi + 1e-12 * (hi - lo)) continue;
+      if (!pair.a().base().contains(r.s, 1e-12) || !pair.b().base().contains(r.sh, 1e-12)) continue;
+      TransitionPoint p;
+      p.s = r.s;
+      p.sh = r.sh;
+      p.t = r.t;
+      p.certified = r.certified;
+      // At a singular point of a parametrisation (a sphere's pole) X_0 x X_1 = 0 and the
+      // triple products vanish whatever the tangent planes do: keep only roots where both
+      // normals exist and are parallel.
+      {
+        const DeformedD1 x = pair.a().d1(p.s, p.t), y = pair.b().d1(p.sh, p.t);
+        const Vec3 n = x.normal(), nh = y.normal();
+        const double scale = x.X0.norm() * x.X1.norm() * y.X0.norm() * y.X1.norm();
+        if (!(n.norm() * nh.norm() > 1e-8 * scale)) {
+          ++st.singularRoots;
+          continue;
+        }
+        if (n.normalized().cross(nh.normalized()).norm() > 1e-6) continue;
+      }
+      // An uncertified candidate where the Jacobian is singular is a degenerate point (the
+      // solver leaves several near it, at its stall width): polish it onto the point itself
+      // (Gauss-Newton converges there too, if linearly), and merge the cluster.
+      int rank = 5;
+      if (!p.certified) {
+        Vec2 s = p.s, sh = p.sh;
+        double t = p.t;
+        int rk = 5;
+        if (polishTransition(pair, s, sh, t, &rk) && pair.a().base().contains(s, 1e-12) &&
+            pair.b().base().contains(sh, 1e-12)) {
+          p.s = s;
+          p.sh = sh;
+          p.t = t;
+          rank = rk;
+        } else {
+          s = p.s;
+          sh = p.sh;
+          t = p.t;
+          polishTransition(pair, s, sh, t, &rank, 1e300);  // the rank at the candidate only
+        }
+      }
+      classifyTransition(pair, p, o.degenerateRatio);
+      if (rank < 5 || (!p.certified && transitionSingularity(pair, p.s, p.sh, p.t) < 1e-4))
+        p.type = TransitionType::Degenerate;
+      // Roots on a cell boundary are found from both cells: merge by point and time.
+      // (Degenerate candidates polish only linearly: a coarser merge.)
+      const bool degenerate = p.type == TransitionType::Degenerate;
+      const bool duplicate = std::any_of(points.begin(), points.end(), [&](const TransitionPoint& q) {
+        if ((q.type == TransitionType::Degenerate) != degenerate) return false;
+        return std::abs(q.t - p.t) <= (degenerate ? 1e-6 : 1e-9) * (hi - lo) &&
+               (q.point - p.point).norm() <= (degenerate ? 1e-4 : 1e-7) * pair.size();
+      });
+      if (!duplicate) points.push_back(p);
     }
   }
   // Root sets: one Degenerate point per time, over all the pairs that share it.

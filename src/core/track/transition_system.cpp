@@ -230,4 +230,33 @@ std::vector<Bernstein> transitionSystem(const DeformedCell& a, const DeformedCel
   return f;
 }
 
+std::vector<Bernstein> translationSystem(const SurfaceCell& a, const Form3 (&tangentsA)[2], const SurfaceCell& b,
+                                         const Form3& normalB, const Vec3& e1, const Vec3& e2, const double (&lo)[4],
+                                         const double (&hi)[4]) {
+  // A form of one side, restricted to that side's ranges (variables 0, 1 of the side).
+  auto cut = [&](const Bernstein& p, int side) {
+    Bernstein r = p;
+    for (int k = 0; k < 2; ++k)
+      if (r.degree(k) > 0) r.restrictTo(k, lo[2 * side + k], hi[2 * side + k]);
+    return r;
+  };
+  // e . P of a cell (the weight raised to P's degrees, so that both products below have the
+  // same degrees).
+  auto along = [](const SurfaceCell& c, const Vec3& e) {
+    Bernstein r = c.P[0] * e[0];
+    r.axpy(e[1], c.P[1]).axpy(e[2], c.P[2]);
+    return r;
+  };
+  const Bernstein wa = cut(a.w.elevated(a.P[0].degrees()), 0), wb = cut(b.w.elevated(b.P[0].degrees()), 1);
+  std::vector<Bernstein> f;
+  for (const Vec3* e : {&e1, &e2}) {
+    Bernstein r = outer(wa, cut(along(b, *e), 1));
+    r.axpy(-1.0, outer(cut(along(a, *e), 0), wb));
+    f.push_back(std::move(r));
+  }
+  const Form3 n = {cut(normalB[0], 1), cut(normalB[1], 1), cut(normalB[2], 1)};
+  for (const Form3& T : tangentsA) f.push_back(outerDot({cut(T[0], 0), cut(T[1], 0), cut(T[2], 0)}, n));
+  return f;
+}
+
 }  // namespace tracer
