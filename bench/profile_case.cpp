@@ -71,7 +71,7 @@ int run(int argc, char** argv) {
       const tracer::TrackResult res = tr.run(tr.evenTimes(frames));
       const double c = tracer::bench::cpuSeconds() - c0, w = wall() - w0;
       const tracer::TrackStats& s = res.stats;
-      std::printf("threads %d, %d frames: run %.3f s wall (%.3f s CPU); search %.3f, boundary %.3f, seed %.3f, "
+      std::printf("threads %d, %d frames: run %.3f s wall (%.3f s CPU); CPU: search %.3f, boundary %.3f, seed %.3f, "
                   "evolve %.3f, rest %.3f; %zu events, %zu transitions, %zu boundary points; steps %ld, samples evolved %ld, "
                   "fallbacks %d, reseeds %d\n",
                   th, frames, w, c, s.searchSeconds, s.boundarySeconds, s.seedSeconds, s.evolveSeconds,
@@ -87,9 +87,9 @@ int run(int argc, char** argv) {
         for (const auto& p : pts)
           std::printf("    transition t = %.17g %s s = (%.12g, %.12g) sh = (%.12g, %.12g)\n", p.t,
                       tracer::toString(p.type).c_str(), p.s.x(), p.s.y(), p.sh.x(), p.sh.y());
-      std::printf("  transition search alone: %.3f s wall, %.3f s CPU; %zu points; %ld cell pairs, %ld culled by cones, %ld solved, "
+      std::printf("  transition search alone: %.3f s wall, %.3f s CPU; %zu points; %ld cell pairs, %ld culled by cones, %ld solved (%ld systems), "
                   "%ld solver boxes, %ld roots\n",
-                  wall() - w0, tracer::bench::cpuSeconds() - c0, pts.size(), ts.cellPairs, ts.pairsConeCulled, ts.pairsSolved, ts.solver.boxes, ts.rootsFound);
+                  wall() - w0, tracer::bench::cpuSeconds() - c0, pts.size(), ts.cellPairs, ts.pairsConeCulled, ts.pairsSolved, ts.systems, ts.solver.boxes, ts.rootsFound);
     }
     {
       tracer::BoundaryStats bs;

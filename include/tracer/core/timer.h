@@ -1,21 +1,29 @@
-// Wall-clock phase timing for the run statistics (profiling figures, not results).
+// Phase timing for the run statistics (profiling figures, not results).
 #pragma once
 
-#include <chrono>
+#include <ctime>
 
 namespace tracer {
 
-// Adds the wall-clock seconds of its lifetime to `sum` (steady clock).
+// CPU seconds of the whole process (every thread), so that a phase run in parallel counts its
+// work, not its wall time; a machine's load does not inflate it.
+inline double processCpuSeconds() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+// Adds the process CPU seconds of its lifetime to `sum`.
 class ScopedSeconds {
  public:
-  explicit ScopedSeconds(double& sum) : sum_(sum), start_(std::chrono::steady_clock::now()) {}
-  ~ScopedSeconds() { sum_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+  explicit ScopedSeconds(double& sum) : sum_(sum), start_(processCpuSeconds()) {}
+  ~ScopedSeconds() { sum_ += processCpuSeconds() - start_; }
   ScopedSeconds(const ScopedSeconds&) = delete;
   ScopedSeconds& operator=(const ScopedSeconds&) = delete;
 
  private:
   double& sum_;
-  std::chrono::steady_clock::time_point start_;
+  double start_;
 };
 
 }  // namespace tracer

@@ -130,10 +130,10 @@ struct TrackStats {
   int seededFrames = 0;        // (also those seeded while the tracker could not vouch)
   int unverifiedFrames = 0;
   std::vector<std::string> fallbackReasons;  // one line per fallback: what failed, where
-  // Wall-clock seconds of the run's phases (profiling figures): the transition search, the
-  // boundary point search, every seeding (at t0, reseeds, after degenerate events), every
-  // evolution (between frames and across events), and the whole run; the rest of `run` is
-  // event surgery (cutting, marching the re-joins) and the frames' copies.
+  // CPU seconds (the process's, every thread) of the run's phases (profiling figures): the
+  // transition search, the boundary point search, every seeding (at t0, reseeds, after
+  // degenerate events), every evolution (between frames and across events), and the whole
+  // run; the rest of `run` is event surgery (cutting, marching the re-joins) and the frames.
   double searchSeconds = 0, boundarySeconds = 0, seedSeconds = 0, evolveSeconds = 0, runSeconds = 0;
   double meanRefineIterations() const {
     return samplesEvolved ? double(refineIterations) / samplesEvolved : 0;

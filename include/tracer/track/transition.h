@@ -74,6 +74,8 @@ struct TransitionStats {
                            // a real transition exactly at a sphere's pole is dropped too)
   SolverStats solver;      // summed over pairs
   bool timeEliminated = false;  // the search solved translationSystem (t eliminated)
+  long systems = 0;        // systems solved (translations: on pairs of cell parts, each
+                           // surviving cell pair quartered until the cones or boxes part)
 };
 
 // Every transition point with t in [min(t0,t1), max(t0,t1)], sorted by time. The cell pairs

@@ -47,15 +47,15 @@ std::vector<Bernstein> transitionSystem(const DeformedCell& a, const DeformedCel
 // x^ - x = t W, so t drops out. With e1, e2 a basis of the plane normal to W, the transition
 // points are the roots in (s0, s1, s^0, s^1) of the four polynomials
 //     e_k . (w P^ - w^ P)  (k = 1, 2),     T_0 . n^,     T_1 . n^
-// (P, w the homogeneous forms of a cell, T_i A's tangent numerators, n^ B's normal numerator,
-// zero sides divided out: surface_cells.h), and t = (x^ - x) . W / |W|^2 at each root. Each
-// polynomial is a sum of tensor products of a form in s and one in s^: no general products, and
-// one variable fewer than transitionSystem (whose three position equations, with t, these two
-// replace exactly). Each form is first restricted to [lo[k], hi[k]] of its own local variable
-// k (0, 1: A's; 2, 3: B's), the caller's slivers round the cells.
-std::vector<Bernstein> translationSystem(const SurfaceCell& a, const Form3 (&tangentsA)[2], const SurfaceCell& b,
-                                         const Form3& normalB, const Vec3& e1, const Vec3& e2, const double (&lo)[4],
-                                         const double (&hi)[4]);
+// (P, w the homogeneous forms of a cell part of A, T_i its tangent numerators, n^ the normal
+// numerator of a part of B, zero sides divided out: surface_cells.h), and t = (x^ - x) . W /
+// |W|^2 at each root. Each polynomial is a sum of tensor products of a form in s and one in
+// s^: no general products, and one variable fewer than transitionSystem (whose three
+// position equations, with t, these two replace exactly). Each form is first restricted to
+// [lo[k], hi[k]] of its own local variable k (0, 1: A's; 2, 3: B's), the caller's slivers
+// round the parts.
+std::vector<Bernstein> translationSystem(const CellPart& a, const CellPart& b, const Vec3& e1, const Vec3& e2,
+                                         const double (&lo)[4], const double (&hi)[4]);
 
 // Divides the vector polynomial v (its components together) by x_k or (1 - x_k) as long as it
 // vanishes on the face x_k = 0 or x_k = 1 of the box. A singular row of a parametrisation

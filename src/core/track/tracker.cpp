@@ -4,7 +4,6 @@
 #include "tracer/track/tracker.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -117,8 +116,8 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
 
   TrackResult result;
   TrackStats& st = result.stats;
-  const auto started = std::chrono::steady_clock::now();
-  auto finished = [&] { st.runSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(); };
+  const double started = processCpuSeconds();
+  auto finished = [&] { st.runSeconds = processCpuSeconds() - started; };
   MarchOptions march;
   march.spacing = options_.spacing;
   march.tolerance = 0.1 * options_.tolerance;  // like evolution: margin below the tolerance

@@ -136,14 +136,16 @@ struct RawRoot {
   bool certified = false;
 };
 
-// What one cell pair gave (the part of the search that runs in parallel): its roots, or the
-// points of a root set of positive dimension found on it, and the solver's counts; an error
-// (the pair budget ran out) is kept to be thrown in pair order.
+// What one cell pair gave (the part of the search that runs in parallel): its roots, and the
+// points of root sets of positive dimension found on it (on a system over the set budget,
+// whose roots are then not searched for), and the solver's counts; an error (the pair budget
+// ran out) is kept to be thrown in pair order.
 struct PairOutcome {
   std::vector<RawRoot> roots;
   bool rootSet = false;
   std::vector<RootSetPoint> found;
   SolverStats solver;
+  long systems = 0;  // systems solved (translations: pairs of cell parts)
   std::exception_ptr error;
 };
 
@@ -166,7 +168,7 @@ std::vector<SolverRoot> solveBudgeted(const std::vector<Bernstein>& f, const Eig
   std::vector<RootSetPoint> found = exploreRootSet(pair, boxA, lo, hi);
   if (!rootSets(pair, found, 1e-8 * (hi - lo)).empty()) {
     out.rootSet = true;
-    out.found = std::move(found);
+    out.found.insert(out.found.end(), found.begin(), found.end());
     return {};
   }
   ss = SolverStats{};
@@ -272,8 +274,8 @@ bool rigidTranslations(const IntersectionPair& pair, Vec3& W) {
   return W.norm() > 0;
 }
 
-// The hull of a cell's control points in the frame of the rows of R.
-void frameBox(const SurfaceCell& c, const Eigen::Matrix3d& R, Vec3& lo, Vec3& hi) {
+// The hull of a part's control points P / w in the frame of the rows of R.
+void frameBox(const CellPart& c, const Eigen::Matrix3d& R, Vec3& lo, Vec3& hi) {
   const Bernstein wf = c.w.elevated(c.P[0].degrees());
   lo = Vec3::Constant(1e300);
   hi = Vec3::Constant(-1e300);
@@ -284,65 +286,127 @@ void frameBox(const SurfaceCell& c, const Eigen::Matrix3d& R, Vec3& lo, Vec3& hi
   }
 }
 
+// A part of a cell with its box in the frame (e1, e2, d) of the motion.
+struct FramedPart {
+  CellPart part;
+  Vec3 lo, hi;
+};
+
+// A surviving cell pair is quartered once (the larger of its cells, by box) unless both normal
+// cones are narrower than kNarrow (radians), as the static systems do it (surface_cells.h,
+// refinePairs), and the quarters tested again. Measured on the bench's cases (bench/README.md):
+// one level saves systems where cones are wide (a tube's cell, a sphere's) at little cost
+// elsewhere; deeper levels cost more in quarters than they save in systems.
+constexpr int kPartDepth = 1;
+constexpr double kNarrow = 0.1;
+
+// The translation search's culling, without building a system.
+struct FrameTest {
+  double slack, lo, hi, speed;  // times [lo, hi], |W|
+  bool cones;
+  // False if the parts cannot hold a transition point: x^ - x = t W needs equal coordinates
+  // along e1, e2 and (x^ - x) . d / |W| in [lo, hi]; N || N^ needs their cones to allow it.
+  bool possible(const FramedPart& a, const FramedPart& b) const {
+    if (a.lo.x() - slack > b.hi.x() || b.lo.x() - slack > a.hi.x() || a.lo.y() - slack > b.hi.y() ||
+        b.lo.y() - slack > a.hi.y() || b.lo.z() - a.hi.z() > hi * speed + slack ||
+        b.hi.z() - a.lo.z() < lo * speed - slack)
+      return false;
+    return !cones || mayBeParallel(a.part.normalCone, b.part.normalCone);
+  }
+};
+
+// The pairs of parts of a and b (a possible pair on entry) that the test leaves, quartering
+// the larger of the two (by its box) until both cones are narrow or the depth is spent; in a
+// fixed order.
+void refineParts(const FramedPart& a, const FramedPart& b, int depth, const FrameTest& test,
+                 const Eigen::Matrix3d& R, std::vector<std::pair<FramedPart, FramedPart>>& out) {
+  if (depth <= 0 || (a.part.normalCone.halfAngle < kNarrow && b.part.normalCone.halfAngle < kNarrow)) {
+    out.emplace_back(a, b);
+    return;
+  }
+  const bool splitA = (a.part.hi - a.part.lo).norm() >= (b.part.hi - b.part.lo).norm();
+  for (const CellPart& q : SurfaceForms::quarters(splitA ? a.part : b.part)) {
+    FramedPart f{q, Vec3::Zero(), Vec3::Zero()};
+    frameBox(q, R, f.lo, f.hi);
+    if (splitA ? test.possible(f, b) : test.possible(a, f))
+      refineParts(splitA ? f : a, splitA ? b : f, depth - 1, test, R, out);
+  }
+}
+
 // Two translating surfaces: the four equations in (s, s^) without t (translationSystem) on the
 // pairs of cells whose projections along W overlap, whose offset along W is crossed within the
 // time range (together: their boxes swept over the range meet, in a frame along W), and whose
-// normal cones allow parallel normals; t recovered at each root.
+// normal cones allow parallel normals; such a pair is quartered into parts (refineParts)
+// before any system is built, and t is recovered at each root.
 std::vector<PairOutcome> translationSearch(const IntersectionPair& pair, const Vec3& W, double lo, double hi,
                                            const TransitionOptions& o, TransitionStats& st) {
   const SurfaceForms fa(pair.a().base()), fb(pair.b().base());
-  const double slack = 1e-9 * pair.size(), speed = W.norm();
+  const double speed = W.norm();
   const Vec3 d = W / speed, e1 = d.unitOrthogonal(), e2 = d.cross(e1);
   Eigen::Matrix3d R;
   R.row(0) = e1;
   R.row(1) = e2;
   R.row(2) = d;
-  std::vector<Vec3> loA(fa.cells().size()), hiA(fa.cells().size()), loB(fb.cells().size()), hiB(fb.cells().size());
-  for (size_t i = 0; i < fa.cells().size(); ++i) frameBox(fa.cells()[i], R, loA[i], hiA[i]);
-  for (size_t i = 0; i < fb.cells().size(); ++i) frameBox(fb.cells()[i], R, loB[i], hiB[i]);
+  const FrameTest test{1e-9 * pair.size(), lo, hi, speed, o.normalCones};
+  // Frame boxes of the cells (their forms, and so the cones, are made only for cells that
+  // meet another's box).
+  auto framed = [&](const SurfaceCell& c) {
+    FramedPart f;
+    for (int k = 0; k < 3; ++k) f.part.P[k] = c.P[k];
+    f.part.w = c.w;
+    frameBox(f.part, R, f.lo, f.hi);
+    return f;
+  };
+  std::vector<FramedPart> pa, pb;
+  for (const SurfaceCell& c : fa.cells()) pa.push_back(framed(c));
+  for (const SurfaceCell& c : fb.cells()) pb.push_back(framed(c));
+  std::vector<bool> madeA(pa.size(), false), madeB(pb.size(), false);
+  auto make = [](const SurfaceForms& forms, size_t i, std::vector<FramedPart>& parts, std::vector<bool>& made) {
+    if (made[i]) return;
+    const Vec3 flo = parts[i].lo, fhi = parts[i].hi;
+    parts[i] = {forms.part(i), flo, fhi};
+    made[i] = true;
+  };
   std::vector<std::pair<size_t, size_t>> jobs;
-  for (size_t ia = 0; ia < fa.cells().size(); ++ia) {
-    for (size_t ib = 0; ib < fb.cells().size(); ++ib) {
+  FrameTest boxesOnly = test;
+  boxesOnly.cones = false;
+  for (size_t ia = 0; ia < pa.size(); ++ia) {
+    for (size_t ib = 0; ib < pb.size(); ++ib) {
       ++st.cellPairs;
-      // x^ - x = t W: equal in e1, e2; along d, (x^ - x).d / |W| in [lo, hi].
-      if (loA[ia].x() - slack > hiB[ib].x() || loB[ib].x() - slack > hiA[ia].x() ||
-          loA[ia].y() - slack > hiB[ib].y() || loB[ib].y() - slack > hiA[ia].y() ||
-          loB[ib].z() - hiA[ia].z() > hi * speed + slack || hiB[ib].z() - loA[ia].z() < lo * speed - slack)
+      if (!boxesOnly.possible(pa[ia], pb[ib])) continue;
+      make(fa, ia, pa, madeA);
+      make(fb, ib, pb, madeB);
+      if (!test.possible(pa[ia], pb[ib])) {
+        ++st.pairsConeCulled;
         continue;
-      // (The cones are made here, before the jobs run: the forms are cached on first use.)
-      if (o.normalCones) {
-        if (!mayBeParallel(fa.normalCone(ia), fb.normalCone(ib))) {
-          ++st.pairsConeCulled;
-          continue;
-        }
-      } else {
-        fa.normal(ia);
-        fb.normal(ib);
       }
       ++st.pairsSolved;
       jobs.emplace_back(ia, ib);
     }
   }
   return runJobs(jobs.size(), [&](size_t k, PairOutcome& out) {
-    const size_t ia = jobs[k].first, ib = jobs[k].second;
-    const SurfaceCell& a = fa.cells()[ia];
-    const SurfaceCell& b = fb.cells()[ib];
-    double local0[4], local1[4];
-    Eigen::VectorXd dlo(4), dhi(4);
-    for (int v = 0; v < 4; ++v) {
-      const SurfaceCell& c = v < 2 ? a : b;
-      const int dir = v % 2;
-      sliver(c.pole[dir][0], c.pole[dir][1], local0[v], local1[v]);
-      const double w = c.box.extent(dir);
-      dlo(v) = c.box.lower(dir) + local0[v] * w;
-      dhi(v) = c.box.lower(dir) + local1[v] * w;
-    }
-    const Form3 tangents[2] = {fa.tangent(0, ia), fa.tangent(1, ia)};
-    const std::vector<Bernstein> f = translationSystem(a, tangents, b, fb.normal(ib), e1, e2, local0, local1);
-    for (const SolverRoot& r : solveBudgeted(f, dlo, dhi, pair, a.box, lo, hi, o, out)) {
-      RawRoot q{Vec2(r.x(0), r.x(1)), Vec2(r.x(2), r.x(3)), 0, r.certified};
-      q.t = (pair.b().base().point(q.sh) - pair.a().base().point(q.s)).dot(W) / (speed * speed);
-      out.roots.push_back(q);
+    std::vector<std::pair<FramedPart, FramedPart>> parts;
+    refineParts(pa[jobs[k].first], pb[jobs[k].second], kPartDepth, test, R, parts);
+    for (const auto& [fa_, fb_] : parts) {
+      const CellPart& a = fa_.part;
+      const CellPart& b = fb_.part;
+      ++out.systems;
+      double local0[4], local1[4];
+      Eigen::VectorXd dlo(4), dhi(4);
+      for (int v = 0; v < 4; ++v) {
+        const CellPart& c = v < 2 ? a : b;
+        const int dir = v % 2;
+        sliver(c.pole[dir][0], c.pole[dir][1], local0[v], local1[v]);
+        const double w = c.box.extent(dir);
+        dlo(v) = c.box.lower(dir) + local0[v] * w;
+        dhi(v) = c.box.lower(dir) + local1[v] * w;
+      }
+      const std::vector<Bernstein> f = translationSystem(a, b, e1, e2, local0, local1);
+      for (const SolverRoot& r : solveBudgeted(f, dlo, dhi, pair, a.box, lo, hi, o, out)) {
+        RawRoot q{Vec2(r.x(0), r.x(1)), Vec2(r.x(2), r.x(3)), 0, r.certified};
+        q.t = (pair.b().base().point(q.sh) - pair.a().base().point(q.s)).dot(W) / (speed * speed);
+        out.roots.push_back(q);
+      }
     }
   });
 }
@@ -362,6 +426,7 @@ std::vector<TransitionPoint> findTransitionPoints(const IntersectionPair& pair, 
   for (const PairOutcome& out : outcomes) {
     if (out.error) std::rethrow_exception(out.error);
     st.solver += out.solver;
+    st.systems += out.systems;
     if (out.rootSet) {
       ++st.rootSetPairs;
       setPoints.insert(setPoints.end(), out.found.begin(), out.found.end());
@@ -383,7 +448,6 @@ std::vector<TransitionPoint> findTransitionPoints(const IntersectionPair& pair, 
             }))
           points.push_back(p);
       }
-      continue;
     }
     for (const RawRoot& r : out.roots) {
       ++st.rootsFound;
@@ -407,6 +471,11 @@ std::vector<TransitionPoint> findTransitionPoints(const IntersectionPair& pair, 
         }
         if (n.normalized().cross(nh.normalized()).norm() > 1e-6) continue;
       }
+      // The solver's certificate is not rigorous (no outward rounding): deep in the subdivision
+      // at a point where the Jacobian is singular (a monkey saddle) the system's values are
+      // rounding noise, and a box of noise can pass the Krawczyk test. Such a root is treated
+      // as uncertified.
+      if (p.certified && transitionSingularity(pair, p.s, p.sh, p.t) < 1e-4) p.certified = false;
       // An uncertified candidate where the Jacobian is singular is a degenerate point (the
       // solver leaves several near it, at its stall width): polish it onto the point itself
       // (Gauss-Newton converges there too, if linearly), and merge the cluster.

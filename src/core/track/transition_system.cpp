@@ -148,7 +148,9 @@ std::vector<DeformedCell> deformedCells(const DeformingSurface& s, double t0, do
       DeformedCell c;
       c.box = {us[i], us[i + 1], vs[j], vs[j + 1]};
       const std::vector<Bernstein> x = restrictedPatch(base.patches(), c.box);  // w x, w
-      const Bernstein w = liftVariables(x[3], 3, {0, 1});
+      // A non-rational patch's weight is 1: of degree 0, so that no product carries its
+      // (constant) coefficients at the patch's degrees.
+      const Bernstein w = base.patches().rational() ? liftVariables(x[3], 3, {0, 1}) : Bernstein({0, 0, 0}, 1.0);
       Bernstein P[3];
       for (int k = 0; k < 3; ++k) P[k] = liftVariables(x[k], 3, {0, 1});
       switch (field.kind()) {
@@ -173,7 +175,7 @@ std::vector<DeformedCell> deformedCells(const DeformingSurface& s, double t0, do
           const Vec2 a = field.targetParameter(Vec2(c.box.u0, c.box.v0));
           const Vec2 b = field.targetParameter(Vec2(c.box.u1, c.box.v1));
           const std::vector<Bernstein> y = restrictedPatch(target->patches(), {a.x(), b.x(), a.y(), b.y()});
-          const Bernstein v = liftVariables(y[3], 3, {0, 1});
+          const Bernstein v = target->patches().rational() ? liftVariables(y[3], 3, {0, 1}) : Bernstein({0, 0, 0}, 1.0);
           const Bernstein oneMinusT = Bernstein::affine(3, 2, 1 - t0, 1 - t1);
           for (int k = 0; k < 3; ++k) c.N[k] = oneMinusT * P[k] * v + tLocal * liftVariables(y[k], 3, {0, 1}) * w;
           c.D = w * v;
@@ -230,9 +232,8 @@ std::vector<Bernstein> transitionSystem(const DeformedCell& a, const DeformedCel
   return f;
 }
 
-std::vector<Bernstein> translationSystem(const SurfaceCell& a, const Form3 (&tangentsA)[2], const SurfaceCell& b,
-                                         const Form3& normalB, const Vec3& e1, const Vec3& e2, const double (&lo)[4],
-                                         const double (&hi)[4]) {
+std::vector<Bernstein> translationSystem(const CellPart& a, const CellPart& b, const Vec3& e1, const Vec3& e2,
+                                         const double (&lo)[4], const double (&hi)[4]) {
   // A form of one side, restricted to that side's ranges (variables 0, 1 of the side).
   auto cut = [&](const Bernstein& p, int side) {
     Bernstein r = p;
@@ -242,7 +243,7 @@ std::vector<Bernstein> translationSystem(const SurfaceCell& a, const Form3 (&tan
   };
   // e . P of a cell (the weight raised to P's degrees, so that both products below have the
   // same degrees).
-  auto along = [](const SurfaceCell& c, const Vec3& e) {
+  auto along = [](const CellPart& c, const Vec3& e) {
     Bernstein r = c.P[0] * e[0];
     r.axpy(e[1], c.P[1]).axpy(e[2], c.P[2]);
     return r;
@@ -254,8 +255,8 @@ std::vector<Bernstein> translationSystem(const SurfaceCell& a, const Form3 (&tan
     r.axpy(-1.0, outer(cut(along(a, *e), 0), wb));
     f.push_back(std::move(r));
   }
-  const Form3 n = {cut(normalB[0], 1), cut(normalB[1], 1), cut(normalB[2], 1)};
-  for (const Form3& T : tangentsA) f.push_back(outerDot({cut(T[0], 0), cut(T[1], 0), cut(T[2], 0)}, n));
+  const Form3 n = {cut(b.normal[0], 1), cut(b.normal[1], 1), cut(b.normal[2], 1)};
+  for (const Form3& T : a.tangent) f.push_back(outerDot({cut(T[0], 0), cut(T[1], 0), cut(T[2], 0)}, n));
   return f;
 }
 
