@@ -78,6 +78,8 @@ int run(int argc, char** argv) {
                   s.runSeconds - s.searchSeconds - s.boundarySeconds - s.seedSeconds - s.evolveSeconds,
                   res.events.size(), res.transitions.size(), res.boundaryPoints.size(), s.steps, s.samplesEvolved,
                   s.fallbacks, s.evolutionReseeds);
+      if (r == 0 && th == 1)
+        for (const std::string& why : s.fallbackReasons) std::printf("    fallback: %s\n", why.c_str());
     }
     {
       tracer::TransitionStats ts;

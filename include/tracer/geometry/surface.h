@@ -79,6 +79,8 @@ class Surface {
   Vec2 faceParameters(const Vec2& s) const;
   // The surface the face had before conversion (null when it was a B-spline already).
   const Handle(Geom_Surface)& original() const { return original_; }
+  // The face's UV bounds on original().
+  const ParamBox& faceBox() const { return faceBox_; }
   void setOriginal(const Handle(Geom_Surface)& s, const ParamBox& faceBox) {
     original_ = s;
     faceBox_ = faceBox;

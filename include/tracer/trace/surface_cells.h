@@ -56,6 +56,9 @@ struct DirectionCone {
   double halfAngle = M_PI;
 };
 DirectionCone directionCone(const Form3& f);
+// Can a vector of cone a be parallel (or opposite) to one of cone b? Perpendicular?
+bool parallelPossible(const DirectionCone& a, const DirectionCone& b);
+bool perpendicularPossible(const DirectionCone& a, const DirectionCone& b);
 
 // The product a(x) b(y) of forms in separate variables (x first, then y): a tensor product,
 // whose coefficients are the products of the factors' (no binomial weights, no elevation).
@@ -125,7 +128,9 @@ void refinePairs(const CellPart& a, const CellPart& b, double slack, int depth,
 // 10^4 cells meets another face on a few of them).
 class SurfaceForms {
  public:
-  explicit SurfaceForms(const Surface& s);
+  // boundary false: the cells alone, edges() and corners() empty (their forms are then made
+  // only for the cells a system needs).
+  explicit SurfaceForms(const Surface& s, bool boundary = true);
   const Surface& surface() const { return *surface_; }
   const std::vector<SurfaceCell>& cells() const { return cells_; }
   // The box's boundary iso-lines (not poles), and the seams of periodic directions.

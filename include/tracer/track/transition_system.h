@@ -57,6 +57,17 @@ std::vector<Bernstein> transitionSystem(const DeformedCell& a, const DeformedCel
 std::vector<Bernstein> translationSystem(const CellPart& a, const CellPart& b, const Vec3& e1, const Vec3& e2,
                                          const double (&lo)[4], const double (&hi)[4]);
 
+// True if both surfaces move rigidly by translations (or stand still) and not by the same one:
+// then W = U_a - U_b, their relative velocity, and the searches eliminate t.
+bool relativeTranslation(const DeformingSurface& a, const DeformingSurface& b, Vec3& W);
+
+// The frame (e1, e2, d) of a relative velocity W: d = W / |W|, as the rows of the result.
+Eigen::Matrix3d motionFrame(const Vec3& W);
+
+// The hull of the control points P / w of a form (any number of variables; w of P's degrees or
+// of degree 0) in the frame of the rows of R: the box [lo, hi] holds R x over the form's box.
+void frameHull(const Bernstein (&P)[3], const Bernstein& w, const Eigen::Matrix3d& R, Vec3& lo, Vec3& hi);
+
 // Divides the vector polynomial v (its components together) by x_k or (1 - x_k) as long as it
 // vanishes on the face x_k = 0 or x_k = 1 of the box. A singular row of a parametrisation
 // (a sphere's pole: all poles of the row coincide) makes the tangent numerators vanish there

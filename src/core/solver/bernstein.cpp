@@ -297,20 +297,38 @@ Bernstein Bernstein::operator*(const Bernstein& o) const {
     b[f] = o.coeffs_[f] * w;
     ++f;
   } while (next(idx, o.degrees_));
+  // o's coefficients in runs along the last variable (contiguous in both o and r): each run's
+  // offset in r relative to a term of this polynomial. The sums into each coefficient of r are
+  // made in the same order as term by term (by this polynomial's terms), so the result is the
+  // same to the bit.
+  const int n = vars();
+  const size_t run = n > 0 ? static_cast<size_t>(o.degrees_[n - 1]) + 1 : 1;
+  std::vector<size_t> runOffset;
+  {
+    std::vector<int> ib(vars(), 0);
+    for (size_t fb = 0; fb < b.size(); fb += run) {
+      size_t off = 0;
+      for (int k = 0; k + 1 < n; ++k) off += ib[k] * r.strides_[k];
+      runOffset.push_back(off);
+      int k = n - 2;
+      for (; k >= 0; --k) {
+        if (++ib[k] <= o.degrees_[k]) break;
+        ib[k] = 0;
+      }
+    }
+  }
   std::vector<int> ia(vars(), 0);
   size_t fa = 0;
   do {
-    if (a[fa] != 0) {
+    const double av = a[fa];
+    if (av != 0) {
       size_t base = 0;
-      for (int k = 0; k < vars(); ++k) base += ia[k] * r.strides_[k];
-      std::vector<int> ib(vars(), 0);
-      size_t fb = 0;
-      do {
-        size_t off = base;
-        for (int k = 0; k < vars(); ++k) off += ib[k] * r.strides_[k];
-        r.coeffs_[off] += a[fa] * b[fb];
-        ++fb;
-      } while (next(ib, o.degrees_));
+      for (int k = 0; k < n; ++k) base += ia[k] * r.strides_[k];
+      const double* src = b.data();
+      for (size_t q = 0; q < runOffset.size(); ++q, src += run) {
+        double* dst = r.coeffs_.data() + base + runOffset[q];
+        for (size_t j = 0; j < run; ++j) dst[j] += av * src[j];
+      }
     }
     ++fa;
   } while (next(ia, degrees_));

@@ -45,20 +45,6 @@ bool boxesMeet(const Vec3& lo1, const Vec3& hi1, const Vec3& lo2, const Vec3& hi
   return !(((lo1.array() - slack) > hi2.array()).any() || ((lo2.array() - slack) > hi1.array()).any());
 }
 
-// Can a vector of cone a be parallel (or opposite) to one of cone b?
-bool parallelPossible(const DirectionCone& a, const DirectionCone& b) {
-  if (a.halfAngle >= 0.5 * M_PI || b.halfAngle >= 0.5 * M_PI) return true;
-  const double angle = std::acos(std::min(1.0, std::abs(a.axis.dot(b.axis))));
-  return angle <= a.halfAngle + b.halfAngle + 1e-9;
-}
-
-// Can a vector of cone a be perpendicular to one of cone b?
-bool perpendicularPossible(const DirectionCone& a, const DirectionCone& b) {
-  if (a.halfAngle >= 0.5 * M_PI || b.halfAngle >= 0.5 * M_PI) return true;
-  const double angle = std::acos(std::clamp(a.axis.dot(b.axis), -1.0, 1.0));
-  return std::abs(angle - 0.5 * M_PI) <= a.halfAngle + b.halfAngle + 1e-9;
-}
-
 // The cell variables of a cell (u, v), pole sides shrunk.
 void cellVariables(const SurfaceCell& c, std::vector<CellVariable>& vars) {
   for (int dir = 0; dir < 2; ++dir) {

@@ -13,12 +13,6 @@ bool boxesMeet(const Vec3& lo1, const Vec3& hi1, const Vec3& lo2, const Vec3& hi
   return !(((lo1.array() - slack) > hi2.array()).any() || ((lo2.array() - slack) > hi1.array()).any());
 }
 
-bool perpendicularPossible(const DirectionCone& a, const DirectionCone& b) {
-  if (a.halfAngle >= 0.5 * M_PI || b.halfAngle >= 0.5 * M_PI) return true;
-  const double angle = std::acos(std::clamp(a.axis.dot(b.axis), -1.0, 1.0));
-  return std::abs(angle - 0.5 * M_PI) <= a.halfAngle + b.halfAngle + 1e-9;
-}
-
 void partVariables(const CellPart& c, std::vector<CellVariable>& vars) {
   for (int dir = 0; dir < 2; ++dir) {
     CellVariable v;

@@ -126,6 +126,18 @@ DirectionCone directionCone(const Form3& f) {
   return cone;
 }
 
+bool parallelPossible(const DirectionCone& a, const DirectionCone& b) {
+  if (a.halfAngle >= 0.5 * M_PI || b.halfAngle >= 0.5 * M_PI) return true;
+  const double angle = std::acos(std::min(1.0, std::abs(a.axis.dot(b.axis))));
+  return angle <= a.halfAngle + b.halfAngle + 1e-9;
+}
+
+bool perpendicularPossible(const DirectionCone& a, const DirectionCone& b) {
+  if (a.halfAngle >= 0.5 * M_PI || b.halfAngle >= 0.5 * M_PI) return true;
+  const double angle = std::acos(std::clamp(a.axis.dot(b.axis), -1.0, 1.0));
+  return std::abs(angle - 0.5 * M_PI) <= a.halfAngle + b.halfAngle + 1e-9;
+}
+
 Bernstein sideForm(const Bernstein& p, int dir, int end) { return sliceVariable(p, dir, end); }
 
 Bernstein outer(const Bernstein& a, const Bernstein& b) {
@@ -245,8 +257,9 @@ void refinePairs(const CellPart& a, const CellPart& b, double slack, int depth,
   }
 }
 
-SurfaceForms::SurfaceForms(const Surface& s) : surface_(&s), cells_(surfaceCells(s)) {
+SurfaceForms::SurfaceForms(const Surface& s, bool boundary) : surface_(&s), cells_(surfaceCells(s)) {
   derived_.resize(cells_.size());
+  if (!boundary) return;
   const ParamBox& box = s.box();
   const char names[2] = {'u', 'v'};
   for (int dir = 0; dir < 2; ++dir) {

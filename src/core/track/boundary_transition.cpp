@@ -11,6 +11,7 @@
 #include "tracer/core/tangent_coordinates.h"
 #include "tracer/track/boundary_end.h"
 #include "tracer/track/boundary_pieces.h"
+#include "tracer/trace/surface_cells.h"
 #include "tracer/track/transition_system.h"
 
 namespace tracer {
@@ -232,6 +233,11 @@ std::vector<BoundaryPoint> findBoundaryPoints(const IntersectionPair& pair, doub
     if (!duplicate) points.push_back(p);
   };
   auto inTime = [&](double t) { return t >= lo - 1e-12 * (hi - lo) && t <= hi + 1e-12 * (hi - lo); };
+  // Two translating surfaces: t drops out of the tangency systems as it does out of the
+  // transition system (transition_system.h, translationSystem).
+  Vec3 W;
+  const bool rigid = relativeTranslation(pair.a(), pair.b(), W);
+  const Eigen::Matrix3d R = rigid ? motionFrame(W) : Eigen::Matrix3d::Identity();
   for (int side = 0; side < 2; ++side) {
     const DeformingSurface& O = sideSurface(pair, side);
     const DeformingSurface& H = sideSurface(pair, 1 - side);
@@ -281,7 +287,111 @@ std::vector<BoundaryPoint> findBoundaryPoints(const IntersectionPair& pair, doub
       }
       return *forms[i];
     };
+    // A root (w, s_H, t) of a tangency system on a piece of curve c.
+    auto tangencyRoot = [&](const BoundaryCurve& c, const EdgePiece& piece, Eigen::VectorXd x, bool certified) {
+      if (!piece.exact) {
+        Eigen::VectorXd h(4);
+        h << 1e-7 * (c.w1 - c.w0), 1e-7 * hs.box().extent(0), 1e-7 * hs.box().extent(1), 1e-7 * (hi - lo);
+        // A root of the approximation only: no tangency of the exact curve near it.
+        if (!polish(tangencyResidual(c), x, h, 1e-13 * size, 1e-8 * size)) return;
+      }
+      const double w = x(0), t = x(3);
+      const double span = c.w1 - c.w0;
+      if (!inTime(t)) return;
+      // Strictly inside the curve: a tangency at a corner is not generic (limit).
+      if (!c.periodic && (w <= c.w0 + 1e-9 * span || w >= c.w1 - 1e-9 * span)) return;
+      const Vec2 sH(x(1), x(2));
+      if (!regularOnH(sH, t)) return;
+      BoundaryPoint p;
+      p.kind = BoundaryPointKind::Tangency;
+      p.side = side;
+      p.curve = c.index;
+      p.name = c.name;
+      p.t = t;
+      p.certified = certified;
+      assign(p, O.base().wrap(c.point(w)), sH);
+      add(p);
+    };
+    // The curve runs parallel to the edge wherever it crosses the cells (two planes with a
+    // common edge direction): no isolated tangency, and the solver would chase a 2-D root set.
+    // Limit: a curve that lies along the edge at some instant is not reported.
+    auto parallelRun = [&](const Bernstein& f, const std::vector<Bernstein>& T, const std::vector<Bernstein>& n) {
+      return maxAbs(f) <= 1e-12 * std::max(maxAbs(T[0]) + maxAbs(T[1]) + maxAbs(T[2]), 1e-300) *
+                              std::max(maxAbs(n[0]) + maxAbs(n[1]) + maxAbs(n[2]), 1e-300);
+    };
+    if (rigid) {
+      // x_H - x_O = t (U_O - U_H) = t sigma W at a tangency; with e1, e2 normal to W, the
+      // three polynomials in (w, s_H)
+      //     e_k . (D_O P_H - w_H E),   T_w . n_H
+      // (E / D_O the edge at t = 0, T_w its tangent numerator, P_H / w_H and n_H a cell of H
+      // and its normal numerator: surface_cells.h), sums of tensor products, and t recovered.
+      const double sigma = side == 0 ? 1 : -1, speed = W.norm();
+      const Vec3 e1 = R.row(0), e2 = R.row(1);
+      const SurfaceForms fh(hs, false);
+      std::vector<Vec3> hlo(fh.cells().size()), hhi(fh.cells().size());
+      for (size_t i = 0; i < fh.cells().size(); ++i) frameHull(fh.cells()[i].P, fh.cells()[i].w, R, hlo[i], hhi[i]);
+      const Vec3 UO = O.field().constant();
+      auto along = [](const Bernstein (&P)[3], const Vec3& e) {
+        Bernstein r = P[0] * e[0];
+        r.axpy(e[1], P[1]).axpy(e[2], P[2]);
+        return r;
+      };
+      for (const CurvePieces& cp : curves[side]) {
+        const BoundaryCurve& c = cp.curve;
+        for (const EdgePiece& piece : cp.pieces) {
+          // The edge at t = 0: N at the range's start is E + lo U_O D.
+          const Bernstein D = sliceVariable(piece.D, 1, 0);
+          const Bernstein De = D.elevated({piece.N[0].degree(0)});
+          Bernstein E[3];
+          for (int k = 0; k < 3; ++k) {
+            E[k] = sliceVariable(piece.N[k], 1, 0);
+            E[k].axpy(-lo * UO[k], De);
+          }
+          const std::vector<Bernstein> T = tangentNumerator(E, D, 0);
+          const DirectionCone coneT = directionCone({T[0], T[1], T[2]});
+          Vec3 elo, ehi;
+          frameHull(E, De, R, elo, ehi);
+          const Bernstein eE[2] = {along(E, e1), along(E, e2)};
+          for (size_t ci = 0; ci < fh.cells().size(); ++ci) {
+            // Equal along e1, e2; (x_H - x_O) . d = t sigma |W| with t in [lo, hi].
+            const double a = hlo[ci].z() - ehi.z(), b = hhi[ci].z() - elo.z();
+            const double tlo = std::min(sigma * lo, sigma * hi) * speed, thi = std::max(sigma * lo, sigma * hi) * speed;
+            if (elo.x() - slack > hhi[ci].x() || hlo[ci].x() - slack > ehi.x() || elo.y() - slack > hhi[ci].y() ||
+                hlo[ci].y() - slack > ehi.y() || a > thi + slack || b < tlo - slack)
+              continue;
+            if (!perpendicularPossible(coneT, fh.normalCone(ci))) continue;
+            const SurfaceCell& h = fh.cells()[ci];
+            const Form3& n = fh.normal(ci);
+            const Bernstein wH = h.w.elevated(h.P[0].degrees());
+            std::vector<Bernstein> f;
+            for (int k = 0; k < 2; ++k) {
+              Bernstein r = outer(De, along(h.P, k == 0 ? e1 : e2));
+              r.axpy(-1.0, outer(eE[k], wH));
+              f.push_back(std::move(r));
+            }
+            f.push_back(outerDot({T[0], T[1], T[2]}, n));
+            if (parallelRun(f[2], T, {n[0], n[1], n[2]})) {
+              ++st.parallel;
+              continue;
+            }
+            Eigen::VectorXd dlo(3), dhi(3);
+            dlo << piece.w0, h.box.u0, h.box.v0;
+            dhi << piece.w1, h.box.u1, h.box.v1;
+            ++st.systems;
+            for (const SolverRoot& root : solveGrown(f, dlo, dhi, {{}, {&hs, 0}, {&hs, 1}}, o)) {
+              ++st.roots;
+              Eigen::VectorXd x(4);
+              x << root.x(0), root.x(1), root.x(2), 0;
+              const Vec3 xO = O.base().point(O.base().wrap(c.point(x(0)))), xH = hs.point(Vec2(x(1), x(2)));
+              x(3) = (xH - xO).dot(W) * sigma / (speed * speed);
+              tangencyRoot(c, piece, x, root.certified);
+            }
+          }
+        }
+      }
+    }
     for (const CurvePieces& cp : curves[side]) {
+      if (rigid) break;
       const BoundaryCurve& c = cp.curve;
       for (const EdgePiece& piece : cp.pieces) {
         const std::vector<Bernstein> No = lifted(piece.N, 4, {0, 3});
@@ -296,12 +406,7 @@ std::vector<BoundaryPoint> findBoundaryPoints(const IntersectionPair& pair, doub
           std::vector<Bernstein> f;
           for (int k = 0; k < 3; ++k) f.push_back(h.N[k] * Do - No[k] * h.D);
           f.push_back(Nw[0] * n[0] + Nw[1] * n[1] + Nw[2] * n[2]);
-          // The curve runs parallel to this edge wherever it crosses the cells (two planes
-          // with a common edge direction): no isolated tangency, and the solver would chase
-          // a 2-D root set. Limit: a curve that lies along the edge at some instant is not
-          // reported.
-          if (maxAbs(f[3]) <= 1e-12 * std::max(maxAbs(Nw[0]) + maxAbs(Nw[1]) + maxAbs(Nw[2]), 1e-300) *
-                                   std::max(maxAbs(n[0]) + maxAbs(n[1]) + maxAbs(n[2]), 1e-300)) {
+          if (parallelRun(f[3], Nw, n)) {
             ++st.parallel;
             continue;
           }
@@ -312,30 +417,7 @@ std::vector<BoundaryPoint> findBoundaryPoints(const IntersectionPair& pair, doub
           const auto roots = solveGrown(f, dlo, dhi, {{}, {&hs, 0}, {&hs, 1}, {}}, o);
           for (const SolverRoot& root : roots) {
             ++st.roots;
-            Eigen::VectorXd x = root.x;
-            if (!piece.exact) {
-              Eigen::VectorXd h(4);
-              h << 1e-7 * (c.w1 - c.w0), 1e-7 * hs.box().extent(0), 1e-7 * hs.box().extent(1),
-                  1e-7 * (hi - lo);
-              // A root of the approximation only: no tangency of the exact curve near it.
-              if (!polish(tangencyResidual(c), x, h, 1e-13 * size, 1e-8 * size)) continue;
-            }
-            const double w = x(0), t = x(3);
-            const double span = c.w1 - c.w0;
-            if (!inTime(t)) continue;
-            // Strictly inside the curve: a tangency at a corner is not generic (limit).
-            if (!c.periodic && (w <= c.w0 + 1e-9 * span || w >= c.w1 - 1e-9 * span)) continue;
-            const Vec2 sH(x(1), x(2));
-            if (!regularOnH(sH, t)) continue;
-            BoundaryPoint p;
-            p.kind = BoundaryPointKind::Tangency;
-            p.side = side;
-            p.curve = c.index;
-            p.name = c.name;
-            p.t = t;
-            p.certified = root.certified;
-            assign(p, O.base().wrap(c.point(w)), sH);
-            add(p);
+            tangencyRoot(c, piece, root.x, root.certified);
           }
         }
       }

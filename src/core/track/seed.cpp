@@ -9,6 +9,9 @@
 #include <GeomInt_IntSS.hxx>
 #include <Geom_BSplineCurve.hxx>
 #include <Geom_Curve.hxx>
+#include <Geom_ConicalSurface.hxx>
+#include <Geom_OffsetSurface.hxx>
+#include <Geom_RectangularTrimmedSurface.hxx>
 #include <Geom_TrimmedCurve.hxx>
 #include <Precision.hxx>
 #include <Standard_Failure.hxx>
@@ -166,6 +169,28 @@ std::vector<Sample> gridSeeds(const IntersectionPair& pair, double t, double tol
   return out;
 }
 
+// The face's own surface (analytic, an offset) on its UV box, moved to t, where the field moves
+// it rigidly; null where there is none (a B-spline face) or it deforms.
+Handle(Geom_Surface) ownSurface(const DeformingSurface& d, double t) {
+  const Surface& s = d.base();
+  const FieldKind kind = d.field().kind();
+  if (s.original().IsNull() || (kind != FieldKind::Static && kind != FieldKind::Translation)) return nullptr;
+  const ParamBox& b = s.faceBox();
+  Handle(Geom_Surface) own = new Geom_RectangularTrimmedSurface(s.original(), b.u0, b.u1, b.v0, b.v1);
+  const Vec3 v = t * d.field().constant();
+  if (v.norm() > 0) own->Translate(gp_Vec(v.x(), v.y(), v.z()));
+  return own;
+}
+
+// True for a face whose B-spline form OCCT intersects much slower than its own surface: an
+// offset (its B-spline form is an approximation of high degree and many knots) or a cone (on
+// the B-spline form IntSS spends most of its time checking the apex, CheckSingularPoints).
+bool slowAsBSpline(const Surface& s) {
+  Handle(Geom_Surface) own = s.original();
+  if (const auto trimmed = Handle(Geom_RectangularTrimmedSurface)::DownCast(own)) own = trimmed->BasisSurface();
+  return !Handle(Geom_OffsetSurface)::DownCast(own).IsNull() || !Handle(Geom_ConicalSurface)::DownCast(own).IsNull();
+}
+
 }  // namespace
 
 bool loopCovers(const Loop& loop, const Vec3& q, double tolerance) {
@@ -193,12 +218,27 @@ std::vector<Loop> seedLoops(const IntersectionPair& pair, double t, const MarchO
   // Where it fails (it raises on some rational faces), the grid's and the boundaries' seeds
   // are what there is, and the report says so.
   GeomInt_IntSS intss;
-  try {
-    intss.Perform(sa, sb, options.intssTolerance, true, true, true);
-    rep.intssFailed = !intss.IsDone();
-  } catch (const Standard_Failure&) {
-    rep.intssFailed = true;
+  auto perform = [&](const Handle(Geom_Surface)& a, const Handle(Geom_Surface)& b) {
+    try {
+      intss.Perform(a, b, options.intssTolerance, true, true, true);
+      return intss.IsDone();
+    } catch (const Standard_Failure&) {
+      return false;
+    }
+  };
+  // Where one face's B-spline form is slow to intersect (slowAsBSpline), IntSS works on the
+  // faces' own surfaces where they have them (as the user's IntSS does, and as fast), whose
+  // parameters then only start the refinement onto the B-splines (the conversion keeps the
+  // bounds, not the interior parametrisation). Elsewhere the B-spline snapshots, exact and as
+  // fast, are intersected: the seeds, and so the marched curves' samples, stay as they were.
+  Handle(Geom_Surface) ia(sa), ib(sb);
+  if (slowAsBSpline(pair.a().base()) || slowAsBSpline(pair.b().base())) {
+    if (const Handle(Geom_Surface) own = ownSurface(pair.a(), t)) ia = own;
+    if (const Handle(Geom_Surface) own = ownSurface(pair.b(), t)) ib = own;
   }
+  rep.intssFailed = !perform(ia, ib);
+  // Where the faces' own surfaces fail, their B-spline forms may not.
+  if (rep.intssFailed && (ia != sa || ib != sb)) rep.intssFailed = !perform(sa, sb);
   rep.intssLines = rep.intssFailed ? 0 : intss.NbLines();
 
   const Handle(Geom_BSplineSurface) snap[2] = {sa, sb};

@@ -74,13 +74,6 @@ bool mayBeParallel(const NormalCone& a, const NormalCone& b) {
   return between <= a.angle + b.angle + 1e-9;
 }
 
-// The same for the cones of surface_cells.h (halfAngle pi: no bound).
-bool mayBeParallel(const DirectionCone& a, const DirectionCone& b) {
-  if (a.halfAngle >= 0.5 * M_PI || b.halfAngle >= 0.5 * M_PI) return true;
-  const double between = std::acos(std::clamp(std::abs(a.axis.dot(b.axis)), 0.0, 1.0));
-  return between <= a.halfAngle + b.halfAngle + 1e-9;
-}
-
 }  // namespace
 
 std::string toString(TransitionType type) {
@@ -263,29 +256,6 @@ std::vector<PairOutcome> generalSearch(const IntersectionPair& pair, double lo, 
   });
 }
 
-// True if both fields are rigid translations (or static), with relative motion W = U_A - U_B
-// not zero: then the search eliminates t (translationSystem).
-bool rigidTranslations(const IntersectionPair& pair, Vec3& W) {
-  for (const DeformingSurface* s : {&pair.a(), &pair.b()}) {
-    const FieldKind k = s->field().kind();
-    if (k != FieldKind::Static && k != FieldKind::Translation) return false;
-  }
-  W = pair.a().field().constant() - pair.b().field().constant();
-  return W.norm() > 0;
-}
-
-// The hull of a part's control points P / w in the frame of the rows of R.
-void frameBox(const CellPart& c, const Eigen::Matrix3d& R, Vec3& lo, Vec3& hi) {
-  const Bernstein wf = c.w.elevated(c.P[0].degrees());
-  lo = Vec3::Constant(1e300);
-  hi = Vec3::Constant(-1e300);
-  for (size_t f = 0; f < wf.size(); ++f) {
-    const Vec3 y = R * Vec3(c.P[0].coeffs()[f], c.P[1].coeffs()[f], c.P[2].coeffs()[f]) / wf.coeffs()[f];
-    lo = lo.cwiseMin(y);
-    hi = hi.cwiseMax(y);
-  }
-}
-
 // A part of a cell with its box in the frame (e1, e2, d) of the motion.
 struct FramedPart {
   CellPart part;
@@ -311,7 +281,7 @@ struct FrameTest {
         b.lo.y() - slack > a.hi.y() || b.lo.z() - a.hi.z() > hi * speed + slack ||
         b.hi.z() - a.lo.z() < lo * speed - slack)
       return false;
-    return !cones || mayBeParallel(a.part.normalCone, b.part.normalCone);
+    return !cones || parallelPossible(a.part.normalCone, b.part.normalCone);
   }
 };
 
@@ -327,7 +297,7 @@ void refineParts(const FramedPart& a, const FramedPart& b, int depth, const Fram
   const bool splitA = (a.part.hi - a.part.lo).norm() >= (b.part.hi - b.part.lo).norm();
   for (const CellPart& q : SurfaceForms::quarters(splitA ? a.part : b.part)) {
     FramedPart f{q, Vec3::Zero(), Vec3::Zero()};
-    frameBox(q, R, f.lo, f.hi);
+    frameHull(q.P, q.w, R, f.lo, f.hi);
     if (splitA ? test.possible(f, b) : test.possible(a, f))
       refineParts(splitA ? f : a, splitA ? b : f, depth - 1, test, R, out);
   }
@@ -340,13 +310,10 @@ void refineParts(const FramedPart& a, const FramedPart& b, int depth, const Fram
 // before any system is built, and t is recovered at each root.
 std::vector<PairOutcome> translationSearch(const IntersectionPair& pair, const Vec3& W, double lo, double hi,
                                            const TransitionOptions& o, TransitionStats& st) {
-  const SurfaceForms fa(pair.a().base()), fb(pair.b().base());
+  const SurfaceForms fa(pair.a().base(), false), fb(pair.b().base(), false);
   const double speed = W.norm();
-  const Vec3 d = W / speed, e1 = d.unitOrthogonal(), e2 = d.cross(e1);
-  Eigen::Matrix3d R;
-  R.row(0) = e1;
-  R.row(1) = e2;
-  R.row(2) = d;
+  const Eigen::Matrix3d R = motionFrame(W);
+  const Vec3 e1 = R.row(0), e2 = R.row(1);
   const FrameTest test{1e-9 * pair.size(), lo, hi, speed, o.normalCones};
   // Frame boxes of the cells (their forms, and so the cones, are made only for cells that
   // meet another's box).
@@ -354,7 +321,7 @@ std::vector<PairOutcome> translationSearch(const IntersectionPair& pair, const V
     FramedPart f;
     for (int k = 0; k < 3; ++k) f.part.P[k] = c.P[k];
     f.part.w = c.w;
-    frameBox(f.part, R, f.lo, f.hi);
+    frameHull(f.part.P, f.part.w, R, f.lo, f.hi);
     return f;
   };
   std::vector<FramedPart> pa, pb;
@@ -418,7 +385,7 @@ std::vector<TransitionPoint> findTransitionPoints(const IntersectionPair& pair, 
   const double lo = std::min(t0, t1), hi = std::max(t0, t1);
   TransitionStats st;
   Vec3 W;
-  st.timeEliminated = o.eliminateTime && rigidTranslations(pair, W);
+  st.timeEliminated = o.eliminateTime && relativeTranslation(pair.a(), pair.b(), W);
   const std::vector<PairOutcome> outcomes =
       st.timeEliminated ? translationSearch(pair, W, lo, hi, o, st) : generalSearch(pair, lo, hi, o, st);
   std::vector<TransitionPoint> points;

@@ -260,4 +260,33 @@ std::vector<Bernstein> translationSystem(const CellPart& a, const CellPart& b, c
   return f;
 }
 
+bool relativeTranslation(const DeformingSurface& a, const DeformingSurface& b, Vec3& W) {
+  for (const DeformingSurface* s : {&a, &b}) {
+    const FieldKind k = s->field().kind();
+    if (k != FieldKind::Static && k != FieldKind::Translation) return false;
+  }
+  W = a.field().constant() - b.field().constant();
+  return W.norm() > 0;
+}
+
+Eigen::Matrix3d motionFrame(const Vec3& W) {
+  const Vec3 d = W.normalized(), e1 = d.unitOrthogonal(), e2 = d.cross(e1);
+  Eigen::Matrix3d R;
+  R.row(0) = e1;
+  R.row(1) = e2;
+  R.row(2) = d;
+  return R;
+}
+
+void frameHull(const Bernstein (&P)[3], const Bernstein& w, const Eigen::Matrix3d& R, Vec3& lo, Vec3& hi) {
+  const Bernstein wf = w.degrees() == P[0].degrees() ? w : w.elevated(P[0].degrees());
+  lo = Vec3::Constant(1e300);
+  hi = Vec3::Constant(-1e300);
+  for (size_t f = 0; f < wf.size(); ++f) {
+    const Vec3 y = R * Vec3(P[0].coeffs()[f], P[1].coeffs()[f], P[2].coeffs()[f]) / wf.coeffs()[f];
+    lo = lo.cwiseMin(y);
+    hi = hi.cwiseMax(y);
+  }
+}
+
 }  // namespace tracer
