@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -104,6 +105,19 @@ int run(int argc, char** argv) {
                   bs.systems, bs.roots);
     }
   }
+  // The search alone, minimum wall time of the repeats at one thread and at every thread (the
+  // figure the parallel search is judged by; a loaded machine moves single runs).
+  double best[2] = {1e300, 1e300};
+  const tracer::IntersectionPair pair(a, b);
+  for (int r = 0; r < std::max(repeats, 3); ++r)
+    for (int k = 0; k < 2; ++k) {
+      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, k == 0 ? 1 : threads);
+      const double w0 = wall();
+      tracer::findTransitionPoints(pair, 0, 1);
+      best[k] = std::min(best[k], wall() - w0);
+    }
+  std::printf("transition search, minimum wall of %d: %.4f s at 1 thread, %.4f s at %d threads: speed-up %.2f\n",
+              std::max(repeats, 3), best[0], best[1], threads, best[0] / best[1]);
   return 0;
 }
 

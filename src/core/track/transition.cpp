@@ -327,29 +327,40 @@ std::vector<PairOutcome> translationSearch(const IntersectionPair& pair, const V
   std::vector<FramedPart> pa, pb;
   for (const SurfaceCell& c : fa.cells()) pa.push_back(framed(c));
   for (const SurfaceCell& c : fb.cells()) pb.push_back(framed(c));
-  std::vector<bool> madeA(pa.size(), false), madeB(pb.size(), false);
-  auto make = [](const SurfaceForms& forms, size_t i, std::vector<FramedPart>& parts, std::vector<bool>& made) {
-    if (made[i]) return;
-    const Vec3 flo = parts[i].lo, fhi = parts[i].hi;
-    parts[i] = {forms.part(i), flo, fhi};
-    made[i] = true;
-  };
-  std::vector<std::pair<size_t, size_t>> jobs;
+  // The pairs whose boxes meet, and the cells they need forms of (made in parallel: a cell's
+  // forms are its own, written once).
+  std::vector<std::pair<size_t, size_t>> meeting;
+  std::vector<char> needA(pa.size(), 0), needB(pb.size(), 0);
   FrameTest boxesOnly = test;
   boxesOnly.cones = false;
   for (size_t ia = 0; ia < pa.size(); ++ia) {
     for (size_t ib = 0; ib < pb.size(); ++ib) {
       ++st.cellPairs;
       if (!boxesOnly.possible(pa[ia], pb[ib])) continue;
-      make(fa, ia, pa, madeA);
-      make(fb, ib, pb, madeB);
-      if (!test.possible(pa[ia], pb[ib])) {
-        ++st.pairsConeCulled;
-        continue;
-      }
-      ++st.pairsSolved;
-      jobs.emplace_back(ia, ib);
+      meeting.emplace_back(ia, ib);
+      needA[ia] = needB[ib] = 1;
     }
+  }
+  std::vector<std::pair<int, size_t>> toMake;  // (side, cell)
+  for (size_t i = 0; i < pa.size(); ++i)
+    if (needA[i]) toMake.emplace_back(0, i);
+  for (size_t i = 0; i < pb.size(); ++i)
+    if (needB[i]) toMake.emplace_back(1, i);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, toMake.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t k = r.begin(); k != r.end(); ++k) {
+      const auto [side, i] = toMake[k];
+      FramedPart& f = side == 0 ? pa[i] : pb[i];
+      f.part = (side == 0 ? fa : fb).part(i);
+    }
+  });
+  std::vector<std::pair<size_t, size_t>> jobs;
+  for (const auto& [ia, ib] : meeting) {
+    if (!test.possible(pa[ia], pb[ib])) {
+      ++st.pairsConeCulled;
+      continue;
+    }
+    ++st.pairsSolved;
+    jobs.emplace_back(ia, ib);
   }
   return runJobs(jobs.size(), [&](size_t k, PairOutcome& out) {
     std::vector<std::pair<FramedPart, FramedPart>> parts;
