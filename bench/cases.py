@@ -17,9 +17,12 @@ import FreeCAD
 import Part
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests"))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "freecad"))
 
 from fuzz import tools  # noqa: E402
 from fuzz.families import box_of  # noqa: E402
+
+import test_issue_cases as issue12  # noqa: E402  (the issue's real faces, built as its tests build them)
 
 V = FreeCAD.Vector
 
@@ -120,31 +123,9 @@ def offset_face():
     return s.toShape().makeOffsetShape(0.15, 1e-7).Faces[0]
 
 
-def loft_tube():
-    sections = [Part.Wire(Part.makeCircle(1, V(0, 0, 0))), Part.Wire(Part.Ellipse(V(0, 0, 2), 1.5, 0.8).toShape()),
-                Part.Wire(Part.makeCircle(0.9, V(0, 0, 4)))]
-    return Part.makeLoft(sections, False).Faces[0]
-
-
-def revolved_profile():
-    profile = Part.BSplineCurve()
-    profile.interpolate([V(1, 0, 0), V(1.5, 0, 1), V(0.8, 0, 2), V(1.2, 0, 3)])
-    return profile.toShape().revolve(V(0, 0, 0), V(0, 0, 1), 360).Faces[0]
-
-
-def swept_circle():
-    path = Part.BSplineCurve()
-    path.interpolate([V(0, 0, 0), V(1, 0.5, 2), V(0, 1, 4), V(-1, 0, 5)])
-    pipe = Part.BRepOffsetAPI.MakePipeShell(Part.Wire(path.toShape()))
-    pipe.add(Part.Wire(Part.makeCircle(0.4, V(0, 0, 0), path.tangent(path.FirstParameter)[0])))
-    pipe.build()
-    return pipe.shape().Faces[0]
-
-
 def fillet_face():
-    box = Part.makeBox(4, 3, 2)
-    solid = box.makeFillet(0.6, box.Edges[:4])
-    return [f for f in solid.Faces if "Cylinder" in type(f.Surface).__name__][0]
+    """The first quarter-cylinder fillet face of issue 12's filleted box."""
+    return issue12.fillet_faces()[0]
 
 
 def cone_apex_case():
@@ -157,9 +138,8 @@ def cone_apex_case():
 
 def sheet_plane_case(seed):
     """Issue 12's random open bicubic sheets (5-8 poles a side) with a large tilted plane."""
-    rng = random.Random(seed)
-    n, m = rng.randint(5, 8), rng.randint(5, 8)
-    face = random_sheet(n, m, seed)
+    face = issue12.random_sheet(seed)
+    n, m = face.Surface.NbUPoles, face.Surface.NbVPoles
     c, L = box_of(face)
     plane = tools.sweeping_tool("plane", random.Random(f"sheet{seed}"), c, L)
     return Case(f"sheet {seed} ({n}x{m}) / plane", face, plane.face, V(*plane.v),
@@ -175,10 +155,11 @@ def all_cases():
                                                        "random open bicubic sheet 7x7 poles")),
         ("offset 6x6 / sphere", lambda: sphere_through(offset_face(), "offset 6x6 / sphere",
                                                         "makeOffsetShape(0.15) of an interpolated 6x6 B-spline")),
-        ("loft tube / sphere", lambda: sphere_through(loft_tube(), "loft tube / sphere", "makeLoft of 3 sections")),
-        ("revolution / sphere", lambda: sphere_through(revolved_profile(), "revolution / sphere",
+        ("loft tube / sphere", lambda: sphere_through(issue12.loft_tube(), "loft tube / sphere",
+                                                       "makeLoft of 3 sections")),
+        ("revolution / sphere", lambda: sphere_through(issue12.revolved_profile(), "revolution / sphere",
                                                         "B-spline profile revolved 360 deg")),
-        ("pipe shell / sphere", lambda: sphere_through(swept_circle(), "pipe shell / sphere",
+        ("pipe shell / sphere", lambda: sphere_through(issue12.swept_circle(), "pipe shell / sphere",
                                                         "circle swept along a B-spline (MakePipeShell)")),
         ("fillet face / sphere", lambda: sphere_through(fillet_face(), "fillet face / sphere",
                                                          "quarter cylinder of makeBox(4,3,2).makeFillet(0.6)")),

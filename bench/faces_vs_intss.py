@@ -58,19 +58,13 @@ def tracer_run(case, frames):
     return best, result
 
 
-def intss(case, times):
+def every_frame(case, times, intersect):
+    """CPU seconds of intersect(a, b) on the frame's (a, b) at each time (made outside the
+    timing): Surface.intersectSS of the surfaces, or face.section of the faces."""
     total = 0.0
     for t in times:
-        a, b = case.frame_surfaces(t)
-        total += cpu(lambda: a.intersectSS(b))[0]
-    return total
-
-
-def section(case, times):
-    total = 0.0
-    for t in times:
-        a, b = case.frame_faces(t)
-        total += cpu(lambda: a.section(b))[0]
+        a, b = case.frame_surfaces(t) if intersect == "intss" else case.frame_faces(t)
+        total += cpu(lambda: a.intersectSS(b) if intersect == "intss" else a.section(b))[0]
     return total
 
 
@@ -84,8 +78,8 @@ def main():
         for frames in FRAMES:
             seconds, res = tracer_run(case, frames)
             times = res.times
-            ref = intss(case, times)
-            sec = section(case, times) if (frames <= 101 or SECTION_1001) else float("nan")
+            ref = every_frame(case, times, "intss")
+            sec = every_frame(case, times, "section") if (frames <= 101 or SECTION_1001) else float("nan")
             st = res.stats
             rows.append(dict(name=name, frames=frames, tracer=seconds, core=res.core_cpu_seconds, intss=ref, section=sec,
                              search=st["search_seconds"], boundary=st["boundary_seconds"], seed=st["seed_seconds"],
@@ -111,7 +105,7 @@ def main():
     for n in (8, 16, 32, 64):
         case = C.bumpy_torus_case(n)
         seconds, res = tracer_run(case, 21)
-        ref = intss(case, res.times)
+        ref = every_frame(case, res.times, "intss")
         search = res.stats["search_seconds"]
         print(f"| {n} | {n * n} | {seconds:.3f} | {search:.3f} | {1e3 * search / (n * n):.3f} | {ref:.3f} |", flush=True)
 

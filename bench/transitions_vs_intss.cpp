@@ -84,25 +84,7 @@ std::string timesList(const std::vector<double>& times) {
   return s.empty() ? "-" : s;
 }
 
-// A 7x7-pole bicubic B-spline sheet over [-2,2]^2 (4x4 patches, uniform knots 0..4, end
-// multiplicity 4) with poles at the grid positions and heights z(x, y).
-TopoDS_Face makeSheet(const std::function<double(double, double)>& z) {
-  constexpr int n = 7;
-  TColgp_Array2OfPnt poles(1, n, 1, n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const double x = -2 + 4.0 * i / (n - 1), y = -2 + 4.0 * j / (n - 1);
-      poles(i + 1, j + 1) = gp_Pnt(x, y, z(x, y));
-    }
-  TColStd_Array1OfReal knots(1, 5);
-  TColStd_Array1OfInteger mults(1, 5);
-  for (int k = 1; k <= 5; ++k) {
-    knots(k) = k - 1;
-    mults(k) = (k == 1 || k == 5) ? 4 : 1;
-  }
-  Handle(Geom_BSplineSurface) s = new Geom_BSplineSurface(poles, knots, knots, mults, mults, 3, 3);
-  return BRepBuilderAPI_MakeFace(s, 1e-7).Face();
-}
+using tracer::scenarios::makeBicubicSheet;
 
 // --- 4. An open face: tracking vs IntSS per frame, segment counts against the exact ones. ----
 void openSurfaceCase(const tracer::TrackOptions& options) {
@@ -201,8 +183,8 @@ int run() {
 
   // --- 2. Transition points of two bicubic B-spline sheets. ----------------------------------
   {
-    const TopoDS_Face fa = makeSheet([](double x, double y) { return 0.3 * std::sin(x) * std::cos(y) + 0.75; });
-    const TopoDS_Face fb = makeSheet([](double x, double y) { return 0.2 * std::cos(1.3 * x + 0.4) * std::sin(0.7 * y); });
+    const TopoDS_Face fa = makeBicubicSheet([](double x, double y) { return 0.3 * std::sin(x) * std::cos(y) + 0.75; });
+    const TopoDS_Face fb = makeBicubicSheet([](double x, double y) { return 0.2 * std::cos(1.3 * x + 0.4) * std::sin(0.7 * y); });
     const auto a = std::make_shared<tracer::DeformingSurface>(tracer::Surface::fromFace(fa),
                                                               tracer::makeTranslationField(Vec3(0, 0, -1.5)));
     const auto b = std::make_shared<tracer::DeformingSurface>(tracer::Surface::fromFace(fb),

@@ -273,6 +273,24 @@ std::shared_ptr<const DeformingSurface> TorusFlatOnPlane::plane() const {
   return std::make_shared<DeformingSurface>(Surface::fromFace(makeSquarePlaneFace(4, 0)), makeStaticField());
 }
 
+TopoDS_Face makeBicubicSheet(const std::function<double(double, double)>& z) {
+  constexpr int n = 7;
+  TColgp_Array2OfPnt poles(1, n, 1, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double x = -2 + 4.0 * i / (n - 1), y = -2 + 4.0 * j / (n - 1);
+      poles(i + 1, j + 1) = gp_Pnt(x, y, z(x, y));
+    }
+  TColStd_Array1OfReal knots(1, 5);
+  TColStd_Array1OfInteger mults(1, 5);
+  for (int k = 1; k <= 5; ++k) {
+    knots(k) = k - 1;
+    mults(k) = (k == 1 || k == 5) ? 4 : 1;
+  }
+  Handle(Geom_BSplineSurface) s = new Geom_BSplineSurface(poles, knots, knots, mults, mults, 3, 3);
+  return BRepBuilderAPI_MakeFace(s, 1e-7).Face();
+}
+
 TopoDS_Face makeParaboloidFace() {
   TColgp_Array2OfPnt poles(1, 3, 1, 3);
   const double x[3] = {-1, 0, 1}, xx[3] = {1, -1, 1};

@@ -134,5 +134,8 @@ GridCount countPlanarSection(const std::function<double(double, double)>& f, dou
 // Bezier patch on [0, 1]^2: x = 2u - 1 has Bernstein coefficients (-1, 0, 1), x^2 has
 // (1, -1, 1)).
 TopoDS_Face makeParaboloidFace();
+// A 7x7-pole bicubic B-spline sheet over [-2, 2]^2 (4 x 4 patches, uniform knots 0..4, end
+// multiplicity 4) with poles at the grid positions and heights z(x, y).
+TopoDS_Face makeBicubicSheet(const std::function<double(double, double)>& z);
 
 }  // namespace tracer::scenarios

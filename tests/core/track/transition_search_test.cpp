@@ -2,16 +2,10 @@
 // equations in (s, s^) with t eliminated (the default) against the general five equations in
 // (s, s^, t) (a second method: TransitionOptions::eliminateTime false); and the same points, to
 // the bit, whatever the number of TBB threads.
-#include <BRepBuilderAPI_MakeFace.hxx>
-#include <Geom_BSplineSurface.hxx>
-#include <TColStd_Array1OfInteger.hxx>
-#include <TColStd_Array1OfReal.hxx>
-#include <TColgp_Array2OfPnt.hxx>
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
 #include <cmath>
-#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,25 +15,6 @@
 
 namespace tracer {
 namespace {
-
-// A 7x7-pole bicubic B-spline sheet over [-2, 2]^2 (4 x 4 patches) with heights z(x, y).
-TopoDS_Face sheet(const std::function<double(double, double)>& z) {
-  constexpr int n = 7;
-  TColgp_Array2OfPnt poles(1, n, 1, n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const double x = -2 + 4.0 * i / (n - 1), y = -2 + 4.0 * j / (n - 1);
-      poles(i + 1, j + 1) = gp_Pnt(x, y, z(x, y));
-    }
-  TColStd_Array1OfReal knots(1, 5);
-  TColStd_Array1OfInteger mults(1, 5);
-  for (int k = 1; k <= 5; ++k) {
-    knots(k) = k - 1;
-    mults(k) = (k == 1 || k == 5) ? 4 : 1;
-  }
-  Handle(Geom_BSplineSurface) s = new Geom_BSplineSurface(poles, knots, knots, mults, mults, 3, 3);
-  return BRepBuilderAPI_MakeFace(s, 1e-7).Face();
-}
 
 struct Case {
   std::string name;
@@ -63,10 +38,10 @@ std::vector<Case> cases() {
   // moving: only their relative motion matters.
   out.push_back({"bicubic sheets",
                  std::make_shared<DeformingSurface>(
-                     Surface::fromFace(sheet([](double x, double y) { return 0.3 * std::sin(x) * std::cos(y) + 0.75; })),
+                     Surface::fromFace(scenarios::makeBicubicSheet([](double x, double y) { return 0.3 * std::sin(x) * std::cos(y) + 0.75; })),
                      makeTranslationField(Vec3(0.1, 0, -1.0))),
                  std::make_shared<DeformingSurface>(
-                     Surface::fromFace(sheet([](double x, double y) { return 0.2 * std::cos(1.3 * x + 0.4) * std::sin(0.7 * y); })),
+                     Surface::fromFace(scenarios::makeBicubicSheet([](double x, double y) { return 0.2 * std::cos(1.3 * x + 0.4) * std::sin(0.7 * y); })),
                      makeTranslationField(Vec3(0, 0.05, 0.5))),
                  0, 1, 0});
   const scenarios::MonkeySaddleThroughPlane monkey;
