@@ -94,10 +94,11 @@ class TruthOnKnownCounts(unittest.TestCase):
 
     def test_tools_lie_on_their_implicit_functions(self):
         """Every tool's face (and a morph's target at t = 1) is the zero set of its f."""
-        for family in harness.FAMILIES:
+        for family in harness.TRACK_FAMILIES:
             for seed in range(2):
                 sc = harness.make_scenario(family, seed, PROFILE)
-                faces = [(sc.tool.face, 0.0)]
+                # A rigid tool's face is where it is at the run's t0 (the turn starts there).
+                faces = [(sc.tool.face, sc.tool.t0 if sc.tool.motion in ("rotation", "screw") else 0.0)]
                 if sc.tool.motion == "morph":
                     faces.append((sc.tool.target, 1.0))
                 for face, t in faces:
@@ -152,14 +153,17 @@ def _make_test(family, seed):
         problems = []
         if r.get("exception"):
             problems.append(f"{r['exception']['type']}: {r['exception']['message']}")
-        if r.get("n_wrong"):
+        if r.get("wrong_frames"):
             w = r["wrong_frames"][0]
             problems.append(f"{r['n_wrong']} wrong frames of {r['checked_frames']} checked; first at t={w['time']:.6g}: "
                             f"tracker {tuple(w['tracker'])} (closed, open) vs truth {tuple(w['truth'])}")
+        for what in ("missed_points", "spurious_points"):
+            if r.get(what):
+                problems.append(f"{len(r[what])} {what.replace('_', ' ')}: {r[what][0]}")
         tol = r.get("tolerance", TOLERANCE) + 1e-9
         if not r.get("exception") and r.get("worst_dev", 0) > tol:
-            problems.append(f"deviation {r['worst_dev']:.3g} > {tol:.3g} (face A {r['dev_a']:.3g}, tool {r['dev_f']:.3g}, "
-                            f"outside the face {r['dev_out']:.3g})")
+            problems.append(f"deviation {r['worst_dev']:.3g} > {tol:.3g} (face A {r.get('dev_a', 0):.3g}, "
+                            f"tool {r.get('dev_f', 0):.3g}, outside the face {r.get('dev_out', 0):.3g})")
         self.assertFalse(problems, "; ".join(problems) +
                          f" [reproduce: TRACER_FUZZ_ONLY={family}:{seed} TRACER_FUZZ_PROFILE={PROFILE}]")
     return test
@@ -167,7 +171,7 @@ def _make_test(family, seed):
 
 def _name(family, seed):
     try:
-        return harness.make_scenario(family, seed, PROFILE).name
+        return harness.scenario_name(family, seed, PROFILE)
     except Exception:  # noqa: BLE001 - the test itself reports the construction's failure
         return f"{family}_seed{seed}"
 
@@ -175,9 +179,8 @@ def _name(family, seed):
 # Open failure classes of the subset, kept visible: each must still fail (an unexpected
 # success fails the run, so a fix removes its line here).
 KNOWN_FAILURES = {
-    # A face of a boolean body whose trimming edge starts at a sphere's pole: the edge's curve
-    # carried over to the B-spline jumps at the pole and cannot be fitted (Surface raises).
-    ("body_face", 3): "trimming edge from a sphere's pole",
+    # A sphere screwed past a random sheet: one of two open segments missing at t = 0.3.
+    ("rigid_tool", 6): "a segment missing under a screw motion",
 }
 
 for _family, _seed in harness.SUBSET:

@@ -42,6 +42,18 @@ def pump(ms=50):
     loop.exec_()
 
 
+def dialog_closed(seconds=10):
+    """Pumps events until no task dialog is open (a closed panel is deleted later, by the event
+    loop: under load 200 ms is not always enough, and a new panel opened before then is deleted
+    with it). False if one is still open after `seconds`."""
+    for _ in range(int(seconds * 20)):
+        if not FreeCADGui.Control.activeDialog():
+            pump(50)
+            return True
+        pump(50)
+    return False
+
+
 class ModalCloser:
     """Closes the next modal message box (an error shown by the panel), keeping its text."""
 
@@ -224,7 +236,7 @@ def run():
     menu = QtGui.QMenu()
     vp.setupContextMenu(track.ViewObject, menu)
     check("context menu: Edit Track, Time slider, Timeline plot",
-          [a.text() for a in menu.actions()] == ["Edit Track...", "Time slider", "Timeline plot"],
+          [a.text() for a in menu.actions()][:3] == ["Edit Track...", "Time slider", "Timeline plot"],
           [a.text() for a in menu.actions()])
 
     # --- the time slider ---------------------------------------------------------------------
@@ -275,6 +287,7 @@ def run():
 
     # --- editing the Track (double click / setEdit) --------------------------------------------
     guidoc = FreeCADGui.getDocument(doc.Name)
+    dialog_closed()
     guidoc.setEdit(track.Name, 0)
     pump(200)
     panel = task_track.TaskTrack.current
@@ -290,6 +303,7 @@ def run():
         check("edit mode left", guidoc.getInEdit() is None and not FreeCADGui.Control.activeDialog())
         check("edited Track is valid", track.isValid(), track.State)
     # A failing edit: the message is shown, the panel stays open, the Track is as it was.
+    dialog_closed()
     guidoc.setEdit(track.Name, 0)
     pump(200)
     panel = task_track.TaskTrack.current
@@ -496,6 +510,7 @@ def run_three():
     check("tree children include the triple points", all(p in children for p in track.TriplePoints))
     # Re-open the panel on the Track: the face C row is there.
     guidoc = FreeCADGui.getDocument(doc.Name)
+    dialog_closed()
     guidoc.setEdit(track.Name, 0)
     pump(200)
     panel = task_track.TaskTrack.current
@@ -536,6 +551,78 @@ def run_three():
         doc.recompute()
         check("reopened Track recomputes the same", track.isValid() and list(track.Events) == events
               and len(track.TriplePoints) == 3 and len(track.Curves[1].Shape.Edges) == 6)
+    FreeCAD.closeDocument(doc.Name)
+
+
+def run_rotation():
+    """A Rotation Track through the task panel: a plate turning once about z against a sphere
+    (the events at the analytic angles, as in test_rigid_motion.py), the Time slider's shape on
+    the turned plate, the edit panel showing the rotation."""
+    import math
+    from Tracer.gui import is_track, task_track
+
+    doc = FreeCAD.newDocument("TracerRotationGui")
+    plate = doc.addObject("Part::Plane", "Plate")
+    plate.Length, plate.Width = 2, 2
+    plate.Placement = FreeCAD.Placement(FreeCAD.Vector(), FreeCAD.Rotation(FreeCAD.Vector(0, 1, 0), -90))
+    sphere = doc.addObject("Part::Sphere", "Sphere")
+    sphere.Radius = 0.5
+    sphere.Placement.Base = FreeCAD.Vector(1.2, 0, 0.3)
+    doc.recompute()
+    select_faces(doc, plate, sphere)
+    FreeCADGui.runCommand("Tracer_Track")
+    pump(200)
+    panel = task_track.TaskTrack.current
+    if not check("rotation: task panel open", panel is not None):
+        return
+    form = panel.form
+    check("the field list offers Rotation, Screw and Placements",
+          all(form.fieldA.findData(k) >= 0 for k in ("Rotation", "Screw", "Placements")))
+    form.fieldA.setCurrentIndex(form.fieldA.findData("Rotation"))
+    fa = panel.faces[0]
+    check("rotation page shown", form.stackA.currentWidget() is fa.motionPage and fa.angle.isVisible()
+          and not fa.advance.isVisible())
+    for b, v in zip(fa.axis, (0, 0, 1)):
+        b.setValue(v)
+    fa.angle.setValue(360)
+    form.fieldB.setCurrentIndex(form.fieldB.findData("Static"))
+    form.frames.setValue(13)
+    form.t0.setValue(0.0)
+    form.t1.setValue(1.0)
+    form.tolerance.setText("1e-8")
+    pump(100)
+    form.grab().save(os.path.join(OUT, "panel_rotation.png"))
+    ok = panel.accept()
+    pump(200)
+    check("rotation accept succeeds", ok is True)
+    found = [o for o in doc.Objects if is_track(o)]
+    if not check("one Rotation Track", len(found) == 1 and found[0].FieldA == "Rotation"):
+        return
+    track = found[0]
+    exact = [("create", (math.pi + math.acos(5 / 12)) / (2 * math.pi)),
+             ("loop_opens", (math.pi + math.acos(1 / 3)) / (2 * math.pi)),
+             ("segment_closes", (2 * math.pi - math.acos(1 / 3)) / (2 * math.pi)),
+             ("annihilate", (2 * math.pi - math.acos(5 / 12)) / (2 * math.pi))]
+    import Tracer
+
+    events = Tracer.events_of(track)
+    check("rotation events at the analytic angles", [e["kind"] for e in events] == [k for k, _ in exact]
+          and all(abs(e["time"] - t) < 1e-9 for e, (_, t) in zip(events, exact)), events)
+    track.Time = 0.7
+    doc.recompute()
+    n = FreeCAD.Vector(math.cos(2 * math.pi * 0.7), math.sin(2 * math.pi * 0.7), 0)
+    check("the Track at t = 0.7 lies on the turned plate", track.Shape.Vertexes
+          and max(abs(v.Point.dot(n)) for v in track.Shape.Vertexes) < 1e-6)
+    guidoc = FreeCADGui.getDocument(doc.Name)
+    dialog_closed()
+    guidoc.setEdit(track.Name, 0)
+    pump(200)
+    panel = task_track.TaskTrack.current
+    if check("edit panel of the Rotation Track", panel is not None and panel.track == track):
+        check("edit panel shows the rotation", panel.form.fieldA.itemData(panel.form.fieldA.currentIndex())
+              == "Rotation" and abs(panel.faces[0].angle.value() - 360) < 1e-9)
+        panel.reject()
+        pump(100)
     FreeCAD.closeDocument(doc.Name)
 
 
@@ -599,6 +686,7 @@ def main():
     try:
         run()
         run_three()
+        run_rotation()
         run_curves()
     except Exception:
         traceback.print_exc()

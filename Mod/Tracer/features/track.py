@@ -17,16 +17,17 @@ Macro equivalent of the Track command::
 
 import math
 import os
-import tempfile
 
 import FreeCAD
 
 from ..api import fields as F
+from . import preferences, samples
 from .document import NoState, linked_shape, recompute_new, transaction
 from ..api.errors import InvalidInputError, TracerError
 from ..api.tracking import Tracker
 
-FIELD_KINDS = ["Static", "Translation", "Morph", "NormalOffset"]
+FIELD_KINDS = ["Static", "Translation", "Morph", "NormalOffset", "Rotation", "Screw", "Placements"]
+MOTION_KINDS = ("Rotation", "Screw", "Placements")
 EVOLUTIONS = ["zeta", "eta", "chi"]
 EVENT_COLUMNS = ["Time", "Kind", "X", "Y", "Z", "uA", "vA", "uB", "vB", "Surface", "Boundary"]
 EVENT_CELLS = "ABCDEFGHIJK"
@@ -70,7 +71,17 @@ class TrackFeature(NoState):
             add("App::PropertyVector", f"Vector{side}", group, "Translation over [T0, T1]",
                 FreeCAD.Vector(0, 0, 0))
             add("App::PropertyLinkSub", f"Target{side}", group, "Morph target face")
-            add("App::PropertyFloat", f"Distance{side}", group, "Normal offset distance over [T0, T1]", 0.0)
+            add("App::PropertyFloat", f"Distance{side}", group, "Normal offset distance over [T0, T1] (with a "
+                "Rotation, Screw or Placements: the face also offsets along its normals, in its own frame)", 0.0)
+            add("App::PropertyVector", f"Center{side}", group, "Rotation or Screw: a point on the axis",
+                FreeCAD.Vector(0, 0, 0))
+            add("App::PropertyVector", f"Axis{side}", group, "Rotation or Screw: the axis direction",
+                FreeCAD.Vector(0, 0, 1))
+            add("App::PropertyFloat", f"Angle{side}", group, "Rotation or Screw: the turn over [T0, T1], degrees", 0.0)
+            add("App::PropertyFloat", f"Advance{side}", group, "Screw: the slide along the axis over [T0, T1]", 0.0)
+            add("App::PropertyFloatList", f"KeyTimes{side}", group, "Placements: the keyframes' times")
+            add("App::PropertyPlacementList", f"KeyPlacements{side}", group,
+                "Placements: the face's placement at each keyframe (the face as linked is at the first)")
         add("App::PropertyFloat", "T0", "Time", "Start time", 0.0)
         add("App::PropertyFloat", "T1", "Time", "End time", 1.0)
         add("App::PropertyInteger", "FrameCount", "Time", "Frames from T0 to T1 inclusive", 21)
@@ -89,6 +100,10 @@ class TrackFeature(NoState):
             "Times of the frames the tracker could not vouch for (their sketches say '(unverified)')")
         add("App::PropertyInteger", "Fallbacks", "Results",
             "Events and evolutions recovered by seeding the curves afresh (res.stats)")
+        add("App::PropertyInteger", "SketchEvery", "Results", "Every k-th frame (and the last) gets a "
+            "sketch and a 3D curve feature: 1 every frame, 0 none (Time shows any time), -1 every frame "
+            "up to 101 frames, else about 101 of them", 1)
+        samples.add_property(obj)  # every frame's samples, one file
         for name in ("Frames", "Curves", "TriplePoints", "EventSheet", "Events", "Timeline",
                      "UnverifiedTimes", "Fallbacks"):
             obj.setEditorMode(name, 1)  # read-only in the property editor
@@ -104,6 +119,16 @@ class TrackFeature(NoState):
             return F.Translation(getattr(obj, f"Vector{side}"))
         if kind == "NormalOffset":
             return F.NormalOffset(getattr(obj, f"Distance{side}"))
+        if kind in MOTION_KINDS:
+            distance = getattr(obj, f"Distance{side}")
+            deformation = F.NormalOffset(distance) if distance else None
+            if kind == "Placements":
+                return F.Placements(getattr(obj, f"KeyTimes{side}"), getattr(obj, f"KeyPlacements{side}"),
+                                    deformation=deformation)
+            center, axis, angle = getattr(obj, f"Center{side}"), getattr(obj, f"Axis{side}"), getattr(obj, f"Angle{side}")
+            if kind == "Rotation":
+                return F.Rotation(center, axis, angle, deformation=deformation)
+            return F.Screw(center, axis, angle, getattr(obj, f"Advance{side}"), deformation=deformation)
         target = getattr(obj, f"Target{side}")
         return F.Morph(_linked_face(target, f"Morph target of face {side}"))
 
@@ -145,33 +170,34 @@ class TrackFeature(NoState):
         periods = (surface.UPeriod() if surface.isUPeriodic() else 0.0,
                    surface.VPeriod() if surface.isVPeriodic() else 0.0)
         sketches, curves, points = list(obj.Frames), list(obj.Curves), list(obj.TriplePoints)
-        for children, keep in ((sketches, len(res.frames)), (curves, len(res.frames)),
-                               (points, len(res.frames) if three else 0)):
+        chosen = preferences.sketched_frames(len(res.frames), obj.SketchEvery)
+        for children, keep in ((sketches, len(chosen)), (curves, len(chosen)), (points, len(chosen) if three else 0)):
             while len(children) > keep:
                 doc.removeObject(children.pop().Name)
-        for i, frame in enumerate(res.frames):
+        for slot, i in enumerate(chosen):  # slot: the child's place, i: the frame's
+            frame = res.frames[i]
             stamp = f"t={frame.time:.{decimals}f}"
-            if i >= len(sketches):
+            if slot >= len(sketches):
                 sketches.append(doc.addObject("Sketcher::SketchObject", f"{obj.Name}Frame"))
-            if i >= len(curves):
-                curves.append(doc.addObject("Part::Feature", f"{obj.Name}Curves"))
+            if slot >= len(curves):
+                curves.append(_new_curve_feature(doc, f"{obj.Name}Curves"))
             if three:
                 edges = res.edges(i) if frame.loops else []
                 shape = Part.makeCompound([e for _, e in edges])
-                space = _fill_three_sketch(sketches[i], frame, periods)
-                _set_pairs(curves[i], "Pair of faces of each edge of Shape", [_pair_name(p) for p, _ in edges])
-                if i >= len(points):
+                space = _fill_three_sketch(sketches[slot], frame, periods)
+                _set_pairs(curves[slot], "Pair of faces of each edge of Shape", [_pair_name(p) for p, _ in edges])
+                if slot >= len(points):
                     points.append(_new_point_feature(doc, f"{obj.Name}TriplePoints"))
-                points[i].Shape = Part.makeCompound([Part.Vertex(p.point) for p in frame.triple_points])
-                points[i].Label = f"{obj.Label} triple points {stamp}"
+                points[slot].Shape = Part.makeCompound([Part.Vertex(p.point) for p in frame.triple_points])
+                points[slot].Label = f"{obj.Label} triple points {stamp}"
             else:
                 shape = res.shape(i) if frame.loops else Part.Compound([])
-                space = _fill_sketch(sketches[i], frame, shape, periods)
-            sketches[i].Label = (f"{obj.Label} {stamp}" + ("" if space == "3D" else " (uv of A)")
-                                 + ("" if getattr(frame, "verified", True) else " (unverified)"))
-            _set_info(sketches[i], frame.time, space)
-            curves[i].Shape = shape
-            curves[i].Label = f"{obj.Label} curves {stamp}"
+                space = _fill_sketch(sketches[slot], frame, shape, periods)
+            sketches[slot].Label = (f"{obj.Label} {stamp}" + ("" if space == "3D" else " (uv of A)")
+                                    + ("" if getattr(frame, "verified", True) else " (unverified)"))
+            _set_info(sketches[slot], frame.time, space)
+            curves[slot].Shape = shape
+            curves[slot].Label = f"{obj.Label} curves {stamp}"
         obj.Frames, obj.Curves, obj.TriplePoints = sketches, curves, points
         obj.UnverifiedTimes = [f.time for f in res.frames if not getattr(f, "verified", True)]
         stats = getattr(res, "stats", None) or {}
@@ -179,6 +205,7 @@ class TrackFeature(NoState):
         obj.Events = [";".join(_event_fields(e, three)) for e in res.events]
         obj.EventSheet = _fill_event_sheet(obj, res, three)
         obj.Timeline = _plot(obj, res)
+        samples.write(obj, res)
         for child in sketches + curves + points + [obj.EventSheet]:
             child.recompute()
             child.purgeTouched()
@@ -196,10 +223,12 @@ class TrackFeature(NoState):
         if res is None or index is None or not is_three(obj):
             tracker = tracker or self.tracker(obj)
             res, index = tracker.run(times=[t]), 0
-        obj.Shape = res.shape(index) if res.frames[index].loops else Part.Compound([])
+        # No curves: a null shape, which Part's view provider draws as nothing (an empty compound
+        # would leave the last curves drawn).
+        obj.Shape = res.shape(index) if res.frames[index].loops else Part.Shape()
 
     def onChanged(self, obj, prop):
-        if prop == "Time" and "Restore" not in obj.State and obj.Frames:
+        if prop == "Time" and "Restore" not in obj.State and (obj.Frames or getattr(obj, "Samples", "")):
             try:
                 self._show_time(obj)
             except TracerError as e:
@@ -267,6 +296,15 @@ def _set_pairs(child, doc, names):
         child.addProperty("App::PropertyStringList", "TracerPairs", "Tracer", doc)
         child.setEditorMode("TracerPairs", 1)
     child.TracerPairs = names
+
+
+def _new_curve_feature(doc, name):
+    """A frame's 3D curve feature, drawn in the preferences' frame curve colour and width."""
+    feature = doc.addObject("Part::Feature", name)
+    if FreeCAD.GuiUp and feature.ViewObject is not None:
+        feature.ViewObject.LineColor = preferences.rgb(preferences.value("FrameCurveColor"))
+        feature.ViewObject.LineWidth = preferences.value("LineWidth")
+    return feature
 
 
 def _new_point_feature(doc, name):
@@ -343,6 +381,8 @@ def _add_uv_curve(sketch, uv, closed, periods):
 def _fill_sketch(sketch, frame, shape, periods=(0.0, 0.0)):
     """Loops as B-spline geometry: in their plane when planar, else in face A's (u, v) plane.
     Returns '3D' or 'uv'."""
+    import Part
+
     sketch.deleteAllGeometry()
     if not frame.loops:
         sketch.Placement = FreeCAD.Placement()
@@ -355,7 +395,9 @@ def _fill_sketch(sketch, frame, shape, periods=(0.0, 0.0)):
         sketch.Placement = placement
         inverse = placement.inverse().toMatrix()
         for edge in shape.Edges:
-            curve = edge.Curve.copy()
+            # A loop fitted in pieces (a tiny loop at its creation time) has line segments too:
+            # every piece goes in as a B-spline over the edge's own range.
+            curve = (edge.Curve if isinstance(edge.Curve, Part.BSplineCurve) else edge.toNurbs().Edges[0].Curve).copy()
             curve.transform(inverse)
             for k, p in enumerate(curve.getPoles(), start=1):
                 curve.setPole(k, FreeCAD.Vector(p.x, p.y, 0), curve.getWeight(k))
@@ -433,7 +475,9 @@ def _plot(obj, res):
     from ..demo import plot_timeline
 
     doc = obj.Document
-    folder = os.path.dirname(doc.FileName) if doc.FileName else tempfile.gettempdir()
+    folder = preferences.timeline_folder(doc.FileName)  # None: no plot (the preferences say so)
+    if folder is None:
+        return ""
     path = os.path.join(folder, f"{doc.Name}_{obj.Name}_timeline.png")
     try:
         return plot_timeline(res, path)
@@ -469,9 +513,18 @@ def events_of(track):
     return out
 
 
-def makeTrack(doc, faces, fields, t0=0.0, t1=1.0, frames=21, tolerance=1e-7, evolution="zeta", name="Track"):
+def makeTrack(doc, faces, fields, t0=0.0, t1=1.0, frames=None, tolerance=None, evolution=None, name="Track",
+              sketch_every=None):
     """Creates and recomputes a Track in `doc` (one undo step); returns it. On failure the
-    document is left as it was and the error is raised."""
+    document is left as it was and the error is raised. `frames`, `tolerance`, `evolution` and
+    `sketch_every` (1: a sketch and a 3D curve feature for every frame, k: every k-th and the
+    last, 0: none, -1: every frame up to 101 frames, else about 101) not given are Tracer's
+    preferences (21, 1e-7, 'zeta', -1 unless changed)."""
+    prefs = preferences.get()
+    frames = prefs["Frames"] if frames is None else frames
+    tolerance = prefs["Tolerance"] if tolerance is None else tolerance
+    evolution = prefs["Evolution"] if evolution is None else evolution
+    sketch_every = preferences.sketch_every() if sketch_every is None else sketch_every
     if doc is None:
         raise InvalidInputError("makeTrack: no document")
     if not faces or len(faces) not in (2, 3):
@@ -487,6 +540,8 @@ def makeTrack(doc, faces, fields, t0=0.0, t1=1.0, frames=21, tolerance=1e-7, evo
             raise InvalidInputError(f"makeTrack: face {k + 1} ({o.Label}.{sub}) is given twice")
     if evolution not in EVOLUTIONS:
         raise InvalidInputError(f"makeTrack: evolution must be one of {EVOLUTIONS}")
+    if isinstance(sketch_every, bool) or not isinstance(sketch_every, int) or sketch_every < -1:
+        raise InvalidInputError(f"makeTrack: sketch_every must be an integer >= -1, got {sketch_every!r}")
     with transaction(doc, "Track"):
         obj = doc.addObject("Part::FeaturePython", name)
         TrackFeature(obj)
@@ -500,12 +555,31 @@ def makeTrack(doc, faces, fields, t0=0.0, t1=1.0, frames=21, tolerance=1e-7, evo
                 setattr(obj, f"Vector{side}", FreeCAD.Vector(*field.vector))
             elif kind == "NormalOffset":
                 setattr(obj, f"Distance{side}", field.distance)
+            elif kind in MOTION_KINDS:
+                deformation = field.deformation
+                if not isinstance(deformation, (F.Static, F.NormalOffset)):
+                    raise InvalidInputError(f"makeTrack: a Track holds a {kind} with a NormalOffset deformation "
+                                            f"at most, not {deformation!r}")
+                if isinstance(deformation, F.NormalOffset):
+                    setattr(obj, f"Distance{side}", deformation.distance)
+                if kind == "Placements":
+                    setattr(obj, f"KeyTimes{side}", list(field.times))
+                    setattr(obj, f"KeyPlacements{side}", [FreeCAD.Placement(FreeCAD.Matrix(
+                        *rows[0], move[0], *rows[1], move[1], *rows[2], move[2], 0, 0, 0, 1))
+                        for rows, move in field._rigid])
+                else:
+                    setattr(obj, f"Center{side}", FreeCAD.Vector(*field.center))
+                    setattr(obj, f"Axis{side}", FreeCAD.Vector(*field.axis))
+                    setattr(obj, f"Angle{side}", field.angle)
+                    if kind == "Screw":
+                        setattr(obj, f"Advance{side}", field.advance)
             elif kind == "Morph":
                 if field.link is None:
                     raise InvalidInputError("makeTrack: give the Morph target as (object, 'FaceN')")
                 setattr(obj, f"Target{side}", (field.link[0], [field.link[1]]))
         obj.T0, obj.T1, obj.FrameCount = float(t0), float(t1), int(frames)
         obj.Tolerance, obj.Evolution = float(tolerance), evolution
+        obj.SketchEvery = sketch_every
         obj.Time = float(t0)
         if FreeCAD.GuiUp:
             _attach_view_provider(obj)

@@ -57,8 +57,8 @@ std::vector<Bernstein> transitionSystem(const DeformedCell& a, const DeformedCel
 std::vector<Bernstein> translationSystem(const CellPart& a, const CellPart& b, const Vec3& e1, const Vec3& e2,
                                          const double (&lo)[4], const double (&hi)[4]);
 
-// True if both surfaces move rigidly by translations (or stand still) and not by the same one:
-// then W = U_a - U_b, their relative velocity, and the searches eliminate t.
+// True if both surfaces move by translations (or stand still; no rigid motion) and not by the
+// same one: then W = U_a - U_b, their relative velocity, and the searches eliminate t.
 bool relativeTranslation(const DeformingSurface& a, const DeformingSurface& b, Vec3& W);
 
 // The frame (e1, e2, d) of a relative velocity W: d = W / |W|, as the rows of the result.
