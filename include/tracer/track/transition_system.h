@@ -18,6 +18,7 @@
 #include "tracer/core/types.h"
 #include "tracer/geometry/deforming_surface.h"
 #include "tracer/solver/bernstein.h"
+#include "tracer/trace/surface_cells.h"
 
 namespace tracer {
 
@@ -40,6 +41,32 @@ inline std::vector<Bernstein> tangentNumerator(const DeformedCell& c, int dir) {
 
 // The five polynomials of the transition system on the cell pair (a, b), 5 variables.
 std::vector<Bernstein> transitionSystem(const DeformedCell& a, const DeformedCell& b);
+
+// Two rigidly translating surfaces (X = x + t U_A, X^ = x^ + t U_B, W = U_A - U_B != 0; a
+// static surface has U = 0): at a transition point N || N^ (the normals do not move) and
+// x^ - x = t W, so t drops out. With e1, e2 a basis of the plane normal to W, the transition
+// points are the roots in (s0, s1, s^0, s^1) of the four polynomials
+//     e_k . (w P^ - w^ P)  (k = 1, 2),     T_0 . n^,     T_1 . n^
+// (P, w the homogeneous forms of a cell part of A, T_i its tangent numerators, n^ the normal
+// numerator of a part of B, zero sides divided out: surface_cells.h), and t = (x^ - x) . W /
+// |W|^2 at each root. Each polynomial is a sum of tensor products of a form in s and one in
+// s^: no general products, and one variable fewer than transitionSystem (whose three
+// position equations, with t, these two replace exactly). Each form is first restricted to
+// [lo[k], hi[k]] of its own local variable k (0, 1: A's; 2, 3: B's), the caller's slivers
+// round the parts.
+std::vector<Bernstein> translationSystem(const CellPart& a, const CellPart& b, const Vec3& e1, const Vec3& e2,
+                                         const double (&lo)[4], const double (&hi)[4]);
+
+// True if both surfaces move by translations (or stand still; no rigid motion) and not by the
+// same one: then W = U_a - U_b, their relative velocity, and the searches eliminate t.
+bool relativeTranslation(const DeformingSurface& a, const DeformingSurface& b, Vec3& W);
+
+// The frame (e1, e2, d) of a relative velocity W: d = W / |W|, as the rows of the result.
+Eigen::Matrix3d motionFrame(const Vec3& W);
+
+// The hull of the control points P / w of a form (any number of variables; w of P's degrees or
+// of degree 0) in the frame of the rows of R: the box [lo, hi] holds R x over the form's box.
+void frameHull(const Bernstein (&P)[3], const Bernstein& w, const Eigen::Matrix3d& R, Vec3& lo, Vec3& hi);
 
 // Divides the vector polynomial v (its components together) by x_k or (1 - x_k) as long as it
 // vanishes on the face x_k = 0 or x_k = 1 of the box. A singular row of a parametrisation

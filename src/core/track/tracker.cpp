@@ -12,6 +12,7 @@
 #include <Standard_Failure.hxx>
 
 #include "tracer/core/error.h"
+#include "tracer/core/timer.h"
 #include "tracer/track/degenerate.h"
 #include "tracer/track/events.h"
 
@@ -115,6 +116,8 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
 
   TrackResult result;
   TrackStats& st = result.stats;
+  const double started = processCpuSeconds();
+  auto finished = [&] { st.runSeconds = processCpuSeconds() - started; };
   MarchOptions march;
   march.spacing = options_.spacing;
   march.tolerance = 0.1 * options_.tolerance;  // like evolution: margin below the tolerance
@@ -126,6 +129,7 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
   // curve marched whole); false if the seeding cannot vouch for them.
   auto reseed = [&](double at, std::vector<Loop>& out, SeedReport* report = nullptr) {
     SeedReport rep;
+    const ScopedSeconds timer(st.seedSeconds);
     out = seedLoops(*pair_, at, march, options_.seed, &rep);
     if (report) *report = rep;
     return rep.complete();
@@ -142,6 +146,7 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
     std::vector<Loop> loops;
     const bool ok = reseed(t0_, loops, &st.seed);
     for (int i = 0; i < total; ++i) frame(i, loops, times[i], ok);
+    finished();
     return result;
   }
 
@@ -156,7 +161,10 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
   bool searched = true;  // false: the transition search failed, every frame is seeded afresh
   if (options_.events) {
     if (const auto failure = failureOf(
-            [&] { result.transitions = findTransitionPoints(*pair_, t0_, t1_, options_.transitions); },
+            [&] {
+              const ScopedSeconds timer(st.searchSeconds);
+              result.transitions = findTransitionPoints(*pair_, t0_, t1_, options_.transitions);
+            },
             options_.fallback)) {
       searched = false;
       note("transition search: " + *failure);
@@ -175,6 +183,7 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
       const bool contact = std::any_of(result.transitions.begin(), result.transitions.end(),
                                        [](const TransitionPoint& p) { return p.dimension > 0; });
       try {
+        const ScopedSeconds timer(st.boundarySeconds);
         result.boundaryPoints = findBoundaryPoints(*pair_, t0_, t1_, options_.transitions.solver);
       } catch (const Cancelled&) {
         throw;
@@ -205,6 +214,7 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
       ++st.seededFrames;
       frame(i, loops, times[i], ok);
     }
+    finished();
     return result;
   }
   // The offset dt_p of each event: from the surgery radius, then small enough that no frame,
@@ -360,6 +370,7 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
     advance(times[i]);
     frame(i, loops, t, vouched);
   }
+  finished();
   return result;
 }
 

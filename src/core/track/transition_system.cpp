@@ -160,7 +160,9 @@ std::vector<DeformedCell> deformedCells(const DeformingSurface& s, double t0, do
       DeformedCell c;
       c.box = {us[i], us[i + 1], vs[j], vs[j + 1]};
       const std::vector<Bernstein> x = restrictedPatch(base.patches(), c.box);  // w x, w
-      const Bernstein w = liftVariables(x[3], 3, {0, 1});
+      // A non-rational patch's weight is 1: of degree 0, so that no product carries its
+      // (constant) coefficients at the patch's degrees.
+      const Bernstein w = base.patches().rational() ? liftVariables(x[3], 3, {0, 1}) : Bernstein({0, 0, 0}, 1.0);
       Bernstein P[3];
       for (int k = 0; k < 3; ++k) P[k] = liftVariables(x[k], 3, {0, 1});
       switch (field.kind()) {
@@ -185,7 +187,7 @@ std::vector<DeformedCell> deformedCells(const DeformingSurface& s, double t0, do
           const Vec2 a = field.targetParameter(Vec2(c.box.u0, c.box.v0));
           const Vec2 b = field.targetParameter(Vec2(c.box.u1, c.box.v1));
           const std::vector<Bernstein> y = restrictedPatch(target->patches(), {a.x(), b.x(), a.y(), b.y()});
-          const Bernstein v = liftVariables(y[3], 3, {0, 1});
+          const Bernstein v = target->patches().rational() ? liftVariables(y[3], 3, {0, 1}) : Bernstein({0, 0, 0}, 1.0);
           const Bernstein oneMinusT = Bernstein::affine(3, 2, 1 - t0, 1 - t1);
           for (int k = 0; k < 3; ++k) c.N[k] = oneMinusT * P[k] * v + tLocal * liftVariables(y[k], 3, {0, 1}) * w;
           c.D = w * v;
@@ -241,6 +243,63 @@ std::vector<Bernstein> transitionSystem(const DeformedCell& a, const DeformedCel
   for (int k : {0, 1}) divideBoundaryFactors(A1, k);
   for (const auto* Ai : {&A0, &A1}) f.push_back((*Ai)[0] * n[0] + (*Ai)[1] * n[1] + (*Ai)[2] * n[2]);
   return f;
+}
+
+std::vector<Bernstein> translationSystem(const CellPart& a, const CellPart& b, const Vec3& e1, const Vec3& e2,
+                                         const double (&lo)[4], const double (&hi)[4]) {
+  // A form of one side, restricted to that side's ranges (variables 0, 1 of the side).
+  auto cut = [&](const Bernstein& p, int side) {
+    Bernstein r = p;
+    for (int k = 0; k < 2; ++k)
+      if (r.degree(k) > 0) r.restrictTo(k, lo[2 * side + k], hi[2 * side + k]);
+    return r;
+  };
+  // e . P of a cell (the weight raised to P's degrees, so that both products below have the
+  // same degrees).
+  auto along = [](const CellPart& c, const Vec3& e) {
+    Bernstein r = c.P[0] * e[0];
+    r.axpy(e[1], c.P[1]).axpy(e[2], c.P[2]);
+    return r;
+  };
+  const Bernstein wa = cut(a.w.elevated(a.P[0].degrees()), 0), wb = cut(b.w.elevated(b.P[0].degrees()), 1);
+  std::vector<Bernstein> f;
+  for (const Vec3* e : {&e1, &e2}) {
+    Bernstein r = outer(wa, cut(along(b, *e), 1));
+    r.axpy(-1.0, outer(cut(along(a, *e), 0), wb));
+    f.push_back(std::move(r));
+  }
+  const Form3 n = {cut(b.normal[0], 1), cut(b.normal[1], 1), cut(b.normal[2], 1)};
+  for (const Form3& T : a.tangent) f.push_back(outerDot({cut(T[0], 0), cut(T[1], 0), cut(T[2], 0)}, n));
+  return f;
+}
+
+bool relativeTranslation(const DeformingSurface& a, const DeformingSurface& b, Vec3& W) {
+  for (const DeformingSurface* s : {&a, &b}) {
+    const FieldKind k = s->field().kind();
+    if (s->motion() || (k != FieldKind::Static && k != FieldKind::Translation)) return false;
+  }
+  W = a.field().constant() - b.field().constant();
+  return W.norm() > 0;
+}
+
+Eigen::Matrix3d motionFrame(const Vec3& W) {
+  const Vec3 d = W.normalized(), e1 = d.unitOrthogonal(), e2 = d.cross(e1);
+  Eigen::Matrix3d R;
+  R.row(0) = e1;
+  R.row(1) = e2;
+  R.row(2) = d;
+  return R;
+}
+
+void frameHull(const Bernstein (&P)[3], const Bernstein& w, const Eigen::Matrix3d& R, Vec3& lo, Vec3& hi) {
+  const Bernstein wf = w.degrees() == P[0].degrees() ? w : w.elevated(P[0].degrees());
+  lo = Vec3::Constant(1e300);
+  hi = Vec3::Constant(-1e300);
+  for (size_t f = 0; f < wf.size(); ++f) {
+    const Vec3 y = R * Vec3(P[0].coeffs()[f], P[1].coeffs()[f], P[2].coeffs()[f]) / wf.coeffs()[f];
+    lo = lo.cwiseMin(y);
+    hi = hi.cwiseMax(y);
+  }
 }
 
 }  // namespace tracer
