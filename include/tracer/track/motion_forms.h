@@ -30,8 +30,11 @@ struct MotionForms {
 };
 
 // The forms of `motion` on [t0, t1] (t0 < t1, or t0 == t1: constant forms of degree 0), which
-// must lie in one screw piece (no keyframe strictly inside; InternalError otherwise).
-MotionForms motionForms(const RigidMotion& motion, double t0, double t1);
+// must lie in one screw piece (no keyframe strictly inside; InternalError otherwise). With
+// `inverse`, the forms of g(t)^-1 (X -> R^T (X - p)), of the same degree: written from the
+// screw itself (R_i^T R_k(-theta) and its translation), not as products of the forward forms,
+// which would double the degree in t.
+MotionForms motionForms(const RigidMotion& motion, double t0, double t1, bool inverse = false);
 
 // The degree of the Taylor forms of cos and sin over a half-width h (radians).
 int taylorDegree(double h);

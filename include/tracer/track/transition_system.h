@@ -30,8 +30,20 @@ struct DeformedCell {
 };
 
 // The cells of a deforming surface (base patches split where the field's pieces change),
-// restricted to the base's parameter box, over [t0, t1].
-std::vector<DeformedCell> deformedCells(const DeformingSurface& s, double t0, double t1);
+// restricted to the base's parameter box, over [t0, t1]. With `frame`, the forms are those of
+// g(t)^-1 X, in the moving frame of that rigid motion (the surface's own motion, when it is
+// the same one, is then no motion at all); a rigid motion's range must lie in one of its time
+// pieces (RigidMotion::breaks; std::logic_error otherwise).
+std::vector<DeformedCell> deformedCells(const DeformingSurface& s, double t0, double t1,
+                                        const RigidMotion* frame = nullptr);
+
+// The frame in which the event systems of a and b are built: the moving frame of the one that
+// moves rigidly (the other one's forms carried by the inverse motion), or null (the world) where
+// neither or both do. Events do not depend on the frame (a rigid change of frame at each time
+// keeps points coincident and normals parallel), but the degrees in t do: the motion's forms
+// have degree n (motion_forms.h), a moving face's normal N_0 x N_1 degree 2n in the world and 0
+// in its own frame, so the triple products have degree n there instead of 2n.
+const RigidMotion* systemFrame(const DeformingSurface& a, const DeformingSurface& b);
 
 // N_dir D - N D_dir, the numerator of X_dir (D^2 X_dir), of the forms N / D along variable dir
 // (a cell's u, v; a boundary piece's w).

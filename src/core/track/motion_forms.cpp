@@ -38,7 +38,7 @@ int taylorDegree(double h) {
   return n;
 }
 
-MotionForms motionForms(const RigidMotion& motion, double t0, double t1) {
+MotionForms motionForms(const RigidMotion& motion, double t0, double t1, bool inverse) {
   const double mid = 0.5 * (t0 + t1);
   const ScrewPiece& q = motion.pieceAt(mid);
   const std::vector<ScrewPiece>& all = motion.pieces();
@@ -55,15 +55,27 @@ MotionForms motionForms(const RigidMotion& motion, double t0, double t1) {
   const Mat3 kk = k * k.transpose();
   Mat3 kx;
   kx << 0, -k.z(), k.y(), k.z(), 0, -k.x(), -k.y(), k.x(), 0;
+  const Bernstein advance = Bernstein::affine(1, 0, q.advanceRate * (t0 - q.t0), q.advanceRate * (t1 - q.t0));
+  MotionForms m;
+  if (inverse) {
+    // g^-1 X = R_i^T (R_k(-theta) (X - c) + c - p_i - a k), R_k(-theta) = k k^T + C (I - k k^T)
+    // - S [k]x (R_k k = k takes the advance out of the turn).
+    const Mat3 Rt = q.start.R.transpose();
+    const Mat3 A = Rt * kk, B = Rt * (Mat3::Identity() - kk), E = -(Rt * kx);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) m.R[i][j] = constant(A(i, j)) + C * B(i, j) + S * E(i, j);
+    const Vec3 c = q.point;
+    const Vec3 a0 = Rt * (c - q.start.p) - A * c, b = -(B * c), e = -(E * c), ak = -(Rt * k);
+    for (int i = 0; i < 3; ++i) m.p[i] = constant(a0(i)) + C * b(i) + S * e(i) + advance * ak(i);
+    return m;
+  }
   // R(t) = (k k^T + C (I - k k^T) + S [k]x) R_i.
   const Mat3 A = kk * q.start.R, B = (Mat3::Identity() - kk) * q.start.R, E = kx * q.start.R;
-  MotionForms m;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) m.R[i][j] = constant(A(i, j)) + C * B(i, j) + S * E(i, j);
   // p(t) = c + a(t) k + (k k^T + C (I - k k^T) + S [k]x) (p_i - c).
   const Vec3 w = q.start.p - q.point;
   const Vec3 a0 = q.point + kk * w, b = (Mat3::Identity() - kk) * w, e = k.cross(w);
-  const Bernstein advance = Bernstein::affine(1, 0, q.advanceRate * (t0 - q.t0), q.advanceRate * (t1 - q.t0));
   for (int i = 0; i < 3; ++i) m.p[i] = constant(a0(i)) + C * b(i) + S * e(i) + advance * k(i);
   return m;
 }

@@ -139,8 +139,10 @@ std::vector<TransitionPoint> findTransitionPoints(const IntersectionPair& pair, 
     if (statsOut) *statsOut = sum;
     return all;
   }
-  const std::vector<DeformedCell> ca = deformedCells(pair.a(), lo, hi);
-  const std::vector<DeformedCell> cb = deformedCells(pair.b(), lo, hi);
+  // In the moving frame of a rigidly moving face, where its normal does not turn (lower degrees).
+  const RigidMotion* frame = systemFrame(pair.a(), pair.b());
+  const std::vector<DeformedCell> ca = deformedCells(pair.a(), lo, hi, frame);
+  const std::vector<DeformedCell> cb = deformedCells(pair.b(), lo, hi, frame);
   TransitionStats st;
   std::vector<TransitionPoint> points;
   std::vector<RootSetPoint> setPoints;  // found on pairs that hold a root set

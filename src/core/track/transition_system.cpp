@@ -120,7 +120,13 @@ Bernstein liftVariables(const Bernstein& p, int vars, const std::vector<int>& ma
   return r;
 }
 
-std::vector<DeformedCell> deformedCells(const DeformingSurface& s, double t0, double t1) {
+const RigidMotion* systemFrame(const DeformingSurface& a, const DeformingSurface& b) {
+  if (a.motion() && !b.motion()) return a.motion();
+  if (b.motion() && !a.motion()) return b.motion();
+  return nullptr;
+}
+
+std::vector<DeformedCell> deformedCells(const DeformingSurface& s, double t0, double t1, const RigidMotion* frame) {
   const Surface& base = s.base();
   const OffsetField& field = s.field();
   const ParamBox& box = base.box();
@@ -147,11 +153,16 @@ std::vector<DeformedCell> deformedCells(const DeformingSurface& s, double t0, do
   const Bernstein tLocal = Bernstein::affine(3, 2, t0, t1);
   // A rigid motion: the body's forms moved by the motion's forms on [t0, t1] (motion_forms.h),
   // which the callers keep within one time piece (timePieces).
-  std::unique_ptr<MotionForms> motion;
-  if (const RigidMotion* m = s.motion()) {
-    if (!m->breaks(std::min(t0, t1), std::max(t0, t1)).empty())
+  // In `frame`, the inverse of its motion after the surface's own (none where they are one).
+  std::unique_ptr<MotionForms> motion, inverse;
+  auto forms = [&](const RigidMotion& m, bool inv) {
+    if (!m.breaks(std::min(t0, t1), std::max(t0, t1)).empty())
       throw std::logic_error("deformedCells: a rigid motion's time range must lie in one of its time pieces");
-    motion = std::make_unique<MotionForms>(motionForms(*m, t0, t1));
+    return std::make_unique<MotionForms>(motionForms(m, t0, t1, inv));
+  };
+  if (s.motion() != frame) {
+    if (s.motion()) motion = forms(*s.motion(), false);
+    if (frame) inverse = forms(*frame, true);
   }
 
   std::vector<DeformedCell> cells;
@@ -193,6 +204,7 @@ std::vector<DeformedCell> deformedCells(const DeformingSurface& s, double t0, do
         }
       }
       if (motion) applyMotion(*motion, c.N, c.D, 3, 2);
+      if (inverse) applyMotion(*inverse, c.N, c.D, 3, 2);
       // X over the cell and the time range lies in the hull of the control points N / D at
       // t0 and t1 (X is a convex combination in t for fixed s; weights are positive).
       const Bernstein Ds = c.D.elevated(c.N[0].degrees());

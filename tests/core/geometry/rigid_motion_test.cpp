@@ -160,6 +160,45 @@ TEST(RigidMotion, CellFormsAreTheExactMotionToRounding) {
   EXPECT_THROW(deformedCells(X, 0, 0.5), std::logic_error);  // more than one piece
 }
 
+TEST(RigidMotion, CellFormsInAMovingFrameAreTheInverseMotion) {
+  // The event systems of a pair with one rigidly moving face are built in that face's moving
+  // frame: a static face's forms there are g(t)^-1 x (RigidMotion::at inverted in closed
+  // form), the moving face's own forms its body, x + t U, of degree 0 in t for a static field.
+  const Surface sphere = Surface::fromFace(scenarios::makeSphereFace(Vec3(0.3, 0, 0.1), 0.8));
+  const Surface plane = Surface::fromFace(scenarios::makeSquarePlaneFace(1, 0.2));
+  const RigidMotionPtr m = makeScrewMotion(Vec3(1, 0, 0), Vec3(0, 1, 1), -2 * M_PI, 0.7, 0, 1);
+  const DeformingSurface still(sphere, makeStaticField()), moving(plane, makeStaticField(), m);
+  EXPECT_EQ(systemFrame(still, moving), m.get());
+  EXPECT_EQ(systemFrame(moving, still), m.get());
+  EXPECT_EQ(systemFrame(still, still), nullptr);
+  EXPECT_EQ(systemFrame(moving, moving), nullptr);
+  const double t0 = 7.0 / 12, t1 = 8.0 / 12;
+  double worst = 0, worstBody = 0;
+  int degree = 0;
+  for (const DeformedCell& c : deformedCells(still, t0, t1, m.get())) {
+    degree = std::max(degree, c.N[0].degree(2));
+    for (int i = 0; i <= 4; ++i)
+      for (int j = 0; j <= 4; ++j)
+        for (int k = 0; k <= 8; ++k) {
+          const double x[3] = {i / 4.0, j / 4.0, k / 8.0};
+          const Vec2 s(c.box.u0 + x[0] * c.box.extent(0), c.box.v0 + x[1] * c.box.extent(1));
+          const double t = t0 + x[2] * (t1 - t0);
+          const Vec3 N(c.N[0].evaluate(x), c.N[1].evaluate(x), c.N[2].evaluate(x));
+          worst = std::max(worst, (N / c.D.evaluate(x) - m->at(t).inverse().apply(sphere.point(s))).norm());
+        }
+  }
+  for (const DeformedCell& c : deformedCells(moving, t0, t1, m.get())) {
+    EXPECT_EQ(c.N[0].degree(2), 0);
+    const double x[3] = {0.3, 0.6, 0.5};
+    const Vec2 s(c.box.u0 + 0.3 * c.box.extent(0), c.box.v0 + 0.6 * c.box.extent(1));
+    const Vec3 N(c.N[0].evaluate(x), c.N[1].evaluate(x), c.N[2].evaluate(x));
+    worstBody = std::max(worstBody, (N / c.D.evaluate(x) - plane.point(s)).norm());
+  }
+  EXPECT_LT(worst, 1e-14);
+  EXPECT_LT(worstBody, 1e-15);
+  EXPECT_EQ(degree, taylorDegree(M_PI / 12));  // as the forward forms, not twice
+}
+
 TEST(RigidMotion, RefusesBadInputAndIllDefinedCombinations) {
   const Surface plane = Surface::fromFace(scenarios::makeSquarePlaneFace(1, 0));
   EXPECT_THROW(makeRotationMotion(Vec3::Zero(), Vec3::Zero(), 1, 0, 1), InvalidInput);
