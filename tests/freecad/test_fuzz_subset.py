@@ -72,6 +72,33 @@ class TruthOnKnownCounts(unittest.TestCase):
         self.assertEqual(self.count(top, circle((2.5, 1.5), 0.3)), (0, 1))  # across the hole's edge
         self.assertEqual(self.count(top, circle((2.6, 1.5), 0.3)), (0, 1))
 
+    def test_line_across_a_trimming_edge_at_a_shallow_angle(self):
+        """A plate with a corner cut off (trimmed inside its UV box) and straight lines crossing
+        the cut at 4 to 90 degrees: one segment, always. The mask's staircase along the cut
+        once cut slivers off the lines at shallow angles (a second segment, 922 of 1600
+        positions, the frame of rigid_tool seed 6); now such a count is never trusted, and
+        steep crossings still are."""
+        import FreeCAD
+        import Part
+
+        corners = [(1.7, 0), (4, 0), (4, 3), (0, 3), (0, 0.8), (1.7, 0)]
+        face = Part.Face(Part.makePolygon([FreeCAD.Vector(x, y, 0) for x, y in corners]))
+        grid = FaceGrid(face, 16000)
+        self.assertTrue(grid.trimmed)
+        d = np.array([1.7, -0.8]) / np.hypot(1.7, -0.8)  # along the cut, from (0, 0.8)
+        for deg in (4, 8, 15, 30, 60, 90):
+            a = math.radians(deg)
+            n = np.array([-(d[0] * math.sin(a) + d[1] * math.cos(a)), d[0] * math.cos(a) - d[1] * math.sin(a)])
+            trusted = 0
+            for k in range(60):
+                q = np.array([0, 0.8]) + (0.2 + 1.3 * k / 59) * d  # where the line crosses the cut
+                closed, n_open, ambiguous = grid.count((grid.P[..., :2] - q) @ n)
+                if not ambiguous:
+                    trusted += 1
+                    self.assertEqual((closed, n_open), (0, 1), f"{deg} degrees, crossing at {q}")
+            if deg >= 60:
+                self.assertEqual(trusted, 60, f"{deg} degrees")
+
     def test_sphere_over_its_pole_and_cylinder_across_its_seam(self):
         import FreeCAD
         import Part

@@ -26,7 +26,9 @@ not boundaries).
 Stability: the count at time t is trusted only when the counts of the levels g = -delta and
 g = +delta (delta = 3 grid cells in 3D; |grad f| = 1, so a level offset moves the curve by at
 least delta on A) and of level 0 at t -+ dt (dt = delta / the tool's speed) are the same, and
-no cell is ambiguous. A curve about to be born or to die, two curves about to merge or a curve
+no cell is ambiguous (a saddle cell, or an open component lying only on cells next to a
+trimming edge: the mask's staircase there can cut a sliver off a curve that crosses the edge at
+a shallow angle). A curve about to be born or to die, two curves about to merge or a curve
 about to touch the boundary within that margin make the frame unstable, so grid resolution
 cannot make a false alarm.
 """
@@ -184,9 +186,41 @@ class FaceGrid:
             np.add.at(count, self.cell_edges[..., k][a], 1)
         # bottom and top of the same cell are one edge when Cv == 1 (never here: Cv >= 24)
         self.boundary = count == 1
+        # Rim cells of a trimmed face: domain cells with a cell outside the domain among their
+        # eight neighbours (the sides of the UV box are not a rim: they are straight grid
+        # lines). There the mask is a staircase, and a curve crossing the trimming edge at a
+        # shallow angle can leave the domain at one notch and come back at the next, which
+        # makes a sliver component of a few cells that the face does not have.
+        rim = np.zeros_like(a)
+        if self.trimmed:
+            outside = ~a
+            for di in (-1, 0, 1):
+                for dj in (-1, 0, 1):
+                    if di or dj:
+                        rim |= self._shifted(outside, di, dj)
+            rim &= a
+        self.rim = rim
+
+    def _shifted(self, cells, di, dj):
+        """cells[i + di, j + dj] at every cell (i, j), wrapped where the face wraps, False
+        beyond an unwrapped side."""
+        out = np.zeros_like(cells)
+        Cu, Cv = cells.shape
+        src_i = np.arange(Cu) + di
+        src_j = np.arange(Cv) + dj
+        if self.wrap_u:
+            src_i %= Cu
+        if self.wrap_v:
+            src_j %= Cv
+        ok_i = (src_i >= 0) & (src_i < Cu)
+        ok_j = (src_j >= 0) & (src_j < Cv)
+        out[np.ix_(ok_i, ok_j)] = cells[np.ix_(src_i[ok_i], src_j[ok_j])]
+        return out
 
     def count(self, g):
-        """(closed, open, ambiguous) components of the zero set of the node values g."""
+        """(closed, open, ambiguous) components of the zero set of the node values g; an open
+        component that lies on rim cells only (a sliver at a trimming edge, see _prepare) is
+        counted as open and also as ambiguous, so the frame is not trusted."""
         s = g > 0
         cross_u = s[self.iu0, :] != s[self.iu1, :]          # (Cu, Nv)
         cross_v = s[:, self.jv0] != s[:, self.jv1]          # (Nu, Cv)
@@ -198,11 +232,13 @@ class FaceGrid:
         e = self.cell_edges[ci, cj]
         nn = f.sum(axis=1)
         pairs = []
+        on_rim = []  # per pair: its cell is a rim cell
         two = nn == 2
         if two.any():
             order = np.argsort(~f[two], axis=1, kind="stable")[:, :2]
             ee = np.take_along_axis(e[two], order, axis=1)
             pairs.append(ee)
+            on_rim.append(self.rim[ci[two], cj[two]])
         four = nn == 4
         ambiguous = int(four.sum())
         if ambiguous:
@@ -216,7 +252,9 @@ class FaceGrid:
             p1 = np.where(ac[:, None], e4[:, [0, 3]], e4[:, [0, 2]])
             p2 = np.where(ac[:, None], e4[:, [1, 2]], e4[:, [1, 3]])
             pairs += [p1, p2]
+            on_rim += [self.rim[i4, j4]] * 2
         pairs = np.concatenate(pairs)
+        on_rim = np.concatenate(on_rim) if on_rim else np.zeros(0, bool)
         ids, inv = np.unique(pairs, return_inverse=True)
         inv = inv.reshape(-1, 2)
         m = len(ids)
@@ -224,6 +262,9 @@ class FaceGrid:
         ncomp, labels = connected_components(graph, directed=False)
         open_labels = np.unique(labels[self.boundary[ids]])
         n_open = len(open_labels)
+        if self.trimmed and len(on_rim):
+            off_rim = np.unique(labels[inv[~on_rim, 0]])
+            ambiguous += int(np.count_nonzero(~np.isin(open_labels, off_rim)))
         return ncomp - n_open, n_open, ambiguous
 
 
