@@ -17,6 +17,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "tracer/core/types.h"
 #include "tracer/geometry/bezier_patches.h"
@@ -90,6 +91,13 @@ class Surface {
   // The trimmed domain, or null for a face that is its box.
   const TrimmedDomain* trimmed() const { return trim_.get(); }
 
+  // The creases: interior knots of direction dir (inside the box) where the B-spline is only C0
+  // (multiplicity at least the degree) and its normal jumps (checked at 9 points along the
+  // knot line; a jump elsewhere along it is missed).
+  const std::vector<double>& creases(int dir) const { return creases_[dir]; }
+  // True if the parameter path from a to a + delta(a, b) meets a crease line (one on it counts).
+  bool crossesCrease(const Vec2& a, const Vec2& b) const;
+
   // Largest |x_u| and |x_v| over a sample grid: a scale for parameter-space tolerances.
   double speed(int dir) const { return speed_[dir]; }
   // Diameter of the sample grid's bounding box: a length scale.
@@ -105,6 +113,7 @@ class Surface {
   bool pole_[2][2] = {{false, false}, {false, false}};
   double speed_[2] = {1, 1};
   double size_ = 1;
+  std::vector<double> creases_[2];
   std::shared_ptr<const TrimmedDomain> trim_;
 };
 

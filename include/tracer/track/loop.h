@@ -34,12 +34,19 @@ struct SpacingOptions {
   int minSamples = 8;         // a closed loop never has fewer samples
 };
 
+// Gaps shorter than this, relative to the pair's size, may turn by any angle: a kink, where the
+// curve crosses a crease of a face (a C0 knot line) and its tangent jumps. The march crosses a
+// crease with a step this short, and leaves a sample on each side of it; the evolution keeps
+// such a pair, and the resampling refines a kinked gap down to this length, not below.
+constexpr double kKinkGap = 1e-6;
+
 struct ResampleStats {
   int inserted = 0, deleted = 0;
 };
 
-// Inserts samples (refined midpoints) where a gap or turning exceeds its bound, and deletes
-// samples that are closer than minSpacing to a neighbour where that keeps every bound.
+// Inserts samples (refined midpoints) where a gap or turning exceeds its bound (turning only
+// on gaps longer than kKinkGap), and deletes samples that are closer than minSpacing to a
+// neighbour where that keeps every bound.
 // Returns false if an inserted sample cannot be refined onto the intersection.
 bool resampleLoop(const IntersectionPair& pair, double t, const SpacingOptions& options,
                   double tolerance, Loop& loop, ResampleStats* stats = nullptr);

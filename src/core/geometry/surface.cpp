@@ -182,6 +182,29 @@ Surface::Surface(Handle(Geom_BSplineSurface) bspline, const ParamBox& box)
     }
   }
   size_ = (hi - lo).norm();
+  // Creases: interior knots of multiplicity at least the degree (a periodic B-spline's first
+  // knot is a knot like any other) across which the normal turns. The knots of an analytic
+  // face's conversion (a circle's double knots) are smooth: no crease.
+  for (int dir = 0; dir < 2; ++dir) {
+    const int degree = dir == 0 ? bspline_->UDegree() : bspline_->VDegree();
+    const int nk = dir == 0 ? bspline_->NbUKnots() : bspline_->NbVKnots();
+    const bool wraps = dir == 0 ? bspline_->IsUPeriodic() : bspline_->IsVPeriodic();
+    for (int i = wraps ? 1 : 2; i <= (wraps ? nk : nk - 1); ++i) {
+      const int mult = dir == 0 ? bspline_->UMultiplicity(i) : bspline_->VMultiplicity(i);
+      const double k = dir == 0 ? bspline_->UKnot(i) : bspline_->VKnot(i);
+      if (mult < degree || !(periodic_[dir] || (k > box_.lower(dir) && k < box_.upper(dir)))) continue;
+      const double eps = 1e-9 * box_.extent(dir);
+      bool kinked = false;
+      for (int j = 0; j < n && !kinked; ++j) {
+        Vec2 lo, hi;
+        lo[dir] = k - eps, hi[dir] = k + eps;
+        lo[1 - dir] = hi[1 - dir] = box_.lower(1 - dir) + box_.extent(1 - dir) * (j + 0.5) / n;
+        const Vec3 a = d1(lo).normal(), b = d1(hi).normal();
+        kinked = a.norm() > 0 && b.norm() > 0 && a.normalized().cross(b.normalized()).norm() > 1e-6;
+      }
+      if (kinked) creases_[dir].push_back(k);
+    }
+  }
   // Poles: a boundary iso-line that is one point, across a periodic direction.
   for (int dir = 0; dir < 2; ++dir) {
     const int other = 1 - dir;
@@ -312,6 +335,19 @@ Vec2 Surface::delta(const Vec2& a, const Vec2& b) const {
     d[dir] -= p * std::ceil(d[dir] / p - 0.5);  // into (-p/2, p/2]
   }
   return d;
+}
+
+bool Surface::crossesCrease(const Vec2& a, const Vec2& b) const {
+  const Vec2 d = delta(a, b);
+  for (int dir = 0; dir < 2; ++dir) {
+    const double x0 = a[dir], x1 = a[dir] + d[dir], lo = std::min(x0, x1), hi = std::max(x0, x1);
+    for (double c : creases_[dir]) {
+      // In a periodic direction, the copy of the crease nearest the path.
+      if (periodic_[dir]) c += period(dir) * std::round((0.5 * (lo + hi) - c) / period(dir));
+      if (c >= lo && c <= hi) return true;
+    }
+  }
+  return false;
 }
 
 bool Surface::contains(const Vec2& s, double slack) const {

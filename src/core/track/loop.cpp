@@ -20,8 +20,9 @@ double turningAngle(const Vec3& a, const Vec3& b) {
 
 namespace {
 
-bool needsInsertion(const Sample& a, const Sample& b, const SpacingOptions& o) {
-  return (b.p - a.p).norm() > o.maxSpacing || turningAngle(a.tangent, b.tangent) > o.maxTurning;
+bool needsInsertion(const Sample& a, const Sample& b, const SpacingOptions& o, double kink) {
+  const double gap = (b.p - a.p).norm();
+  return gap > o.maxSpacing || (gap > kink && turningAngle(a.tangent, b.tangent) > o.maxTurning);
 }
 
 // The refined midpoint of a and b, or false if refinement fails or lands off the arc a-b.
@@ -41,6 +42,7 @@ bool midpoint(const IntersectionPair& pair, double t, double tolerance, const Sa
 bool resampleLoop(const IntersectionPair& pair, double t, const SpacingOptions& o, double tolerance,
                   Loop& loop, ResampleStats* stats) {
   auto& q = loop.samples;
+  const double kink = kKinkGap * pair.size();
   // Insertion: repeat until no gap violates a bound (each pass halves offending gaps).
   for (int pass = 0; pass < 30; ++pass) {
     bool changed = false;
@@ -53,9 +55,16 @@ bool resampleLoop(const IntersectionPair& pair, double t, const SpacingOptions& 
       if (i >= gaps) continue;
       const Sample& a = q[i];
       const Sample& b = q[(i + 1) % n];
-      if (!needsInsertion(a, b, o)) continue;
+      if (!needsInsertion(a, b, o, kink)) continue;
       Sample m;
-      if (!midpoint(pair, t, tolerance, a, b, m)) return false;
+      if (!midpoint(pair, t, tolerance, a, b, m)) {
+        // Across a crease (a kink of the curve) Newton on the bisecting plane can cycle between
+        // the two branches: a short gap there is left as it is.
+        if ((b.p - a.p).norm() <= o.maxSpacing &&
+            (pair.a().base().crossesCrease(a.s, b.s) || pair.b().base().crossesCrease(a.sh, b.sh)))
+          continue;
+        return false;
+      }
       out.push_back(m);
       changed = true;
       if (stats) ++stats->inserted;
@@ -86,9 +95,12 @@ bool resampleLoop(const IntersectionPair& pair, double t, const SpacingOptions& 
     const Sample& prev = q[(i + n - 1) % n];
     const Sample& next = q[(i + 1) % n];
     const bool crowded = std::min((q[i].p - prev.p).norm(), (next.p - q[i].p).norm()) < o.minSpacing;
-    // Keep a margin below the bounds so that deletion and insertion do not alternate.
-    const bool allowed = (next.p - prev.p).norm() <= 0.75 * o.maxSpacing &&
-                         turningAngle(prev.tangent, next.tangent) <= 0.75 * o.maxTurning;
+    // Keep a margin below the bounds so that deletion and insertion do not alternate. Where the
+    // neighbours are within two kink gaps of each other, the sample is one of a pile at a kink
+    // (samples drift into a crease from both sides and cross it to and fro): any turning goes.
+    const double span = (next.p - prev.p).norm();
+    const bool allowed = span <= 0.75 * o.maxSpacing &&
+                         (span <= 2 * kink || turningAngle(prev.tangent, next.tangent) <= 0.75 * o.maxTurning);
     if (crowded && allowed) {
       q.erase(q.begin() + static_cast<long>(i));
       if (stats) ++stats->deleted;

@@ -10,9 +10,6 @@
 namespace tracer {
 namespace {
 
-// Steps this short (relative to the pair's size) may turn by any angle: a kink (see below).
-constexpr double kKinkStep = 1e-6;
-
 // One predictor-corrector step of length h along direction T from q.
 bool step(const IntersectionPair& pair, double t, const Sample& q, const Vec3& T, double h,
           double tolerance, Sample& next) {
@@ -56,7 +53,7 @@ int marchToTargets(const IntersectionPair& pair, double t, const Sample& start, 
       const double gap = (next.p - cur.p).norm();
       // A turn larger than the bound is a kink where it persists as the step shrinks to a
       // sliver: the curve crosses a crease of a face (a C0 knot line), and goes on past it.
-      const bool kink = h <= kKinkStep * pair.size();
+      const bool kink = h <= kKinkGap * pair.size();
       ok = gap > 0.3 * h && gap < 2 * h && (next.p - cur.p).dot(T) > 0 &&
            (kink || turningAngle(cur.tangent, next.tangent) <= sp.maxTurning);
     }

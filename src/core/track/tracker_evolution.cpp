@@ -108,6 +108,7 @@ bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& itera
     q.lastDsh = v.dsh;
     q.lastStep = (singularA || singularB) ? 0 : dt;
     const Vec3 predicted = q.p + dt * v.dp;
+    const Vec2 fromS = q.s, fromSh = q.sh;
     if (singularA) {
       if (!pair_->projectOnto(0, predicted, t + dt, q.s)) failed = true;
     } else {
@@ -118,10 +119,33 @@ bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& itera
     } else {
       q.sh = pair_->b().base().wrap(q.sh + dt * dsh);
     }
-    const RefineResult r = pair_->refine(q, t + dt, tol, options_.maxRefineIterations);
+    const Vec2 predictedS = q.s, predictedSh = q.sh;
+    RefineResult r = pair_->refine(q, t + dt, tol, options_.maxRefineIterations);
     // A correction that is not small against the step itself means the prediction left the
     // curve (near a transition point it may even reach the other branch): take a smaller step.
-    if (!r.converged || r.initialResidual > 0.25 * std::abs(dt) * v.dp.norm() + 10 * tol) failed = true;
+    // Across a crease of a face (a C0 knot line) the velocity jumps, and the prediction from one
+    // side is off by a part of the step however short it is (a sample at the kink rides the
+    // crease): where the prediction or the correction crosses one, a correction within twice
+    // the step's own length is accepted (a jump to another branch is not).
+    const Surface &A = pair_->a().base(), &B = pair_->b().base();
+    auto acrossCrease = [&] {
+      return A.crossesCrease(fromS, predictedS) || A.crossesCrease(predictedS, q.s) ||
+             B.crossesCrease(fromSh, predictedSh) || B.crossesCrease(predictedSh, q.sh);
+    };
+    bool crease = acrossCrease();
+    if (crease && !r.converged) {
+      // Gauss-Newton steps to and fro across the crease (the derivatives jump there): more of them.
+      const double first = r.initialResidual;
+      const int spent = r.iterations;
+      r = pair_->refine(q, t + dt, tol, 4 * options_.maxRefineIterations);
+      r.initialResidual = first;
+      r.iterations += spent;
+      crease = acrossCrease();
+    }
+    // The velocity from before a crossing says nothing of the next step: Euler there.
+    if (crease) q.lastStep = 0;
+    const double allowed = (crease ? 2.0 : 0.25) * std::abs(dt) * v.dp.norm() + 10 * tol;
+    if (!r.converged || r.initialResidual > allowed) failed = true;
     iters += r.iterations;
   };
   if (static_cast<int>(all.size()) >= options_.parallelThreshold) {
@@ -140,23 +164,56 @@ namespace {
 // True if no sample overtook a neighbour: every chord keeps its direction along the tangent.
 // Near a transition point samples move fast against their spacing, and a step that is too
 // long can fold the sample polygon even though every sample lies on the curve.
-bool orderKept(const IntersectionPair& pair, const std::vector<Loop>& before,
-               const std::vector<Loop>& after) {
+//
+// One fold is mended instead: where the curve crosses a crease of a face (a C0 knot line) it
+// has a kink, which moves along the crease with the curve, and a sample that crosses the
+// crease in the step passes onto the branch on the other side of the kink, where it can land
+// beyond its neighbour, or swap places with its partner at the kink. Such a sample is redundant
+// (the kink's other samples stay): it is dropped from the loop before and after the step (never
+// an end point of a segment, nor below three samples of a loop), and the order checked again.
+bool keepOrder(const IntersectionPair& pair, std::vector<Loop>& before, std::vector<Loop>& after) {
+  const double kink = kKinkGap * pair.size();
+  auto crossed = [&](const Sample& x, const Sample& y) {
+    return pair.a().base().crossesCrease(x.s, y.s) || pair.b().base().crossesCrease(x.sh, y.sh);
+  };
   for (size_t k = 0; k < before.size(); ++k) {
-    const auto& a = before[k].samples;
-    const auto& b = after[k].samples;
-    const size_t n = a.size();
-    const size_t gaps = before[k].closed ? n : n - 1;
-    // Samples that left the faces beyond a moving end are dropped after the step (each tested
-    // once: on a trimmed face the inside test is not free).
-    std::vector<bool> in(n, true);
-    if (!before[k].closed)
-      for (size_t i = 0; i < n; ++i) in[i] = insideDomains(pair, b[i]);
-    for (size_t i = 0; i < gaps; ++i) {
-      const size_t j = (i + 1) % n;
-      if (!in[i] || !in[j]) continue;
-      const double da = (a[j].p - a[i].p).dot(a[i].tangent), db = (b[j].p - b[i].p).dot(b[i].tangent);
-      if (da * db <= 0) return false;
+    auto& a = before[k].samples;
+    auto& b = after[k].samples;
+    const bool closed = before[k].closed;
+    for (size_t guard = 0; guard <= a.size(); ++guard) {
+      const size_t n = a.size();
+      const size_t gaps = closed ? n : n - 1;
+      // Samples that left the faces beyond a moving end are dropped after the step (each tested
+      // once: on a trimmed face the inside test is not free).
+      std::vector<bool> in(n, true);
+      if (!closed)
+        for (size_t i = 0; i < n; ++i) in[i] = insideDomains(pair, b[i]);
+      size_t fold = gaps;
+      for (size_t i = 0; i < gaps && fold == gaps; ++i) {
+        const size_t j = (i + 1) % n;
+        if (!in[i] || !in[j]) continue;
+        // The two samples of a kink lie within kKinkGap of each other (loop.h), at one point up
+        // to their refinement: there the sign of a chord is rounding, and only a crossing counts.
+        if ((a[j].p - a[i].p).norm() <= kink || (b[j].p - b[i].p).norm() <= kink) {
+          if (crossed(a[i], b[i]) || crossed(a[j], b[j])) fold = i;
+          continue;
+        }
+        const double da = (a[j].p - a[i].p).dot(a[i].tangent), db = (b[j].p - b[i].p).dot(b[i].tangent);
+        if (da * db <= 0) fold = i;
+      }
+      if (fold == gaps) break;
+      if (n <= 3) return false;
+      // A gap across the crease, before or after the step, holds the kink: either of its samples
+      // may go (the two of a kink can also be in the wrong order from the start: the march
+      // leaves them at one point, each evaluated on the side rounding gives).
+      const size_t i = fold, j = (fold + 1) % n;
+      const bool straddles = crossed(a[i], a[j]) || crossed(b[i], b[j]);
+      size_t drop = n;
+      for (size_t c : {j, i})
+        if ((closed || (c > 0 && c + 1 < n)) && (straddles || crossed(a[c], b[c]))) drop = c;
+      if (drop == n) return false;
+      a.erase(a.begin() + static_cast<long>(drop));
+      b.erase(b.begin() + static_cast<long>(drop));
     }
   }
   return true;
@@ -241,7 +298,7 @@ void Tracker::evolve(std::vector<Loop>& loops, double& t, double target, double&
     const double dt = dir * (remaining <= 1.1 * hNow ? remaining : hNow);
     std::vector<Loop> trial = loops;
     long iterations = 0;
-    bool ok = stepAll(trial, t, dt, iterations) && orderKept(*pair_, loops, trial);
+    bool ok = stepAll(trial, t, dt, iterations) && keepOrder(*pair_, loops, trial);
     ResampleStats rs;
     if (ok) trimToDomains(trial, t + dt);
     if (ok) {

@@ -1,11 +1,19 @@
 // Tracking between events, checked against exact answers: the torus-through-plane scenario,
 // a torus whose loops cross the periodic seams, a sphere growing by a normal offset, a plane
-// morphing into a higher one, runs backwards in time, and the sampling bounds.
+// morphing into a higher one, runs backwards in time, the sampling bounds, and a curve
+// across a crease of a face.
 #include "tracer/track/tracker.h"
 
 #include <gtest/gtest.h>
 
+#include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepBuilderAPI_Transform.hxx>
+#include <Geom_BSplineSurface.hxx>
+#include <TColStd_Array1OfInteger.hxx>
+#include <TColStd_Array1OfReal.hxx>
+#include <TColgp_Array2OfPnt.hxx>
+#include <gp_Ax3.hxx>
+#include <gp_Pln.hxx>
 #include <BRepPrimAPI_MakeSphere.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
@@ -241,6 +249,72 @@ TEST(TrackTracker, TwoStaticFacesGiveTheSameCurvesAtEveryTime) {
           EXPECT_LE(TorusThroughPlane::planeDistance(q.p), 1e-7);
         }
       }
+    }
+  }
+}
+
+// A roof: a biquadratic B-spline over x in [0, 2], y in [0, 1] with a double knot at u = 1
+// (x = 1), where the face is only C0: the ridge, with slopes 1.2 and -0.6 on its two sides.
+TopoDS_Face roofFace() {
+  TColgp_Array2OfPnt poles(1, 5, 1, 3);
+  const double xs[5] = {0, 0.5, 1, 1.5, 2}, zs[5] = {0, 0.6, 1.2, 0.9, 0.3};
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 3; ++j) poles(i + 1, j + 1) = gp_Pnt(xs[i], 0.5 * j, zs[i] + (j == 1 ? 0.15 : 0));
+  TColStd_Array1OfReal uk(1, 3), vk(1, 2);
+  TColStd_Array1OfInteger um(1, 3), vm(1, 2);
+  uk(1) = 0, uk(2) = 1, uk(3) = 2, um(1) = 3, um(2) = 2, um(3) = 3;
+  vk(1) = 0, vk(2) = 1, vm(1) = 3, vm(2) = 3;
+  Handle(Geom_BSplineSurface) s = new Geom_BSplineSurface(poles, uk, vk, um, vm, 2, 2);
+  return BRepBuilderAPI_MakeFace(s, 1e-9).Face();
+}
+
+// The plane through the vertical line x = 1.3, y = 0.5 with normal (0, 1, 0), moved by a
+// translation along y or turned about that line: it cuts the roof across its ridge in one
+// segment, from the edge x = 0 to the edge x = 2, kinked where it crosses the ridge. Nothing
+// happens: no event, one segment at every frame; the evolution must carry the kink (two
+// one-sided tangents at one point) without a fallback.
+TEST(TrackTracker, CurveAcrossACreaseEvolvesWithoutFallbacks) {
+  const gp_Pln pln(gp_Ax3(gp_Pnt(1.3, 0.5, 0), gp_Dir(0, 1, 0), gp_Dir(1, 0, 0)));
+  const TopoDS_Face plane = BRepBuilderAPI_MakeFace(pln, -3, 3, -3, 3).Face();
+  auto roof = std::make_shared<DeformingSurface>(Surface::fromFace(roofFace()), makeStaticField());
+  const Surface planeSurface = Surface::fromFace(plane);
+  // The ridge is the one crease; a sphere's and a torus's double knots (their circles) are smooth.
+  ASSERT_EQ(roof->base().creases(0).size(), 1u);
+  EXPECT_NEAR(roof->base().creases(0)[0], 1, 1e-12);
+  EXPECT_TRUE(roof->base().creases(1).empty());
+  for (const Surface& smooth : {Surface::fromFace(sphereFace(Vec3(0, 0, 0), 1)), TorusThroughPlane().torus()->base()})
+    EXPECT_TRUE(smooth.creases(0).empty() && smooth.creases(1).empty());
+  const double angle = 15 * M_PI / 180;
+  for (int motion = 0; motion < 2; ++motion) {
+    auto tool = motion == 0
+                    ? std::make_shared<DeformingSurface>(planeSurface, makeTranslationField(Vec3(0, 0.4, 0)))
+                    : std::make_shared<DeformingSurface>(
+                          planeSurface, makeStaticField(),
+                          makeRotationMotion(Vec3(1.3, 0.5, 0), Vec3::UnitZ(), angle, 0, 1));
+    Tracker tracker(roof, tool, 0, 1);
+    const TrackResult res = tracker.run(tracker.evenTimes(11));
+    SCOPED_TRACE(motion == 0 ? "translation" : "rotation");
+    EXPECT_EQ(res.stats.fallbacks, 0);
+    EXPECT_EQ(res.stats.evolutionReseeds, 0);
+    EXPECT_EQ(res.stats.unverifiedFrames, 0);
+    EXPECT_TRUE(res.events.empty());
+    for (const Frame& f : res.frames) {
+      ASSERT_EQ(f.loops.size(), 1u) << "t = " << f.time;
+      const Loop& l = f.loops.front();
+      EXPECT_FALSE(l.closed);
+      // The plane at time t: through (1.3, 0.5 + 0.4 t) with normal (0, 1, 0), or turned by
+      // angle t about the vertical line through (1.3, 0.5).
+      const double th = motion == 1 ? angle * f.time : 0;
+      const Vec3 n(-std::sin(th), std::cos(th), 0), c(1.3, 0.5 + (motion == 0 ? 0.4 * f.time : 0), 0);
+      double worst = 0, xmin = 3, xmax = -1;
+      for (const Sample& q : l.samples) {
+        worst = std::max(worst, std::abs((q.p - c).dot(n)));
+        xmin = std::min(xmin, q.p.x());
+        xmax = std::max(xmax, q.p.x());
+      }
+      EXPECT_LT(worst, 1e-7) << "t = " << f.time;
+      EXPECT_NEAR(xmin, 0, 1e-9);  // from edge to edge, across the ridge
+      EXPECT_NEAR(xmax, 2, 1e-9);
     }
   }
 }
