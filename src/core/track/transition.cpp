@@ -199,8 +199,10 @@ void sliver(bool poleLo, bool poleHi, double& lower, double& upper) {
 // boxes over the time range meet and whose normal cones allow parallel normals.
 std::vector<PairOutcome> generalSearch(const IntersectionPair& pair, double lo, double hi, const TransitionOptions& o,
                                        TransitionStats& st) {
-  const std::vector<DeformedCell> ca = deformedCells(pair.a(), lo, hi);
-  const std::vector<DeformedCell> cb = deformedCells(pair.b(), lo, hi);
+  // In the moving frame of a rigidly moving face, where its normal does not turn (lower degrees).
+  const RigidMotion* frame = systemFrame(pair.a(), pair.b());
+  const std::vector<DeformedCell> ca = deformedCells(pair.a(), lo, hi, frame);
+  const std::vector<DeformedCell> cb = deformedCells(pair.b(), lo, hi, frame);
   const double slack = 1e-9 * pair.size();
   // Normal cones, made on first use (only cells whose boxes meet another's need one).
   std::vector<NormalCone> coneA(ca.size()), coneB(cb.size());
