@@ -334,12 +334,13 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("events", [](const PyTrackResult& r) { return r.result.events; })
       .def_property_readonly("transitions", [](const PyTrackResult& r) { return r.result.transitions; })
       .def_property_readonly("boundary_points", [](const PyTrackResult& r) {
-        // Boundary tangency and corner points found in [t0, t1] (dicts).
+        // Boundary tangency, corner, crossing and apex points found in [t0, t1] (dicts).
         py::list out;
         for (const BoundaryPoint& p : r.result.boundaryPoints) {
           py::dict d;
           d["kind"] = p.kind == BoundaryPointKind::Corner     ? "corner"
                       : p.kind == BoundaryPointKind::Crossing ? "crossing"
+                      : p.kind == BoundaryPointKind::Apex     ? "apex"
                                                               : "tangency";
           d["surface"] = p.kind == BoundaryPointKind::Crossing ? "AB" : p.side == 0 ? "A" : "B";
           d["boundary"] = p.name;

@@ -172,6 +172,11 @@ class Event:
     - corners of a face: 'vertex_create', 'vertex_annihilate' (a segment across the corner is
       born or dies), 'vertex_jump' (an end passes from one boundary curve to the next); the
       same kinds where a boundary curve of A meets one of B on the intersection;
+    - a cone's apex (where the face has no tangent plane), when the other face passes through
+      it: 'create', 'annihilate' (a loop round the apex) or 'apex_pass' (arcs near the apex
+      jump from one side of it to the other, the count unchanged), with `detail` 'apex',
+      `surface` the cone's face and `boundary` 'apex'. The curves are seeded afresh just after
+      it; `curves_before`, `curves_after` are set;
     - degenerate transitions: 'degenerate' (a parabolic point, a monkey saddle, a contact along
       a curve, as of a torus lowered flat onto a plane, or over an area, as of coplanar
       patches). No local surgery is known to be right there: the curves are seeded afresh just
@@ -252,8 +257,8 @@ class TrackResult:
 
     @functools.cached_property
     def boundary_points(self):
-        """Every boundary point in [t0, t1]: (time, 'tangency', 'corner' or 'crossing', surface,
-        boundary, point)."""
+        """Every boundary point in [t0, t1]: (time, 'tangency', 'corner', 'crossing' or 'apex',
+        surface, boundary, point)."""
         return [(p["time"], p["kind"], p["surface"], p["boundary"], _vector(p["point"]))
                 for p in self._core.boundary_points]
 

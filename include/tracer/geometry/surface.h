@@ -64,6 +64,11 @@ class Surface {
   // True where the iso-line dir = lower (end 0) or upper (end 1) is a single point, as at a
   // sphere's poles, and the other direction is periodic: curves pass over it.
   bool pole(int dir, int end) const { return pole_[dir][end]; }
+  // True for a pole where the surface has no tangent plane: a cone's apex (the normals next to
+  // the row differ along it by more than 1e-3 rad, checked at 16 points). A tool passing
+  // through such a point changes the curves there without any tangency (boundary_transition.h's
+  // apex points); at a sphere's pole the normal extends, and nothing happens.
+  bool apex(int dir, int end) const { return apex_[dir][end]; }
   // b - a, with periodic coordinates reduced to (-period/2, period/2].
   Vec2 delta(const Vec2& a, const Vec2& b) const;
   // True if s lies in the domain: the box up to `slack` in the non-periodic directions, and for
@@ -113,6 +118,7 @@ class Surface {
   ParamBox box_;
   bool periodic_[2] = {false, false};
   bool pole_[2][2] = {{false, false}, {false, false}};
+  bool apex_[2][2] = {{false, false}, {false, false}};
   double speed_[2] = {1, 1};
   double size_ = 1;
   std::vector<double> creases_[2];

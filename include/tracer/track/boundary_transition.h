@@ -31,7 +31,20 @@
 // B's domain at the rate r_A = n_B . ds^/dt (end_velocity), along B's edge of I into A's domain
 // at r_B = n_A . ds/dt; the slopes are g_i = 1 / r_i, with the corner rules above.
 //
-// Limits: only iso-line boundaries (boundary.h); tangency exactly at a corner is not handled.
+// Apex points: the other surface passes through an apex of O (Surface::apex: a pole row where
+// O has no tangent plane, a cone's apex): X_O(apex, t) = X_H(s_H, t), three equations in (s_H,
+// t), the corner system. No tangency is needed there, so the transition system never sees it.
+// Near it O is a cone of unit generators d(phi) (phi along the row) and H a plane of normal
+// N_H moving at N_H.dU relative to the apex: at t_p + dt the curves cross the generator d(phi)
+// at the distance dt / g(phi) where that is positive, g = N_H.d / N_H.dU. Where g keeps one
+// sign round the apex a loop round it is created or annihilated; where it changes sign the arcs
+// near the apex jump from one side of it to the other, the count unchanged (two sign changes,
+// as on a circular cone; more can change the count, which the tracker's reseed then shows).
+//
+// Limits: only iso-line boundaries (boundary.h); tangency exactly at a corner is not handled;
+// an apex whose row stops being one point under the field (a normal offset of a cone) and the
+// apex of a face that is not periodic round it (a partial cone: its degenerate edge is a
+// boundary curve with two corners) get no apex points.
 #pragma once
 
 #include <string>
@@ -43,14 +56,15 @@
 
 namespace tracer {
 
-enum class BoundaryPointKind { Tangency, Corner, Crossing };
+enum class BoundaryPointKind { Tangency, Corner, Crossing, Apex };
 
 struct BoundaryPoint {
   BoundaryPointKind kind = BoundaryPointKind::Tangency;
   int side = 0;      // the surface whose boundary it is: 0 A, 1 B (Crossing: 0)
   int curve = -1;    // Tangency: boundary curve index (boundary.h); Crossing: A's curve
   int curveB = -1;   // Crossing: B's curve
-  int vertex = -1;   // Corner: index into boundaryVertices() of that surface
+  int vertex = -1;   // Corner: index into boundaryVertices() of that surface; Apex: the pole
+                     // row's iso index 2 dir + end
   std::string
       name;  // the curve's or the corner's name ("u0", "u1v0", ...); Crossing: "u0/v1" (A's/B's)
   Vec2 s = Vec2::Zero(), sh = Vec2::Zero();  // parameters on A and B
@@ -61,7 +75,8 @@ struct BoundaryPoint {
   double curvature = 0, inwardSlope = 0, speed = 0, inwardSpeed = 0;
   // Corner: the slopes g_i and speeds |X_O,s along_i| along the corner's two curves. Crossing:
   // g_i along A's (0) and B's (1) edge of I, and speeds such that speeds_i / |g_i| is the 3D
-  // speed of that end point.
+  // speed of that end point. Apex: the least and the largest g(phi) above (3D distance per unit
+  // time is 1 / |g|), speeds 1.
   double slopes[2] = {0, 0}, speeds[2] = {0, 0};
   bool certified = false;
 };
@@ -72,8 +87,8 @@ struct BoundaryStats {
   long parallel = 0; // edge/cell pairs skipped: the curve runs parallel to the edge there
 };
 
-// Every tangency and corner point of either surface's boundary with t in [min(t0,t1),
-// max(t0,t1)], sorted by time, classified.
+// Every tangency and corner point of either surface's boundary, and every apex point, with t
+// in [min(t0,t1), max(t0,t1)], sorted by time, classified.
 std::vector<BoundaryPoint> findBoundaryPoints(const IntersectionPair& pair, double t0, double t1,
                                               const SolverOptions& options = {},
                                               BoundaryStats* stats = nullptr);
@@ -83,10 +98,22 @@ std::vector<BoundaryPoint> findBoundaryPoints(const IntersectionPair& pair, doub
 void classifyBoundaryPoint(const IntersectionPair& pair, BoundaryPoint& p);
 
 // The number of end points near p on the boundary at time p.t + dt (dt != 0): 0 or 2 at a
-// tangency, 0, 1 or 2 at a corner.
+// tangency, 0, 1 or 2 at a corner; at an apex 0 (it has no ends).
 int endsNear(const BoundaryPoint& p, double dt);
 
-// The time offset at which the ends near p are `radius` (3D) away from it.
+// What an apex point does when the run goes through it with time offset dt from before to
+// after it (dt's sign is the run's direction): 'create' or 'annihilate' (a loop round the apex
+// exists only after or only before it), 'apex_pass' (arcs pass over it, the count unchanged).
+std::string apexKind(const BoundaryPoint& p, double dt);
+
+// A point of the curve near the apex point p at time t = p.t + dt on the side where there is
+// one: on the generator where g (above) is largest for dt's sign, at the distance dt / g,
+// refined onto the exact intersection (to `tolerance`). False where there is none or it does
+// not refine.
+bool apexCurvePoint(const IntersectionPair& pair, const BoundaryPoint& p, double t, double tolerance, Sample& q);
+
+// The time offset at which the ends near p are `radius` (3D) away from it (an apex: at which
+// the curves on both sides of the event keep at least `radius` from it).
 double boundaryOffsetForRadius(const BoundaryPoint& p, double radius);
 // The 3D distance of the ends from p at offset dt (the inverse of the above).
 double boundaryRadius(const BoundaryPoint& p, double dt);

@@ -74,6 +74,12 @@ struct TrackOptions {
 //   corners: 'vertex_create', 'vertex_annihilate' (a segment born or dying at an extreme
 //     corner), 'vertex_jump' (an end passes from one boundary curve to the next); the same
 //     kinds where a boundary curve of A crosses one of B on the intersection (side 2);
+//   apexes (boundary_transition.h: the other face through a cone's apex, side the cone's,
+//     boundary "apex", detail "apex"): 'create', 'annihilate' (a loop round the apex),
+//     'apex_pass' (arcs jump across it, the count unchanged); applied by surgery (applyApex)
+//     where it is alone, else (with the events within its offset, a saddle beside it, or
+//     where the surgery fails) by seeding afresh just after it, the frames vouched for where
+//     the fresh count is what the kinds say;
 //   degenerate transitions: 'degenerate' (a parabolic point, a monkey saddle, a contact along a
 //     curve or over an area: the curves are seeded afresh just after it, `detail` says what is
 //     known of it).
@@ -190,6 +196,13 @@ class Tracker {
   std::vector<Event> applyBoundaryEvents(const std::vector<const BoundaryPoint*>& group,
                                          double offset, std::vector<Loop>& loops, double& t,
                                          double& h, TrackStats& st) const;
+  // Applies an apex point by surgery (its kind: apexKind): a loop born round the apex is
+  // marched from a point near it just after, a loop dying there is removed, arcs passing over
+  // it are cut out of a disk round it and re-joined on its other side; the other curves evolve
+  // across. Loops at p.t - dir offset on entry, at p.t + dir offset on exit. Throws
+  // NotConverged where it cannot (the tracker then seeds afresh after it).
+  void applyApex(const BoundaryPoint& p, double offset, std::vector<Loop>& loops, double& t, double& h,
+                 TrackStats& st) const;
   // Drops the samples of open curves that left the faces after a step (beyond a moving end);
   // throws where a curve left them elsewhere (a missed event).
   void trimToDomains(std::vector<Loop>& loops, double t) const;

@@ -222,6 +222,19 @@ Surface::Surface(Handle(Geom_BSplineSurface) bspline, const ParamBox& box)
         spread = std::max(spread, (q - first).norm());
       }
       pole_[dir][end] = spread <= 1e-12 * size_;
+      if (!pole_[dir][end]) continue;
+      // An apex: the unit normals just inside the row turn along it (a cone's by twice its
+      // complement of the half-angle); a sphere's differ by O(eps) only.
+      Vec3 n0 = Vec3::Zero();
+      for (int k = 0; k < 16 && !apex_[dir][end]; ++k) {
+        Vec2 s;
+        s[dir] = c + (end == 0 ? 1e-6 : -1e-6) * box_.extent(dir);
+        s[other] = box_.lower(other) + box_.extent(other) * (k + 0.5) / 16;
+        const Vec3 n = d1(s).normal();
+        if (!(n.norm() > 0)) continue;
+        if (n0.isZero()) n0 = n.normalized();
+        apex_[dir][end] = n0.cross(n.normalized()).norm() > 1e-3 || n0.dot(n) < 0;
+      }
     }
   }
   if (!(size_ > 0) || !(maxNormal > 1e-14 * speed_[0] * speed_[1]) || !(speed_[0] > 0) ||

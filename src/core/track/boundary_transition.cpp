@@ -64,7 +64,60 @@ double maxAbs(const Bernstein& p) {
   return m;
 }
 
+// The generators next to an apex point p of side O (at 1e-6 of the box from the row; the cone
+// is straight there to that order): O's parameters there, the unit direction d from the apex
+// and g = n.d / n.dU (n: H's unit normal at the apex, dU the relative velocity).
+struct ApexRay {
+  Vec2 s;
+  Vec3 d;
+  double g;
+};
+std::vector<ApexRay> apexRays(const IntersectionPair& pair, const BoundaryPoint& p, const Vec3& apex, const Vec3& n) {
+  const DeformingSurface& O = sideSurface(pair, p.side);
+  const DeformingSurface& H = sideSurface(pair, 1 - p.side);
+  const Surface& os = O.base();
+  const Vec2 so = p.side == 0 ? p.s : p.sh, sH = p.side == 0 ? p.sh : p.s;
+  const double c = n.dot(H.d1(sH, p.t).U - O.d1(so, p.t).U);
+  const int dir = p.vertex / 2, end = p.vertex % 2, other = 1 - dir;
+  constexpr int kRays = 64;
+  std::vector<ApexRay> out;
+  for (int k = 0; k < kRays; ++k) {
+    Vec2 s;
+    s[dir] = (end == 0 ? os.box().lower(dir) : os.box().upper(dir)) + (end == 0 ? 1e-6 : -1e-6) * os.box().extent(dir);
+    s[other] = os.box().lower(other) + os.box().extent(other) * (k + 0.5) / kRays;
+    const Vec3 d = O.point(s, p.t) - apex;
+    if (!(d.norm() > 0)) continue;
+    out.push_back({s, d.normalized(), n.dot(d.normalized()) / c});
+  }
+  return out;
+}
+
 }  // namespace
+
+bool apexCurvePoint(const IntersectionPair& pair, const BoundaryPoint& p, double t, double tolerance, Sample& q) {
+  const DeformingSurface& O = sideSurface(pair, p.side);
+  const DeformingSurface& H = sideSurface(pair, 1 - p.side);
+  const Vec2 so = p.side == 0 ? p.s : p.sh, sH = p.side == 0 ? p.sh : p.s;
+  const DeformedD1 y = H.d1(sH, p.t);
+  const Vec3 n = y.normal().normalized();
+  const double dt = t - p.t;
+  const ApexRay* best = nullptr;
+  const std::vector<ApexRay> rays = apexRays(pair, p, O.point(so, p.t), n);
+  for (const ApexRay& r : rays)
+    if (dt * r.g > 0 && (!best || std::abs(r.g) > std::abs(best->g))) best = &r;
+  if (!best) return false;
+  // Along the generator to the distance dt / g (the row's parameter scaled by the 3D speed).
+  const double rho = dt / best->g;
+  const Vec2 step = best->s - so;
+  const double speed = (O.point(best->s, p.t) - O.point(so, p.t)).norm() / step.norm();
+  const Vec2 sO = O.base().wrap(so + step.normalized() * (rho / speed));
+  Vec2 sh = sH;
+  if (!pair.projectOnto(1 - p.side, O.point(sO, t), t, sh)) return false;
+  q = Sample();
+  q.s = p.side == 0 ? sO : sh;
+  q.sh = p.side == 0 ? sh : sO;
+  return pair.refine(q, t, tolerance, 20).converged;
+}
 
 void classifyBoundaryPoint(const IntersectionPair& pair, BoundaryPoint& p) {
   const int side = p.side;
@@ -101,6 +154,16 @@ void classifyBoundaryPoint(const IntersectionPair& pair, BoundaryPoint& p) {
     }
     return;
   }
+  if (p.kind == BoundaryPointKind::Apex) {
+    p.slopes[0] = 1e300;
+    p.slopes[1] = -1e300;
+    for (const ApexRay& r : apexRays(pair, p, x.X, Nh.normalized())) {
+      p.slopes[0] = std::min(p.slopes[0], r.g);
+      p.slopes[1] = std::max(p.slopes[1], r.g);
+    }
+    p.speeds[0] = p.speeds[1] = 1;
+    return;
+  }
   if (p.kind == BoundaryPointKind::Corner) {
     const BoundaryVertex v = boundaryVertices(O.base())[p.vertex];
     for (int i = 0; i < 2; ++i) {
@@ -130,13 +193,21 @@ void classifyBoundaryPoint(const IntersectionPair& pair, BoundaryPoint& p) {
 }
 
 int endsNear(const BoundaryPoint& p, double dt) {
+  if (p.kind == BoundaryPointKind::Apex) return 0;
   if (p.kind == BoundaryPointKind::Tangency) return dt * p.curvature > 0 ? 2 : 0;
   int n = 0;
   for (double g : p.slopes) n += dt / g > 0 ? 1 : 0;
   return n;
 }
 
+std::string apexKind(const BoundaryPoint& p, double dt) {
+  if (p.slopes[0] * p.slopes[1] <= 0) return "apex_pass";
+  return dt * p.slopes[1] > 0 ? "create" : "annihilate";
+}
+
 double boundaryOffsetForRadius(const BoundaryPoint& p, double radius) {
+  // At an apex the nearest curve point on either side is |dt| / max |g| away.
+  if (p.kind == BoundaryPointKind::Apex) return radius * std::max(std::abs(p.slopes[0]), std::abs(p.slopes[1]));
   if (p.kind == BoundaryPointKind::Tangency) {
     const double w = radius / std::max(p.speed, 1e-300);
     return 0.5 * std::abs(p.curvature) * w * w;
@@ -148,6 +219,8 @@ double boundaryOffsetForRadius(const BoundaryPoint& p, double radius) {
 }
 
 double boundaryRadius(const BoundaryPoint& p, double dt) {
+  if (p.kind == BoundaryPointKind::Apex)
+    return std::abs(dt) / std::max(std::max(std::abs(p.slopes[0]), std::abs(p.slopes[1])), 1e-300);
   if (p.kind == BoundaryPointKind::Tangency)
     return p.speed * std::sqrt(2 * std::abs(dt) / std::max(std::abs(p.curvature), 1e-300));
   double r = 0;
@@ -442,10 +515,36 @@ std::vector<BoundaryPoint> findBoundaryPoints(const IntersectionPair& pair, doub
         }
       }
     }
+    // Corners and apexes: a point of O, X_O(s, t), on H.
+    struct PointOfO {
+      BoundaryPointKind kind;
+      int index;  // the corner's vertex index, or the apex row's iso index
+      Vec2 s;
+      std::string name;
+    };
+    std::vector<PointOfO> targets;
     const std::vector<BoundaryVertex> vertices = boundaryVertices(O.base());
-    for (size_t vi = 0; vi < vertices.size(); ++vi) {
-      const BoundaryVertex& v = vertices[vi];
-      // The corner moves on a straight line, X = x + t U: exact degree-1 forms in t (then
+    for (size_t vi = 0; vi < vertices.size(); ++vi)
+      targets.push_back({BoundaryPointKind::Corner, static_cast<int>(vi), vertices[vi].s, vertices[vi].name});
+    for (int dir = 0; dir < 2; ++dir)
+      for (int end = 0; end < 2; ++end) {
+        const Surface& os = O.base();
+        if (!os.apex(dir, end)) continue;
+        Vec2 s;
+        s[dir] = end == 0 ? os.box().lower(dir) : os.box().upper(dir);
+        s[1 - dir] = os.box().lower(1 - dir);
+        // The row must stay one point under the field (limit: a normal offset opens it).
+        bool point = true;
+        const Vec3 U0 = O.bodyD1(s, 0).U;
+        for (int k = 1; k < 8 && point; ++k) {
+          Vec2 q = s;
+          q[1 - dir] += os.box().extent(1 - dir) * k / 8;
+          point = (O.bodyD1(q, 0).U - U0).norm() <= 1e-12 * std::max(U0.norm(), size);
+        }
+        if (point) targets.push_back({BoundaryPointKind::Apex, 2 * dir + end, s, "apex"});
+      }
+    for (const PointOfO& v : targets) {
+      // The point moves on a straight line, X = x + t U: exact degree-1 forms in t (then
       // moved by a rigid motion's exact forms).
       const DeformedD1 x = O.bodyD1(v.s, 0);
       Bernstein Nc[3];
@@ -476,9 +575,9 @@ std::vector<BoundaryPoint> findBoundaryPoints(const IntersectionPair& pair, doub
           const Vec2 sH(root.x(0), root.x(1));
           if (!regularOnH(sH, t)) continue;
           BoundaryPoint p;
-          p.kind = BoundaryPointKind::Corner;
+          p.kind = v.kind;
           p.side = side;
-          p.vertex = static_cast<int>(vi);
+          p.vertex = v.index;
           p.name = v.name;
           p.t = t;
           p.certified = root.certified;

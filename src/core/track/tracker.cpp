@@ -289,13 +289,57 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
       else
         interior.push_back(&result.transitions[events[k].index]);
     }
+    const bool apex = std::any_of(boundary.begin(), boundary.end(),
+                                  [](const BoundaryPoint* p) { return p->kind == BoundaryPointKind::Apex; });
     double offset = 1e300;
     if (degenerate <= last)
       offset = offsetFor(degenerate, first, last);
     else
-      for (size_t k = first; k <= last; ++k) offset = std::min(offset, offsetFor(k, first, last));
+      for (size_t k = first; k <= last; ++k)
+        // An apex group is seeded afresh after it: the surgery radii of its other events do not
+        // matter, the apexes' own offsets keep the fresh curves away from the apex (a march
+        // that passes an apex very closely can jump across it).
+        if (!apex || (events[k].boundary && result.boundaryPoints[events[k].index].kind == BoundaryPointKind::Apex))
+          offset = std::min(offset, offsetFor(k, first, last));
     advance(events[first].t - dir * offset);
     const int before = static_cast<int>(loops.size());
+    if (apex && first == last) {
+      // An apex alone: a loop born or dying round it is marched from the apex's picture, or
+      // removed; arcs passing over it are cut out and re-joined on its other side.
+      const std::vector<Loop> saved = loops;
+      const double tSaved = t, hSaved = h;
+      const BoundaryPoint& p = *boundary.front();
+      const auto thrown = failureOf([&] { applyApex(p, offset, loops, t, h, st); }, true);
+      std::vector<Event> made = eventsWithoutSurgery({}, boundary, offset, before, static_cast<int>(loops.size()));
+      if (!thrown && countExplained(made, before, static_cast<int>(loops.size()))) {
+        made.front().reseeded = false;
+        result.events.insert(result.events.end(), made.begin(), made.end());
+        return;
+      }
+      loops = saved;
+      t = tSaved;
+      h = hSaved;
+    }
+    if (apex) {
+      // A tool through an apex beside other events, or where the surgery above failed: the
+      // surface has no tangent plane there, so the curves are seeded afresh
+      // just after it, as many as the events' kinds say (else the frames are not vouched for
+      // until two seedings agree).
+      const double after = events[last].t + dir * offset;
+      const bool complete = reseed(after, loops);
+      t = after;
+      h = options_.maxStep;
+      std::vector<Event> made = eventsWithoutSurgery(interior, boundary, offset, before,
+                                                     static_cast<int>(loops.size()));
+      for (Event& e : made) e.reseeded = e.detail != "apex";
+      std::stable_sort(made.begin(), made.end(),
+                       [&](const Event& x, const Event& y) { return dir * (x.time - y.time) < 0; });
+      vouched = complete && countExplained(made, before, static_cast<int>(loops.size()));
+      if (!vouched) note("apex event at t=" + std::to_string(events[first].t) + ": " + std::to_string(loops.size()) +
+                         " curves after it where its events explain " + std::to_string(before + countChange(made)));
+      result.events.insert(result.events.end(), made.begin(), made.end());
+      return;
+    }
     const std::vector<Loop> saved = loops;
     const double tSaved = t, hSaved = h;
     std::string failure;
@@ -364,6 +408,24 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
         if (!events[k].boundary && result.transitions[events[k].index].type == TransitionType::Degenerate)
           degenerate = k;
       if (degenerate < events.size()) last = end;
+      // An apex event seeds the curves afresh after it (applyGroup): the events within its
+      // own offset of it (a saddle next to the apex) join its group, so that the seeding falls
+      // after them all, not in the narrow gap between (never past the frame, though).
+      if (degenerate == events.size()) {
+        auto within = [&](size_t apex, size_t k) {
+          if (!events[apex].boundary) return false;
+          const BoundaryPoint& p = result.boundaryPoints[events[apex].index];
+          return p.kind == BoundaryPointKind::Apex &&
+                 std::abs(events[k].t - events[apex].t) <= boundaryOffsetForRadius(p, radius);
+        };
+        bool grew = true;
+        while (grew && last + 1 < events.size() && dir * (events[last + 1].t - times[i]) <= atEvent) {
+          grew = false;
+          const size_t k = last + 1;
+          for (size_t a = next; a <= last && !grew; ++a) grew = within(a, k) || within(k, a);
+          if (grew) last = k;
+        }
+      }
       applyGroup(next, last, degenerate);
       next = last + 1;
     }

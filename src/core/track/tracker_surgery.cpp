@@ -289,11 +289,102 @@ std::vector<Event> Tracker::applyBoundaryEvents(const std::vector<const Boundary
   return events;
 }
 
+void Tracker::applyApex(const BoundaryPoint& p, double offset, std::vector<Loop>& loops, double& t, double& h,
+                        TrackStats& st) const {
+  const double dir = t1_ > t0_ ? 1 : -1;
+  const double after = p.t + dir * offset;
+  const double tol = 0.1 * options_.tolerance;
+  const std::string kind = apexKind(p, dir * offset);
+  const double gMin = std::min(std::abs(p.slopes[0]), std::abs(p.slopes[1]));
+  const double gMax = std::max(std::abs(p.slopes[0]), std::abs(p.slopes[1]));
+  // The loop round the apex at offset dt lies between |dt| / gMax and |dt| / gMin from it (the
+  // plane's picture; a curved tool bends it a little): 3 times that bounds it.
+  const double reach = 3 * offset / std::max(gMin, 1e-300);
+  const DeformingSurface& O = sideSurface(*pair_, p.side);
+  const Vec2 so = p.side == 0 ? p.s : p.sh;
+  auto within = [&](const Loop& l, const Vec3& apex) {
+    return l.closed && !l.samples.empty() &&
+           std::all_of(l.samples.begin(), l.samples.end(), [&](const Sample& q) { return (q.p - apex).norm() <= reach; });
+  };
+  auto fail = [&](const std::string& what) {
+    std::ostringstream msg;
+    msg << "Tracker: the apex point at t=" << p.t << ": " << what;
+    throw NotConverged(msg.str());
+  };
+  if (kind == "annihilate") {
+    const Vec3 apex = O.point(so, t);
+    long chosen = -1;
+    double nearest = 1e300;
+    for (size_t i = 0; i < loops.size(); ++i) {
+      if (!within(loops[i], apex)) continue;
+      double d = 1e300;
+      for (const Sample& q : loops[i].samples) d = std::min(d, (q.p - apex).norm());
+      if (d < nearest) nearest = d, chosen = static_cast<long>(i);
+    }
+    if (chosen < 0) fail("no loop round the apex");
+    loops.erase(loops.begin() + chosen);
+    evolve(loops, t, after, h, st, p.t);
+    return;
+  }
+  if (kind == "apex_pass") {
+    // Cut the arcs out of a disk round the apex that holds their near parts on both sides
+    // (the farther side's nearest point is |dt| / min(g+, -g-) away), evolve the rest across,
+    // and join the cut ends by marching the exact curves on the apex's other side.
+    const double gPos = std::max(p.slopes[1], 0.0), gNeg = std::max(-p.slopes[0], 0.0);
+    const double nearest = offset / std::max(std::max(gPos, gNeg), 1e-300);
+    const double cut = 2.5 * offset / std::max(std::min(gPos, gNeg), 1e-300);
+    if (cut > 0.25 * pair_->size()) fail("the arcs' near parts are too wide to cut out");
+    std::vector<Piece> pieces = cutAround(loops, O.point(so, t), cut);
+    if (pieces.empty()) fail("no arc passes near the apex");
+    const size_t kept = loops.size();
+    for (const Piece& q : pieces) loops.push_back(q.curve);
+    evolve(loops, t, after, h, st, p.t);
+    for (size_t k = 0; k < pieces.size(); ++k) pieces[k].curve = loops[kept + k];
+    loops.resize(kept);
+    MarchOptions local;
+    local.tolerance = tol;
+    local.spacing = options_.spacing;
+    local.spacing.maxSpacing = std::min(options_.spacing.maxSpacing, nearest / 3);
+    local.spacing.minSpacing = std::min(options_.spacing.minSpacing, local.spacing.maxSpacing / 10);
+    for (Loop& l : reconnect(*pair_, after, pieces, local)) {
+      if (!resampleLoop(*pair_, after, options_.spacing, tol, l)) fail("a re-joined curve cannot be resampled");
+      loops.push_back(std::move(l));
+    }
+    return;
+  }
+  if (kind != "create") fail("unknown kind " + kind);
+  evolve(loops, t, after, h, st, p.t);
+  Sample q;
+  if (!apexCurvePoint(*pair_, p, after, tol, q)) fail("no point of the new loop refines");
+  MarchOptions local;
+  local.tolerance = tol;
+  local.spacing = options_.spacing;
+  local.spacing.maxSpacing = std::min(options_.spacing.maxSpacing, offset / std::max(gMax, 1e-300) / 3);
+  local.spacing.minSpacing = std::min(options_.spacing.minSpacing, local.spacing.maxSpacing / 10);
+  Loop born = marchCurve(*pair_, after, q, local);
+  if (!within(born, O.point(so, after))) fail("the new curve is not a loop round the apex");
+  for (const Loop& l : loops)
+    if (loopCovers(l, q.p, 10 * options_.tolerance)) fail("the new loop's point lies on a curve already there");
+  if (!resampleLoop(*pair_, after, options_.spacing, tol, born)) fail("the new loop cannot be resampled");
+  loops.push_back(std::move(born));
+}
+
 std::vector<Event> Tracker::eventsWithoutSurgery(const std::vector<const TransitionPoint*>& interior,
                                                  const std::vector<const BoundaryPoint*>& boundary,
                                                  double offset, int before, int after) const {
   const double dir = t1_ > t0_ ? 1 : -1;
-  const int change = after - before;
+  int change = after - before;
+  // Where apex points share the group, the saddles' kinds come from the change they leave.
+  for (const BoundaryPoint* p : boundary)
+    if (p->kind == BoundaryPointKind::Apex) {
+      const std::string kind = apexKind(*p, dir * offset);
+      change -= kind == "create" ? 1 : kind == "annihilate" ? -1 : 0;
+    }
+  for (const TransitionPoint* p : interior)
+    if (p->type == TransitionType::Minimum || p->type == TransitionType::Maximum)
+      if (std::any_of(boundary.begin(), boundary.end(),
+                      [](const BoundaryPoint* b) { return b->kind == BoundaryPointKind::Apex; }))
+        change -= (p->type == TransitionType::Minimum) == (dir > 0) ? 1 : -1;
   std::vector<Event> out;
   for (const TransitionPoint* p : interior) {
     Event e = eventAt(p->t, p->point, p->s, p->sh, offset);
@@ -311,6 +402,12 @@ std::vector<Event> Tracker::eventsWithoutSurgery(const std::vector<const Transit
     e.side = p->kind == BoundaryPointKind::Crossing ? 2 : p->side;
     e.boundary = p->name;
     const double after = p->t + dir * offset;
+    if (p->kind == BoundaryPointKind::Apex) {
+      e.kind = apexKind(*p, after - p->t);
+      e.detail = "apex";
+      out.push_back(e);
+      continue;
+    }
     const int endsAfter = endsNear(*p, after - p->t);
     const bool extreme = p->kind == BoundaryPointKind::Tangency ? p->curvature * p->inwardSlope > 0
                                                                 : p->slopes[0] * p->slopes[1] > 0;
