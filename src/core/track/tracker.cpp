@@ -316,6 +316,10 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
         result.events.insert(result.events.end(), made.begin(), made.end());
         return;
       }
+      ++st.fallbacks;
+      note("apex surgery at t=" + std::to_string(p.t) + ": " +
+           (thrown ? *thrown : std::to_string(loops.size()) + " curves where its kind explains " +
+                                   std::to_string(before + countChange(made))));
       loops = saved;
       t = tSaved;
       h = hSaved;

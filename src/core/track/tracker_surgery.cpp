@@ -344,7 +344,14 @@ void Tracker::applyApex(const BoundaryPoint& p, double offset, std::vector<Loop>
     MarchOptions local;
     local.tolerance = tol;
     local.spacing = options_.spacing;
-    local.spacing.maxSpacing = std::min(options_.spacing.maxSpacing, nearest / 3);
+    // Steps within the disk; the march shortens them where the arc turns round the apex (at
+    // `nearest` from it), and the cut ends may lie well outside the disk (samples far apart).
+    double ends = cut;
+    for (const Piece& q : pieces)
+      for (int k = 0; k < 2; ++k)
+        if (!q.curve.ends[k].onBoundary())
+          ends = std::max(ends, ((k == 0 ? q.curve.samples.front() : q.curve.samples.back()).p - O.point(so, after)).norm());
+    local.spacing.maxSpacing = std::min(options_.spacing.maxSpacing, std::max(nearest, ends / 4));
     local.spacing.minSpacing = std::min(options_.spacing.minSpacing, local.spacing.maxSpacing / 10);
     for (Loop& l : reconnect(*pair_, after, pieces, local)) {
       if (!resampleLoop(*pair_, after, options_.spacing, tol, l)) fail("a re-joined curve cannot be resampled");

@@ -12,7 +12,9 @@
 #include <Geom_ConicalSurface.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
+#include <gp_Pln.hxx>
 #include <cmath>
+#include <algorithm>
 #include <functional>
 #include <numeric>
 
@@ -136,7 +138,9 @@ TEST(TrackApex, TiltedPlaneThroughTheApexCreatesALoopAtTheExactTime) {
   auto f = [&](const Vec3& p, double t) { return n.dot(p - p0 - t * v); };  // < 0 below the plane
   for (bool forward : {true, false}) {
     Tracker tracker(staticCone(), movingPlane(p0, n, v), forward ? 0 : 1, forward ? 1 : 0);
-    const TrackResult res = tracker.run(withFramesAround(tracker.evenTimes(21), {tStar}));
+    std::vector<double> times = withFramesAround(tracker.evenTimes(21), {tStar});
+    if (!forward) std::reverse(times.begin(), times.end());
+    const TrackResult res = tracker.run(times);
     const std::vector<const Event*> apex = apexEvents(res);
     ASSERT_EQ(res.events.size(), 1u) << "forward " << forward;
     ASSERT_EQ(apex.size(), 1u);
