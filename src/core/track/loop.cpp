@@ -20,9 +20,19 @@ double turningAngle(const Vec3& a, const Vec3& b) {
 
 namespace {
 
-bool needsInsertion(const Sample& a, const Sample& b, const SpacingOptions& o, double kink) {
+// True if the gap a-b crosses a crease of either face (a C0 knot line).
+bool acrossCrease(const IntersectionPair& pair, const Sample& a, const Sample& b) {
+  return pair.a().base().crossesCrease(a.s, b.s) || pair.b().base().crossesCrease(a.sh, b.sh);
+}
+
+bool needsInsertion(const IntersectionPair& pair, const Sample& a, const Sample& b, const SpacingOptions& o,
+                    double kink) {
   const double gap = (b.p - a.p).norm();
-  return gap > o.maxSpacing || (gap > kink && turningAngle(a.tangent, b.tangent) > o.maxTurning);
+  if (gap > o.maxSpacing) return true;
+  if (turningAngle(a.tangent, b.tangent) <= o.maxTurning) return false;
+  // A kink (a gap this short across a crease) may turn by any angle; a corner elsewhere (a cone's
+  // apex) is refined, so that the curve fit finds it.
+  return gap > kink || !acrossCrease(pair, a, b);
 }
 
 // The refined midpoint of a and b, or false if refinement fails or lands off the arc a-b.
@@ -55,13 +65,12 @@ bool resampleLoop(const IntersectionPair& pair, double t, const SpacingOptions& 
       if (i >= gaps) continue;
       const Sample& a = q[i];
       const Sample& b = q[(i + 1) % n];
-      if (!needsInsertion(a, b, o, kink)) continue;
+      if (!needsInsertion(pair, a, b, o, kink)) continue;
       Sample m;
       if (!midpoint(pair, t, tolerance, a, b, m)) {
         // Across a crease (a kink of the curve) Newton on the bisecting plane can cycle between
         // the two branches: a short gap there is left as it is.
-        if ((b.p - a.p).norm() <= o.maxSpacing &&
-            (pair.a().base().crossesCrease(a.s, b.s) || pair.b().base().crossesCrease(a.sh, b.sh)))
+        if ((b.p - a.p).norm() <= o.maxSpacing && acrossCrease(pair, a, b))
           continue;
         return false;
       }
@@ -96,11 +105,14 @@ bool resampleLoop(const IntersectionPair& pair, double t, const SpacingOptions& 
     const Sample& next = q[(i + 1) % n];
     const bool crowded = std::min((q[i].p - prev.p).norm(), (next.p - q[i].p).norm()) < o.minSpacing;
     // Keep a margin below the bounds so that deletion and insertion do not alternate. Where the
-    // neighbours are within two kink gaps of each other, the sample is one of a pile at a kink
-    // (samples drift into a crease from both sides and cross it to and fro): any turning goes.
+    // neighbours are within two kink gaps of each other across a crease, the sample is one of a
+    // pile at a kink (samples drift into a crease from both sides and cross it to and fro): any
+    // turning goes. (Not at other corners: a curve through a cone's apex keeps its corner sample.)
     const double span = (next.p - prev.p).norm();
-    const bool allowed = span <= 0.75 * o.maxSpacing &&
-                         (span <= 2 * kink || turningAngle(prev.tangent, next.tangent) <= 0.75 * o.maxTurning);
+    const bool allowed =
+        span <= 0.75 * o.maxSpacing &&
+        ((span <= 2 * kink && acrossCrease(pair, prev, next)) ||
+         turningAngle(prev.tangent, next.tangent) <= 0.75 * o.maxTurning);
     if (crowded && allowed) {
       q.erase(q.begin() + static_cast<long>(i));
       if (stats) ++stats->deleted;
