@@ -33,9 +33,10 @@ SEED_STRIDE = {"growing_sphere": 5}
 
 # The CI subset (tests/freecad/test_fuzz_subset.py): four seeds of every family (two of the
 # slow growing sphere; the static family's four seeds are its four kinds), fixed.
-# The rigid-motion family's seeds 0, 2 and 5 take 25-85 s each (events of a fast turn: an open
-# performance item), so the subset takes four of its quick ones.
-_SUBSET_SEEDS = {"growing_sphere": (0, 1), "rigid_tool": (1, 3, 4, 6)}
+# The rigid-motion family: five quick seeds; seed 0 traced one segment twice at t0 after the
+# crease work (a grid seed off a chord whose end tangents agree: seed.h's loopCovers now refines
+# onto the curve there).
+_SUBSET_SEEDS = {"growing_sphere": (0, 1), "rigid_tool": (0, 1, 3, 4, 6)}
 SUBSET = [(family, seed) for family in FAMILIES for seed in _SUBSET_SEEDS.get(family, range(4))]
 
 

@@ -48,4 +48,10 @@ std::vector<Loop> seedLoops(const IntersectionPair& pair, double t, const MarchO
 // Distance-based test: does the curve `loop` pass through q (within its chord sagitta)?
 bool loopCovers(const Loop& loop, const Vec3& q, double tolerance);
 
+// The same, and where q lies near a chord but outside its sagitta (the arc between two samples
+// whose tangents agree can still bend away from the chord and back), the exact curve between
+// the chord's samples at time t, refined on the plane through q across the chord, passes
+// within `tolerance` of q.
+bool loopCovers(const IntersectionPair& pair, double t, const Loop& loop, const Vec3& q, double tolerance);
+
 }  // namespace tracer

@@ -210,6 +210,26 @@ bool loopCovers(const Loop& loop, const Vec3& q, double tolerance) {
   return false;
 }
 
+bool loopCovers(const IntersectionPair& pair, double t, const Loop& loop, const Vec3& q, double tolerance) {
+  if (loopCovers(loop, q, tolerance)) return true;
+  const auto& s = loop.samples;
+  const size_t n = s.size();
+  const size_t gaps = n < 2 ? 0 : loop.closed ? n : n - 1;
+  for (size_t i = 0; i < gaps; ++i) {
+    const Sample& a = s[i];
+    const Sample& b = s[(i + 1) % n];
+    const Vec3 chord = b.p - a.p;
+    const double L = chord.norm();
+    if (L == 0 || segmentDistance(a.p, b.p, q) > 0.25 * L + tolerance) continue;
+    const double along = (q - a.p).dot(chord) / (L * L);
+    if (along < 0 || along > 1) continue;
+    Sample m = pair.between(a, b, along, t);
+    if (!pair.refineOnPlane(m, t, q, chord, 0.1 * tolerance, 12).converged) continue;
+    if ((m.p - q).norm() <= tolerance) return true;
+  }
+  return false;
+}
+
 std::vector<Loop> seedLoops(const IntersectionPair& pair, double t, const MarchOptions& march,
                             const SeedOptions& options, SeedReport* report) {
   SeedReport rep;
@@ -299,7 +319,7 @@ std::vector<Loop> seedLoops(const IntersectionPair& pair, double t, const MarchO
   for (size_t k = 0; k < seeds.size(); ++k) {
     const Sample& q = seeds[k];
     const bool covered = std::any_of(loops.begin(), loops.end(),
-                                     [&](const Loop& l) { return loopCovers(l, q.p, coverTol); });
+                                     [&](const Loop& l) { return loopCovers(pair, t, l, q.p, coverTol); });
     if (covered) continue;
     // A seed whose curve cannot be marched is skipped (another seed of the same curve may
     // march it); the report counts it, and the tracker then does not vouch for the curves.
@@ -320,7 +340,7 @@ std::vector<Loop> seedLoops(const IntersectionPair& pair, double t, const MarchO
     if (k >= fromOcct) ++rep.gridCurves;
   }
   for (const Vec3& p : failed)
-    if (std::none_of(loops.begin(), loops.end(), [&](const Loop& l) { return loopCovers(l, p, coverTol); }))
+    if (std::none_of(loops.begin(), loops.end(), [&](const Loop& l) { return loopCovers(pair, t, l, p, coverTol); }))
       ++rep.failedMarches;
   // Where the faces touch (tangent at a point), they stay within the march's tolerance of each
   // other on a small disk around the contact, and seeds there march tiny curves: specks, not
