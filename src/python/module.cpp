@@ -78,6 +78,7 @@ const Field<TrackStats> kTrackStats[] = {
     {"evolution_reseeds", [](const TrackStats& s) { return pyValue(s.evolutionReseeds); }},
     {"seeded_frames", [](const TrackStats& s) { return pyValue(s.seededFrames); }},
     {"unverified_frames", [](const TrackStats& s) { return pyValue(s.unverifiedFrames); }},
+    {"snapshot_fallbacks", [](const TrackStats& s) { return pyValue(s.snapshotFallbacks); }},
     {"fallback_reasons", [](const TrackStats& s) { return pyValue(s.fallbackReasons); }},
     {"search_seconds", [](const TrackStats& s) { return pyValue(s.searchSeconds); }},
     {"boundary_seconds", [](const TrackStats& s) { return pyValue(s.boundarySeconds); }},

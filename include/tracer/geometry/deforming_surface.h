@@ -27,6 +27,19 @@ struct DeformedD2 : DeformedD1 {
   Vec3 X00, X01, X11, U0, U1;
 };
 
+// How a snapshot was made.
+struct SnapshotReport {
+  // An exact B-spline form: static, translated and rigidly moved surfaces, and a morph between
+  // B-splines that can be made compatible (same degrees and knots after degree elevation and
+  // knot insertion, weights proportional: two spheres, two non-rational sheets). Else fitted.
+  bool exact = true;
+  // Within the tolerance asked for. False: the fit did not reach it with its most cells (a
+  // rational quadratic, as a sphere's 120-degree spans, converges slowly under bicubic
+  // interpolation), and the finest fit is returned; `error` is its largest deviation.
+  bool reached = true;
+  double error = 0;  // the fit's largest deviation at its check points (0 when exact)
+};
+
 class DeformingSurface {
  public:
   // Throws DegenerateGeometry if the motion is tangent to the base everywhere, InvalidInput
@@ -54,12 +67,17 @@ class DeformingSurface {
   DeformedD2 d2(const Vec2& s, double t) const;
 
   // X(., t) as a B-spline parametrised like the base: exact for static, translated and rigidly
-  // moved surfaces, fitted within `tolerance` otherwise. Used for static intersection seeds.
-  Handle(Geom_BSplineSurface) snapshot(double t, double tolerance) const;
+  // moved surfaces and for morphs between compatible B-splines (SnapshotReport::exact), fitted
+  // within `tolerance` otherwise. Used for static intersection seeds, which are refined onto
+  // the exact X afterwards: where the fit cannot reach `tolerance`, the finest fit is
+  // returned rather than nothing, and `report` says so (the trackers count it).
+  Handle(Geom_BSplineSurface) snapshot(double t, double tolerance, SnapshotReport* report = nullptr) const;
 
  private:
   DeformedD2 bodyD2(const Vec2& s, double t) const;
-  Handle(Geom_BSplineSurface) bodySnapshot(double t, double tolerance) const;
+  Handle(Geom_BSplineSurface) bodySnapshot(double t, double tolerance, SnapshotReport* report) const;
+  // The morph's exact snapshot, or null where the two B-splines are not compatible.
+  Handle(Geom_BSplineSurface) exactMorphSnapshot(double t, double tolerance) const;
 
   Surface base_;
   OffsetFieldPtr field_;

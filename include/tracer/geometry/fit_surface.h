@@ -24,18 +24,23 @@ struct FitOptions {
   double tolerance = 1e-7;  // maximal deviation at the check points, in model units
   int initialCells = 8;     // grid cells per direction to start with
   int maxCells = 512;       // give up (NotConverged) beyond this many cells per direction
+  // Where maxCells does not reach the tolerance: false throws NotConverged; true returns the
+  // finest fit made, with FitReport::reached false and its error in FitReport::maxError (for
+  // callers that only need an approximation, such as the seeds' snapshots, and count it).
+  bool bestEffort = false;
 };
 
 struct FitReport {
   double maxError = 0;  // largest deviation seen at the check points
   int cellsU = 0, cellsV = 0;
+  bool reached = true;  // maxError <= tolerance (false only with FitOptions::bestEffort)
 };
 
 // @param[in] f       function to fit, f(s) for s in box
 // @param[in] box     parameter box; the result is parametrised on it exactly (S(s) ~ f(s))
 // @param[in] breaksU, breaksV  parameters where f may be only C1 (knots); box ends implied
 // @return a non-rational bicubic B-spline whose "points" are the values of f
-// Throws NotConverged if maxCells does not reach the tolerance.
+// Throws NotConverged if maxCells does not reach the tolerance (unless options.bestEffort).
 Handle(Geom_BSplineSurface) fitVectorFunction(const std::function<Vec3(const Vec2&)>& f,
                                               const ParamBox& box, const FitOptions& options = {},
                                               FitReport* report = nullptr,

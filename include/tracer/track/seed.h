@@ -37,6 +37,10 @@ struct SeedReport {
   int solverPoints = 0;
   int failedMarches = 0;     // seeds whose curve could not be marched, on no curve marched
   int specks = 0;  // tiny curves round a contact point, no deeper than the tolerance: dropped
+  // Snapshots of the faces at t (DeformingSurface::snapshot) whose fit missed its tolerance:
+  // the finest fit was intersected instead (a fallback, counted; the seeds are refined onto
+  // the exact surfaces all the same, so only a curve smaller than the miss could be lost).
+  int looseSnapshots = 0;
   // True if nothing failed: every seed's curve is in the result.
   bool complete() const { return (!intssFailed || solverBackup) && failedMarches == 0; }
 };

@@ -129,6 +129,8 @@ struct TrackStats {
   int evolutionReseeds = 0;
   int seededFrames = 0;        // (also those seeded while the tracker could not vouch)
   int unverifiedFrames = 0;
+  // Seedings that intersected a snapshot fitted above its tolerance (SeedReport::looseSnapshots).
+  int snapshotFallbacks = 0;
   std::vector<std::string> fallbackReasons;  // one line per fallback: what failed, where
   // CPU seconds (the process's, every thread) of the run's phases (profiling figures): the
   // transition search, the boundary point search, every seeding (at t0, reseeds, after

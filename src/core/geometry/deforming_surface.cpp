@@ -1,5 +1,9 @@
 #include "tracer/geometry/deforming_surface.h"
 
+#include <BSplCLib.hxx>
+#include <Standard_Failure.hxx>
+#include <TColStd_Array1OfInteger.hxx>
+#include <TColStd_Array1OfReal.hxx>
 #include <gp_Trsf.hxx>
 #include <gp_Vec.hxx>
 
@@ -125,22 +129,24 @@ DeformedD2 DeformingSurface::bodyD2(const Vec2& s, double t) const {
   return r;
 }
 
-Handle(Geom_BSplineSurface) DeformingSurface::snapshot(double t, double tolerance) const {
+Handle(Geom_BSplineSurface) DeformingSurface::snapshot(double t, double tolerance, SnapshotReport* report) const {
+  SnapshotReport rep;
+  Handle(Geom_BSplineSurface) snap = bodySnapshot(t, tolerance, &rep);
   if (motion_) {
     // The body's snapshot, moved exactly.
-    Handle(Geom_BSplineSurface) body = bodySnapshot(t, tolerance);
     const Rigid g = motion_->at(t);
     gp_Trsf trsf;
     trsf.SetValues(g.R(0, 0), g.R(0, 1), g.R(0, 2), g.p.x(), g.R(1, 0), g.R(1, 1), g.R(1, 2), g.p.y(),
                    g.R(2, 0), g.R(2, 1), g.R(2, 2), g.p.z());
-    body->Transform(trsf);
-    return body;
+    snap->Transform(trsf);
   }
-  return bodySnapshot(t, tolerance);
+  if (report) *report = rep;
+  return snap;
 }
 
-Handle(Geom_BSplineSurface) DeformingSurface::bodySnapshot(double t, double tolerance) const {
+Handle(Geom_BSplineSurface) DeformingSurface::bodySnapshot(double t, double tolerance, SnapshotReport* report) const {
   const FieldKind kind = field_->kind();
+  *report = {};
   if (kind == FieldKind::Static || t == 0)
     return Handle(Geom_BSplineSurface)::DownCast(base_.bspline()->Copy());
   if (kind == FieldKind::Translation) {
@@ -149,10 +155,117 @@ Handle(Geom_BSplineSurface) DeformingSurface::bodySnapshot(double t, double tole
     moved->Translate(gp_Vec(v.x(), v.y(), v.z()));
     return moved;
   }
+  if (kind == FieldKind::Morph) {
+    if (Handle(Geom_BSplineSurface) exact = exactMorphSnapshot(t, tolerance)) return exact;
+  }
   FitOptions options;
   options.tolerance = tolerance;
-  return fitVectorFunction([&](const Vec2& s) { return bodyD1(s, t).X; }, base_.box(), options, nullptr,
-                           knotBreaks(base_.bspline(), 0), knotBreaks(base_.bspline(), 1));
+  options.bestEffort = true;
+  // Breaks where X may be only C1: the base's knots, and a morph target's mapped onto the
+  // base's parameters (without them the fit converges only quadratically across them).
+  std::vector<double> breaks[2] = {knotBreaks(base_.bspline(), 0), knotBreaks(base_.bspline(), 1)};
+  if (const Surface* target = field_->morphTarget()) {
+    const ParamBox &bb = base_.box(), &tb = target->box();
+    for (int dir = 0; dir < 2; ++dir)
+      for (double k : knotBreaks(target->bspline(), dir))
+        breaks[dir].push_back(bb.lower(dir) + (k - tb.lower(dir)) / tb.extent(dir) * bb.extent(dir));
+  }
+  FitReport fit;
+  Handle(Geom_BSplineSurface) snap = fitVectorFunction([&](const Vec2& s) { return bodyD1(s, t).X; },
+                                                       base_.box(), options, &fit, breaks[0], breaks[1]);
+  *report = {false, fit.reached, fit.maxError};
+  return snap;
+}
+
+Handle(Geom_BSplineSurface) DeformingSurface::exactMorphSnapshot(double t, double tolerance) const {
+  // (1 - t) x + t y with x = sum B w P / sum B w and y = sum B c w Q / sum B c w on the same
+  // basis (degrees and knots) is sum B w ((1 - t) P + t Q) / sum B w: the poles blend. OCCT
+  // makes the two B-splines compatible exactly (degree elevation, knot insertion, on the
+  // faces' boxes, the target's reparametrised onto the base's as the Morph field maps it);
+  // where the weights are then not proportional (a plane into a sphere), the form would need
+  // B-spline products, and the caller fits instead.
+  const Surface* target = field_->morphTarget();
+  if (!target) return nullptr;
+  const ParamBox& bb = base_.box();
+  auto prepared = [](const Surface& s) -> Handle(Geom_BSplineSurface) {
+    Handle(Geom_BSplineSurface) c = Handle(Geom_BSplineSurface)::DownCast(s.bspline()->Copy());
+    if (c->IsUPeriodic()) c->SetUNotPeriodic();
+    if (c->IsVPeriodic()) c->SetVNotPeriodic();
+    // Clamped on the face's box (a periodic surface made non-periodic keeps unclamped ends).
+    const ParamBox& b = s.box();
+    c->Segment(b.u0, b.u1, b.v0, b.v1);
+    return c;
+  };
+  Handle(Geom_BSplineSurface) x, y;
+  try {
+    x = prepared(base_);
+    y = prepared(*target);
+    // The target's knots mapped onto the base's bounds (the Morph field's affine map).
+    double u0, u1, v0, v1;
+    x->Bounds(u0, u1, v0, v1);
+    TColStd_Array1OfReal uk(1, y->NbUKnots()), vk(1, y->NbVKnots());
+    y->UKnots(uk);
+    y->VKnots(vk);
+    BSplCLib::Reparametrize(u0, u1, uk);
+    BSplCLib::Reparametrize(v0, v1, vk);
+    y->SetUKnots(uk);
+    y->SetVKnots(vk);
+    const int ud = std::max(x->UDegree(), y->UDegree()), vd = std::max(x->VDegree(), y->VDegree());
+    x->IncreaseDegree(ud, vd);
+    y->IncreaseDegree(ud, vd);
+    const double pu = 1e-10 * (u1 - u0), pv = 1e-10 * (v1 - v0);
+    // (Interior knots only: the ends are clamped alike, with multiplicity degree + 1.)
+    auto insertKnotsOf = [&](const Handle(Geom_BSplineSurface)& from, const Handle(Geom_BSplineSurface)& into) {
+      for (int dir = 0; dir < 2; ++dir) {
+        const int n = dir == 0 ? from->NbUKnots() : from->NbVKnots();
+        if (n <= 2) continue;
+        TColStd_Array1OfReal k(1, n - 2);
+        TColStd_Array1OfInteger m(1, n - 2);
+        for (int i = 2; i < n; ++i) {
+          k(i - 1) = dir == 0 ? from->UKnot(i) : from->VKnot(i);
+          m(i - 1) = dir == 0 ? from->UMultiplicity(i) : from->VMultiplicity(i);
+        }
+        if (dir == 0)
+          into->InsertUKnots(k, m, pu, false);
+        else
+          into->InsertVKnots(k, m, pv, false);
+      }
+    };
+    insertKnotsOf(y, x);
+    insertKnotsOf(x, y);
+  } catch (const Standard_Failure&) {
+    return nullptr;
+  }
+  const int nu = x->NbUPoles(), nv = x->NbVPoles();
+  if (y->NbUPoles() != nu || y->NbVPoles() != nv || x->NbUKnots() != y->NbUKnots() || x->NbVKnots() != y->NbVKnots())
+    return nullptr;
+  for (int i = 1; i <= x->NbUKnots(); ++i)
+    if (x->UMultiplicity(i) != y->UMultiplicity(i) || std::abs(x->UKnot(i) - y->UKnot(i)) > 1e-9 * bb.extent(0))
+      return nullptr;
+  for (int i = 1; i <= x->NbVKnots(); ++i)
+    if (x->VMultiplicity(i) != y->VMultiplicity(i) || std::abs(x->VKnot(i) - y->VKnot(i)) > 1e-9 * bb.extent(1))
+      return nullptr;
+  const double c = y->Weight(1, 1) / x->Weight(1, 1);
+  for (int i = 1; i <= nu; ++i)
+    for (int j = 1; j <= nv; ++j)
+      if (std::abs(y->Weight(i, j) - c * x->Weight(i, j)) > 1e-12 * std::abs(c * x->Weight(i, j))) return nullptr;
+  for (int i = 1; i <= nu; ++i) {
+    for (int j = 1; j <= nv; ++j) {
+      const gp_XYZ p = (1 - t) * x->Pole(i, j).XYZ() + t * y->Pole(i, j).XYZ();
+      x->SetPole(i, j, gp_Pnt(p));
+    }
+  }
+  // Checked against X itself on a grid (cheap, and it catches a map that differs from the
+  // field's: then the fit stands in).
+  constexpr int n = 12;
+  for (int i = 0; i <= n; ++i) {
+    for (int j = 0; j <= n; ++j) {
+      const Vec2 s(bb.u0 + bb.extent(0) * (i + 0.37) / (n + 1), bb.v0 + bb.extent(1) * (j + 0.61) / (n + 1));
+      const gp_Pnt p = x->Value(s.x(), s.y());
+      if ((Vec3(p.X(), p.Y(), p.Z()) - bodyD1(s, t).X).norm() > 0.5 * tolerance) return nullptr;
+    }
+  }
+  return x;
 }
 
 }  // namespace tracer

@@ -135,6 +135,8 @@ Handle(Geom_BSplineSurface) fitVectorFunction(const std::function<Vec3(const Vec
     return r;
   };
   double lastError = 0;
+  Handle(Geom_BSplineSurface) last;
+  int lastCells[2] = {0, 0};
   for (;;) {
     const Interpolation1D iu(bu, cells[0]), iv(bv, cells[1]);
     Handle(Geom_BSplineSurface) fit = interpolate(f, iu, iv);
@@ -152,8 +154,11 @@ Handle(Geom_BSplineSurface) fitVectorFunction(const std::function<Vec3(const Vec
       }
     }
     lastError = std::max({err[0], err[1], err[2]});
+    last = fit;
+    lastCells[0] = static_cast<int>(iu.sites.size()) - 1;
+    lastCells[1] = static_cast<int>(iv.sites.size()) - 1;
     if (lastError <= options.tolerance) {
-      if (report) *report = {lastError, static_cast<int>(iu.sites.size()) - 1, static_cast<int>(iv.sites.size()) - 1};
+      if (report) *report = {lastError, lastCells[0], lastCells[1], true};
       return fit;
     }
     bool refine[2] = {err[0] > options.tolerance, err[1] > options.tolerance};
@@ -166,6 +171,10 @@ Handle(Geom_BSplineSurface) fitVectorFunction(const std::function<Vec3(const Vec
       }
     }
     if (!grew) break;
+  }
+  if (options.bestEffort) {
+    if (report) *report = {lastError, lastCells[0], lastCells[1], false};
+    return last;
   }
   std::ostringstream msg;
   msg << "fit: the B-spline fit did not reach the tolerance " << options.tolerance << " (error "

@@ -213,8 +213,10 @@ bool loopCovers(const Loop& loop, const Vec3& q, double tolerance) {
 std::vector<Loop> seedLoops(const IntersectionPair& pair, double t, const MarchOptions& march,
                             const SeedOptions& options, SeedReport* report) {
   SeedReport rep;
-  const Handle(Geom_BSplineSurface) sa = pair.a().snapshot(t, 0.1 * march.tolerance);
-  const Handle(Geom_BSplineSurface) sb = pair.b().snapshot(t, 0.1 * march.tolerance);
+  SnapshotReport snapA, snapB;
+  const Handle(Geom_BSplineSurface) sa = pair.a().snapshot(t, 0.1 * march.tolerance, &snapA);
+  const Handle(Geom_BSplineSurface) sb = pair.b().snapshot(t, 0.1 * march.tolerance, &snapB);
+  rep.looseSnapshots = (snapA.reached ? 0 : 1) + (snapB.reached ? 0 : 1);
   // GeomInt_IntSS is what GeomAPI_IntSS runs; asked for the lines' pcurves as well, it gives
   // the seeds' parameters without projecting points onto the surfaces.
   // Where it fails (it raises on some rational faces), the grid's and the boundaries' seeds

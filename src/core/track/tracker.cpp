@@ -131,6 +131,7 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
     SeedReport rep;
     const ScopedSeconds timer(st.seedSeconds);
     out = seedLoops(*pair_, at, march, options_.seed, &rep);
+    st.snapshotFallbacks += rep.looseSnapshots;
     if (report) *report = rep;
     return rep.complete();
   };

@@ -47,7 +47,9 @@ Event Tracker::applyEvent(const TransitionPoint& p, double offset, std::vector<L
     e.curvesBefore = static_cast<int>(loops.size());
     {
       const ScopedSeconds timer(st.seedSeconds);
-      loops = seedLoops(*pair_, after, march, options_.seed);
+      SeedReport rep;
+      loops = seedLoops(*pair_, after, march, options_.seed, &rep);
+      st.snapshotFallbacks += rep.looseSnapshots;
     }
     for (Loop& l : seedNearDegenerate(*pair_, p, after, loops, march)) loops.push_back(std::move(l));
     t = after;

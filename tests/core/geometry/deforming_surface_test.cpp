@@ -266,3 +266,122 @@ TEST(GeometryDeformingSurface, SnapshotOfMorphIsWithinTolerance) {
 
 }  // namespace
 }  // namespace tracer
+
+namespace tracer {
+namespace {
+
+using namespace geomtest;
+
+Vec3 valueAt(const Handle(Geom_BSplineSurface)& s, const Vec2& x) { return toVec(s->Value(x.x(), x.y())); }
+
+TopoDS_Face sphereOnAxis(const Vec3& c, double r, const Vec3& axis) {
+  return firstFace(BRepPrimAPI_MakeSphere(gp_Ax2(toPnt(c), gp_Dir(axis.x(), axis.y(), axis.z())), r).Shape());
+}
+
+// Issue 12 (fuzz morph_tool seed 6 and 11 more): a sphere morphing into a sphere on the same
+// axis. Its snapshot was fitted by bicubic interpolation, which converges slowly on the
+// sphere's rational 120-degree spans: 1.3e-8 with 512 cells, not the 1e-9 the seeding asks
+// for, and the run raised NotConvergedError. The two spheres' B-splines share degrees, knots
+// and weights, so the snapshot is exact: the sphere of centre (1-t) c0 + t c1 and radius
+// (1-t) r0 + t r1, checked analytically.
+TEST(GeometryDeformingSurface, SnapshotOfSphereMorphIsExact) {
+  const Vec3 axis(0.851092080711266, -0.4137235222133963, -0.3232261086575611);
+  const Vec3 c0(2.278396651736845, -1.73714978853963, 2.3133549407313927);
+  const Vec3 c1(6.399528820378852, -2.638672740782742, -14.976995211335499);
+  const double r0 = 2.2896692763225763, r1 = 3.9545032675654688;
+  const Surface a = Surface::fromFace(sphereOnAxis(c0, r0, axis));
+  const Surface b = Surface::fromFace(sphereOnAxis(c1, r1, axis));
+  const DeformingSurface X(a, makeMorphField(a, b));
+  for (double t : {0.25, 0.4414448464526356, 0.5640877023510633, 1.0, 1.3}) {
+    SCOPED_TRACE(::testing::Message() << "t = " << t);
+    SnapshotReport rep;
+    Handle(Geom_BSplineSurface) snap;
+    ASSERT_NO_THROW(snap = X.snapshot(t, 1e-9, &rep));
+    EXPECT_TRUE(rep.exact);
+    EXPECT_TRUE(rep.reached);
+    const Vec3 c = (1 - t) * c0 + t * c1;
+    const double r = (1 - t) * r0 + t * r1;
+    Sampler rng(45);
+    double worstSphere = 0, worstX = 0;
+    for (int k = 0; k < 400; ++k) {
+      const Vec2 s = rng.inBox(a.box());
+      const Vec3 p = valueAt(snap, s);
+      worstSphere = std::max(worstSphere, std::abs((p - c).norm() - r));
+      worstX = std::max(worstX, (p - X.point(s, t)).norm());
+    }
+    EXPECT_LE(worstSphere, 1e-12 * (c.norm() + r));
+    EXPECT_LE(worstX, 1e-12 * (c.norm() + r));
+  }
+  // Spheres on different axes: the same parametrisation (so the same weights), turned; the
+  // blend is no sphere, but still exact against X.
+  const Surface d = Surface::fromFace(sphereOnAxis(c1, r1, Vec3(0.2, 0.9, -0.4).normalized()));
+  const DeformingSurface Y(a, makeMorphField(a, d));
+  SnapshotReport rep;
+  const Handle(Geom_BSplineSurface) snap = Y.snapshot(0.5, 1e-9, &rep);
+  EXPECT_TRUE(rep.exact);
+  Sampler rng(46);
+  for (int k = 0; k < 200; ++k) {
+    const Vec2 s = rng.inBox(a.box());
+    EXPECT_LE((valueAt(snap, s) - Y.point(s, 0.5)).norm(), 1e-11);
+  }
+}
+
+// Two non-rational sheets of different degrees and knots: made compatible (degree elevation,
+// knot insertion), the snapshot is exact, on the base's parameters.
+TEST(GeometryDeformingSurface, SnapshotOfMorphBetweenSheetsIsExact) {
+  const Handle(Geom_BSplineSurface) s3 =
+      makeRandomBSpline(47, 3, 2, {0, 0.4, 1}, {4, 1, 4}, {0, 0.5, 1}, {3, 1, 3}, false);
+  const Handle(Geom_BSplineSurface) s2 =
+      makeRandomBSpline(48, 2, 3, {0, 0.3, 0.7, 1}, {3, 1, 2, 3}, {0, 1}, {4, 4}, false);
+  // The target on a box of its own (a part of its domain), mapped onto the base's.
+  const Surface base(s3, ParamBox{0, 1, 0, 1});
+  const Surface target(s2, ParamBox{0.1, 0.9, 0.2, 1});
+  const DeformingSurface X(base, makeMorphField(base, target));
+  for (double t : {0.3, 0.8}) {
+    SnapshotReport rep;
+    const Handle(Geom_BSplineSurface) snap = X.snapshot(t, 1e-9, &rep);
+    EXPECT_TRUE(rep.exact);
+    double u0, u1, v0, v1;
+    snap->Bounds(u0, u1, v0, v1);
+    EXPECT_NEAR(u0, 0, 1e-14);
+    EXPECT_NEAR(u1, 1, 1e-14);
+    EXPECT_NEAR(v0, 0, 1e-14);
+    EXPECT_NEAR(v1, 1, 1e-14);
+    Sampler rng(49);
+    for (int k = 0; k < 300; ++k) {
+      const Vec2 s = rng.inBox(base.box());
+      EXPECT_LE((valueAt(snap, s) - X.point(s, t)).norm(), 1e-12) << "s = " << s.transpose();
+    }
+  }
+}
+
+// A morph with no exact form (a plane into a half cylinder: weights 1 against the circle's)
+// asked for more than the fit reaches: the finest fit, reported as missing the tolerance (the
+// seeding counts it) instead of NotConvergedError. Its error is measured here at random points.
+TEST(GeometryDeformingSurface, SnapshotFitThatMissesTheToleranceIsTheFinestFit) {
+  const Surface plane = Surface::fromFace(scenarios::makeSquarePlaneFace(2, 0));
+  const Surface half = Surface::fromFace(makeCylinderFace(0.8, 2, M_PI));
+  const DeformingSurface X(plane, makeMorphField(plane, half));
+  SnapshotReport rep;
+  Handle(Geom_BSplineSurface) snap;
+  ASSERT_NO_THROW(snap = X.snapshot(0.5, 1e-13, &rep));
+  EXPECT_FALSE(rep.exact);
+  EXPECT_FALSE(rep.reached);
+  EXPECT_GT(rep.error, 1e-13);
+  EXPECT_LT(rep.error, 1e-9);
+  Sampler rng(50);
+  double worst = 0;
+  for (int k = 0; k < 300; ++k) {
+    const Vec2 s = rng.inBox(plane.box());
+    worst = std::max(worst, (valueAt(snap, s) - X.point(s, 0.5)).norm());
+  }
+  EXPECT_LE(worst, 2 * rep.error);
+  // Within reach, the same morph's fit is reported as reached.
+  X.snapshot(0.5, 1e-6, &rep);
+  EXPECT_FALSE(rep.exact);
+  EXPECT_TRUE(rep.reached);
+  EXPECT_LE(rep.error, 1e-6);
+}
+
+}  // namespace
+}  // namespace tracer

@@ -143,6 +143,39 @@ TEST(GeometryFitSurface, NotConvergedWhenMaxCellsIsTooSmall) {
   EXPECT_THROW(fitVectorFunction(wavy, ParamBox{}, options), NotConverged);
 }
 
+// bestEffort: the finest fit instead of NotConverged, reported as not reached; it is the fit a
+// single grid of maxCells cells gives (made here directly, with a tolerance it meets).
+TEST(GeometryFitSurface, BestEffortReturnsTheFinestFit) {
+  auto wavy = [](const Vec2& s) { return Vec3(std::sin(30 * s.x()), std::cos(25 * s.y()), s.x() * s.y()); };
+  FitOptions options;
+  options.tolerance = 1e-10;
+  options.maxCells = 16;
+  options.bestEffort = true;
+  FitReport report;
+  Handle(Geom_BSplineSurface) fit;
+  ASSERT_NO_THROW(fit = fitVectorFunction(wavy, ParamBox{}, options, &report));
+  ASSERT_FALSE(fit.IsNull());
+  EXPECT_FALSE(report.reached);
+  EXPECT_GT(report.maxError, options.tolerance);
+  EXPECT_EQ(report.cellsU, 16);
+  EXPECT_EQ(report.cellsV, 16);
+  FitOptions once;
+  once.tolerance = 10;
+  once.initialCells = once.maxCells = 16;
+  FitReport onceReport;
+  const Handle(Geom_BSplineSurface) direct = fitVectorFunction(wavy, ParamBox{}, once, &onceReport);
+  EXPECT_TRUE(onceReport.reached);
+  EXPECT_DOUBLE_EQ(onceReport.maxError, report.maxError);
+  Sampler rng(44);
+  for (int k = 0; k < 200; ++k) {
+    const Vec2 s = rng.inBox(ParamBox{});
+    EXPECT_LE((toVec(fit->Value(s.x(), s.y())) - toVec(direct->Value(s.x(), s.y()))).norm(), 1e-14);
+  }
+  // Without it, the same fit throws.
+  options.bestEffort = false;
+  EXPECT_THROW(fitVectorFunction(wavy, ParamBox{}, options), NotConverged);
+}
+
 TEST(GeometryFitSurface, GridDoublingIsConsistentWithMaxCells) {
   // A fit that needs c cells succeeds with maxCells = c and fails with c - 1.
   const ParamBox box{0, 1.5, -0.5, 1};
