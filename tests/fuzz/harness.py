@@ -36,7 +36,10 @@ SEED_STRIDE = {"growing_sphere": 5}
 # The rigid-motion family: five quick seeds; seed 0 traced one segment twice at t0 after the
 # crease work (a grid seed off a chord whose end tangents agree: seed.h's loopCovers now refines
 # onto the curve there).
-_SUBSET_SEEDS = {"growing_sphere": (0, 1), "rigid_tool": (0, 1, 3, 4, 6)}
+# The morph family: seeds 42 and 49 (a sphere morphing into a sphere; the snapshot's bicubic
+# fit missed its tolerance and raised NotConvergedError: now exact) and 43 (a plane morph whose
+# grid seed was off a chord of the curve, and traced it twice), all quick.
+_SUBSET_SEEDS = {"growing_sphere": (0, 1), "rigid_tool": (0, 1, 3, 4, 6), "morph_tool": (0, 1, 2, 3, 42, 43, 49)}
 SUBSET = [(family, seed) for family in FAMILIES for seed in _SUBSET_SEEDS.get(family, range(4))]
 
 
