@@ -61,6 +61,12 @@ struct TrackOptions {
   double eventRadius = 0.02;           // surgery radius around an event, relative to the size
   bool boundaries = true;              // find and apply boundary events (open faces)
   bool fallback = true;                // reseed where a surgery fails (false: throw, for tests)
+  // Dense output: a frame that falls inside an evolution step (between events) is made from the
+  // step's two ends (each sample's parameters interpolated by its velocity, then refined onto
+  // the exact intersection at the frame's time) instead of being stepped to. Frames closer
+  // together than the step then cost a refinement each, not a step. False: every frame is
+  // stepped to (the evolution's steps depend on the frames).
+  bool denseFrames = true;
 };
 
 // A topological event, in the direction the run goes. Kinds:
@@ -119,6 +125,7 @@ struct TrackStats {
   long samplesEvolved = 0;     // sample updates in accepted steps
   long refineIterations = 0;   // Gauss-Newton iterations in accepted steps
   long inserted = 0, deleted = 0;  // resampling
+  long denseFrames = 0;        // frames refined from inside a step (TrackOptions::denseFrames)
   SeedReport seed;
   // Fallbacks (each the exception, not the rule): events applied by seeding afresh after
   // their surgery failed; surgeries that succeeded on a later, closer try; evolutions
@@ -173,13 +180,33 @@ class Tracker {
   double t1() const { return t1_; }
 
  private:
+  // Frames passed on the way by evolve(): their times (strictly between the start and the
+  // target, in the run's direction) and, appended in order, the loops made at each of them
+  // (dense output). A frame whose refinement fails is stepped to instead. On an exception, the
+  // frames made so far are in `loops` (a prefix of `times`).
+  struct PassedFrames {
+    std::vector<double> times;
+    std::vector<std::vector<Loop>> loops;
+  };
   // Advances `loops` from t to target; updates the adaptive step h. Steps never exceed half the
   // time to the nearest transition point, where sample velocities grow without bound, except
   // `crossing` (to `crossingLast` for a group): the events being applied, whose singular parts
-  // have been cut out of the loops.
+  // have been cut out of the loops. With `passed`, makes its frames on the way.
   void evolve(std::vector<Loop>& loops, double& t, double target, double& h, TrackStats& st,
               double crossing = std::numeric_limits<double>::quiet_NaN(),
-              double crossingLast = std::numeric_limits<double>::quiet_NaN()) const;
+              double crossingLast = std::numeric_limits<double>::quiet_NaN(),
+              PassedFrames* passed = nullptr) const;
+  // The parameter velocities (ds, ds^) of the samples of `loops` at t, from their jets (no
+  // evaluation); NaN where a sample has none (a singular point, an end on a boundary curve).
+  std::vector<std::vector<Velocity>> velocitiesAt(const std::vector<Loop>& loops, double t) const;
+  // The loops at tf, inside the step from `before` at t to `after` at t + dt (the same samples:
+  // `after` before trimming and resampling, with its velocities `atEnd` at t + dt): each
+  // sample's parameters interpolated (cubic Hermite with the velocities at both ends, where it
+  // has them), then refined onto the intersection at tf. False if a sample does not refine,
+  // leaves the faces, or the order of the samples folds.
+  bool interpolateLoops(const std::vector<Loop>& before, const std::vector<Loop>& after,
+                        const std::vector<std::vector<Velocity>>& atEnd, double t, double dt, double tf,
+                        std::vector<Loop>& out) const;
   // One step of every sample from t to t + dt; false if any sample fails.
   bool stepAll(std::vector<Loop>& loops, double t, double dt, long& iterations) const;
   // Applies the event at p: loops at t = p.t - dir offset on entry, at p.t + dir offset on exit.

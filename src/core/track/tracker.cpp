@@ -135,8 +135,9 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
     return rep.complete();
   };
   auto note = [&](const std::string& what) { st.fallbackReasons.push_back(what); };
-  auto frame = [&](int i, const std::vector<Loop>& loops, double sampleTime, bool verified) {
-    result.frames.push_back({times[i], loops, sampleTime, verified});
+  // (Takes the loops by value: a frame made for it alone is moved in, not copied.)
+  auto frame = [&](int i, std::vector<Loop> loops, double sampleTime, bool verified) {
+    result.frames.push_back({times[i], std::move(loops), sampleTime, verified});
     if (!verified) ++st.unverifiedFrames;
     if (progress && !progress(i + 1, total, times[i])) throw Cancelled("Tracker.run: cancelled");
   };
@@ -277,6 +278,44 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
     h = options_.maxStep;
   };
 
+  // Frames i..j, with no event due before frame j, in one evolution: the frames before j are
+  // made on the way (dense output: TrackOptions::denseFrames). Where the evolution fails, the
+  // curves are seeded afresh at the first frame not made, and the rest go frame by frame.
+  auto advanceFrames = [&](int i, int j) {
+    if (j == i || !vouched || !options_.denseFrames) {
+      for (int k = i; k <= j; ++k) {
+        advance(times[k]);
+        frame(k, loops, t, vouched);
+      }
+      return;
+    }
+    PassedFrames passed;
+    passed.times.assign(times.begin() + i, times.begin() + j);
+    const size_t before = loops.size();
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const auto failure = failureOf([&] { evolve(loops, t, times[j], h, st, nan, nan, &passed); }, options_.fallback);
+    for (size_t k = 0; k < passed.loops.size(); ++k)
+      frame(i + static_cast<int>(k), std::move(passed.loops[k]), times[i + static_cast<int>(k)], vouched);
+    if (!failure) {
+      frame(j, loops, t, vouched);
+      return;
+    }
+    ++st.evolutionReseeds;
+    const int first = i + static_cast<int>(passed.loops.size());
+    note("evolution to t=" + std::to_string(times[first]) + ": " + *failure);
+    vouched = reseed(times[first], loops) && loops.size() == before;
+    t = times[first];
+    h = options_.maxStep;
+    frame(first, loops, t, vouched);
+    for (int k = first + 1; k <= j; ++k) {
+      advance(times[k]);
+      frame(k, loops, t, vouched);
+    }
+  };
+  // Frames made by one evolution at most: progress is reported (and cancelling honoured) at
+  // least this often.
+  constexpr int kFramesPerEvolution = 50;
+
   // Applies events[first..last]: by surgery, then closer to the event (1/8 and 1/64 of the
   // offset: a surgery disk 2.8 and 8 times smaller, which other arcs near the point leave) where
   // that fails or leaves a count its kinds do not explain, else by seeding afresh after it.
@@ -367,8 +406,12 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
       applyGroup(next, last, degenerate);
       next = last + 1;
     }
-    advance(times[i]);
-    frame(i, loops, t, vouched);
+    int j = i;
+    while (j + 1 < total && j - i + 1 < kFramesPerEvolution &&
+           !(next < events.size() && dir * (events[next].t - times[j + 1]) <= atEvent))
+      ++j;
+    advanceFrames(i, j);
+    i = j;
   }
   finished();
   return result;

@@ -275,8 +275,107 @@ void Tracker::trimToDomains(std::vector<Loop>& loops, double t) const {
   }
 }
 
+std::vector<std::vector<Velocity>> Tracker::velocitiesAt(const std::vector<Loop>& loops, double t) const {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::vector<Velocity>> out(loops.size());
+  for (size_t k = 0; k < loops.size(); ++k) {
+    const Loop& l = loops[k];
+    out[k].resize(l.samples.size());
+    for (size_t i = 0; i < l.samples.size(); ++i) {
+      const Sample& q = l.samples[i];
+      Velocity& v = out[k][i];
+      const bool end = !l.closed && (i == 0 || (i + 1 == l.samples.size() && l.ends[1].onBoundary()));
+      if (end || q.jetTime != t || q.lastStep == 0 || !pair_->velocity(q, t, options_.field, v))
+        v.ds = v.dsh = Vec2(nan, nan);
+    }
+  }
+  return out;
+}
+
+bool Tracker::interpolateLoops(const std::vector<Loop>& before, const std::vector<Loop>& after,
+                               const std::vector<std::vector<Velocity>>& atEnd, double t, double dt, double tf,
+                               std::vector<Loop>& out) const {
+  const double tol = 0.1 * options_.tolerance;  // as the steps' refinement
+  const double theta = (tf - t) / dt;
+  const Surface &A = pair_->a().base(), &B = pair_->b().base();
+  out = after;
+  std::vector<std::pair<size_t, size_t>> all;  // (loop, sample)
+  for (size_t k = 0; k < out.size(); ++k)
+    for (size_t i = 0; i < out[k].samples.size(); ++i) all.emplace_back(k, i);
+  std::atomic<bool> failed{false};
+  // A sample's parameters at tf: the cubic Hermite interpolant of both ends and their
+  // velocities (at t the step's own, left in lastDs; at t + dt from the jets the refinement
+  // left), whose error is O(dt^4), so refinement mostly only confirms; else the quadratic with
+  // the velocity at t alone, or the chord where the step had none (a pole's side, a crease, an
+  // end point on a boundary curve).
+  auto update = [&](size_t n) {
+    const auto [k, i] = all[n];
+    const Sample &q0 = before[k].samples[i], &q1 = after[k].samples[i];
+    Sample& q = out[k].samples[i];
+    const Loop& l = after[k];
+    CurveEnd end;
+    if (!l.closed && i == 0) end = l.ends[0];
+    if (!l.closed && i + 1 == l.samples.size() && l.ends[1].onBoundary()) end = l.ends[1];
+    const Vec2 ds = A.delta(q0.s, q1.s), dsh = B.delta(q0.sh, q1.sh);
+    const bool quadratic = q1.lastStep != 0 && !end.onBoundary();
+    const Velocity& v1 = atEnd[k][i];
+    if (quadratic && std::isfinite(v1.ds.x())) {
+      const double h01 = theta * theta * (3 - 2 * theta), h10 = theta * (1 - theta) * (1 - theta),
+                   h11 = theta * theta * (theta - 1);
+      q.s = A.wrap(q0.s + h01 * ds + dt * (h10 * q1.lastDs + h11 * v1.ds));
+      q.sh = B.wrap(q0.sh + h01 * dsh + dt * (h10 * q1.lastDsh + h11 * v1.dsh));
+    } else {
+      const double bend = quadratic ? theta * (1 - theta) : 0;
+      q.s = A.wrap(q0.s + theta * ds + bend * Vec2(dt * q1.lastDs - ds));
+      q.sh = B.wrap(q0.sh + theta * dsh + bend * Vec2(dt * q1.lastDsh - dsh));
+    }
+    q.jetTime = std::numeric_limits<double>::quiet_NaN();
+    q.lastStep = 0;
+    // As for a step: a correction that is not small against the sample's motion in the step
+    // means the guess left the curve.
+    const double allowed = 0.25 * (q1.p - q0.p).norm() + 10 * tol;
+    if (end.onBoundary()) {
+      const Vec3 guess = pair_->a().point(q.s, tf);
+      if (!solveEnd(*pair_, tf, end, q, tol, options_.maxRefineIterations) || (q.p - guess).norm() > allowed)
+        failed = true;
+      return;
+    }
+    const RefineResult r = pair_->refine(q, tf, tol, options_.maxRefineIterations);
+    if (!r.converged || r.initialResidual > allowed) failed = true;
+  };
+  if (static_cast<int>(all.size()) >= options_.parallelThreshold) {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, all.size(), 32), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t n = r.begin(); n != r.end() && !failed; ++n) update(n);
+    });
+  } else {
+    for (size_t n = 0; n < all.size() && !failed; ++n) update(n);
+  }
+  if (failed) return false;
+  // No fold: every chord keeps its direction against the step's start (a kink's short gap,
+  // whose sign is rounding, excepted).
+  const double kink = kKinkGap * pair_->size();
+  for (size_t k = 0; k < out.size(); ++k) {
+    const auto& a = before[k].samples;
+    const auto& b = out[k].samples;
+    const size_t n = b.size(), gaps = out[k].closed ? n : n - 1;
+    for (size_t i = 0; i < gaps; ++i) {
+      const size_t j = (i + 1) % n;
+      if ((a[j].p - a[i].p).norm() <= kink || (b[j].p - b[i].p).norm() <= kink) continue;
+      if ((a[j].p - a[i].p).dot(a[i].tangent) * (b[j].p - b[i].p).dot(b[i].tangent) <= 0) return false;
+    }
+  }
+  // The samples that left the faces beyond a moving end go, as after a step; one elsewhere
+  // (thrown) fails the frame.
+  try {
+    trimToDomains(out, tf);
+  } catch (const std::exception&) {
+    return false;
+  }
+  return true;
+}
+
 void Tracker::evolve(std::vector<Loop>& loops, double& t, double target, double& h, TrackStats& st,
-                     double crossing, double crossingLast) const {
+                     double crossing, double crossingLast, PassedFrames* passed) const {
   const ScopedSeconds timer(st.evolveSeconds);
   if (std::isnan(crossingLast)) crossingLast = crossing;
   const double crossLo = std::min(crossing, crossingLast),
@@ -287,8 +386,18 @@ void Tracker::evolve(std::vector<Loop>& loops, double& t, double target, double&
   // of a face, a transition the search missed) would otherwise crawl on at tiny steps; past
   // it the caller seeds afresh at the target instead.
   long rejected = 0;
+  // Passed frames: the next one to make, and whether it is stepped to (its refinement from
+  // inside a step failed).
+  const size_t wanted = passed ? passed->times.size() : 0;
+  auto pending = [&] { return passed ? passed->loops.size() : wanted; };
+  auto landed = [&] {
+    while (pending() < wanted && dir * (passed->times[pending()] - t) <= 0) passed->loops.push_back(loops);
+  };
+  bool stepToFrame = false;
+  landed();
   while (dir * (target - t) > 0) {
     if (loops.empty()) {
+      while (pending() < wanted) passed->loops.emplace_back();
       t = target;
       return;
     }
@@ -297,10 +406,17 @@ void Tracker::evolve(std::vector<Loop>& loops, double& t, double target, double&
     for (double te : transitionTimes_)
       if (!(te >= crossLo && te <= crossHi)) hNow = std::min(hNow, 0.5 * std::abs(te - t));
     // Land exactly on target; avoid a sliver step just before it.
-    const double dt = dir * (remaining <= 1.1 * hNow ? remaining : hNow);
+    double dt = dir * (remaining <= 1.1 * hNow ? remaining : hNow);
+    if (stepToFrame && pending() < wanted && dir * (passed->times[pending()] - t) <= std::abs(dt))
+      dt = passed->times[pending()] - t;
     std::vector<Loop> trial = loops;
     long iterations = 0;
     bool ok = stepAll(trial, t, dt, iterations) && keepOrder(*pair_, loops, trial);
+    // Frames strictly inside the step are made from its two ends: the samples as stepped, before
+    // trimming and resampling change them.
+    const bool passes = ok && pending() < wanted && dir * (passed->times[pending()] - (t + dt)) < 0;
+    std::vector<Loop> stepped;
+    if (passes) stepped = trial;
     ResampleStats rs;
     if (ok) trimToDomains(trial, t + dt);
     if (ok) {
@@ -328,10 +444,26 @@ void Tracker::evolve(std::vector<Loop>& loops, double& t, double target, double&
       }
       continue;
     }
+    if (passes) {
+      const std::vector<std::vector<Velocity>> atEnd = velocitiesAt(stepped, t + dt);
+      while (pending() < wanted && dir * (passed->times[pending()] - (t + dt)) < 0) {
+        std::vector<Loop> made;
+        if (!interpolateLoops(loops, stepped, atEnd, t, dt, passed->times[pending()], made)) {
+          stepToFrame = true;  // the step again, to that frame's time
+          break;
+        }
+        passed->loops.push_back(std::move(made));
+        ++st.denseFrames;
+      }
+      if (stepToFrame && pending() < wanted && dir * (passed->times[pending()] - (t + dt)) < 0) continue;
+    }
     long samples = 0;
     for (const Loop& l : loops) samples += static_cast<long>(l.samples.size());
     loops.swap(trial);
     t += dt;
+    const size_t made = pending();
+    landed();
+    if (pending() > made) stepToFrame = false;
     ++st.steps;
     st.samplesEvolved += samples;
     st.refineIterations += iterations;
