@@ -19,10 +19,6 @@ struct Sample {
   Vec2 sh = Vec2::Zero();  // parameters on B
   Vec3 p = Vec3::Zero();   // 3D point: the midpoint of X(s,t) and X^(s^,t)
   Vec3 tangent = Vec3::Zero();  // unit tangent N x N^ / |N x N^| (consistent along a loop)
-  // Derivatives of A at (s, jetTime) and of B at (s^, jetTime), left by the last refinement
-  // so that the next velocity evaluation need not evaluate the surfaces again.
-  DeformedD1 jetA, jetB;
-  double jetTime = std::numeric_limits<double>::quiet_NaN();
   // Parameter velocity of the previous evolution step and that step's dt (0: none), for the
   // two-step (Adams-Bashforth) predictor.
   Vec2 lastDs = Vec2::Zero(), lastDsh = Vec2::Zero();
@@ -66,6 +62,8 @@ class IntersectionPair {
   // field's linear systems are singular (coincident tangent planes: a transition point; or a
   // singular parametrisation), leaving `v` unset.
   bool velocity(const Sample& q, double t, EvolutionField field, Velocity& v) const;
+  // The same from the surfaces' derivatives at the sample (x on A, y on B), already evaluated.
+  bool velocity(const DeformedD1& x, const DeformedD1& y, EvolutionField field, Velocity& v) const;
 
   // Minimum-norm Gauss-Newton on d(s, s^) = 0 at fixed t (equivalent to Algorithm 2, with
   // quadratic convergence). Updates q (parameters wrapped, p and tangent set) in place.

@@ -321,6 +321,7 @@ Vec2 Surface::wrap(const Vec2& s) const {
   for (int dir = 0; dir < 2; ++dir) {
     if (!periodic_[dir]) continue;
     const double p = period(dir), lo = box_.lower(dir);
+    if (r[dir] >= lo && r[dir] < lo + p) continue;  // the common case, kept to the bit
     r[dir] = lo + (r[dir] - lo) - p * std::floor((r[dir] - lo) / p);
     if (r[dir] >= lo + p) r[dir] = lo;  // rounding can land on the upper end
   }

@@ -69,7 +69,6 @@ bool solveEnd(const IntersectionPair& pair, double t, const CurveEnd& end, Sampl
     if (!e.F.allFinite()) return false;
     if (e.F.norm() < tolerance) {
       pair.updateGeometry(q, t);
-      q.jetTime = std::numeric_limits<double>::quiet_NaN();
       return true;
     }
     if (it == maxIterations || !wellPosed(e.J)) return false;

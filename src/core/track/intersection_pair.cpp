@@ -26,9 +26,6 @@ void IntersectionPair::setConverged(Sample& q, double t, const DeformedD1& x, co
   q.p = 0.5 * (x.X + y.X);
   const Vec3 T = x.normal().cross(y.normal());
   if (T.norm() > 0) q.tangent = T.normalized();
-  q.jetA = x;
-  q.jetB = y;
-  q.jetTime = t;
 }
 
 bool IntersectionPair::projectOnto(int side, const Vec3& P, double t, Vec2& s) const {
@@ -80,9 +77,10 @@ void IntersectionPair::updateGeometry(Sample& q, double t) const {
 }
 
 bool IntersectionPair::velocity(const Sample& q, double t, EvolutionField field, Velocity& v) const {
-  const bool cached = q.jetTime == t;
-  const DeformedD1 x = cached ? q.jetA : a_->d1(q.s, t);
-  const DeformedD1 y = cached ? q.jetB : b_->d1(q.sh, t);
+  return velocity(a_->d1(q.s, t), b_->d1(q.sh, t), field, v);
+}
+
+bool IntersectionPair::velocity(const DeformedD1& x, const DeformedD1& y, EvolutionField field, Velocity& v) const {
   const Vec3 N = x.normal(), Nh = y.normal();
   const Vec3 dU = y.U - x.U;
   const Vec3 T = N.cross(Nh);

@@ -282,6 +282,10 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
   // made on the way (dense output: TrackOptions::denseFrames). Where the evolution fails, the
   // curves are seeded afresh at the first frame not made, and the rest go frame by frame.
   auto advanceFrames = [&](int i, int j) {
+    // A frame at or before the current time (an event at its very time was just applied) shows
+    // the curves as they are, at their own time.
+    for (; i <= j && !(dir * (times[i] - t) > 0); ++i) frame(i, loops, t, vouched);
+    if (i > j) return;
     if (j == i || !vouched || !options_.denseFrames) {
       for (int k = i; k <= j; ++k) {
         advance(times[k]);

@@ -18,6 +18,10 @@ namespace {
 
 // Parameter slack of the inside test at a boundary end point (as for the seeds' end points).
 constexpr double kEndSlack = 1e-9;
+// A correction this small (relative to the pair's size) never means a jump to another branch:
+// branches come this close only within an event's surgery disk (eventRadius, 2% of the size),
+// which the evolution does not enter.
+constexpr double kBranchFloor = 1e-6;
 
 }  // namespace
 
@@ -43,6 +47,7 @@ bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& itera
     return d.normal().norm() / (m * m + 1e-300);
   };
   constexpr double kNearPole = 0.05;
+  const double branchFloor = kBranchFloor * pair_->size();
   // An end point moves along I's boundary curve (boundary_end.h): Euler predictor, then Newton
   // on the 3x3 end system at the new time keeps it exactly on the boundary curve.
   auto updateEnd = [&](Sample& q, const CurveEnd& e) {
@@ -78,21 +83,17 @@ bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& itera
       updateEnd(q, endOf[i]);
       return;
     }
-    if (q.jetTime != t) {  // samples made by marching or bisection carry no jet yet
-      q.jetA = pair_->a().d1(q.s, t);
-      q.jetB = pair_->b().d1(q.sh, t);
-      q.jetTime = t;
-    }
-    const bool singularA = regularity(q.jetA) < kNearPole, singularB = regularity(q.jetB) < kNearPole;
+    const DeformedD1 jetA = pair_->a().d1(q.s, t), jetB = pair_->b().d1(q.sh, t);
+    const bool singularA = regularity(jetA) < kNearPole, singularB = regularity(jetB) < kNearPole;
     // Near a pole of one surface, take the velocity from the field built on the other one's
     // basis, and move the singular side by projecting the predicted point onto it.
     EvolutionField field = options_.field;
     if (singularA && !singularB) field = EvolutionField::Eta;
     if (singularB && !singularA) field = EvolutionField::Zeta;
     Velocity v;
-    if (!pair_->velocity(q, t, field, v)) {
+    if (!pair_->velocity(jetA, jetB, field, v)) {
       // Where the chosen field's systems are singular, the others may not be.
-      if (!pair_->velocity(q, t, EvolutionField::Chi, v) && !pair_->velocity(q, t, EvolutionField::Eta, v)) {
+      if (!pair_->velocity(jetA, jetB, EvolutionField::Chi, v) && !pair_->velocity(jetA, jetB, EvolutionField::Eta, v)) {
         failed = true;
         return;
       }
@@ -145,7 +146,9 @@ bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& itera
     }
     // The velocity from before a crossing says nothing of the next step: Euler there.
     if (crease) q.lastStep = 0;
-    const double allowed = (crease ? 2.0 : 0.25) * std::abs(dt) * v.dp.norm() + 10 * tol;
+    // (Plus a floor far below any separation of two branches outside an event's surgery disk,
+    // for a sample that barely moves, whose prediction error is large against its motion.)
+    const double allowed = (crease ? 2.0 : 0.25) * std::abs(dt) * v.dp.norm() + 10 * tol + branchFloor;
     if (!r.converged || r.initialResidual > allowed) failed = true;
     iters += r.iterations;
   };
@@ -285,7 +288,7 @@ std::vector<std::vector<Velocity>> Tracker::velocitiesAt(const std::vector<Loop>
       const Sample& q = l.samples[i];
       Velocity& v = out[k][i];
       const bool end = !l.closed && (i == 0 || (i + 1 == l.samples.size() && l.ends[1].onBoundary()));
-      if (end || q.jetTime != t || q.lastStep == 0 || !pair_->velocity(q, t, options_.field, v))
+      if (end || q.lastStep == 0 || !pair_->velocity(q, t, options_.field, v))
         v.ds = v.dsh = Vec2(nan, nan);
     }
   }
@@ -329,11 +332,10 @@ bool Tracker::interpolateLoops(const std::vector<Loop>& before, const std::vecto
       q.s = A.wrap(q0.s + theta * ds + bend * Vec2(dt * q1.lastDs - ds));
       q.sh = B.wrap(q0.sh + theta * dsh + bend * Vec2(dt * q1.lastDsh - dsh));
     }
-    q.jetTime = std::numeric_limits<double>::quiet_NaN();
     q.lastStep = 0;
     // As for a step: a correction that is not small against the sample's motion in the step
     // means the guess left the curve.
-    const double allowed = 0.25 * (q1.p - q0.p).norm() + 10 * tol;
+    const double allowed = 0.25 * (q1.p - q0.p).norm() + 10 * tol + kBranchFloor * pair_->size();
     if (end.onBoundary()) {
       const Vec3 guess = pair_->a().point(q.s, tf);
       if (!solveEnd(*pair_, tf, end, q, tol, options_.maxRefineIterations) || (q.p - guess).norm() > allowed)
@@ -371,6 +373,9 @@ bool Tracker::interpolateLoops(const std::vector<Loop>& before, const std::vecto
   } catch (const std::exception&) {
     return false;
   }
+  // The frame keeps the sampling bounds as a stepped one does.
+  for (Loop& l : out)
+    if (!resampleLoop(*pair_, tf, options_.spacing, tol, l)) return false;
   return true;
 }
 
