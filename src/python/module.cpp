@@ -60,6 +60,7 @@ struct PyTrackResult {
 // res.stats: TrackStats as a dict, one line per field.
 const Field<TrackStats> kTrackStats[] = {
     {"steps", [](const TrackStats& s) { return pyValue(s.steps); }},
+    {"dense_frames", [](const TrackStats& s) { return pyValue(s.denseFrames); }},
     {"rejected_steps", [](const TrackStats& s) { return pyValue(s.rejectedSteps); }},
     {"samples_evolved", [](const TrackStats& s) { return pyValue(s.samplesEvolved); }},
     {"refine_iterations", [](const TrackStats& s) { return pyValue(s.refineIterations); }},

@@ -101,7 +101,10 @@ class ArraysAndLists(unittest.TestCase):
         for key in ("steps", "rejected_steps", "samples_evolved", "refine_iterations", "inserted", "deleted",
                     "seed_intss_lines", "seed_points", "seed_marched"):
             self.assertIsInstance(s[key], int, key)
-        self.assertGreaterEqual(s["steps"], 300)
+        # Every frame but the first is stepped to or made inside a step (dense output).
+        self.assertIsInstance(s["dense_frames"], int)
+        self.assertGreaterEqual(s["steps"] + s["dense_frames"], 300)
+        self.assertGreater(s["dense_frames"], 0)
         self.assertGreaterEqual(s["samples_evolved"], s["steps"])
         self.assertGreaterEqual(s["seed_marched"], 1)
         fields = self.res.frame_fields

@@ -154,7 +154,12 @@ ShapeTrackResult ShapeTracker::run(const std::vector<double>& times, const Progr
     const PairTimes& pt = own[p];
     TrackResult& res = out.pairResults[p];
     if (!pt.times.empty()) {
-      const Tracker tracker(a_->surface(sp.faceA), b_->surface(sp.faceB), sp.t0, sp.t1, options_.track);
+      // Limit: a pair of a whole object steps to every frame (no dense output). With dense
+      // frames, one wire of the filleted box through a holed cylinder (test_objects) was left
+      // unjoined at one frame: the cause, at a shared edge, is not yet found.
+      TrackOptions pairOptions = options_.track;
+      pairOptions.denseFrames = false;
+      const Tracker tracker(a_->surface(sp.faceA), b_->surface(sp.faceB), sp.t0, sp.t1, pairOptions);
       out.pairGeometry[p] = tracker.pairPtr();
       const ProgressCallback cb = [&](int, int, double t) { return report(t); };
       try {
