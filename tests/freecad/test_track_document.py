@@ -98,8 +98,10 @@ class TrackDocument(unittest.TestCase):
         self.assertFalse(any("(unverified)" in f.Label for f in track.Frames))
 
     def test_unverified_frames_are_marked(self):
-        # A sphere whose surface passes through a cone's apex at t = 0.4 (a frame time): the
-        # seeding cannot march the curve through the apex there, and the Track says so.
+        # A sphere whose surface passes through a cone's apex at t = 0.4 (a frame time) while
+        # the cone grows by a normal offset (its apex opens into a circle, where no apex event
+        # is found: README, limits): the seeding cannot march the curve there, and the Track
+        # says so. (A static cone's apex is an event now, and those frames are verified.)
         cone = self.doc.addObject("Part::Feature", "Cone")
         cone.Shape = Part.makeCone(0, 1, 2)
         ball = self.doc.addObject("Part::Feature", "Ball")
@@ -110,9 +112,9 @@ class TrackDocument(unittest.TestCase):
         ball.Shape = Part.makeSphere(r, start)
         self.doc.recompute()
         track = Tracer.makeTrack(self.doc, faces=[(cone, "Face1"), (ball, "Face1")],
-                                 fields=[Tracer.Static(), Tracer.Translation(start * -2)], frames=41)
-        res = Tracer.Tracker(cone.Shape.Faces[0], ball.Shape.Faces[0], fieldB=Tracer.Translation(start * -2)
-                             ).run(frames=41)
+                                 fields=[Tracer.NormalOffset(0.05), Tracer.Translation(start * -2)], frames=41)
+        res = Tracer.Tracker(cone.Shape.Faces[0], ball.Shape.Faces[0], fieldA=Tracer.NormalOffset(0.05),
+                             fieldB=Tracer.Translation(start * -2)).run(frames=41)
         unverified = [f.time for f in res.frames if not f.verified]
         self.assertTrue(unverified)
         self.assertEqual(list(track.UnverifiedTimes), unverified)
