@@ -73,5 +73,63 @@ TEST(TrackSeed, FindsEveryOneOfFourSmallLoops) {
   for (int k = 0; k < 4; ++k) EXPECT_EQ(quadrant[k], 1) << "quadrant " << k;
 }
 
+// Coverage of a point by a curve is exact, not a bound from the samples. The plane z = 0 cuts
+// the graph z = y - G(x), G a cubic Bezier in x = 4u with control values (0, 1, -1, 0), in the
+// S-curve y = G(x) (exactly: x(u) = 4u, y = G(u) = 3u(1-u)^2 - 3u^2(1-u)). A loop of just its
+// two ends (tangents parallel: G'(0) = G'(1) = 3, no turning, so a sagitta bound of 0) must
+// cover the curve's point at u = 1/4, (1, 0.28125, 0), off the chord by 0.28, and must not
+// cover the chord's own point (1, 0, 0), 0.28 off the curve, nor points 1e-3 beside the curve.
+// The sagitta bound once got both wrong: a seed on a curve 1.4e-3 off a chord of its first
+// march was marched again (a duplicate segment, bicubic_sheet seed 36 of the fuzz harness).
+TEST(TrackSeed, CoverageOfAPointIsExactBetweenSamples) {
+  TColgp_Array2OfPnt poles(1, 4, 1, 2);
+  const double g[4] = {0, 1, -1, 0};
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 2; ++j) {
+      const double y = j == 0 ? -2.0 : 2.0;
+      poles.SetValue(i + 1, j + 1, gp_Pnt(4.0 * i / 3, y, y - g[i]));
+    }
+  TColStd_Array1OfReal knots(1, 2);
+  knots.SetValue(1, 0);
+  knots.SetValue(2, 1);
+  TColStd_Array1OfInteger mu(1, 2), mv(1, 2);
+  mu.SetValue(1, 4);
+  mu.SetValue(2, 4);
+  mv.SetValue(1, 2);
+  mv.SetValue(2, 2);
+  const Handle(Geom_BSplineSurface) graph = new Geom_BSplineSurface(poles, knots, knots, mu, mv, 3, 1);
+  TColgp_Array2OfPnt flat(1, 2, 1, 2);
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j) flat.SetValue(i + 1, j + 1, gp_Pnt(i == 0 ? -1.0 : 5.0, j == 0 ? -3.0 : 3.0, 0));
+  TColStd_Array1OfInteger m2(1, 2);
+  m2.SetValue(1, 2);
+  m2.SetValue(2, 2);
+  const IntersectionPair pair(still(graph), still(new Geom_BSplineSurface(flat, knots, knots, m2, m2, 1, 1)));
+  // The curve's two ends, x = 0 and x = 4 (y = 0), refined onto the intersection.
+  Loop loop;
+  loop.closed = false;
+  for (double u : {0.0, 1.0}) {
+    Sample q;
+    q.s = Vec2(u, 0.5);                      // y = 0 on the graph: v = 1/2
+    q.sh = Vec2(4 * u / 6 + 1.0 / 6, 0.5);  // (x, y) = (4u, 0) on the flat patch
+    ASSERT_TRUE(pair.refine(q, 0.0, 1e-12, 20).converged);
+    ASSERT_NEAR((q.p - Vec3(4 * u, 0, 0)).norm(), 0, 1e-9);
+    loop.samples.push_back(q);
+  }
+  const double tol = 1e-4;
+  const double u = 0.25, Gu = 3 * u * (1 - u) * (1 - u) - 3 * u * u * (1 - u);  // 0.28125
+  ASSERT_NEAR(Gu, 0.28125, 1e-15);
+  EXPECT_TRUE(loopCovers(pair, 0.0, loop, Vec3(4 * u, Gu, 0), tol));
+  EXPECT_FALSE(loopCovers(pair, 0.0, loop, Vec3(4 * u, 0, 0), tol));           // on the chord
+  EXPECT_FALSE(loopCovers(pair, 0.0, loop, Vec3(4 * u, Gu + 1e-3, 0), tol));   // beside the curve
+  EXPECT_FALSE(loopCovers(pair, 0.0, loop, Vec3(4 * u, Gu, 1e-3), tol));
+  // The ends themselves, and points along the curve at other u.
+  EXPECT_TRUE(loopCovers(pair, 0.0, loop, Vec3(0, 0, 0), tol));
+  for (double w : {0.1, 0.5, 0.6, 0.9}) {
+    const double y = 3 * w * (1 - w) * (1 - w) - 3 * w * w * (1 - w);
+    EXPECT_TRUE(loopCovers(pair, 0.0, loop, Vec3(4 * w, y, 0), tol)) << "u = " << w;
+  }
+}
+
 }  // namespace
 }  // namespace tracer
