@@ -45,7 +45,14 @@ struct SeedReport {
 std::vector<Loop> seedLoops(const IntersectionPair& pair, double t, const MarchOptions& march,
                             const SeedOptions& options = {}, SeedReport* report = nullptr);
 
-// Distance-based test: does the curve `loop` pass through q (within its chord sagitta)?
-bool loopCovers(const Loop& loop, const Vec3& q, double tolerance);
+// Does the curve `loop` (of `pair` at time t) pass within `tolerance` of q? Exact, not a
+// bound from the samples: q near a chord (a, b) is compared with the curve's own point in the
+// plane through q across the chord (Newton from between a and b, refined to 1e-3 tolerance).
+// A bound from the chord's sagitta (length x turning / 8) is wrong both ways where the curve
+// bends in an S between two samples (their tangents parallel): a seed on the curve 1.4e-3 off
+// a chord was taken for another curve and marched it twice (bicubic_sheet seed 36), and a
+// point on the chord 0.28 off the curve would pass. Where the refinement fails for a chord,
+// that chord falls back to the sagitta bound.
+bool loopCovers(const IntersectionPair& pair, double t, const Loop& loop, const Vec3& q, double tolerance);
 
 }  // namespace tracer

@@ -324,7 +324,7 @@ std::vector<Loop> seedNearDegenerate(const IntersectionPair& pair, const Transit
   auto covered = [&](const Sample& q) {
     for (const std::vector<Loop>* ls : {&loops, static_cast<const std::vector<Loop>*>(&out)})
       for (const Loop& l : *ls)
-        if (loopCovers(l, q.p, coverTol)) return true;
+        if (loopCovers(pair, t, l, q.p, coverTol)) return true;
     return false;
   };
   for (const Sample& q : seeds) {

@@ -195,16 +195,32 @@ bool slowAsBSpline(const Surface& s) {
 
 }  // namespace
 
-bool loopCovers(const Loop& loop, const Vec3& q, double tolerance) {
+bool loopCovers(const IntersectionPair& pair, double t, const Loop& loop, const Vec3& q, double tolerance) {
   const auto& s = loop.samples;
   const size_t n = s.size();
-  if (n == 1) return (s[0].p - q).norm() <= tolerance;
+  if (n == 0) return false;
+  for (const Sample& a : s)
+    if ((a.p - q).norm() <= tolerance) return true;
+  if (n == 1) return false;
   const size_t gaps = loop.closed ? n : n - 1;
   for (size_t i = 0; i < gaps; ++i) {
     const Sample& a = s[i];
     const Sample& b = s[(i + 1) % n];
-    // A chord of length L turning by theta deviates from its arc by about L theta / 8.
-    const double sagitta = (b.p - a.p).norm() * turningAngle(a.tangent, b.tangent) / 8;
+    const Vec3 ab = b.p - a.p;
+    const double gap = ab.norm();
+    // Between two samples whose tangents turn by at most the spacing's bound (0.2 rad by
+    // default) the curve stays well within half a gap of the chord: farther chords are not
+    // candidates.
+    if (!(gap > 0) || segmentDistance(a.p, b.p, q) > 0.5 * gap + tolerance) continue;
+    const double w = std::clamp((q - a.p).dot(ab) / (gap * gap), 0.0, 1.0);
+    Sample m = pair.between(a, b, w, t);
+    if (pair.refineOnPlane(m, t, q, ab / gap, 1e-3 * tolerance, 12).converged) {
+      // The curve's point across the chord through q, if it lies between a and b.
+      if ((m.p - a.p).norm() <= gap && (m.p - b.p).norm() <= gap && (m.p - q).norm() <= tolerance) return true;
+      continue;
+    }
+    // A chord length L turning by theta deviates from its arc by about L theta / 8.
+    const double sagitta = gap * turningAngle(a.tangent, b.tangent) / 8;
     if (segmentDistance(a.p, b.p, q) <= 2 * sagitta + tolerance) return true;
   }
   return false;
@@ -299,7 +315,7 @@ std::vector<Loop> seedLoops(const IntersectionPair& pair, double t, const MarchO
   for (size_t k = 0; k < seeds.size(); ++k) {
     const Sample& q = seeds[k];
     const bool covered = std::any_of(loops.begin(), loops.end(),
-                                     [&](const Loop& l) { return loopCovers(l, q.p, coverTol); });
+                                     [&](const Loop& l) { return loopCovers(pair, t, l, q.p, coverTol); });
     if (covered) continue;
     // A seed whose curve cannot be marched is skipped (another seed of the same curve may
     // march it); the report counts it, and the tracker then does not vouch for the curves.
@@ -320,7 +336,7 @@ std::vector<Loop> seedLoops(const IntersectionPair& pair, double t, const MarchO
     if (k >= fromOcct) ++rep.gridCurves;
   }
   for (const Vec3& p : failed)
-    if (std::none_of(loops.begin(), loops.end(), [&](const Loop& l) { return loopCovers(l, p, coverTol); }))
+    if (std::none_of(loops.begin(), loops.end(), [&](const Loop& l) { return loopCovers(pair, t, l, p, coverTol); }))
       ++rep.failedMarches;
   // Where the faces touch (tangent at a point), they stay within the march's tolerance of each
   // other on a small disk around the contact, and seeds there march tiny curves: specks, not
