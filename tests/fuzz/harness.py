@@ -36,13 +36,17 @@ SEED_STRIDE = {"growing_sphere": 5}
 # The rigid-motion family's seeds 0, 2 and 5 take 25-85 s each (events of a fast turn: an open
 # performance item), so the subset takes four of its quick ones.
 _SUBSET_SEEDS = {"growing_sphere": (0, 1), "rigid_tool": (1, 3, 4, 6)}
-# Regressions: scenarios of the full runs that once failed, each quick (under 2 s of tracking
-# at the ci profile), kept in the subset so that their fix stays. bench/fuzz_table.md's
+# Regressions: scenarios of the full runs that once failed, kept in the subset so that their
+# fix stays (each under 2 s of tracking at the ci profile, but sweep_face 48: about 10 s). bench/fuzz_table.md's
 # "extra curves": a plane over a sheet whose seeding marched one segment twice (a seed off the
 # first march's chords by more than their sagitta estimate: seed.h, loopCovers); the other two
 # of that class (bspline_sheet 46, revolution_face 30) passed again on main before that fix.
+# Its timeouts (over 120 s wall): the growing sphere's NormalOffset field, fitted to the
+# tolerance, made the transition search and the seeding's IntSS take minutes (the field is now
+# exact on a sphere: offset_field.h), and one sweep face.
 REGRESSIONS = [("bicubic_sheet", 36), ("bspline_sheet", 17), ("rational_sheet", 37), ("bspline_sheet", 46),
-               ("revolution_face", 30)]
+               ("revolution_face", 30), ("growing_sphere", 5), ("growing_sphere", 15), ("growing_sphere", 20),
+               ("growing_sphere", 25), ("sweep_face", 48)]
 SUBSET = [(family, seed) for family in FAMILIES for seed in _SUBSET_SEEDS.get(family, range(4))]
 SUBSET += [r for r in REGRESSIONS if r not in SUBSET]
 

@@ -2,9 +2,14 @@
 // transversality check.
 #include <gtest/gtest.h>
 
+#include <BRepBuilderAPI_Transform.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
+#include <TopoDS.hxx>
+#include <gp_Ax1.hxx>
 #include <gp_Ax2.hxx>
+#include <gp_Trsf.hxx>
 
+#include <functional>
 #include <limits>
 
 #include "geometry_test_support.h"
@@ -275,6 +280,60 @@ TEST(GeometryOffsetField, NormalOffsetOnConeWithApex) {
     const Vec2 a(s.x(), apexV);
     EXPECT_LE((f->value(a) - d * n).norm(), tol) << "apex, u = " << s.x();
   }
+}
+
+// Spheres, cylinders (here turned and moved off the origin) and planes: the unit normal is
+// affine in the point, and the normal offset is that function, exact (to rounding) at any
+// fitting tolerance, with the base's derivatives: U = d (x - c) / R on a sphere,
+// d (I - a a^T)(x - c) / r on a cylinder. A cone's normal is not affine: fitted.
+TEST(GeometryOffsetField, NormalOffsetOfSphereCylinderAndPlaneIsExact) {
+  const SphereSpec sp;
+  gp_Trsf turn;
+  turn.SetRotation(gp_Ax1(gp_Pnt(0, 0, 0), gp_Dir(1, 1, 0)), 0.7);
+  gp_Trsf move;
+  move.SetTranslation(gp_Vec(0.4, -1.1, 2.0));
+  const gp_Trsf place = move * turn;
+  const TopoDS_Face cylFace = TopoDS::Face(BRepBuilderAPI_Transform(makeCylinderFace(0.8, 2.0), place, true).Shape());
+  const Vec3 axis = toVec(gp_Vec(gp_Dir(0, 0, 1).Transformed(place)));
+  const Vec3 origin = toVec(gp_Pnt(0, 0, 0).Transformed(place));
+  const Eigen::Matrix3d project = Eigen::Matrix3d::Identity() - axis * axis.transpose();
+  const Surface sphere = Surface::fromFace(makeSphereFace(sp));
+  const Surface cylinder = Surface::fromFace(cylFace);
+  const Surface plane = Surface::fromFace(scenarios::makeSquarePlaneFace(2, 0.5));
+  struct Case {
+    const Surface* base;
+    std::function<Vec3(const Vec3&)> n;  // the exact unit normal at a point, up to sign
+    Eigen::Matrix3d dn;                  // its derivative in the point
+  };
+  const Case cases[] = {{&sphere, [&](const Vec3& x) { return Vec3((x - sp.centre) / sp.R); },
+                         Eigen::Matrix3d::Identity() / sp.R},
+                        {&cylinder, [&](const Vec3& x) { return Vec3(project * (x - origin) / 0.8); }, project / 0.8},
+                        {&plane, [](const Vec3&) { return Vec3(0, 0, 1); }, Eigen::Matrix3d::Zero()}};
+  for (const Case& c : cases) {
+    for (double d : {0.3, -0.45}) {
+      SCOPED_TRACE(::testing::Message() << "case " << (&c - cases) << ", d = " << d);
+      const OffsetFieldPtr f = makeNormalOffsetField(*c.base, d, 1e-3);
+      Eigen::Matrix3d A;
+      Vec3 b;
+      EXPECT_TRUE(f->affineInPoint(A, b));
+      EXPECT_EQ(f->bezierPatches(), nullptr);
+      Sampler rng(21);
+      for (int k = 0; k < 200; ++k) {
+        const Vec2 s = rng.inBox(c.base->box());
+        const SurfaceD2 x = c.base->d2(s);
+        const double sign = c.n(x.p).dot(x.normal()) < 0 ? -1 : 1;  // the B-spline form's side
+        const FieldD2 u = f->d2(s);
+        EXPECT_LE((u.u - sign * d * c.n(x.p)).norm(), 1e-12) << "s = " << s.transpose();
+        EXPECT_LE((u.du - sign * d * c.dn * x.du).norm(), 1e-12 * (1 + x.du.norm()));
+        EXPECT_LE((u.dv - sign * d * c.dn * x.dv).norm(), 1e-12 * (1 + x.dv.norm()));
+        EXPECT_LE((u.duv - sign * d * c.dn * x.duv).norm(), 1e-12 * (1 + x.duv.norm()));
+      }
+    }
+  }
+  const Surface cone = Surface::fromFace(makeConeFace(1, 0.4, 2));
+  Eigen::Matrix3d A;
+  Vec3 b;
+  EXPECT_FALSE(makeNormalOffsetField(cone, 0.2, 1e-6)->affineInPoint(A, b));
 }
 
 TEST(GeometryOffsetField, NormalOffsetRejectsBadArguments) {
