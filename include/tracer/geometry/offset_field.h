@@ -44,6 +44,9 @@ class OffsetField {
   // Morphs: the target surface, reached from base parameters through targetParameter().
   virtual const Surface* morphTarget() const { return nullptr; }
   virtual Vec2 targetParameter(const Vec2& s) const { return s; }
+  // Fields affine in the base's point, U(s) = A x(s) + b (the exact normal offsets of spheres,
+  // cylinders and planes): sets A and b and returns true; false for every other field.
+  virtual bool affineInPoint(Eigen::Matrix3d& A, Vec3& b) const { return false; }
 };
 
 using OffsetFieldPtr = std::shared_ptr<const OffsetField>;
@@ -58,8 +61,15 @@ OffsetFieldPtr makeTranslationField(const Vec3& v);
 // open one of the target would tear the surface along the seam.
 OffsetFieldPtr makeMorphField(const Surface& base, const Surface& target);
 
-// U = distance * n(s), n the unit normal, fitted by a bicubic B-spline within `tolerance`.
-// Throws InvalidInput for a zero or non-finite distance.
+// U = distance * n(s), n the unit normal (of the base's B-spline form), fitted by a bicubic
+// B-spline within `tolerance`. Where the unit normal is an affine function of the point,
+// n = M x + m (a sphere: M = I / r; a cylinder: M = (I - a a^T) / r; a plane: M = 0), U is
+// that function instead, exactly (affineInPoint), and `tolerance` is not used: the Bernstein
+// forms of the moving surface then keep the base's own cells and degrees (a fitted field on a
+// sphere at 1e-6 had hundreds of bicubic cells, and the transition search took minutes).
+// Such a surface is recognised from the face's own surface (Surface::original) and accepted
+// only where the B-spline form's normals agree with M x + m at a grid of points; any other
+// surface is fitted. Throws InvalidInput for a zero or non-finite distance.
 OffsetFieldPtr makeNormalOffsetField(const Surface& base, double distance, double tolerance);
 
 // U = sum N_i(u) N_j(v) P_ij on the base surface's knots and degrees (non-rational).

@@ -149,6 +149,22 @@ Handle(Geom_BSplineSurface) DeformingSurface::bodySnapshot(double t, double tole
     moved->Translate(gp_Vec(v.x(), v.y(), v.z()));
     return moved;
   }
+  Eigen::Matrix3d A;
+  Vec3 b;
+  if (field_->affineInPoint(A, b)) {
+    // x + t (A x + b) is an affine map of x: the base's poles mapped, its weights kept (exact,
+    // and as quick to intersect as the base; a fitted snapshot of a growing sphere had so many
+    // knots that IntSS took minutes on it).
+    Handle(Geom_BSplineSurface) moved = Handle(Geom_BSplineSurface)::DownCast(base_.bspline()->Copy());
+    const Eigen::Matrix3d M = Eigen::Matrix3d::Identity() + t * A;
+    for (int i = 1; i <= moved->NbUPoles(); ++i)
+      for (int j = 1; j <= moved->NbVPoles(); ++j) {
+        const gp_Pnt p = moved->Pole(i, j);
+        const Vec3 q = M * Vec3(p.X(), p.Y(), p.Z()) + t * b;
+        moved->SetPole(i, j, gp_Pnt(q.x(), q.y(), q.z()));
+      }
+    return moved;
+  }
   FitOptions options;
   options.tolerance = tolerance;
   return fitVectorFunction([&](const Vec2& s) { return bodyD1(s, t).X; }, base_.box(), options, nullptr,

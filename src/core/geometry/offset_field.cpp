@@ -1,12 +1,18 @@
 #include "tracer/geometry/offset_field.h"
 
 #include <GeomLib.hxx>
+#include <Geom_CylindricalSurface.hxx>
+#include <Geom_Plane.hxx>
+#include <Geom_RectangularTrimmedSurface.hxx>
+#include <Geom_SphericalSurface.hxx>
 #include <TColStd_Array1OfInteger.hxx>
 #include <TColStd_Array1OfReal.hxx>
 #include <TColgp_Array2OfPnt.hxx>
 #include <gp_Dir.hxx>
 
+#include <Eigen/Core>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "tracer/core/error.h"
@@ -80,6 +86,63 @@ class BSplineField : public OffsetField {
   BezierPatches patches_;
   std::string description_;
 };
+
+// U(s) = A x(s) + b on the base surface: the exact normal offset of a surface whose unit
+// normal is affine in the point (makeNormalOffsetField).
+class AffineNormalField final : public OffsetField {
+ public:
+  AffineNormalField(Surface base, const Eigen::Matrix3d& A, const Vec3& b, std::string description)
+      : base_(std::move(base)), A_(A), b_(b), description_(std::move(description)) {}
+  FieldKind kind() const override { return FieldKind::NormalOffset; }
+  FieldD1 d1(const Vec2& s) const override {
+    const SurfaceD1 x = base_.d1(s);
+    FieldD1 r;
+    r.u = A_ * x.p + b_, r.du = A_ * x.du, r.dv = A_ * x.dv;
+    return r;
+  }
+  FieldD2 d2(const Vec2& s) const override {
+    const SurfaceD2 x = base_.d2(s);
+    FieldD2 r;
+    r.u = A_ * x.p + b_, r.du = A_ * x.du, r.dv = A_ * x.dv;
+    r.duu = A_ * x.duu, r.duv = A_ * x.duv, r.dvv = A_ * x.dvv;
+    return r;
+  }
+  std::string describe() const override { return description_; }
+  bool affineInPoint(Eigen::Matrix3d& A, Vec3& b) const override {
+    A = A_, b = b_;
+    return true;
+  }
+
+ private:
+  Surface base_;
+  Eigen::Matrix3d A_;
+  Vec3 b_;
+  std::string description_;
+};
+
+Vec3 toVec(const gp_XYZ& p) { return Vec3(p.X(), p.Y(), p.Z()); }
+
+// The unit normal of the face's own surface as an affine function of the point, n = M x + m,
+// up to sign: spheres, cylinders and planes; nothing for other surfaces.
+std::optional<std::pair<Eigen::Matrix3d, Vec3>> affineNormal(const Surface& base) {
+  Handle(Geom_Surface) own = base.original();
+  if (own.IsNull()) return std::nullopt;
+  if (const auto trimmed = Handle(Geom_RectangularTrimmedSurface)::DownCast(own)) own = trimmed->BasisSurface();
+  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+  if (const auto sphere = Handle(Geom_SphericalSurface)::DownCast(own)) {
+    const double r = sphere->Radius();
+    M = Eigen::Matrix3d::Identity() / r;
+    return std::make_pair(M, Vec3(-M * toVec(sphere->Location().XYZ())));
+  }
+  if (const auto cylinder = Handle(Geom_CylindricalSurface)::DownCast(own)) {
+    const Vec3 a = toVec(cylinder->Axis().Direction().XYZ());
+    M = (Eigen::Matrix3d::Identity() - a * a.transpose()) / cylinder->Radius();
+    return std::make_pair(M, Vec3(-M * toVec(cylinder->Location().XYZ())));
+  }
+  if (const auto plane = Handle(Geom_Plane)::DownCast(own))
+    return std::make_pair(M, toVec(plane->Axis().Direction().XYZ()));
+  return std::nullopt;
+}
 
 class MorphField final : public OffsetField {
  public:
@@ -156,12 +219,29 @@ OffsetFieldPtr makeNormalOffsetField(const Surface& base, double distance, doubl
     if (status > 1) throw DegenerateGeometry("NormalOffset: the normal is undefined on the face");
     return distance * Vec3(n.X(), n.Y(), n.Z());
   };
+  std::ostringstream o;
+  o << "NormalOffset(" << distance << ")";
+  if (const auto affine = affineNormal(base)) {
+    // Accepted where it is the B-spline form's normal (its sign taken from the first point) at
+    // a 9 x 9 grid of points of the box, the sides included (NormEstim copes with poles).
+    const auto& [M, m] = *affine;
+    const ParamBox& box = base.box();
+    double sign = 0;
+    bool agrees = true;
+    for (int i = 0; i <= 8 && agrees; ++i)
+      for (int j = 0; j <= 8 && agrees; ++j) {
+        const Vec2 s(box.u0 + box.extent(0) * i / 8, box.v0 + box.extent(1) * j / 8);
+        const Vec3 n = offset(s) / distance, e = M * base.point(s) + m;
+        if (sign == 0) sign = n.dot(e) < 0 ? -1 : 1;
+        agrees = (sign * e - n).norm() <= 1e-9;
+      }
+    if (agrees)
+      return std::make_shared<AffineNormalField>(base, sign * distance * M, sign * distance * m, o.str());
+  }
   FitOptions options;
   options.tolerance = tolerance;
   Handle(Geom_BSplineSurface) fit = fitVectorFunction(offset, base.box(), options, nullptr,
                                                       knotBreaks(surface, 0), knotBreaks(surface, 1));
-  std::ostringstream o;
-  o << "NormalOffset(" << distance << ")";
   return std::make_shared<BSplineField>(FieldKind::NormalOffset, fit, o.str());
 }
 

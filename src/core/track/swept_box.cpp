@@ -38,9 +38,19 @@ Box3 fieldBox(const DeformingSurface& surface, bool& known) {
         return b;
       }
       break;
-    default:
+    default: {
       if (const BezierPatches* p = f.bezierPatches()) return polesBox(*p);
+      Eigen::Matrix3d A;
+      Vec3 c;
+      if (f.affineInPoint(A, c)) {
+        // U = A x + c over the hull of x's poles: within the box of the images of its corners.
+        const Box3 x = polesBox(surface.base().patches());
+        for (int k = 0; k < 8; ++k)
+          b.add(Vec3(A * Vec3(k & 1 ? x.hi.x() : x.lo.x(), k & 2 ? x.hi.y() : x.lo.y(), k & 4 ? x.hi.z() : x.lo.z()) + c));
+        return b;
+      }
       break;
+    }
   }
   known = false;
   return b;

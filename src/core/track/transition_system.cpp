@@ -189,6 +189,19 @@ std::vector<DeformedCell> deformedCells(const DeformingSurface& s, double t0, do
         }
         case FieldKind::NormalOffset:
         case FieldKind::Poles: {
+          Eigen::Matrix3d A;
+          Vec3 b;
+          if (field.affineInPoint(A, b)) {
+            // U = A x + b exactly: w U = A (w x) + b w, of the base's own degrees.
+            for (int k = 0; k < 3; ++k) {
+              Bernstein wu = w * b[k];
+              for (int j = 0; j < 3; ++j)
+                if (A(k, j) != 0) wu = wu + P[j] * A(k, j);
+              c.N[k] = P[k] + tLocal * wu;
+            }
+            c.D = w;
+            break;
+          }
           const std::vector<Bernstein> f = restrictedPatch(*field.bezierPatches(), c.box);  // non-rational
           for (int k = 0; k < 3; ++k) c.N[k] = P[k] + tLocal * w * liftVariables(f[k], 3, {0, 1});
           c.D = w;
