@@ -60,6 +60,7 @@ struct PyTrackResult {
 // res.stats: TrackStats as a dict, one line per field.
 const Field<TrackStats> kTrackStats[] = {
     {"steps", [](const TrackStats& s) { return pyValue(s.steps); }},
+    {"dense_frames", [](const TrackStats& s) { return pyValue(s.denseFrames); }},
     {"rejected_steps", [](const TrackStats& s) { return pyValue(s.rejectedSteps); }},
     {"samples_evolved", [](const TrackStats& s) { return pyValue(s.samplesEvolved); }},
     {"refine_iterations", [](const TrackStats& s) { return pyValue(s.refineIterations); }},
@@ -78,6 +79,7 @@ const Field<TrackStats> kTrackStats[] = {
     {"evolution_reseeds", [](const TrackStats& s) { return pyValue(s.evolutionReseeds); }},
     {"seeded_frames", [](const TrackStats& s) { return pyValue(s.seededFrames); }},
     {"unverified_frames", [](const TrackStats& s) { return pyValue(s.unverifiedFrames); }},
+    {"snapshot_fallbacks", [](const TrackStats& s) { return pyValue(s.snapshotFallbacks); }},
     {"fallback_reasons", [](const TrackStats& s) { return pyValue(s.fallbackReasons); }},
     {"search_seconds", [](const TrackStats& s) { return pyValue(s.searchSeconds); }},
     {"boundary_seconds", [](const TrackStats& s) { return pyValue(s.boundarySeconds); }},
@@ -334,12 +336,13 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("events", [](const PyTrackResult& r) { return r.result.events; })
       .def_property_readonly("transitions", [](const PyTrackResult& r) { return r.result.transitions; })
       .def_property_readonly("boundary_points", [](const PyTrackResult& r) {
-        // Boundary tangency and corner points found in [t0, t1] (dicts).
+        // Boundary tangency, corner, crossing and apex points found in [t0, t1] (dicts).
         py::list out;
         for (const BoundaryPoint& p : r.result.boundaryPoints) {
           py::dict d;
           d["kind"] = p.kind == BoundaryPointKind::Corner     ? "corner"
                       : p.kind == BoundaryPointKind::Crossing ? "crossing"
+                      : p.kind == BoundaryPointKind::Apex     ? "apex"
                                                               : "tangency";
           d["surface"] = p.kind == BoundaryPointKind::Crossing ? "AB" : p.side == 0 ? "A" : "B";
           d["boundary"] = p.name;

@@ -28,15 +28,19 @@ from .truth import FaceGrid, Truth  # noqa: F401
 FAMILIES = list(TRACK_FAMILIES) + [static_pairs.FAMILY]
 
 # Families too slow to run at every seed of a bulk run: only the seeds divisible by the
-# stride run (the growing sphere's NormalOffset field makes a scenario take 10-60 s).
-SEED_STRIDE = {"growing_sphere": 5}
+# stride run. None at present (the growing sphere's NormalOffset field took 10-60 s a scenario
+# while it was fitted; it is exact on a sphere now, under 2 s).
+SEED_STRIDE = {}
 
 # The CI subset (tests/freecad/test_fuzz_subset.py): four seeds of every family (two of the
 # slow growing sphere; the static family's four seeds are its four kinds), fixed.
 # The rigid-motion family: five quick seeds; seed 0 traced one segment twice at t0 after the
 # crease work (a grid seed off a chord whose end tangents agree: seed.h's loopCovers now refines
 # onto the curve there).
-_SUBSET_SEEDS = {"growing_sphere": (0, 1), "rigid_tool": (0, 1, 3, 4, 6)}
+# The morph family: seeds 42 and 49 (a sphere morphing into a sphere; the snapshot's bicubic
+# fit missed its tolerance and raised NotConvergedError: now exact) and 43 (a plane morph whose
+# grid seed was off a chord of the curve, and traced it twice), all quick.
+_SUBSET_SEEDS = {"growing_sphere": (0, 1), "rigid_tool": (0, 1, 3, 4, 6), "morph_tool": (0, 1, 2, 3, 42, 43, 49)}
 # Regressions: scenarios of the full runs that once failed, kept in the subset so that their
 # fix stays (each under 2 s of tracking at the ci profile, but sweep_face 48: about 10 s).
 # bench/fuzz_table.md's "extra curves": a plane over a sheet whose seeding marched one segment

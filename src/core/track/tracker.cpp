@@ -131,12 +131,14 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
     SeedReport rep;
     const ScopedSeconds timer(st.seedSeconds);
     out = seedLoops(*pair_, at, march, options_.seed, &rep);
+    st.snapshotFallbacks += rep.looseSnapshots;
     if (report) *report = rep;
     return rep.complete();
   };
   auto note = [&](const std::string& what) { st.fallbackReasons.push_back(what); };
-  auto frame = [&](int i, const std::vector<Loop>& loops, double sampleTime, bool verified) {
-    result.frames.push_back({times[i], loops, sampleTime, verified});
+  // (Takes the loops by value: a frame made for it alone is moved in, not copied.)
+  auto frame = [&](int i, std::vector<Loop> loops, double sampleTime, bool verified) {
+    result.frames.push_back({times[i], std::move(loops), sampleTime, verified});
     if (!verified) ++st.unverifiedFrames;
     if (progress && !progress(i + 1, total, times[i])) throw Cancelled("Tracker.run: cancelled");
   };
@@ -277,6 +279,48 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
     h = options_.maxStep;
   };
 
+  // Frames i..j, with no event due before frame j, in one evolution: the frames before j are
+  // made on the way (dense output: TrackOptions::denseFrames). Where the evolution fails, the
+  // curves are seeded afresh at the first frame not made, and the rest go frame by frame.
+  auto advanceFrames = [&](int i, int j) {
+    // A frame at or before the current time (an event at its very time was just applied) shows
+    // the curves as they are, at their own time.
+    for (; i <= j && !(dir * (times[i] - t) > 0); ++i) frame(i, loops, t, vouched);
+    if (i > j) return;
+    if (j == i || !vouched || !options_.denseFrames) {
+      for (int k = i; k <= j; ++k) {
+        advance(times[k]);
+        frame(k, loops, t, vouched);
+      }
+      return;
+    }
+    PassedFrames passed;
+    passed.times.assign(times.begin() + i, times.begin() + j);
+    const size_t before = loops.size();
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const auto failure = failureOf([&] { evolve(loops, t, times[j], h, st, nan, nan, &passed); }, options_.fallback);
+    for (size_t k = 0; k < passed.loops.size(); ++k)
+      frame(i + static_cast<int>(k), std::move(passed.loops[k]), times[i + static_cast<int>(k)], vouched);
+    if (!failure) {
+      frame(j, loops, t, vouched);
+      return;
+    }
+    ++st.evolutionReseeds;
+    const int first = i + static_cast<int>(passed.loops.size());
+    note("evolution to t=" + std::to_string(times[first]) + ": " + *failure);
+    vouched = reseed(times[first], loops) && loops.size() == before;
+    t = times[first];
+    h = options_.maxStep;
+    frame(first, loops, t, vouched);
+    for (int k = first + 1; k <= j; ++k) {
+      advance(times[k]);
+      frame(k, loops, t, vouched);
+    }
+  };
+  // Frames made by one evolution at most: progress is reported (and cancelling honoured) at
+  // least this often.
+  constexpr int kFramesPerEvolution = 50;
+
   // Applies events[first..last]: by surgery, then closer to the event (1/8 and 1/64 of the
   // offset: a surgery disk 2.8 and 8 times smaller, which other arcs near the point leave) where
   // that fails or leaves a count its kinds do not explain, else by seeding afresh after it.
@@ -289,13 +333,61 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
       else
         interior.push_back(&result.transitions[events[k].index]);
     }
+    const bool apex = std::any_of(boundary.begin(), boundary.end(),
+                                  [](const BoundaryPoint* p) { return p->kind == BoundaryPointKind::Apex; });
     double offset = 1e300;
     if (degenerate <= last)
       offset = offsetFor(degenerate, first, last);
     else
-      for (size_t k = first; k <= last; ++k) offset = std::min(offset, offsetFor(k, first, last));
+      for (size_t k = first; k <= last; ++k)
+        // An apex group is seeded afresh after it: the surgery radii of its other events do not
+        // matter, the apexes' own offsets keep the fresh curves away from the apex (a march
+        // that passes an apex very closely can jump across it).
+        if (!apex || (events[k].boundary && result.boundaryPoints[events[k].index].kind == BoundaryPointKind::Apex))
+          offset = std::min(offset, offsetFor(k, first, last));
     advance(events[first].t - dir * offset);
     const int before = static_cast<int>(loops.size());
+    if (apex && first == last) {
+      // An apex alone: a loop born or dying round it is marched from the apex's picture, or
+      // removed; arcs passing over it are cut out and re-joined on its other side.
+      const std::vector<Loop> saved = loops;
+      const double tSaved = t, hSaved = h;
+      const BoundaryPoint& p = *boundary.front();
+      const auto thrown = failureOf([&] { applyApex(p, offset, loops, t, h, st); }, true);
+      std::vector<Event> made = eventsWithoutSurgery({}, boundary, offset, before, static_cast<int>(loops.size()));
+      if (!thrown && countExplained(made, before, static_cast<int>(loops.size()))) {
+        made.front().reseeded = false;
+        result.events.insert(result.events.end(), made.begin(), made.end());
+        return;
+      }
+      ++st.fallbacks;
+      note("apex surgery at t=" + std::to_string(p.t) + ": " +
+           (thrown ? *thrown : std::to_string(loops.size()) + " curves where its kind explains " +
+                                   std::to_string(before + countChange(made))));
+      loops = saved;
+      t = tSaved;
+      h = hSaved;
+    }
+    if (apex) {
+      // A tool through an apex beside other events, or where the surgery above failed: the
+      // surface has no tangent plane there, so the curves are seeded afresh
+      // just after it, as many as the events' kinds say (else the frames are not vouched for
+      // until two seedings agree).
+      const double after = events[last].t + dir * offset;
+      const bool complete = reseed(after, loops);
+      t = after;
+      h = options_.maxStep;
+      std::vector<Event> made = eventsWithoutSurgery(interior, boundary, offset, before,
+                                                     static_cast<int>(loops.size()));
+      for (Event& e : made) e.reseeded = e.detail != "apex";
+      std::stable_sort(made.begin(), made.end(),
+                       [&](const Event& x, const Event& y) { return dir * (x.time - y.time) < 0; });
+      vouched = complete && countExplained(made, before, static_cast<int>(loops.size()));
+      if (!vouched) note("apex event at t=" + std::to_string(events[first].t) + ": " + std::to_string(loops.size()) +
+                         " curves after it where its events explain " + std::to_string(before + countChange(made)));
+      result.events.insert(result.events.end(), made.begin(), made.end());
+      return;
+    }
     const std::vector<Loop> saved = loops;
     const double tSaved = t, hSaved = h;
     std::string failure;
@@ -364,11 +456,33 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
         if (!events[k].boundary && result.transitions[events[k].index].type == TransitionType::Degenerate)
           degenerate = k;
       if (degenerate < events.size()) last = end;
+      // An apex event seeds the curves afresh after it (applyGroup): the events within its
+      // own offset of it (a saddle next to the apex) join its group, so that the seeding falls
+      // after them all, not in the narrow gap between (never past the frame, though).
+      if (degenerate == events.size()) {
+        auto within = [&](size_t apex, size_t k) {
+          if (!events[apex].boundary) return false;
+          const BoundaryPoint& p = result.boundaryPoints[events[apex].index];
+          return p.kind == BoundaryPointKind::Apex &&
+                 std::abs(events[k].t - events[apex].t) <= boundaryOffsetForRadius(p, radius);
+        };
+        bool grew = true;
+        while (grew && last + 1 < events.size() && dir * (events[last + 1].t - times[i]) <= atEvent) {
+          grew = false;
+          const size_t k = last + 1;
+          for (size_t a = next; a <= last && !grew; ++a) grew = within(a, k) || within(k, a);
+          if (grew) last = k;
+        }
+      }
       applyGroup(next, last, degenerate);
       next = last + 1;
     }
-    advance(times[i]);
-    frame(i, loops, t, vouched);
+    int j = i;
+    while (j + 1 < total && j - i + 1 < kFramesPerEvolution &&
+           !(next < events.size() && dir * (events[next].t - times[j + 1]) <= atEvent))
+      ++j;
+    advanceFrames(i, j);
+    i = j;
   }
   finished();
   return result;
