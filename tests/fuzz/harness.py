@@ -28,8 +28,9 @@ from .truth import FaceGrid, Truth  # noqa: F401
 FAMILIES = list(TRACK_FAMILIES) + [static_pairs.FAMILY]
 
 # Families too slow to run at every seed of a bulk run: only the seeds divisible by the
-# stride run (the growing sphere's NormalOffset field makes a scenario take 10-60 s).
-SEED_STRIDE = {"growing_sphere": 5}
+# stride run. None at present (the growing sphere's NormalOffset field took 10-60 s a scenario
+# while it was fitted; it is exact on a sphere now, under 2 s).
+SEED_STRIDE = {}
 
 # The CI subset (tests/freecad/test_fuzz_subset.py): four seeds of every family (two of the
 # slow growing sphere; the static family's four seeds are its four kinds), fixed.
@@ -40,7 +41,19 @@ SEED_STRIDE = {"growing_sphere": 5}
 # fit missed its tolerance and raised NotConvergedError: now exact) and 43 (a plane morph whose
 # grid seed was off a chord of the curve, and traced it twice), all quick.
 _SUBSET_SEEDS = {"growing_sphere": (0, 1), "rigid_tool": (0, 1, 3, 4, 6), "morph_tool": (0, 1, 2, 3, 42, 43, 49)}
+# Regressions: scenarios of the full runs that once failed, kept in the subset so that their
+# fix stays (each under 2 s of tracking at the ci profile, but sweep_face 48: about 10 s).
+# bench/fuzz_table.md's "extra curves": a plane over a sheet whose seeding marched one segment
+# twice (a seed off the first march's chords by more than their sagitta estimate: seed.h,
+# loopCovers); the other two of that class (bspline_sheet 46, revolution_face 30) passed again
+# on main before that fix. Its timeouts (over 120 s wall): the growing sphere's NormalOffset
+# field, fitted to the tolerance, made the transition search and the seeding's IntSS take
+# minutes (the field is now exact on a sphere: offset_field.h), and one sweep face.
+REGRESSIONS = [("bicubic_sheet", 36), ("bspline_sheet", 17), ("rational_sheet", 37), ("bspline_sheet", 46),
+               ("revolution_face", 30), ("growing_sphere", 5), ("growing_sphere", 15), ("growing_sphere", 20),
+               ("growing_sphere", 25), ("sweep_face", 48)]
 SUBSET = [(family, seed) for family in FAMILIES for seed in _SUBSET_SEEDS.get(family, range(4))]
+SUBSET += [r for r in REGRESSIONS if r not in SUBSET]
 
 
 def family_seeds(family, seeds):
