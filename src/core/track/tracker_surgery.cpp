@@ -373,7 +373,7 @@ void Tracker::applyApex(const BoundaryPoint& p, double offset, std::vector<Loop>
   Loop born = marchCurve(*pair_, after, q, local);
   if (!within(born, O.point(so, after))) fail("the new curve is not a loop round the apex");
   for (const Loop& l : loops)
-    if (loopCovers(l, q.p, 10 * options_.tolerance)) fail("the new loop's point lies on a curve already there");
+    if (loopCovers(*pair_, after, l, q.p, 10 * options_.tolerance)) fail("the new loop's point lies on a curve already there");
   if (!resampleLoop(*pair_, after, options_.spacing, tol, born)) fail("the new loop cannot be resampled");
   loops.push_back(std::move(born));
 }
