@@ -79,8 +79,11 @@ int run(int argc, char** argv) {
                   s.runSeconds - s.searchSeconds - s.boundarySeconds - s.seedSeconds - s.evolveSeconds,
                   res.events.size(), res.transitions.size(), res.boundaryPoints.size(), s.steps, s.samplesEvolved,
                   s.fallbacks, s.evolutionReseeds);
-      if (r == 0 && th == 1)
+      if (r == 0 && th == 1) {
         for (const std::string& why : s.fallbackReasons) std::printf("    fallback: %s\n", why.c_str());
+        for (const tracer::Event& e : res.events)
+          std::printf("    event %s t = %.17g %s\n", e.kind.c_str(), e.time, e.boundary.c_str());
+      }
     }
     {
       tracer::TransitionStats ts;

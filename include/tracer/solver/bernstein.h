@@ -30,6 +30,11 @@ class Bernstein {
 
   // Value at x in local coordinates (#vars entries; any real x, de Casteljau).
   double evaluate(const double* x) const;
+  // Value and gradient (#vars entries into grad) at x, from the coefficients against the
+  // Bernstein basis values and their derivatives, one variable at a time: about twice the
+  // work of one contraction of the array, where evaluate() and derivative(k).evaluate() cost
+  // (d + 1) / 2 contractions each. The same numbers as those up to rounding (not to the bit).
+  double evaluateGradient(const double* x, double* grad) const;
   double minCoeff() const;
   double maxCoeff() const;
   // True if every coefficient is strictly positive or every one strictly negative: the

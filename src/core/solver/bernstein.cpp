@@ -65,12 +65,94 @@ double Bernstein::evaluate(const double* x) const {
   return work[0];
 }
 
+namespace {
+
+// B_{d,i}(t) for i = 0..d into b, and their derivatives d (B_{d-1,i-1} - B_{d-1,i}) into db
+// (the triangle of de Casteljau on the unit vectors, O(d^2)).
+void basisValues(int d, double t, double* b, double* db) {
+  const double s = 1 - t;
+  b[0] = 1;
+  for (int r = 1; r <= d; ++r) {
+    if (r == d) {
+      // b holds the basis of degree d - 1: the derivatives of degree d from it.
+      for (int i = 0; i <= d; ++i) db[i] = d * ((i > 0 ? b[i - 1] : 0.0) - (i < d ? b[i] : 0.0));
+    }
+    b[r] = t * b[r - 1];
+    for (int i = r - 1; i > 0; --i) b[i] = s * b[i] + t * b[i - 1];
+    b[0] = s * b[0];
+  }
+  if (d == 0) db[0] = 0;
+}
+
+}  // namespace
+
+double Bernstein::evaluateGradient(const double* x, double* grad) const {
+  const int n = vars();
+  if (n == 0) return coeffs_[0];
+  // Contract from the last variable (contiguous) to the first. `value` holds the array
+  // contracted with the basis of the variables done; part[j] the same with variable j's basis
+  // replaced by its derivatives.
+  thread_local std::vector<double> value, next, basis, dbasis;
+  thread_local std::vector<std::vector<double>> part;
+  if (part.size() < static_cast<size_t>(n)) part.resize(n);
+  size_t count = coeffs_.size();
+  const double* src = coeffs_.data();
+  for (int k = n - 1; k >= 0; --k) {
+    const int d = degrees_[k];
+    basis.resize(d + 1);
+    dbasis.resize(d + 1);
+    basisValues(d, x[k], basis.data(), dbasis.data());
+    const size_t blocks = count / (d + 1);
+    next.resize(blocks);
+    std::vector<double>& mine = part[k];
+    mine.resize(blocks);
+    for (size_t b = 0; b < blocks; ++b) {
+      const double* c = src + b * (d + 1);
+      double v = 0, dv = 0;
+      for (int i = 0; i <= d; ++i) {
+        v += basis[i] * c[i];
+        dv += dbasis[i] * c[i];
+      }
+      next[b] = v;
+      mine[b] = dv;
+    }
+    // The parts of the variables done before: contracted with this variable's basis.
+    for (int j = n - 1; j > k; --j) {
+      std::vector<double>& pj = part[j];
+      for (size_t b = 0; b < blocks; ++b) {
+        const double* c = pj.data() + b * (d + 1);
+        double v = 0;
+        for (int i = 0; i <= d; ++i) v += basis[i] * c[i];
+        pj[b] = v;
+      }
+      pj.resize(blocks);
+    }
+    value.swap(next);
+    src = value.data();
+    count = blocks;
+  }
+  for (int k = 0; k < n; ++k) grad[k] = part[k][0];
+  return value[0];
+}
+
 double Bernstein::minCoeff() const { return *std::min_element(coeffs_.begin(), coeffs_.end()); }
 double Bernstein::maxCoeff() const { return *std::max_element(coeffs_.begin(), coeffs_.end()); }
 
 bool Bernstein::excludesZero() const {
-  const auto [lo, hi] = std::minmax_element(coeffs_.begin(), coeffs_.end());
-  return *lo > 0 || *hi < 0;
+  // The sign of the first coefficient must hold for all (stop at the first that breaks it).
+  const double* c = coeffs_.data();
+  const size_t m = coeffs_.size();
+  if (c[0] > 0) {
+    for (size_t i = 1; i < m; ++i)
+      if (!(c[i] > 0)) return false;
+    return true;
+  }
+  if (c[0] < 0) {
+    for (size_t i = 1; i < m; ++i)
+      if (!(c[i] < 0)) return false;
+    return true;
+  }
+  return false;
 }
 
 Bernstein Bernstein::derivative(int k) const {

@@ -102,44 +102,44 @@ std::vector<Interval> krawczyk(const std::vector<Bernstein>& f, const MatrixXd& 
   return K;
 }
 
+// p raised to the degrees `to`, the variables that grow least first (as
+// Bernstein::addElevated: the intermediate forms stay small).
+Bernstein raisedLeastFirst(const Bernstein& p, const std::vector<int>& to) {
+  std::vector<int> order(p.vars());
+  for (int k = 0; k < p.vars(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return double(to[a] + 1) / (p.degree(a) + 1) < double(to[b] + 1) / (p.degree(b) + 1);
+  });
+  Bernstein r = p;
+  for (int k : order)
+    if (r.degree(k) != to[k]) r = r.elevatedIn(k, to[k]);
+  return r;
+}
+
 // Preconditioned system g = A f: g_i is a Bernstein form of the largest degrees of the
-// equations it combines. Equations of one degree vector are summed at that degree, and each
-// such partial sum is raised once to g_i's degrees (the combination's own arithmetic: f is
-// never carried at a common degree).
+// equations (the combination's own arithmetic: f is never carried at a common degree). Each
+// equation below those degrees is raised once, and every row combines the raised forms.
 std::vector<Bernstein> combine(const MatrixXd& A, const std::vector<Bernstein>& f) {
   const int n = static_cast<int>(f.size());
   std::vector<int> target = f[0].degrees();
-  std::vector<std::vector<int>> groups;  // equations by degree vector, in order of appearance
-  for (int k = 0; k < n; ++k) {
+  for (int k = 0; k < n; ++k)
     for (size_t v = 0; v < target.size(); ++v) target[v] = std::max(target[v], f[k].degree(static_cast<int>(v)));
-    bool found = false;
-    for (std::vector<int>& g : groups)
-      if (!found && f[g[0]].degrees() == f[k].degrees()) {
-        g.push_back(k);
-        found = true;
-      }
-    if (!found) groups.push_back({k});
-  }
+  std::vector<Bernstein> raised(n);
+  for (int k = 0; k < n; ++k)
+    if (f[k].degrees() != target && !A.col(k).isZero()) raised[k] = raisedLeastFirst(f[k], target);
   std::vector<Bernstein> g;
   g.reserve(n);
   for (int i = 0; i < n; ++i) {
-    Bernstein gi(target, 0.0);
-    for (const std::vector<int>& group : groups) {
-      const Bernstein& first = f[group[0]];
-      if (first.degrees() == target) {
-        for (int k : group)
-          if (A(i, k) != 0) gi.axpy(A(i, k), f[k]);
-        continue;
-      }
-      Bernstein partial(first.degrees(), 0.0);
-      bool any = false;
-      for (int k : group)
-        if (A(i, k) != 0) {
-          partial.axpy(A(i, k), f[k]);
-          any = true;
-        }
-      if (any) gi.addElevated(1.0, partial);
+    Bernstein gi;
+    for (int k = 0; k < n; ++k) {
+      if (A(i, k) == 0) continue;
+      const Bernstein& fk = f[k].degrees() == target ? f[k] : raised[k];
+      if (gi.vars() == 0)
+        gi = fk * A(i, k);
+      else
+        gi.axpy(A(i, k), fk);
     }
+    if (gi.vars() == 0) gi = Bernstein(target, 0.0);
     g.push_back(std::move(gi));
   }
   return g;
@@ -261,11 +261,17 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
       continue;
     }
     // Precondition with the inverse local Jacobian at the centre (the domain-level derivatives
-    // at the box centre, scaled to the box).
+    // at the box centre, scaled to the box; values and gradients in one pass over each root
+    // equation, Bernstein::evaluateGradient: at a (12, 20, 5, 4) equation a tenth of the cost of
+    // evaluating it and its four derivative forms by de Casteljau).
     const VectorXd centre = blo + 0.5 * (bhi - blo);
-    VectorXd fc;
-    MatrixXd Jc;
-    evaluateLocal(root, derivatives(), centre, fc, Jc);
+    VectorXd fc(n);
+    MatrixXd Jc(n, n);
+    {
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows(n, n);
+      for (int i = 0; i < n; ++i) fc(i) = root[i].evaluateGradient(centre.data(), rows.row(i).data());
+      Jc = rows;
+    }
     Jc = Jc * (bhi - blo).asDiagonal();
     Eigen::FullPivLU<MatrixXd> lu(Jc);
     const bool preconditioned = lu.rank() == n;

@@ -133,5 +133,33 @@ TEST(SolverBernstein, HalvesDerivativeRangeAndAddElevatedMatchTheirDefinitions) 
   for (size_t i = 0; i < sum.size(); ++i) EXPECT_NEAR(sum.coeffs()[i], expected.coeffs()[i], 1e-15);
 }
 
+// The value and gradient of one pass against the definition and central finite differences of
+// it, inside the box and a little outside (the solver's inflated boxes), with a degree-0
+// variable; excludesZero against the signs of the coefficients.
+TEST(SolverBernstein, EvaluateGradientMatchesTheDefinition) {
+  std::mt19937 rng(7);
+  const Bernstein p = randomPoly({5, 0, 3, 7}, rng);
+  for (int i = 0; i < 12; ++i) {
+    std::vector<double> x = {-0.02 + 0.09 * i, 0.4, 1.01 - 0.085 * i, 0.5 + 0.03 * i};
+    double grad[4];
+    EXPECT_NEAR(p.evaluateGradient(x.data(), grad), direct(p, x), 1e-13);
+    for (int k = 0; k < 4; ++k) {
+      const double h = 1e-6;
+      std::vector<double> a = x, b = x;
+      a[k] -= h;
+      b[k] += h;
+      EXPECT_NEAR(grad[k], (direct(p, b) - direct(p, a)) / (2 * h), 1e-7) << k;
+    }
+  }
+  Bernstein q = randomPoly({2, 3}, rng);
+  for (double& c : q.coeffs()) c = std::abs(c) + 1e-3;
+  EXPECT_TRUE(q.excludesZero());
+  EXPECT_TRUE((q * -1.0).excludesZero());
+  q.coeffs().back() = 0;
+  EXPECT_FALSE(q.excludesZero());
+  q.coeffs().back() = -1e-3;
+  EXPECT_FALSE(q.excludesZero());
+}
+
 }  // namespace
 }  // namespace tracer
