@@ -361,13 +361,21 @@ Bernstein Bernstein::operator*(const Bernstein& o) const {
   std::vector<int> deg(vars());
   for (int k = 0; k < vars(); ++k) deg[k] = degrees_[k] + o.degrees_[k];
   Bernstein r(deg, 0.0);
-  // Product in the scaled basis C(d,i) B_i: coefficients multiply by the binomials.
+  // Product in the scaled basis C(d,i) B_i: coefficients multiply by the binomials (from
+  // tables of binomial(), the same numbers as computed term by term).
+  auto tables = [](const std::vector<int>& degrees) {
+    std::vector<std::vector<double>> t(degrees.size());
+    for (size_t k = 0; k < degrees.size(); ++k)
+      for (int i = 0; i <= degrees[k]; ++i) t[k].push_back(binomial(degrees[k], i));
+    return t;
+  };
+  const std::vector<std::vector<double>> ta = tables(degrees_), tb = tables(o.degrees_), tr = tables(deg);
   std::vector<double> a(coeffs_.size()), b(o.coeffs_.size());
   std::vector<int> idx(vars(), 0);
   size_t f = 0;
   do {
     double w = 1;
-    for (int k = 0; k < vars(); ++k) w *= binomial(degrees_[k], idx[k]);
+    for (int k = 0; k < vars(); ++k) w *= ta[k][idx[k]];
     a[f] = coeffs_[f] * w;
     ++f;
   } while (next(idx, degrees_));
@@ -375,7 +383,7 @@ Bernstein Bernstein::operator*(const Bernstein& o) const {
   f = 0;
   do {
     double w = 1;
-    for (int k = 0; k < vars(); ++k) w *= binomial(o.degrees_[k], idx[k]);
+    for (int k = 0; k < vars(); ++k) w *= tb[k][idx[k]];
     b[f] = o.coeffs_[f] * w;
     ++f;
   } while (next(idx, o.degrees_));
@@ -419,7 +427,7 @@ Bernstein Bernstein::operator*(const Bernstein& o) const {
   f = 0;
   do {
     double w = 1;
-    for (int k = 0; k < vars(); ++k) w *= binomial(deg[k], idx[k]);
+    for (int k = 0; k < vars(); ++k) w *= tr[k][idx[k]];
     r.coeffs_[f++] /= w;
   } while (next(idx, deg));
   return r;
