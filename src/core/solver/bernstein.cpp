@@ -264,24 +264,28 @@ void Bernstein::subdivideInPlace(int k, double tau, bool keepLeft) {
   // of de Casteljau then copies its input).
   if ((keepLeft && tau == 1) || (!keepLeft && tau == 0)) return;
   // Block by block (the d + 1 layers of variable k, each a contiguous row of the stride), de
-  // Casteljau on whole rows: the left part collects the first row of every level, the right
-  // part the last one.
+  // Casteljau on whole rows, in place: level r overwrites the rows it no longer needs, from the
+  // far end, so that the rows left behind are the first (left part) or last (right part) row of
+  // every level. Each coefficient is the same s a + tau b of the same two values as level by
+  // level in a separate array.
   const size_t sk = strides_[k], block = sk * (d + 1);
   const double s = 1 - tau;
-  thread_local std::vector<double> work;
-  work.resize(block);
-  double* c = work.data();
   for (size_t o = 0; o < coeffs_.size(); o += block) {
     double* base = coeffs_.data() + o;
-    std::copy(base, base + block, c);
-    for (int r = 1; r <= d; ++r) {
-      for (int i = 0; i <= d - r; ++i) {
-        double* a = c + i * sk;
-        const double* b = a + sk;
-        for (size_t m = 0; m < sk; ++m) a[m] = s * a[m] + tau * b[m];
-      }
-      const double* row = c + (keepLeft ? 0 : (d - r)) * sk;
-      std::copy(row, row + sk, base + (keepLeft ? r : d - r) * sk);
+    if (keepLeft) {
+      for (int r = 1; r <= d; ++r)
+        for (int j = d; j >= r; --j) {
+          double* a = base + j * sk;
+          const double* b = a - sk;
+          for (size_t m = 0; m < sk; ++m) a[m] = s * b[m] + tau * a[m];
+        }
+    } else {
+      for (int r = 1; r <= d; ++r)
+        for (int j = 0; j <= d - r; ++j) {
+          double* a = base + j * sk;
+          const double* b = a + sk;
+          for (size_t m = 0; m < sk; ++m) a[m] = s * a[m] + tau * b[m];
+        }
     }
   }
 }

@@ -357,7 +357,9 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
       range.hi = std::min(1.0, range.hi + margin);
       if (range.hi - range.lo < 0.9) {
         for (Bernstein& p : bf) p.restrictTo(k, range.lo, range.hi);
-        for (Bernstein& p : g) p.restrictTo(k, range.lo, range.hi);
+        // g serves the directions after k only (the next box forms its own).
+        if (k + 1 < n)
+          for (Bernstein& p : g) p.restrictTo(k, range.lo, range.hi);
         const double w = bhi(k) - blo(k);
         bhi(k) = blo(k) + range.hi * w;
         blo(k) = blo(k) + range.lo * w;
