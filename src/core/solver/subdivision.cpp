@@ -119,30 +119,34 @@ Bernstein raisedLeastFirst(const Bernstein& p, const std::vector<int>& to) {
 // Preconditioned system g = A f: g_i is a Bernstein form of the largest degrees of the
 // equations (the combination's own arithmetic: f is never carried at a common degree). Each
 // equation below those degrees is raised once, and every row combines the raised forms.
-std::vector<Bernstein> combine(const MatrixXd& A, const std::vector<Bernstein>& f) {
+// (g and raised keep their storage from box to box: the forms are large, and fresh memory for
+// each box cost more than the arithmetic on it.)
+void combine(const MatrixXd& A, const std::vector<Bernstein>& f, std::vector<Bernstein>& g,
+             std::vector<Bernstein>& raised) {
   const int n = static_cast<int>(f.size());
   std::vector<int> target = f[0].degrees();
   for (int k = 0; k < n; ++k)
     for (size_t v = 0; v < target.size(); ++v) target[v] = std::max(target[v], f[k].degree(static_cast<int>(v)));
-  std::vector<Bernstein> raised(n);
+  raised.resize(n);
   for (int k = 0; k < n; ++k)
     if (f[k].degrees() != target && !A.col(k).isZero()) raised[k] = raisedLeastFirst(f[k], target);
-  std::vector<Bernstein> g;
-  g.reserve(n);
+  g.resize(n);
   for (int i = 0; i < n; ++i) {
-    Bernstein gi;
+    Bernstein& gi = g[i];
+    bool first = true;
     for (int k = 0; k < n; ++k) {
       if (A(i, k) == 0) continue;
       const Bernstein& fk = f[k].degrees() == target ? f[k] : raised[k];
-      if (gi.vars() == 0)
-        gi = fk * A(i, k);
-      else
+      if (first) {
+        gi = fk;
+        for (double& c : gi.coeffs()) c *= A(i, k);
+        first = false;
+      } else {
         gi.axpy(A(i, k), fk);
+      }
     }
-    if (gi.vars() == 0) gi = Bernstein(target, 0.0);
-    g.push_back(std::move(gi));
+    if (first) gi = Bernstein(target, 0.0);
   }
-  return g;
 }
 
 bool sameDegrees(const std::vector<Bernstein>& f) {
@@ -245,6 +249,9 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
   // Keep a small margin so that a root on the hull's edge is not cut off by rounding.
   const double margin = 1e-9;
 
+  // Work forms of a box, their storage kept from box to box: the preconditioned system, the
+  // raised equations it combines, the inflated copies of the Krawczyk test.
+  std::vector<Bernstein> g, raised, gi, fi;
   while (!stack.empty()) {
     Box box = std::move(stack.back());
     stack.pop_back();
@@ -276,10 +283,10 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
     Eigen::FullPivLU<MatrixXd> lu(Jc);
     const bool preconditioned = lu.rank() == n;
     MatrixXd Y;
-    std::vector<Bernstein> g = preconditioned ? std::vector<Bernstein>() : bf;
+    if (!preconditioned) g = bf;
     if (preconditioned) {
       Y = lu.inverse();
-      g = combine(Y, bf);
+      combine(Y, bf, g, raised);
       for (const Bernstein& p : g) discard = discard || p.excludesZero();
       if (discard) {
         ++st.discarded;
@@ -298,7 +305,7 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
       if (combinable) {
         // g'(c) = (1 + 2 inf) I in the inflated frame: Y = I / (1 + 2 inf), and the derivative
         // enclosures of g itself.
-        std::vector<Bernstein> gi = g;
+        gi = g;
         for (int k = 0; k < n; ++k)
           for (Bernstein& p : gi) p.restrictTo(k, -inf, 1 + inf);
         const VectorXd c = VectorXd::Constant(n, 0.5);
@@ -316,7 +323,7 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
           inside = lo > 0 && hi < 1;
         }
       } else {
-        std::vector<Bernstein> fi = bf;
+        fi = bf;
         for (int k = 0; k < n; ++k)
           for (Bernstein& p : fi) p.restrictTo(k, -inf, 1 + inf);
         for (const Interval& r : krawczyk(fi, Y / sc, fc)) inside = inside && r.lo > 0 && r.hi < 1;
