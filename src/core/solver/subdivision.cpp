@@ -61,16 +61,14 @@ Interval hullZeroRange(const Bernstein& p, int k) {
   return r;
 }
 
-// Values and local Jacobian of the restricted system at a local point y.
-void evaluateLocal(const std::vector<Bernstein>& f, const std::vector<std::vector<Bernstein>>& df,
-                   const VectorXd& y, VectorXd& value, MatrixXd& J) {
+// Values and local Jacobian of the system at a local point y (one basis pass per equation,
+// Bernstein::evaluateGradient).
+void evaluateLocal(const std::vector<Bernstein>& f, const VectorXd& y, VectorXd& value, MatrixXd& J) {
   const int n = static_cast<int>(f.size());
   value.resize(n);
-  J.resize(n, n);
-  for (int i = 0; i < n; ++i) {
-    value(i) = f[i].evaluate(y.data());
-    for (int k = 0; k < n; ++k) J(i, k) = df[i][k].evaluate(y.data());
-  }
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows(n, n);
+  for (int i = 0; i < n; ++i) value(i) = f[i].evaluateGradient(y.data(), rows.row(i).data());
+  J = rows;
 }
 
 // The Krawczyk operator of f in the local frame of its box ([0,1]^n, centre c = 1/2), with
@@ -203,18 +201,6 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
     for (double c : p.coeffs()) scale = std::max(scale, std::abs(c));
   if (scale == 0) scale = 1;
   const VectorXd width = dhi - dlo;
-  // Derivatives of the root-level system, for Newton in local coordinates of the domain: made
-  // when a box first needs them (a system discarded at its first box never does).
-  std::vector<std::vector<Bernstein>> rootDf;
-  auto derivatives = [&]() -> const std::vector<std::vector<Bernstein>>& {
-    if (rootDf.empty()) {
-      rootDf.resize(n);
-      for (int i = 0; i < n; ++i)
-        for (int k = 0; k < n; ++k) rootDf[i].push_back(root[i].derivative(k));
-    }
-    return rootDf;
-  };
-
   SolverStats st;
   std::vector<SolverRoot> roots;
   std::vector<Box> stack;
@@ -225,14 +211,14 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
     VectorXd v;
     MatrixXd J;
     for (int it = 0; it < 30; ++it) {
-      evaluateLocal(root, derivatives(), y, v, J);
+      evaluateLocal(root, y, v, J);
       if (v.cwiseAbs().maxCoeff() <= o.newtonTolerance * scale) break;
       Eigen::FullPivLU<MatrixXd> lu(J);
       if (lu.rank() < n) break;
       y -= lu.solve(v);
       if (!y.allFinite()) return false;
     }
-    evaluateLocal(root, derivatives(), y, v, J);
+    evaluateLocal(root, y, v, J);
     out.x = dlo + y.cwiseProduct(width);
     out.residual = v.cwiseAbs().maxCoeff();
     return (y.array() >= -1e-9).all() && (y.array() <= 1 + 1e-9).all();
@@ -272,13 +258,9 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
     // equation, Bernstein::evaluateGradient: at a (12, 20, 5, 4) equation a tenth of the cost of
     // evaluating it and its four derivative forms by de Casteljau).
     const VectorXd centre = blo + 0.5 * (bhi - blo);
-    VectorXd fc(n);
-    MatrixXd Jc(n, n);
-    {
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows(n, n);
-      for (int i = 0; i < n; ++i) fc(i) = root[i].evaluateGradient(centre.data(), rows.row(i).data());
-      Jc = rows;
-    }
+    VectorXd fc;
+    MatrixXd Jc;
+    evaluateLocal(root, centre, fc, Jc);
     Jc = Jc * (bhi - blo).asDiagonal();
     Eigen::FullPivLU<MatrixXd> lu(Jc);
     const bool preconditioned = lu.rank() == n;
@@ -323,10 +305,18 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
           inside = lo > 0 && hi < 1;
         }
       } else {
-        fi = bf;
-        for (int k = 0; k < n; ++k)
-          for (Bernstein& p : fi) p.restrictTo(k, -inf, 1 + inf);
-        for (const Interval& r : krawczyk(fi, Y / sc, fc)) inside = inside && r.lo > 0 && r.hi < 1;
+        // K_i is centred at 1/2 - (Y f(c))_i / sc with a radius >= 0: a Newton step of half the
+        // box or more in some direction leaves K outside (0, 1) whatever the enclosure of the
+        // Jacobian, which is then not formed (the same step as krawczyk's, so the same answer).
+        const MatrixXd Ys = Y / sc;
+        const VectorXd step = Ys * fc;
+        inside = (step.array().abs() < 0.5).all();
+        if (inside) {
+          fi = bf;
+          for (int k = 0; k < n; ++k)
+            for (Bernstein& p : fi) p.restrictTo(k, -inf, 1 + inf);
+          for (const Interval& r : krawczyk(fi, Ys, fc)) inside = inside && r.lo > 0 && r.hi < 1;
+        }
       }
       if (inside) {
         ++st.certified;
