@@ -353,10 +353,11 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
       range.lo = std::max(0.0, range.lo - margin);
       range.hi = std::min(1.0, range.hi + margin);
       if (range.hi - range.lo < 0.9) {
+        // Only the system is restricted: every direction's range comes from the box's g as
+        // formed (at high degrees restricting g for the next directions cost more than the
+        // tighter ranges saved: the pipe shell's search 0.088 -> 0.075 s, 247 -> 280 boxes),
+        // and the reduced box forms its own.
         for (Bernstein& p : bf) p.restrictTo(k, range.lo, range.hi);
-        // g serves the directions after k only (the next box forms its own).
-        if (k + 1 < n)
-          for (Bernstein& p : g) p.restrictTo(k, range.lo, range.hi);
         const double w = bhi(k) - blo(k);
         bhi(k) = blo(k) + range.hi * w;
         blo(k) = blo(k) + range.lo * w;
