@@ -37,6 +37,10 @@ struct TrimEdge {
   std::vector<Vec2> polygon;   // c at polygonW, dense enough for chord errors below the band
   std::vector<double> polygonW;
   Vec2 boxLo = Vec2::Zero(), boxHi = Vec2::Zero();  // the polygon's bounding box
+  // Bounding boxes of runs of kChunk consecutive polygon sides (run j: sides j kChunk ...), so
+  // that the nearest-side search skips the runs no nearer than the best side so far.
+  static constexpr size_t kChunk = 16;
+  std::vector<Vec2> chunkLo, chunkHi;
 
   double wrapParameter(double w) const;
   Vec2 point(double w) const;
@@ -89,6 +93,13 @@ class TrimmedDomain {
 
   std::vector<TrimEdge> edges_;            // boundary edges only
   std::vector<std::vector<Vec2>> rings_;   // every edge's polygon, seams included (parity)
+  // The sides of rings_ by bands of the second parameter: band b holds every side whose range
+  // of it meets the band (as pairs of end points). The parity test reads one band only: the
+  // sides a horizontal ray can cross (the crossings' count, hence the answer, is the same).
+  void buildBands();
+  std::vector<std::vector<std::pair<Vec2, Vec2>>> bands_;
+  double bandLo_ = 0, bandStep_ = 1;
+  int bandOf(double y) const;
   std::vector<TrimVertex> vertices_;
   double band_ = 0;                        // below this distance the exact side decides
   double onEdge_ = 0;                      // points this close to an edge are on it (inside)

@@ -286,6 +286,15 @@ TrimmedDomain::TrimmedDomain(const TopoDS_Face& face, const Surface& surface) {
           e.boxLo = e.boxLo.cwiseMin(q);
           e.boxHi = e.boxHi.cwiseMax(q);
         }
+        for (size_t j = 0; j + 1 < e.polygon.size(); j += TrimEdge::kChunk) {
+          Vec2 lo = e.polygon[j], hi = e.polygon[j];
+          for (size_t i = j + 1; i <= std::min(j + TrimEdge::kChunk, e.polygon.size() - 1); ++i) {
+            lo = lo.cwiseMin(e.polygon[i]);
+            hi = hi.cwiseMax(e.polygon[i]);
+          }
+          e.chunkLo.push_back(lo);
+          e.chunkHi.push_back(hi);
+        }
         occ.edge = static_cast<int>(edges_.size());
         edges_.push_back(std::move(e));
       }
@@ -306,6 +315,7 @@ TrimmedDomain::TrimmedDomain(const TopoDS_Face& face, const Surface& surface) {
       vertices_.push_back(v);
     }
   }
+  buildBands();
   // Which side of each edge the domain is on, from the parity test a little off its middle.
   // Edges with the domain on both sides (inside the face) are no boundary.
   std::vector<TrimEdge> kept;
@@ -334,16 +344,43 @@ TrimmedDomain::TrimmedDomain(const TopoDS_Face& face, const Surface& surface) {
   vertices_.swap(vs);
 }
 
-bool TrimmedDomain::parityInside(const Vec2& s) const {
-  bool inside = false;
-  for (const std::vector<Vec2>& ring : rings_) {
+void TrimmedDomain::buildBands() {
+  double lo = 1e300, hi = -1e300;
+  size_t sides = 0;
+  for (const std::vector<Vec2>& ring : rings_)
+    for (const Vec2& p : ring) {
+      lo = std::min(lo, p.y());
+      hi = std::max(hi, p.y());
+      ++sides;
+    }
+  // About 8 sides a band on an even spread.
+  const int count = static_cast<int>(std::clamp<size_t>(sides / 8, 1, 4096));
+  bandLo_ = lo;
+  bandStep_ = hi > lo ? (hi - lo) / count : 1.0;
+  bands_.assign(count, {});
+  for (const std::vector<Vec2>& ring : rings_)
     for (size_t i = 0; i + 1 < ring.size(); ++i) {
       const Vec2& p = ring[i];
       const Vec2& q = ring[i + 1];
-      if ((p.y() > s.y()) == (q.y() > s.y())) continue;
-      const double x = p.x() + (s.y() - p.y()) * (q.x() - p.x()) / (q.y() - p.y());
-      if (x > s.x()) inside = !inside;
+      const int b0 = bandOf(std::min(p.y(), q.y())), b1 = bandOf(std::max(p.y(), q.y()));
+      for (int b = b0; b <= b1; ++b) bands_[b].emplace_back(p, q);
     }
+}
+
+int TrimmedDomain::bandOf(double y) const {
+  // Monotone in y: a side from y0 to y1 lies in every band from bandOf(y0) to bandOf(y1), the band
+  // of any y between them included.
+  const double f = std::floor((y - bandLo_) / bandStep_);
+  return static_cast<int>(std::clamp(f, 0.0, static_cast<double>(bands_.size() - 1)));
+}
+
+bool TrimmedDomain::parityInside(const Vec2& s) const {
+  bool inside = false;
+  if (bands_.empty() || !std::isfinite(s.y())) return false;
+  for (const auto& [p, q] : bands_[bandOf(s.y())]) {
+    if ((p.y() > s.y()) == (q.y() > s.y())) continue;
+    const double x = p.x() + (s.y() - p.y()) * (q.x() - p.x()) / (q.y() - p.y());
+    if (x > s.x()) inside = !inside;
   }
   return inside;
 }
@@ -356,13 +393,19 @@ int TrimmedDomain::nearestPolygon(const Vec2& s, double& w, double& distance) co
     // The polygon's box is no nearer than the best so far: skip it.
     const Vec2 outside = (e.boxLo - s).cwiseMax(s - e.boxHi).cwiseMax(Vec2::Zero());
     if (outside.norm() >= distance) continue;
-    for (size_t i = 0; i + 1 < e.polygon.size(); ++i) {
-      double f;
-      const double d = segmentDistance(s, e.polygon[i], e.polygon[i + 1], f);
-      if (d < distance) {
-        distance = d;
-        best = static_cast<int>(k);
-        w = e.polygonW[i] + f * (e.polygonW[i + 1] - e.polygonW[i]);
+    // The same sides in the same order, a run skipped as the edge is when its box is no nearer.
+    for (size_t c = 0; c < e.chunkLo.size(); ++c) {
+      const Vec2 off = (e.chunkLo[c] - s).cwiseMax(s - e.chunkHi[c]).cwiseMax(Vec2::Zero());
+      if (off.norm() >= distance) continue;
+      const size_t end = std::min((c + 1) * TrimEdge::kChunk, e.polygon.size() - 1);
+      for (size_t i = c * TrimEdge::kChunk; i < end; ++i) {
+        double f;
+        const double d = segmentDistance(s, e.polygon[i], e.polygon[i + 1], f);
+        if (d < distance) {
+          distance = d;
+          best = static_cast<int>(k);
+          w = e.polygonW[i] + f * (e.polygonW[i + 1] - e.polygonW[i]);
+        }
       }
     }
   }

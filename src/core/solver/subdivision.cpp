@@ -364,6 +364,10 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
         reduced = true;
       }
     }
+    // The reduced system's sign test at once (what the reduced box would begin with): with the
+    // ranges of every direction from g as formed, a system of no root in the box is often
+    // left a sliver that this test removes.
+    for (const Bernstein& p : bf) discard = discard || (reduced && p.excludesZero());
     if (discard) {
       ++st.discarded;
       continue;
