@@ -60,6 +60,7 @@ struct PyTrackResult {
 // res.stats: TrackStats as a dict, one line per field.
 const Field<TrackStats> kTrackStats[] = {
     {"steps", [](const TrackStats& s) { return pyValue(s.steps); }},
+    {"dense_frames", [](const TrackStats& s) { return pyValue(s.denseFrames); }},
     {"rejected_steps", [](const TrackStats& s) { return pyValue(s.rejectedSteps); }},
     {"samples_evolved", [](const TrackStats& s) { return pyValue(s.samplesEvolved); }},
     {"refine_iterations", [](const TrackStats& s) { return pyValue(s.refineIterations); }},
@@ -78,6 +79,7 @@ const Field<TrackStats> kTrackStats[] = {
     {"evolution_reseeds", [](const TrackStats& s) { return pyValue(s.evolutionReseeds); }},
     {"seeded_frames", [](const TrackStats& s) { return pyValue(s.seededFrames); }},
     {"unverified_frames", [](const TrackStats& s) { return pyValue(s.unverifiedFrames); }},
+    {"snapshot_fallbacks", [](const TrackStats& s) { return pyValue(s.snapshotFallbacks); }},
     {"fallback_reasons", [](const TrackStats& s) { return pyValue(s.fallbackReasons); }},
     {"search_seconds", [](const TrackStats& s) { return pyValue(s.searchSeconds); }},
     {"boundary_seconds", [](const TrackStats& s) { return pyValue(s.boundarySeconds); }},
