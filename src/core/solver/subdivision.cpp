@@ -61,16 +61,14 @@ Interval hullZeroRange(const Bernstein& p, int k) {
   return r;
 }
 
-// Values and local Jacobian of the restricted system at a local point y.
-void evaluateLocal(const std::vector<Bernstein>& f, const std::vector<std::vector<Bernstein>>& df,
-                   const VectorXd& y, VectorXd& value, MatrixXd& J) {
+// Values and local Jacobian of the system at a local point y (one basis pass per equation,
+// Bernstein::evaluateGradient).
+void evaluateLocal(const std::vector<Bernstein>& f, const VectorXd& y, VectorXd& value, MatrixXd& J) {
   const int n = static_cast<int>(f.size());
   value.resize(n);
-  J.resize(n, n);
-  for (int i = 0; i < n; ++i) {
-    value(i) = f[i].evaluate(y.data());
-    for (int k = 0; k < n; ++k) J(i, k) = df[i][k].evaluate(y.data());
-  }
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows(n, n);
+  for (int i = 0; i < n; ++i) value(i) = f[i].evaluateGradient(y.data(), rows.row(i).data());
+  J = rows;
 }
 
 // The Krawczyk operator of f in the local frame of its box ([0,1]^n, centre c = 1/2), with
@@ -102,47 +100,51 @@ std::vector<Interval> krawczyk(const std::vector<Bernstein>& f, const MatrixXd& 
   return K;
 }
 
+// p raised to the degrees `to`, the variables that grow least first (as
+// Bernstein::addElevated: the intermediate forms stay small).
+Bernstein raisedLeastFirst(const Bernstein& p, const std::vector<int>& to) {
+  std::vector<int> order(p.vars());
+  for (int k = 0; k < p.vars(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return double(to[a] + 1) / (p.degree(a) + 1) < double(to[b] + 1) / (p.degree(b) + 1);
+  });
+  Bernstein r = p;
+  for (int k : order)
+    if (r.degree(k) != to[k]) r = r.elevatedIn(k, to[k]);
+  return r;
+}
+
 // Preconditioned system g = A f: g_i is a Bernstein form of the largest degrees of the
-// equations it combines. Equations of one degree vector are summed at that degree, and each
-// such partial sum is raised once to g_i's degrees (the combination's own arithmetic: f is
-// never carried at a common degree).
-std::vector<Bernstein> combine(const MatrixXd& A, const std::vector<Bernstein>& f) {
+// equations (the combination's own arithmetic: f is never carried at a common degree). Each
+// equation below those degrees is raised once, and every row combines the raised forms.
+// (g and raised keep their storage from box to box: the forms are large, and fresh memory for
+// each box cost more than the arithmetic on it.)
+void combine(const MatrixXd& A, const std::vector<Bernstein>& f, std::vector<Bernstein>& g,
+             std::vector<Bernstein>& raised) {
   const int n = static_cast<int>(f.size());
   std::vector<int> target = f[0].degrees();
-  std::vector<std::vector<int>> groups;  // equations by degree vector, in order of appearance
-  for (int k = 0; k < n; ++k) {
+  for (int k = 0; k < n; ++k)
     for (size_t v = 0; v < target.size(); ++v) target[v] = std::max(target[v], f[k].degree(static_cast<int>(v)));
-    bool found = false;
-    for (std::vector<int>& g : groups)
-      if (!found && f[g[0]].degrees() == f[k].degrees()) {
-        g.push_back(k);
-        found = true;
-      }
-    if (!found) groups.push_back({k});
-  }
-  std::vector<Bernstein> g;
-  g.reserve(n);
+  raised.resize(n);
+  for (int k = 0; k < n; ++k)
+    if (f[k].degrees() != target && !A.col(k).isZero()) raised[k] = raisedLeastFirst(f[k], target);
+  g.resize(n);
   for (int i = 0; i < n; ++i) {
-    Bernstein gi(target, 0.0);
-    for (const std::vector<int>& group : groups) {
-      const Bernstein& first = f[group[0]];
-      if (first.degrees() == target) {
-        for (int k : group)
-          if (A(i, k) != 0) gi.axpy(A(i, k), f[k]);
-        continue;
+    Bernstein& gi = g[i];
+    bool first = true;
+    for (int k = 0; k < n; ++k) {
+      if (A(i, k) == 0) continue;
+      const Bernstein& fk = f[k].degrees() == target ? f[k] : raised[k];
+      if (first) {
+        gi = fk;
+        for (double& c : gi.coeffs()) c *= A(i, k);
+        first = false;
+      } else {
+        gi.axpy(A(i, k), fk);
       }
-      Bernstein partial(first.degrees(), 0.0);
-      bool any = false;
-      for (int k : group)
-        if (A(i, k) != 0) {
-          partial.axpy(A(i, k), f[k]);
-          any = true;
-        }
-      if (any) gi.addElevated(1.0, partial);
     }
-    g.push_back(std::move(gi));
+    if (first) gi = Bernstein(target, 0.0);
   }
-  return g;
 }
 
 bool sameDegrees(const std::vector<Bernstein>& f) {
@@ -199,18 +201,6 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
     for (double c : p.coeffs()) scale = std::max(scale, std::abs(c));
   if (scale == 0) scale = 1;
   const VectorXd width = dhi - dlo;
-  // Derivatives of the root-level system, for Newton in local coordinates of the domain: made
-  // when a box first needs them (a system discarded at its first box never does).
-  std::vector<std::vector<Bernstein>> rootDf;
-  auto derivatives = [&]() -> const std::vector<std::vector<Bernstein>>& {
-    if (rootDf.empty()) {
-      rootDf.resize(n);
-      for (int i = 0; i < n; ++i)
-        for (int k = 0; k < n; ++k) rootDf[i].push_back(root[i].derivative(k));
-    }
-    return rootDf;
-  };
-
   SolverStats st;
   std::vector<SolverRoot> roots;
   std::vector<Box> stack;
@@ -221,14 +211,14 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
     VectorXd v;
     MatrixXd J;
     for (int it = 0; it < 30; ++it) {
-      evaluateLocal(root, derivatives(), y, v, J);
+      evaluateLocal(root, y, v, J);
       if (v.cwiseAbs().maxCoeff() <= o.newtonTolerance * scale) break;
       Eigen::FullPivLU<MatrixXd> lu(J);
       if (lu.rank() < n) break;
       y -= lu.solve(v);
       if (!y.allFinite()) return false;
     }
-    evaluateLocal(root, derivatives(), y, v, J);
+    evaluateLocal(root, y, v, J);
     out.x = dlo + y.cwiseProduct(width);
     out.residual = v.cwiseAbs().maxCoeff();
     return (y.array() >= -1e-9).all() && (y.array() <= 1 + 1e-9).all();
@@ -245,6 +235,9 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
   // Keep a small margin so that a root on the hull's edge is not cut off by rounding.
   const double margin = 1e-9;
 
+  // Work forms of a box, their storage kept from box to box: the preconditioned system, the
+  // raised equations it combines, the inflated copies of the Krawczyk test.
+  std::vector<Bernstein> g, raised, gi, fi;
   while (!stack.empty()) {
     Box box = std::move(stack.back());
     stack.pop_back();
@@ -261,19 +254,21 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
       continue;
     }
     // Precondition with the inverse local Jacobian at the centre (the domain-level derivatives
-    // at the box centre, scaled to the box).
+    // at the box centre, scaled to the box; values and gradients in one pass over each root
+    // equation, Bernstein::evaluateGradient: at a (12, 20, 5, 4) equation a tenth of the cost of
+    // evaluating it and its four derivative forms by de Casteljau).
     const VectorXd centre = blo + 0.5 * (bhi - blo);
     VectorXd fc;
     MatrixXd Jc;
-    evaluateLocal(root, derivatives(), centre, fc, Jc);
+    evaluateLocal(root, centre, fc, Jc);
     Jc = Jc * (bhi - blo).asDiagonal();
     Eigen::FullPivLU<MatrixXd> lu(Jc);
     const bool preconditioned = lu.rank() == n;
     MatrixXd Y;
-    std::vector<Bernstein> g = preconditioned ? std::vector<Bernstein>() : bf;
+    if (!preconditioned) g = bf;
     if (preconditioned) {
       Y = lu.inverse();
-      g = combine(Y, bf);
+      combine(Y, bf, g, raised);
       for (const Bernstein& p : g) discard = discard || p.excludesZero();
       if (discard) {
         ++st.discarded;
@@ -292,7 +287,7 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
       if (combinable) {
         // g'(c) = (1 + 2 inf) I in the inflated frame: Y = I / (1 + 2 inf), and the derivative
         // enclosures of g itself.
-        std::vector<Bernstein> gi = g;
+        gi = g;
         for (int k = 0; k < n; ++k)
           for (Bernstein& p : gi) p.restrictTo(k, -inf, 1 + inf);
         const VectorXd c = VectorXd::Constant(n, 0.5);
@@ -310,10 +305,18 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
           inside = lo > 0 && hi < 1;
         }
       } else {
-        std::vector<Bernstein> fi = bf;
-        for (int k = 0; k < n; ++k)
-          for (Bernstein& p : fi) p.restrictTo(k, -inf, 1 + inf);
-        for (const Interval& r : krawczyk(fi, Y / sc, fc)) inside = inside && r.lo > 0 && r.hi < 1;
+        // K_i is centred at 1/2 - (Y f(c))_i / sc with a radius >= 0: a Newton step of half the
+        // box or more in some direction leaves K outside (0, 1) whatever the enclosure of the
+        // Jacobian, which is then not formed (the same step as krawczyk's, so the same answer).
+        const MatrixXd Ys = Y / sc;
+        const VectorXd step = Ys * fc;
+        inside = (step.array().abs() < 0.5).all();
+        if (inside) {
+          fi = bf;
+          for (int k = 0; k < n; ++k)
+            for (Bernstein& p : fi) p.restrictTo(k, -inf, 1 + inf);
+          for (const Interval& r : krawczyk(fi, Ys, fc)) inside = inside && r.lo > 0 && r.hi < 1;
+        }
       }
       if (inside) {
         ++st.certified;
@@ -350,14 +353,21 @@ std::vector<SolverRoot> solvePolynomialSystem(const std::vector<Bernstein>& inpu
       range.lo = std::max(0.0, range.lo - margin);
       range.hi = std::min(1.0, range.hi + margin);
       if (range.hi - range.lo < 0.9) {
+        // Only the system is restricted: every direction's range comes from the box's g as
+        // formed (at high degrees restricting g for the next directions cost more than the
+        // tighter ranges saved: the pipe shell's search 0.088 -> 0.075 s, 247 -> 280 boxes),
+        // and the reduced box forms its own.
         for (Bernstein& p : bf) p.restrictTo(k, range.lo, range.hi);
-        for (Bernstein& p : g) p.restrictTo(k, range.lo, range.hi);
         const double w = bhi(k) - blo(k);
         bhi(k) = blo(k) + range.hi * w;
         blo(k) = blo(k) + range.lo * w;
         reduced = true;
       }
     }
+    // The reduced system's sign test at once (what the reduced box would begin with): with the
+    // ranges of every direction from g as formed, a system of no root in the box is often
+    // left a sliver that this test removes.
+    for (const Bernstein& p : bf) discard = discard || (reduced && p.excludesZero());
     if (discard) {
       ++st.discarded;
       continue;
