@@ -48,12 +48,13 @@ _SUBSET_SEEDS = {"growing_sphere": (0, 1), "rigid_tool": (0, 1, 3, 4, 6), "morph
 # loopCovers); the other two of that class (bspline_sheet 46, revolution_face 30) passed again
 # on main before that fix. Its timeouts (over 120 s wall): the growing sphere's NormalOffset
 # field, fitted to the tolerance, made the transition search and the seeding's IntSS take
-# minutes (the field is now exact on a sphere: offset_field.h), and one sweep face.
+# minutes (the field is now exact on a sphere: offset_field.h), and one sweep face: a tube whose
+# path bends tighter than its radius, so the face has a cuspidal edge without a normal, where
+# the resampling inserted thousands of samples at one point (loop.cpp's floor; gtest
+# TrackTracker.CurveAcrossALineWithoutNormalStaysSparse).
 REGRESSIONS = [("bicubic_sheet", 36), ("bspline_sheet", 17), ("rational_sheet", 37), ("bspline_sheet", 46),
                ("revolution_face", 30), ("growing_sphere", 5), ("growing_sphere", 15), ("growing_sphere", 20),
-               ("growing_sphere", 25)]
-# (sweep_face 48, 11-13 s on the branch that fixed its timeout, takes over 100 s on the merged
-# main: left out of the subset until that is found; see bench/fuzz_table.md.)
+               ("growing_sphere", 25), ("sweep_face", 48)]
 SUBSET = [(family, seed) for family in FAMILIES for seed in _SUBSET_SEEDS.get(family, range(4))]
 SUBSET += [r for r in REGRESSIONS if r not in SUBSET]
 

@@ -45,8 +45,10 @@ struct ResampleStats {
 };
 
 // Inserts samples (refined midpoints) where a gap or turning exceeds its bound (turning only
-// on gaps longer than kKinkGap), and deletes samples that are closer than minSpacing to a
-// neighbour where that keeps every bound.
+// on gaps longer than kKinkGap, or two tolerances if that is longer, except next to a cone's
+// apex), and deletes samples that are closer than minSpacing to a neighbour where that keeps
+// every bound (or where the neighbours are within that floor of each other). Linear in the
+// number of samples per pass.
 // Returns false if an inserted sample cannot be refined onto the intersection.
 bool resampleLoop(const IntersectionPair& pair, double t, const SpacingOptions& options,
                   double tolerance, Loop& loop, ResampleStats* stats = nullptr);

@@ -1,5 +1,7 @@
 #include "tracer/track/loop.h"
 
+#include "tracer/geometry/deforming_surface.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -25,11 +27,35 @@ bool acrossCrease(const IntersectionPair& pair, const Sample& a, const Sample& b
   return pair.a().base().crossesCrease(a.s, b.s) || pair.b().base().crossesCrease(a.sh, b.sh);
 }
 
-bool needsInsertion(const IntersectionPair& pair, const Sample& a, const Sample& b, const SpacingOptions& o,
-                    double kink) {
+// True if the gap a-b ends within `reach` (3D) of an apex of either face at time t.
+bool nearApex(const IntersectionPair& pair, double t, const Sample& a, const Sample& b, double reach) {
+  for (int face = 0; face < 2; ++face) {
+    const DeformingSurface& d = face == 0 ? pair.a() : pair.b();
+    const Surface& base = d.base();
+    const Vec2& sa = face == 0 ? a.s : a.sh;
+    for (int dir = 0; dir < 2; ++dir)
+      for (int end = 0; end < 2; ++end) {
+        if (!base.apex(dir, end)) continue;
+        Vec2 at = sa;
+        at[dir] = end == 0 ? base.box().lower(dir) : base.box().upper(dir);
+        const Vec3 apex = d.point(at, t);
+        if ((a.p - apex).norm() <= reach || (b.p - apex).norm() <= reach) return true;
+      }
+  }
+  return false;
+}
+
+bool needsInsertion(const IntersectionPair& pair, double t, const Sample& a, const Sample& b,
+                    const SpacingOptions& o, double kink, double floor) {
   const double gap = (b.p - a.p).norm();
   if (gap > o.maxSpacing) return true;
   if (turningAngle(a.tangent, b.tangent) <= o.maxTurning) return false;
+  // A gap below the floor (a kink's length) is not refined for turning. Where a face has no
+  // normal (a cuspidal edge, a line where a partial derivative vanishes) the tangent is noise
+  // there, and samples differing only in their parameters would be inserted at one 3D point
+  // until the passes run out; a tiny loop next to such a line would be given thousands. Only a
+  // cone's apex is refined further: the curve fit cuts the loop at the sample found there.
+  if (gap <= floor && !nearApex(pair, t, a, b, 1e3 * floor)) return false;
   // A kink (a gap this short across a crease) may turn by any angle; a corner elsewhere (a cone's
   // apex) is refined, so that the curve fit finds it.
   return gap > kink || !acrossCrease(pair, a, b);
@@ -53,6 +79,9 @@ bool resampleLoop(const IntersectionPair& pair, double t, const SpacingOptions& 
                   Loop& loop, ResampleStats* stats) {
   auto& q = loop.samples;
   const double kink = kKinkGap * pair.size();
+  // Gaps below the floor are not refined for turning (see needsInsertion): a kink's length, or
+  // two tolerances where that is longer.
+  const double floor = std::max(kink, 2 * tolerance);
   // Insertion: repeat until no gap violates a bound (each pass halves offending gaps).
   for (int pass = 0; pass < 30; ++pass) {
     bool changed = false;
@@ -65,7 +94,7 @@ bool resampleLoop(const IntersectionPair& pair, double t, const SpacingOptions& 
       if (i >= gaps) continue;
       const Sample& a = q[i];
       const Sample& b = q[(i + 1) % n];
-      if (!needsInsertion(pair, a, b, o, kink)) continue;
+      if (!needsInsertion(pair, t, a, b, o, kink, floor)) continue;
       Sample m;
       if (!midpoint(pair, t, tolerance, a, b, m)) {
         // Across a crease (a kink of the curve) Newton on the bisecting plane can cycle between
@@ -93,33 +122,41 @@ bool resampleLoop(const IntersectionPair& pair, double t, const SpacingOptions& 
     q.insert(q.begin() + static_cast<long>(longest) + 1, m);
     if (stats) ++stats->inserted;
   }
-  // Deletion: drop a sample whose neighbours are close and whose removal keeps the bounds.
-  for (size_t i = 0; q.size() > static_cast<size_t>(o.minSamples) && i < q.size();) {
-    const size_t n = q.size();
+  // Deletion: drop a sample whose neighbours are close and whose removal keeps the bounds. One
+  // pass into a new vector: the previous neighbour of a sample is the last one kept, the next
+  // one is the following input sample (around a closed loop: the last input sample, the first kept).
+  const size_t n = q.size();
+  std::vector<Sample> kept;
+  kept.reserve(n);
+  for (size_t i = 0; i < n; ++i) {
+    const size_t remaining = kept.size() + (n - i);
     const bool interior = loop.closed || (i > 0 && i + 1 < n);
-    if (!interior) {
-      ++i;
+    if (remaining <= static_cast<size_t>(o.minSamples) || !interior) {
+      kept.push_back(q[i]);
       continue;
     }
-    const Sample& prev = q[(i + n - 1) % n];
-    const Sample& next = q[(i + 1) % n];
+    const Sample& prev = kept.empty() ? q[n - 1] : kept.back();
+    const Sample& next = i + 1 < n ? q[i + 1] : kept.front();
     const bool crowded = std::min((q[i].p - prev.p).norm(), (next.p - q[i].p).norm()) < o.minSpacing;
     // Keep a margin below the bounds so that deletion and insertion do not alternate. Where the
     // neighbours are within two kink gaps of each other across a crease, the sample is one of a
     // pile at a kink (samples drift into a crease from both sides and cross it to and fro): any
-    // turning goes. (Not at other corners: a curve through a cone's apex keeps its corner sample.)
+    // turning goes. Neighbours within the floor are one point (where a face has no normal, see
+    // needsInsertion). Not at other corners: a curve through a cone's apex keeps its corner
+    // sample.
     const double span = (next.p - prev.p).norm();
     const bool allowed =
         span <= 0.75 * o.maxSpacing &&
-        ((span <= 2 * kink && acrossCrease(pair, prev, next)) ||
+        ((span <= floor && !nearApex(pair, t, prev, next, 1e3 * floor)) ||
+         (span <= 2 * kink && acrossCrease(pair, prev, next)) ||
          turningAngle(prev.tangent, next.tangent) <= 0.75 * o.maxTurning);
     if (crowded && allowed) {
-      q.erase(q.begin() + static_cast<long>(i));
       if (stats) ++stats->deleted;
     } else {
-      ++i;
+      kept.push_back(q[i]);
     }
   }
+  q.swap(kept);
   return true;
 }
 

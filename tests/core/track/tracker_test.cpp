@@ -319,5 +319,57 @@ TEST(TrackTracker, CurveAcrossACreaseEvolvesWithoutFallbacks) {
   }
 }
 
+// A sheet x = 2u, y = w^3, z = c w^2 (w = 2v - 1): S_v vanishes along the line v = 1/2, where
+// the face has no normal. With c = 0 it is a plane given a singular parametrisation; with c > 0
+// the line is a cuspidal edge, as on a swept tube whose path bends tighter than its radius
+// (sweep_face 48 of the fuzz harness hung there: the resampling bisected the same 3D point
+// thousands of times, its samples differing only in v). A plane x - 0.3 y = 0.8 + 0.4 t cuts
+// the sheet from edge to edge across the line.
+TopoDS_Face singularLineSheet(double c) {
+  TColgp_Array2OfPnt poles(1, 2, 1, 4);
+  const double ys[4] = {-1, 1, -1, 1};  // the Bernstein coefficients of w^3
+  const double zs[4] = {c, -c / 3, -c / 3, c};  // and of c w^2
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 4; ++j) poles(i + 1, j + 1) = gp_Pnt(2.0 * i, ys[j], zs[j]);
+  TColStd_Array1OfReal uk(1, 2), vk(1, 2);
+  TColStd_Array1OfInteger um(1, 2), vm(1, 2);
+  uk(1) = 0, uk(2) = 1, um(1) = 2, um(2) = 2;
+  vk(1) = 0, vk(2) = 1, vm(1) = 4, vm(2) = 4;
+  Handle(Geom_BSplineSurface) s = new Geom_BSplineSurface(poles, uk, vk, um, vm, 1, 3);
+  return BRepBuilderAPI_MakeFace(s, 1e-9).Face();
+}
+
+TEST(TrackTracker, CurveAcrossALineWithoutNormalStaysSparse) {
+  for (double c : {0.0, 0.3}) {
+    SCOPED_TRACE(c == 0 ? "plane with a singular parametrisation" : "cuspidal edge");
+    auto sheet = std::make_shared<DeformingSurface>(Surface::fromFace(singularLineSheet(c)), makeStaticField());
+    const Vec3 n = Vec3(1, -0.3, 0).normalized();
+    const gp_Pln pln(gp_Ax3(gp_Pnt(0.8, 0, 0), gp_Dir(n.x(), n.y(), n.z()), gp_Dir(0, 0, 1)));
+    const TopoDS_Face plane = BRepBuilderAPI_MakeFace(pln, -4, 4, -4, 4).Face();
+    auto tool = std::make_shared<DeformingSurface>(Surface::fromFace(plane), makeTranslationField(Vec3(0.4, 0, 0)));
+    Tracker tracker(sheet, tool, 0, 1);
+    const TrackResult res = tracker.run(tracker.evenTimes(11));
+    for (const Frame& f : res.frames) {
+      ASSERT_EQ(f.loops.size(), 1u) << "t = " << f.time << ", verified " << f.verified;
+      const Loop& l = f.loops.front();
+      EXPECT_FALSE(l.closed);
+      // Length about 2.2 at the default spacing (0.25 of a unit-size pair, scaled): a few dozen
+      // samples, not thousands piled on the singular line.
+      EXPECT_LT(l.samples.size(), 200u) << "t = " << f.time;
+      double worst = 0, ymin = 2, ymax = -2;
+      for (const Sample& q : l.samples) {
+        worst = std::max(worst, std::abs(q.p.x() - 0.3 * q.p.y() - (0.8 + 0.4 * f.time)));
+        const double w = 2 * q.s.y() - 1;  // on the sheet: x = 2u, y = w^3, z = c w^2
+        worst = std::max(worst, (q.p - Vec3(2 * q.s.x(), w * w * w, c * w * w)).norm());
+        ymin = std::min(ymin, q.p.y());
+        ymax = std::max(ymax, q.p.y());
+      }
+      EXPECT_LT(worst, 1e-7) << "t = " << f.time;
+      EXPECT_NEAR(ymin, -1, 1e-9);  // from edge to edge, across the line without normal
+      EXPECT_NEAR(ymax, 1, 1e-9);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace tracer
