@@ -23,12 +23,12 @@ from . import tools
 from .tools import unit
 
 PROFILES = {
-    "full": {"frames": 41, "grid_nodes": 40000, "grow_tolerance": 1e-5},
-    "ci": {"frames": 21, "grid_nodes": 16000, "grow_tolerance": 1e-5},
+    "full": {"frames": 41, "grid_nodes": 40000},
+    "ci": {"frames": 21, "grid_nodes": 16000},
 }
 TOLERANCE = 1e-7
-# The growing sphere (NormalOffset) is tracked at tolerance 1e-5: its fitted field has so
-# many cells at 1e-7 that one scenario takes minutes (1e-6: over 180 s; README: limits).
+# Every family is tracked at this tolerance. (The growing sphere was tracked at 1e-5 while its
+# NormalOffset field was a fit; it is exact on spheres, cylinders and planes now.)
 
 
 class Scenario:
@@ -204,7 +204,6 @@ def _motion_family(family, seed, profile):
     frames = PROFILES[profile]["frames"]
     if family == "growing_sphere":
         sc.tool = tools.growing_sphere(rng, sc.face_a, L)
-        sc.tolerance = PROFILES[profile]["grow_tolerance"]
         _time_variant(sc, rng, frames, allow=("forward", "reverse", "window"))
     elif family == "morph_tool":
         sc.tool = tools.morphing_tool(rng, c, L)
