@@ -178,6 +178,24 @@ class ObjectInput(unittest.TestCase):
         self.assertIsInstance(one, Tracer.Tracker)
         self.assertIsInstance(one.run(frames=3), Tracer.TrackResult)
 
+    def test_curve_through_a_sphere_pole_has_a_shape_at_every_frame(self):
+        """The GUI test's box and sphere: at t = 0.5 the sphere's centre lies on the face x = 2,
+        whose curve is a great circle through both poles of the sphere, cut by the edge y = 0.
+        Every frame's shape is made, and its edges lie on the sphere. (Its fit raised
+        "no exact intersection point near a fitted span" when the resampling left the sample
+        at the pole 9e-7 short of it.)"""
+        box = Part.makeBox(2, 2, 2)
+        sphere = Part.makeSphere(0.5, V(3, 0.2, 1))
+        v = V(-2, 0, 0)
+        res = Tracer.Tracker(sphere, box, fieldA=Tracer.Translation(v), fieldB=Tracer.Static(), t0=0, t1=1).run(frames=11)
+        for k, t in enumerate(res.times):
+            shape = res.shape(k)
+            centre = V(3, 0.2, 1) + v * t
+            for e in shape.Edges:
+                for x in e.discretize(20):
+                    self.assertLess(abs((x - centre).Length - 0.5), 1e-6, t)
+        self.assertGreater(len(res.shape(5).Edges), 1)
+
     def test_rotating_bar_through_a_sphere(self):
         """A whole solid under a rigid motion: a bar turning 180 degrees about z sweeps through a
         sphere at 90 degrees. Contact is one interval, symmetric about t = 0.5, its begin at

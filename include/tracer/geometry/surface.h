@@ -60,7 +60,13 @@ class Surface {
   // Wraps periodic coordinates into [lower, lower + period), and carries a point past a pole
   // (see pole()) back into the box on the other side: v -> 2 v_pole - v, u -> u + period / 2,
   // once per reflection however far past it is (across both poles of a sphere, u turns back).
-  Vec2 wrap(const Vec2& s) const;
+  // A point inside the box is its own wrap: checked inline (most calls), the rest out of line.
+  Vec2 wrap(const Vec2& s) const {
+    // (lower + period, as the out-of-line part compares, so that both agree to the bit)
+    const bool in = s.x() >= box_.u0 && (periodic_[0] ? s.x() < box_.u0 + period(0) : s.x() <= box_.u1) &&
+                    s.y() >= box_.v0 && (periodic_[1] ? s.y() < box_.v0 + period(1) : s.y() <= box_.v1);
+    return in ? s : wrapOutside(s);
+  }
   // True where the iso-line dir = lower (end 0) or upper (end 1) is a single point, as at a
   // sphere's poles, and the other direction is periodic: curves pass over it.
   bool pole(int dir, int end) const { return pole_[dir][end]; }
@@ -117,6 +123,7 @@ class Surface {
   std::shared_ptr<const BezierPatches> patches_;
   ParamBox box_;
   bool periodic_[2] = {false, false};
+  Vec2 wrapOutside(const Vec2& s) const;
   bool pole_[2][2] = {{false, false}, {false, false}};
   bool apex_[2][2] = {{false, false}, {false, false}};
   double speed_[2] = {1, 1};

@@ -2,6 +2,7 @@
 // (a segment whose ends lie on a boundary).
 #pragma once
 
+#include <cmath>
 #include <vector>
 
 #include "tracer/track/intersection_pair.h"
@@ -45,7 +46,7 @@ struct ResampleStats {
 };
 
 // Inserts samples (refined midpoints) where a gap or turning exceeds its bound (turning only
-// on gaps longer than kKinkGap, or two tolerances if that is longer, except next to a cone's
+// on gaps longer than kKinkGap, or two tolerances if that is longer, except next to a pole or a cone's
 // apex), and deletes samples that are closer than minSpacing to a neighbour where that keeps
 // every bound (or where the neighbours are within that floor of each other). Linear in the
 // number of samples per pass.
@@ -55,5 +56,11 @@ bool resampleLoop(const IntersectionPair& pair, double t, const SpacingOptions& 
 
 // Angle between two unit tangents, in radians.
 double turningAngle(const Vec3& a, const Vec3& b);
+
+// turningAngle(a, b) <= angle, for an angle in [0, pi] given by its cosine: a dot product, no
+// atan2 (the resampling asks this for every gap of every loop at every step and frame).
+inline bool turnsAtMost(const Vec3& a, const Vec3& b, double cosAngle) {
+  return a.dot(b) >= cosAngle * std::sqrt(a.squaredNorm() * b.squaredNorm());
+}
 
 }  // namespace tracer

@@ -21,11 +21,32 @@ struct Basis {
 
 // Bernstein triangle up to level n; levels n-1 and n-2 give the derivatives.
 void bernstein(int n, double x, int order, Basis& out) {
+  const double y = 1 - x;
+  // Closed forms for the degrees of most faces (planes, quadrics, bicubic sheets): the same
+  // values as the triangle below, without its loops.
+  switch (n) {
+    case 1:
+      out.b[0] = y, out.b[1] = x;
+      out.d[0] = -1, out.d[1] = 1;
+      out.dd[0] = out.dd[1] = 0;
+      return;
+    case 2:
+      out.b[0] = y * y, out.b[1] = 2 * x * y, out.b[2] = x * x;
+      out.d[0] = -2 * y, out.d[1] = 2 * (y - x), out.d[2] = 2 * x;
+      out.dd[0] = 2, out.dd[1] = -4, out.dd[2] = 2;
+      return;
+    case 3:
+      out.b[0] = y * y * y, out.b[1] = 3 * x * y * y, out.b[2] = 3 * x * x * y, out.b[3] = x * x * x;
+      out.d[0] = -3 * y * y, out.d[1] = 3 * y * (y - 2 * x), out.d[2] = 3 * x * (2 * y - x), out.d[3] = 3 * x * x;
+      out.dd[0] = 6 * y, out.dd[1] = 6 * (x - 2 * y), out.dd[2] = 6 * (y - 2 * x), out.dd[3] = 6 * x;
+      return;
+    default:
+      break;
+  }
   double level[kMaxDegree + 1], level1[kMaxDegree + 1], level2[kMaxDegree + 1];  // n, n-1, n-2
   level[0] = 1;
   level1[0] = level2[0] = n == 1 ? 1 : 0;
   if (n == 2) level2[0] = 1;
-  const double y = 1 - x;
   for (int k = 1; k <= n; ++k) {
     level[k] = x * level[k - 1];
     for (int i = k - 1; i >= 1; --i) level[i] = y * level[i] + x * level[i - 1];
@@ -97,51 +118,69 @@ BezierPatches::BezierPatches(const Handle(Geom_BSplineSurface)& surface) {
 int BezierPatches::locateU(double u) const { return locate(uKnots_, u); }
 int BezierPatches::locateV(double v) const { return locate(vKnots_, v); }
 
-void BezierPatches::evaluate(double u, double v, int order, PatchJet& out) const {
-  const int i = locate(uKnots_, u), j = locate(vKnots_, v);
-  const BezierPatch& p = patches_[i * countV() + j];
+namespace {
+
+// The homogeneous sums of one patch and the quotient rule, for a derivative order known at
+// compile time (the branches on it leave the inner loops).
+template <int Order>
+void evaluatePatch(const BezierPatch& p, double u, double v, PatchJet& out) {
   const double su = 1 / (p.u1 - p.u0), sv = 1 / (p.v1 - p.v0);
   Basis bu, bv;
-  bernstein(p.degreeU, (u - p.u0) * su, order, bu);
-  bernstein(p.degreeV, (v - p.v0) * sv, order, bv);
+  bernstein(p.degreeU, (u - p.u0) * su, Order, bu);
+  bernstein(p.degreeV, (v - p.v0) * sv, Order, bv);
   // Homogeneous sums H, H_u, H_v, H_uu, H_uv, H_vv.
   Vec4 H = Vec4::Zero(), Hu = Vec4::Zero(), Hv = Vec4::Zero();
   Vec4 Huu = Vec4::Zero(), Huv = Vec4::Zero(), Hvv = Vec4::Zero();
   const int nv = p.degreeV + 1;
   for (int a = 0; a <= p.degreeU; ++a) {
     Vec4 row = Vec4::Zero(), rowV = Vec4::Zero(), rowVV = Vec4::Zero();
+    const Vec4* P = &p.poles[a * nv];
     for (int c = 0; c < nv; ++c) {
-      const Vec4& P = p.poles[a * nv + c];
-      row += bv.b[c] * P;
-      if (order >= 1) rowV += bv.d[c] * P;
-      if (order >= 2) rowVV += bv.dd[c] * P;
+      row += bv.b[c] * P[c];
+      if constexpr (Order >= 1) rowV += bv.d[c] * P[c];
+      if constexpr (Order >= 2) rowVV += bv.dd[c] * P[c];
     }
     H += bu.b[a] * row;
-    if (order >= 1) {
+    if constexpr (Order >= 1) {
       Hu += bu.d[a] * row;
       Hv += bu.b[a] * rowV;
     }
-    if (order >= 2) {
+    if constexpr (Order >= 2) {
       Huu += bu.dd[a] * row;
       Huv += bu.d[a] * rowV;
       Hvv += bu.b[a] * rowVV;
     }
   }
-  Hu *= su;
-  Hv *= sv;
-  Huu *= su * su;
-  Huv *= su * sv;
-  Hvv *= sv * sv;
   // Quotient rule for P = H.xyz / w.
   const double w = H.w();
   out.p = H.head<3>() / w;
-  if (order < 1) return;
-  out.du = (Hu.head<3>() - Hu.w() * out.p) / w;
-  out.dv = (Hv.head<3>() - Hv.w() * out.p) / w;
-  if (order < 2) return;
-  out.duu = (Huu.head<3>() - 2 * Hu.w() * out.du - Huu.w() * out.p) / w;
-  out.dvv = (Hvv.head<3>() - 2 * Hv.w() * out.dv - Hvv.w() * out.p) / w;
-  out.duv = (Huv.head<3>() - Hu.w() * out.dv - Hv.w() * out.du - Huv.w() * out.p) / w;
+  if constexpr (Order >= 1) {
+    Hu *= su;
+    Hv *= sv;
+    out.du = (Hu.head<3>() - Hu.w() * out.p) / w;
+    out.dv = (Hv.head<3>() - Hv.w() * out.p) / w;
+  }
+  if constexpr (Order >= 2) {
+    Huu *= su * su;
+    Huv *= su * sv;
+    Hvv *= sv * sv;
+    out.duu = (Huu.head<3>() - 2 * Hu.w() * out.du - Huu.w() * out.p) / w;
+    out.dvv = (Hvv.head<3>() - 2 * Hv.w() * out.dv - Hvv.w() * out.p) / w;
+    out.duv = (Huv.head<3>() - Hu.w() * out.dv - Hv.w() * out.du - Huv.w() * out.p) / w;
+  }
+}
+
+}  // namespace
+
+void BezierPatches::evaluate(double u, double v, int order, PatchJet& out) const {
+  const int i = locate(uKnots_, u), j = locate(vKnots_, v);
+  const BezierPatch& p = patches_[i * countV() + j];
+  if (order <= 0)
+    evaluatePatch<0>(p, u, v, out);
+  else if (order == 1)
+    evaluatePatch<1>(p, u, v, out);
+  else
+    evaluatePatch<2>(p, u, v, out);
 }
 
 }  // namespace tracer

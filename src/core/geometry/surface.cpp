@@ -306,7 +306,7 @@ Surface Surface::fromBrep(const std::string& brep) {
   return fromFace(face);
 }
 
-Vec2 Surface::wrap(const Vec2& s) const {
+Vec2 Surface::wrapOutside(const Vec2& s) const {
   Vec2 r = s;
   // Over a pole: reflect across it and turn half a period in the other direction, once per
   // reflection. With poles at both ends the reflections unfold the direction into one of

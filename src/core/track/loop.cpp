@@ -27,15 +27,18 @@ bool acrossCrease(const IntersectionPair& pair, const Sample& a, const Sample& b
   return pair.a().base().crossesCrease(a.s, b.s) || pair.b().base().crossesCrease(a.sh, b.sh);
 }
 
-// True if the gap a-b ends within `reach` (3D) of an apex of either face at time t.
-bool nearApex(const IntersectionPair& pair, double t, const Sample& a, const Sample& b, double reach) {
+// True if the gap a-b ends within `reach` (3D) of a pole or an apex of either face at time t:
+// a row of the parametrisation collapsed to one point, where the samples' tangents, made from
+// the faces' parametric derivatives, turn. (A curve through a sphere's pole keeps its sample
+// at the pole, which the curve fit needs.)
+bool nearPoleOrApex(const IntersectionPair& pair, double t, const Sample& a, const Sample& b, double reach) {
   for (int face = 0; face < 2; ++face) {
     const DeformingSurface& d = face == 0 ? pair.a() : pair.b();
     const Surface& base = d.base();
     const Vec2& sa = face == 0 ? a.s : a.sh;
     for (int dir = 0; dir < 2; ++dir)
       for (int end = 0; end < 2; ++end) {
-        if (!base.apex(dir, end)) continue;
+        if (!base.apex(dir, end) && !base.pole(dir, end)) continue;
         Vec2 at = sa;
         at[dir] = end == 0 ? base.box().lower(dir) : base.box().upper(dir);
         const Vec3 apex = d.point(at, t);
@@ -46,16 +49,17 @@ bool nearApex(const IntersectionPair& pair, double t, const Sample& a, const Sam
 }
 
 bool needsInsertion(const IntersectionPair& pair, double t, const Sample& a, const Sample& b,
-                    const SpacingOptions& o, double kink, double floor) {
+                    const SpacingOptions& o, double cosTurning, double kink, double floor) {
   const double gap = (b.p - a.p).norm();
   if (gap > o.maxSpacing) return true;
-  if (turningAngle(a.tangent, b.tangent) <= o.maxTurning) return false;
+  if (turnsAtMost(a.tangent, b.tangent, cosTurning)) return false;
   // A gap below the floor (a kink's length) is not refined for turning. Where a face has no
   // normal (a cuspidal edge, a line where a partial derivative vanishes) the tangent is noise
   // there, and samples differing only in their parameters would be inserted at one 3D point
-  // until the passes run out; a tiny loop next to such a line would be given thousands. Only a
-  // cone's apex is refined further: the curve fit cuts the loop at the sample found there.
-  if (gap <= floor && !nearApex(pair, t, a, b, 1e3 * floor)) return false;
+  // until the passes run out; a tiny loop next to such a line would be given thousands. Only
+  // next to a pole or a cone's apex is a gap refined further: the curve fit needs the sample
+  // found there (it cuts the loop at an apex).
+  if (gap <= floor && !nearPoleOrApex(pair, t, a, b, 1e3 * floor)) return false;
   // A kink (a gap this short across a crease) may turn by any angle; a corner elsewhere (a cone's
   // apex) is refined, so that the curve fit finds it.
   return gap > kink || !acrossCrease(pair, a, b);
@@ -82,19 +86,18 @@ bool resampleLoop(const IntersectionPair& pair, double t, const SpacingOptions& 
   // Gaps below the floor are not refined for turning (see needsInsertion): a kink's length, or
   // two tolerances where that is longer.
   const double floor = std::max(kink, 2 * tolerance);
-  // Insertion: repeat until no gap violates a bound (each pass halves offending gaps).
+  const double cosTurning = std::cos(o.maxTurning);
+  // Insertion: repeat until no gap violates a bound (each pass halves offending gaps). A pass
+  // collects its midpoints first and rebuilds the loop only if there are any.
+  std::vector<std::pair<size_t, Sample>> inserts;  // (gap, midpoint)
   for (int pass = 0; pass < 30; ++pass) {
-    bool changed = false;
-    std::vector<Sample> out;
-    out.reserve(q.size() * 2);
+    inserts.clear();
     const size_t n = q.size();
     const size_t gaps = loop.closed ? n : (n == 0 ? 0 : n - 1);
-    for (size_t i = 0; i < n; ++i) {
-      out.push_back(q[i]);
-      if (i >= gaps) continue;
+    for (size_t i = 0; i < gaps; ++i) {
       const Sample& a = q[i];
       const Sample& b = q[(i + 1) % n];
-      if (!needsInsertion(pair, t, a, b, o, kink, floor)) continue;
+      if (!needsInsertion(pair, t, a, b, o, cosTurning, kink, floor)) continue;
       Sample m;
       if (!midpoint(pair, t, tolerance, a, b, m)) {
         // Across a crease (a kink of the curve) Newton on the bisecting plane can cycle between
@@ -103,12 +106,18 @@ bool resampleLoop(const IntersectionPair& pair, double t, const SpacingOptions& 
           continue;
         return false;
       }
-      out.push_back(m);
-      changed = true;
-      if (stats) ++stats->inserted;
+      inserts.emplace_back(i, m);
+    }
+    if (inserts.empty()) break;
+    if (stats) stats->inserted += static_cast<int>(inserts.size());
+    std::vector<Sample> out;
+    out.reserve(n + inserts.size());
+    size_t next = 0;
+    for (size_t i = 0; i < n; ++i) {
+      out.push_back(q[i]);
+      if (next < inserts.size() && inserts[next].first == i) out.push_back(inserts[next++].second);
     }
     q.swap(out);
-    if (!changed) break;
   }
   // Closed loops keep a minimal number of samples: split the longest gaps.
   while (loop.closed && q.size() >= 2 && static_cast<int>(q.size()) < o.minSamples) {
@@ -123,40 +132,40 @@ bool resampleLoop(const IntersectionPair& pair, double t, const SpacingOptions& 
     if (stats) ++stats->inserted;
   }
   // Deletion: drop a sample whose neighbours are close and whose removal keeps the bounds. One
-  // pass into a new vector: the previous neighbour of a sample is the last one kept, the next
-  // one is the following input sample (around a closed loop: the last input sample, the first kept).
+  // pass, compacting in place: the previous neighbour of a sample is the last one kept, the
+  // next one the following input sample (around a closed loop: the last input sample before
+  // anything is kept, the first kept one after the last).
   const size_t n = q.size();
-  std::vector<Sample> kept;
-  kept.reserve(n);
+  const double cosDeletion = std::cos(0.75 * o.maxTurning);
+  size_t kept = 0;
   for (size_t i = 0; i < n; ++i) {
-    const size_t remaining = kept.size() + (n - i);
+    const size_t remaining = kept + (n - i);
     const bool interior = loop.closed || (i > 0 && i + 1 < n);
-    if (remaining <= static_cast<size_t>(o.minSamples) || !interior) {
-      kept.push_back(q[i]);
-      continue;
+    bool drop = false;
+    if (remaining > static_cast<size_t>(o.minSamples) && interior) {
+      const Sample& prev = kept == 0 ? q[n - 1] : q[kept - 1];
+      const Sample& next = i + 1 < n ? q[i + 1] : q[0];
+      const bool crowded = std::min((q[i].p - prev.p).norm(), (next.p - q[i].p).norm()) < o.minSpacing;
+      // Keep a margin below the bounds so that deletion and insertion do not alternate. Where
+      // the neighbours are within two kink gaps of each other across a crease, the sample is
+      // one of a pile at a kink (samples drift into a crease from both sides and cross it to
+      // and fro): any turning goes. Neighbours within the floor are one point (where a face has
+      // no normal, see needsInsertion). Not at other corners: a curve through a cone's apex
+      // or a sphere's pole keeps its sample there.
+      const double span = (next.p - prev.p).norm();
+      drop = crowded && span <= 0.75 * o.maxSpacing &&
+             ((span <= floor && !nearPoleOrApex(pair, t, prev, next, 1e3 * floor)) ||
+              (span <= 2 * kink && acrossCrease(pair, prev, next)) ||
+              turnsAtMost(prev.tangent, next.tangent, cosDeletion));
     }
-    const Sample& prev = kept.empty() ? q[n - 1] : kept.back();
-    const Sample& next = i + 1 < n ? q[i + 1] : kept.front();
-    const bool crowded = std::min((q[i].p - prev.p).norm(), (next.p - q[i].p).norm()) < o.minSpacing;
-    // Keep a margin below the bounds so that deletion and insertion do not alternate. Where the
-    // neighbours are within two kink gaps of each other across a crease, the sample is one of a
-    // pile at a kink (samples drift into a crease from both sides and cross it to and fro): any
-    // turning goes. Neighbours within the floor are one point (where a face has no normal, see
-    // needsInsertion). Not at other corners: a curve through a cone's apex keeps its corner
-    // sample.
-    const double span = (next.p - prev.p).norm();
-    const bool allowed =
-        span <= 0.75 * o.maxSpacing &&
-        ((span <= floor && !nearApex(pair, t, prev, next, 1e3 * floor)) ||
-         (span <= 2 * kink && acrossCrease(pair, prev, next)) ||
-         turningAngle(prev.tangent, next.tangent) <= 0.75 * o.maxTurning);
-    if (crowded && allowed) {
+    if (drop) {
       if (stats) ++stats->deleted;
     } else {
-      kept.push_back(q[i]);
+      if (kept != i) q[kept] = q[i];
+      ++kept;
     }
   }
-  q.swap(kept);
+  q.resize(kept);
   return true;
 }
 
