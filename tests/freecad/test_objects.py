@@ -11,6 +11,7 @@ with Tracer.Tracker(shapeA, shapeB) over 101 frames, checked against FreeCAD its
 - the first contact against a bisection on BRepExtrema's distance of the two shapes.
 """
 
+import math
 import unittest
 
 import FreeCAD
@@ -177,6 +178,24 @@ class ObjectInput(unittest.TestCase):
         one = Tracer.Tracker(sphere.Faces[0], box.Faces[1], fieldA=Tracer.Translation(v), t0=0, t1=1)
         self.assertIsInstance(one, Tracer.Tracker)
         self.assertIsInstance(one.run(frames=3), Tracer.TrackResult)
+
+    def test_shape_at_a_tolerance_no_fit_reaches(self):
+        """A frame's shape at a tolerance no B-spline fit reaches (1e-13): each wire piece is its
+        exact samples joined by straight spans instead of an exception. At t = 0.4 the sphere
+        cuts the face x = 2 in one circle, of radius sqrt(0.25 - 0.2^2)."""
+        box = Part.makeBox(2, 2, 2)
+        sphere = Part.makeSphere(0.5, V(3, 1, 1))
+        res = Tracer.Tracker(sphere, box, fieldA=Tracer.Translation(V(-2, 0, 0)), t0=0, t1=1).run(frames=11)
+        shape = res.shape(4, tolerance=1e-13)
+        self.assertEqual(len(shape.Wires), 1)
+        curve = shape.Edges[0].Curve
+        self.assertEqual(curve.Degree, 1)  # the straight spans, not a fit
+        centre = V(2.2, 1, 1)
+        for p in curve.getPoles():  # the exact samples: on the sphere and the face
+            self.assertLess(abs((p - centre).Length - 0.5), 1e-6)
+            self.assertAlmostEqual(p.x, 2, delta=1e-6)
+        exact = 2 * math.pi * math.sqrt(0.25 - 0.2 ** 2)
+        self.assertAlmostEqual(sum(e.Length for e in shape.Edges), exact, delta=0.01 * exact)
 
     def test_curve_through_a_sphere_pole_has_a_shape_at_every_frame(self):
         """The GUI test's box and sphere: at t = 0.5 the sphere's centre lies on the face x = 2,

@@ -26,7 +26,7 @@ from .. import _core
 from .errors import InvalidInputError
 from .fields import Field, Morph, Poles, Static
 from .shapes import shape_from_brep
-from .tracking import Event, Loop, Tracker, _vector, _vectors
+from .tracking import Event, Loop, Tracker, _FrameFields, _vector, _vectors
 
 
 def _faces_of_list(items, what):
@@ -182,7 +182,7 @@ class Wire:
         return f"<Tracer.Wire {kind}, {len(self.pieces)} pieces on faces {self.faces}, {len(self)} samples>"
 
 
-class ObjectFrame:
+class ObjectFrame(_FrameFields):
     """The intersection at one time: `wires` and every pair's `loops` (made when first asked
     for), `verified` (every pair's frame verified and every curve continued across the shared
     edges it reaches), `wire_count`, `loop_count`, `unjoined`."""
@@ -216,12 +216,6 @@ class ObjectFrame:
             self._wires = [Wire(array, closed, [loops[p][l] for p, l, _ in pieces], [r for _, _, r in pieces])
                            for array, closed, pieces in self._core.frame_wires(self._index)]
         return self._wires
-
-    def __getattr__(self, name):
-        fields = self._fields
-        if name in fields:
-            return fields[name][self._index]
-        raise AttributeError(f"'ObjectFrame' object has no attribute {name!r}")
 
     def __repr__(self):
         return f"<Tracer.ObjectFrame t={self.time:.6g}, {self.wire_count} wires>"

@@ -122,7 +122,21 @@ class Loop:
         return f"<Tracer.Loop {kind}, {len(self)} samples, length {self.length():.6g}>"
 
 
-class Frame:
+class _FrameFields:
+    """The C++ frame's per-frame fields (loop_count, verified, ...) as attributes, by name. A
+    subclass sets `_fields` (name -> one value per frame) and `_index` (its frame)."""
+
+    __slots__ = ()
+
+    def __getattr__(self, name):
+        # Called only for names that are neither slots nor class attributes.
+        fields = self._fields
+        if name in fields:
+            return fields[name][self._index]
+        raise AttributeError(f"'{type(self).__name__}' object has no attribute {name!r}")
+
+
+class Frame(_FrameFields):
     """The curves at one time. `sample_time` is the time the samples are exact at: `time`,
     except for a frame at an event's very time, which shows the curves just after it.
     `loop_count` is len(loops) without making them. `loops` are made from the C++ result when
@@ -147,13 +161,6 @@ class Frame:
             self._loops = [Loop(core, i, j, array, closed, ends)
                            for j, (array, closed, ends) in enumerate(core.frame_loops(i))]
         return self._loops
-
-    def __getattr__(self, name):
-        # The C++ frame's other per-frame fields (loop_count, ...), by name.
-        fields = self._fields
-        if name in fields:
-            return fields[name][self._index]
-        raise AttributeError(f"'Frame' object has no attribute {name!r}")
 
     def __repr__(self):
         return f"<Tracer.Frame t={self.time:.6g}, {self.loop_count} loops>"

@@ -46,7 +46,7 @@ class OffsetField {
   virtual Vec2 targetParameter(const Vec2& s) const { return s; }
   // Fields affine in the base's point, U(s) = A x(s) + b (the exact normal offsets of spheres,
   // cylinders and planes): sets A and b and returns true; false for every other field.
-  virtual bool affineInPoint(Eigen::Matrix3d& A, Vec3& b) const { return false; }
+  virtual bool affineInPoint(Eigen::Matrix3d& /*A*/, Vec3& /*b*/) const { return false; }
 };
 
 using OffsetFieldPtr = std::shared_ptr<const OffsetField>;

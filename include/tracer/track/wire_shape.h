@@ -12,7 +12,11 @@ namespace tracer {
 // A compound of one TopoDS_Wire per wire of frame `frame`. The vertex at a join is the mean of
 // the two pieces' end points, with a tolerance covering both (they are within the join
 // distance). Where OCCT cannot make a piece's edge into the wire, the wire's edges go into the
-// compound loose (`loose` counts them).
-TopoDS_Compound wiresToCompound(const ShapeTrackResult& result, size_t frame, double tolerance, int* loose = nullptr);
+// compound loose (`loose` counts them). Where a piece cannot be fitted within the tolerance
+// (fitLoop raises NotConverged), it is its exact samples joined by straight spans, a degree-1
+// B-spline (`polylines` counts them), as loopsToCompound does for a loop; never an exception
+// for that.
+TopoDS_Compound wiresToCompound(const ShapeTrackResult& result, size_t frame, double tolerance, int* loose = nullptr,
+                                int* polylines = nullptr);
 
 }  // namespace tracer

@@ -22,7 +22,7 @@ IntersectionPair::IntersectionPair(std::shared_ptr<const DeformingSurface> a,
   size_ = std::min(a_->base().size(), b_->base().size());
 }
 
-void IntersectionPair::setConverged(Sample& q, double t, const DeformedD1& x, const DeformedD1& y) {
+void IntersectionPair::setConverged(Sample& q, double /*t*/, const DeformedD1& x, const DeformedD1& y) {
   q.p = 0.5 * (x.X + y.X);
   const Vec3 T = x.normal().cross(y.normal());
   if (T.norm() > 0) q.tangent = T.normalized();

@@ -282,16 +282,20 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
   // Frames i..j, with no event due before frame j, in one evolution: the frames before j are
   // made on the way (dense output: TrackOptions::denseFrames). Where the evolution fails, the
   // curves are seeded afresh at the first frame not made, and the rest go frame by frame.
+  // Frames from..to, each evolved to in its own evolution.
+  auto stepEach = [&](int from, int to) {
+    for (int k = from; k <= to; ++k) {
+      advance(times[k]);
+      frame(k, loops, t, vouched);
+    }
+  };
   auto advanceFrames = [&](int i, int j) {
     // A frame at or before the current time (an event at its very time was just applied) shows
     // the curves as they are, at their own time.
     for (; i <= j && !(dir * (times[i] - t) > 0); ++i) frame(i, loops, t, vouched);
     if (i > j) return;
     if (j == i || !vouched || !options_.denseFrames) {
-      for (int k = i; k <= j; ++k) {
-        advance(times[k]);
-        frame(k, loops, t, vouched);
-      }
+      stepEach(i, j);
       return;
     }
     PassedFrames passed;
@@ -312,10 +316,7 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
     t = times[first];
     h = options_.maxStep;
     frame(first, loops, t, vouched);
-    for (int k = first + 1; k <= j; ++k) {
-      advance(times[k]);
-      frame(k, loops, t, vouched);
-    }
+    stepEach(first + 1, j);
   };
   // Frames made by one evolution at most: progress is reported (and cancelling honoured) at
   // least this often.

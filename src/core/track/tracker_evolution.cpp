@@ -165,6 +165,35 @@ bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& itera
 
 namespace {
 
+// True if the samples x and y of one sample's two states lie across a crease of either face.
+bool crossedCrease(const IntersectionPair& pair, const Sample& x, const Sample& y) {
+  return pair.a().base().crossesCrease(x.s, y.s) || pair.b().base().crossesCrease(x.sh, y.sh);
+}
+
+// The number of gaps between neighbouring samples of a loop.
+size_t gapCount(size_t samples, bool closed) { return closed ? samples : (samples == 0 ? 0 : samples - 1); }
+
+// The first gap of a loop whose chord turned against the tangent between its samples `a` and
+// the same samples `b` later (a fold), or gapCount if none. Gaps with a sample outside the
+// faces (in[i] false; all inside if in is null) are skipped. The two samples of a kink lie
+// within kKinkGap of each other (loop.h), at one point up to their refinement: there the sign
+// of a chord is rounding, and only a sample crossing a crease counts.
+size_t firstFold(const IntersectionPair& pair, const std::vector<Sample>& a, const std::vector<Sample>& b,
+                 bool closed, const std::vector<bool>* in) {
+  const double kink = kKinkGap * pair.size();
+  const size_t n = a.size(), gaps = gapCount(n, closed);
+  for (size_t i = 0; i < gaps; ++i) {
+    const size_t j = (i + 1) % n;
+    if (in && (!(*in)[i] || !(*in)[j])) continue;
+    if ((a[j].p - a[i].p).norm() <= kink || (b[j].p - b[i].p).norm() <= kink) {
+      if (crossedCrease(pair, a[i], b[i]) || crossedCrease(pair, a[j], b[j])) return i;
+      continue;
+    }
+    if ((a[j].p - a[i].p).dot(a[i].tangent) * (b[j].p - b[i].p).dot(b[i].tangent) <= 0) return i;
+  }
+  return gaps;
+}
+
 // True if no sample overtook a neighbour: every chord keeps its direction along the tangent.
 // Near a transition point samples move fast against their spacing, and a step that is too
 // long can fold the sample polygon even though every sample lies on the curve.
@@ -176,35 +205,20 @@ namespace {
 // (the kink's other samples stay): it is dropped from the loop before and after the step (never
 // an end point of a segment, nor below three samples of a loop), and the order checked again.
 bool keepOrder(const IntersectionPair& pair, std::vector<Loop>& before, std::vector<Loop>& after) {
-  const double kink = kKinkGap * pair.size();
-  auto crossed = [&](const Sample& x, const Sample& y) {
-    return pair.a().base().crossesCrease(x.s, y.s) || pair.b().base().crossesCrease(x.sh, y.sh);
-  };
+  auto crossed = [&](const Sample& x, const Sample& y) { return crossedCrease(pair, x, y); };
   for (size_t k = 0; k < before.size(); ++k) {
     auto& a = before[k].samples;
     auto& b = after[k].samples;
     const bool closed = before[k].closed;
     for (size_t guard = 0; guard <= a.size(); ++guard) {
       const size_t n = a.size();
-      const size_t gaps = closed ? n : n - 1;
+      const size_t gaps = gapCount(n, closed);
       // Samples that left the faces beyond a moving end are dropped after the step (each tested
       // once: on a trimmed face the inside test is not free).
       std::vector<bool> in(n, true);
       if (!closed)
         for (size_t i = 0; i < n; ++i) in[i] = insideDomains(pair, b[i]);
-      size_t fold = gaps;
-      for (size_t i = 0; i < gaps && fold == gaps; ++i) {
-        const size_t j = (i + 1) % n;
-        if (!in[i] || !in[j]) continue;
-        // The two samples of a kink lie within kKinkGap of each other (loop.h), at one point up
-        // to their refinement: there the sign of a chord is rounding, and only a crossing counts.
-        if ((a[j].p - a[i].p).norm() <= kink || (b[j].p - b[i].p).norm() <= kink) {
-          if (crossed(a[i], b[i]) || crossed(a[j], b[j])) fold = i;
-          continue;
-        }
-        const double da = (a[j].p - a[i].p).dot(a[i].tangent), db = (b[j].p - b[i].p).dot(b[i].tangent);
-        if (da * db <= 0) fold = i;
-      }
+      const size_t fold = firstFold(pair, a, b, closed, &in);
       if (fold == gaps) break;
       if (n <= 3) return false;
       // A gap across the crease, before or after the step, holds the kink: either of its samples
@@ -353,19 +367,12 @@ bool Tracker::interpolateLoops(const std::vector<Loop>& before, const std::vecto
     for (size_t n = 0; n < all.size() && !failed; ++n) update(n);
   }
   if (failed) return false;
-  // No fold: every chord keeps its direction against the step's start (a kink's short gap,
-  // whose sign is rounding, excepted).
-  const double kink = kKinkGap * pair_->size();
-  for (size_t k = 0; k < out.size(); ++k) {
-    const auto& a = before[k].samples;
-    const auto& b = out[k].samples;
-    const size_t n = b.size(), gaps = out[k].closed ? n : n - 1;
-    for (size_t i = 0; i < gaps; ++i) {
-      const size_t j = (i + 1) % n;
-      if ((a[j].p - a[i].p).norm() <= kink || (b[j].p - b[i].p).norm() <= kink) continue;
-      if ((a[j].p - a[i].p).dot(a[i].tangent) * (b[j].p - b[i].p).dot(b[i].tangent) <= 0) return false;
-    }
-  }
+  // No fold: every chord keeps its direction against the step's start, as keepOrder asks of a
+  // step (here a fold is not mended: the step is taken again to the frame's time).
+  for (size_t k = 0; k < out.size(); ++k)
+    if (firstFold(*pair_, before[k].samples, out[k].samples, out[k].closed, nullptr) <
+        gapCount(out[k].samples.size(), out[k].closed))
+      return false;
   // The samples that left the faces beyond a moving end go, as after a step; one elsewhere
   // (thrown) fails the frame.
   try {

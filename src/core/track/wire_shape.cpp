@@ -4,6 +4,10 @@
 #include <BRepBuilderAPI_MakeWire.hxx>
 #include <BRep_Builder.hxx>
 #include <Precision.hxx>
+#include <Standard_Failure.hxx>
+#include <TColStd_Array1OfInteger.hxx>
+#include <TColStd_Array1OfReal.hxx>
+#include <TColgp_Array1OfPnt.hxx>
 #include <TopoDS_Vertex.hxx>
 #include <TopoDS_Wire.hxx>
 #include <gp_Pnt.hxx>
@@ -16,23 +20,61 @@ namespace {
 
 gp_Pnt pnt(const Vec3& p) { return gp_Pnt(p.x(), p.y(), p.z()); }
 
+// The piece's exact samples joined by straight spans: a degree-1 B-spline through them (points
+// closer than OCCT's confusion distance are one), parametrised by chord length. Null with fewer
+// than two distinct points.
+Handle(Geom_BSplineCurve) polyline(const Loop& loop) {
+  std::vector<gp_Pnt> pts;
+  for (const Sample& q : loop.samples)
+    if (pts.empty() || pts.back().Distance(pnt(q.p)) > 2 * Precision::Confusion()) pts.push_back(pnt(q.p));
+  if (loop.closed && pts.size() > 2 && pts.front().Distance(pts.back()) > 2 * Precision::Confusion())
+    pts.push_back(pts.front());
+  const int n = static_cast<int>(pts.size());
+  if (n < 2) return nullptr;
+  TColgp_Array1OfPnt poles(1, n);
+  TColStd_Array1OfReal knots(1, n);
+  TColStd_Array1OfInteger mults(1, n);
+  double u = 0;
+  for (int i = 1; i <= n; ++i) {
+    if (i > 1) u += pts[i - 1].Distance(pts[i - 2]);
+    poles(i) = pts[i - 1];
+    knots(i) = u;
+    mults(i) = (i == 1 || i == n) ? 2 : 1;
+  }
+  return new Geom_BSplineCurve(poles, knots, mults, 1);
+}
+
 }  // namespace
 
-TopoDS_Compound wiresToCompound(const ShapeTrackResult& result, size_t frame, double tolerance, int* loose) {
+TopoDS_Compound wiresToCompound(const ShapeTrackResult& result, size_t frame, double tolerance, int* loose,
+                                int* polylines) {
   BRep_Builder builder;
   TopoDS_Compound compound;
   builder.MakeCompound(compound);
   if (frame >= result.frames.size()) throw InvalidInput("wiresToCompound: frame index out of range");
   const std::vector<PairCurves> curves = result.curves(frame);
-  int looseEdges = 0;
+  int looseEdges = 0, polylinePieces = 0;
   for (const Wire& w : result.frames[frame].wires) {
     // The pieces' curves, and their first and last points in the wire's order.
     std::vector<Handle(Geom_BSplineCurve)> fitted;
     std::vector<Vec3> starts, ends;
     for (const WirePiece& p : w.pieces) {
       Loop copy = (*curves[p.pair].loops)[p.loop];
-      const CurveFit fit = fitLoop(*result.pairGeometry[p.pair], curves[p.pair].sampleTime, copy, tolerance);
-      fitted.push_back(fit.curve);
+      Handle(Geom_BSplineCurve) curve;
+      try {
+        curve = fitLoop(*result.pairGeometry[p.pair], curves[p.pair].sampleTime, copy, tolerance).curve;
+      } catch (const Error&) {
+      } catch (const Standard_Failure&) {
+      }
+      if (curve.IsNull()) {
+        // No smooth fit within the tolerance (a corner the loop does not mark, a sample next to
+        // a singular point): the exact samples joined by straight spans, counted.
+        copy = (*curves[p.pair].loops)[p.loop];
+        curve = polyline(copy);
+        if (curve.IsNull()) throw NotConverged("wiresToCompound: a wire piece has fewer than two distinct points");
+        ++polylinePieces;
+      }
+      fitted.push_back(curve);
       const Vec3 a = copy.samples.front().p, b = copy.samples.back().p;
       starts.push_back(p.reversed ? b : a);
       ends.push_back(p.reversed ? a : b);
@@ -86,6 +128,7 @@ TopoDS_Compound wiresToCompound(const ShapeTrackResult& result, size_t frame, do
     }
   }
   if (loose) *loose = looseEdges;
+  if (polylines) *polylines = polylinePieces;
   return compound;
 }
 
