@@ -136,6 +136,20 @@ class IssueCases(unittest.TestCase):
                 tool.face = bspline_of(tool.face)
                 self.check(scenario(name, cone, tool, static=True), name)
 
+    def test_cone_and_sphere_as_rational_bsplines_brought_from_far_apart(self):
+        # The issue's "brought together by a translation from far apart" class, on the static
+        # pair above: the sphere starts clear of the cone, passes the static position at t = 0.5
+        # and leaves on the other side, so that every curve is born at an event.
+        cone = bspline_of(Part.makeCone(0, 0.7, 3).Faces[0])
+        c = (0.35, 0.65, 1.3)
+        d = tools.unit((-1.0, -0.3, 0.2))
+        start = [c[k] + 4.0 * d[k] for k in range(3)]
+        for axis, name in (((0, 0, 1), "poles off the cone"), ((1, 0, 0), "poles on the cone")):
+            with self.subTest(sphere=name):
+                tool = tools.Sphere(start, 0.8, axis=axis, velocity=[2 * (c[k] - start[k]) for k in range(3)])
+                tool.face = bspline_of(tool.face)
+                self.check(scenario(f"far {name}", cone, tool), f"from far apart, {name}")
+
 
 if __name__ == "__main__":
     unittest.main()
