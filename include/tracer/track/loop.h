@@ -25,6 +25,15 @@ struct Loop {
   CurveEnd ends[2];
   // 3D length of the sample polygon (closing chord included for a closed loop).
   double polygonLength() const;
+  // The end on a boundary curve that sample i moves on, or an end with side -1: ends[0] for
+  // the first sample of a segment, ends[1] for its last where that end is on a boundary (which
+  // wins for a segment of one sample).
+  CurveEnd endAt(size_t i) const {
+    CurveEnd e;
+    if (!closed && i == 0) e = ends[0];
+    if (!closed && i + 1 == samples.size() && ends[1].onBoundary()) e = ends[1];
+    return e;
+  }
 };
 
 // Bounds on the sampling of a loop. Gaps and turning are measured between neighbours.
@@ -46,13 +55,17 @@ struct ResampleStats {
 };
 
 // Inserts samples (refined midpoints) where a gap or turning exceeds its bound (turning only
-// on gaps longer than kKinkGap, or two tolerances if that is longer, except next to a pole or a cone's
-// apex), and deletes samples that are closer than minSpacing to a neighbour where that keeps
-// every bound (or where the neighbours are within that floor of each other). Linear in the
-// number of samples per pass.
+// on gaps longer than kKinkGap, or two tolerances if that is longer, except next to a pole or
+// a cone's apex), and deletes samples that are closer than minSpacing to a neighbour where
+// that keeps every bound (or where the neighbours are within that floor of each other).
+// Linear in the number of samples per pass.
 // Returns false if an inserted sample cannot be refined onto the intersection.
 bool resampleLoop(const IntersectionPair& pair, double t, const SpacingOptions& options,
                   double tolerance, Loop& loop, ResampleStats* stats = nullptr);
+
+// True if the gap between samples a and b (neighbours, or one sample's states before and after a
+// step) crosses a crease of either face (a C0 knot line).
+bool acrossCrease(const IntersectionPair& pair, const Sample& a, const Sample& b);
 
 // Angle between two unit tangents, in radians.
 double turningAngle(const Vec3& a, const Vec3& b);

@@ -13,9 +13,8 @@ namespace tracer {
 // the two pieces' end points, with a tolerance covering both (they are within the join
 // distance). Where OCCT cannot make a piece's edge into the wire, the wire's edges go into the
 // compound loose (`loose` counts them). Where a piece cannot be fitted within the tolerance
-// (fitLoop raises NotConverged), it is its exact samples joined by straight spans, a degree-1
-// B-spline (`polylines` counts them), as loopsToCompound does for a loop; never an exception
-// for that.
+// (fitLoop raises), it is its exact samples joined by straight spans, a degree-1 B-spline
+// (`polylines` counts them), as loopsToCompound does for a loop; never an exception for that.
 TopoDS_Compound wiresToCompound(const ShapeTrackResult& result, size_t frame, double tolerance, int* loose = nullptr,
                                 int* polylines = nullptr);
 

@@ -20,12 +20,11 @@ double turningAngle(const Vec3& a, const Vec3& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));
 }
 
-namespace {
-
-// True if the gap a-b crosses a crease of either face (a C0 knot line).
 bool acrossCrease(const IntersectionPair& pair, const Sample& a, const Sample& b) {
   return pair.a().base().crossesCrease(a.s, b.s) || pair.b().base().crossesCrease(a.sh, b.sh);
 }
+
+namespace {
 
 // True if the gap a-b ends within `reach` (3D) of a pole or an apex of either face at time t:
 // a row of the parametrisation collapsed to one point, where the samples' tangents, made from
@@ -41,8 +40,8 @@ bool nearPoleOrApex(const IntersectionPair& pair, double t, const Sample& a, con
         if (!base.apex(dir, end) && !base.pole(dir, end)) continue;
         Vec2 at = sa;
         at[dir] = end == 0 ? base.box().lower(dir) : base.box().upper(dir);
-        const Vec3 apex = d.point(at, t);
-        if ((a.p - apex).norm() <= reach || (b.p - apex).norm() <= reach) return true;
+        const Vec3 point = d.point(at, t);
+        if ((a.p - point).norm() <= reach || (b.p - point).norm() <= reach) return true;
       }
   }
   return false;

@@ -279,9 +279,6 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
     h = options_.maxStep;
   };
 
-  // Frames i..j, with no event due before frame j, in one evolution: the frames before j are
-  // made on the way (dense output: TrackOptions::denseFrames). Where the evolution fails, the
-  // curves are seeded afresh at the first frame not made, and the rest go frame by frame.
   // Frames from..to, each evolved to in its own evolution.
   auto stepEach = [&](int from, int to) {
     for (int k = from; k <= to; ++k) {
@@ -289,6 +286,9 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
       frame(k, loops, t, vouched);
     }
   };
+  // Frames i..j, with no event due before frame j, in one evolution: the frames before j are
+  // made on the way (dense output: TrackOptions::denseFrames). Where the evolution fails, the
+  // curves are seeded afresh at the first frame not made, and the rest go frame by frame.
   auto advanceFrames = [&](int i, int j) {
     // A frame at or before the current time (an event at its very time was just applied) shows
     // the curves as they are, at their own time.

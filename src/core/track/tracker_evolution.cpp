@@ -31,10 +31,7 @@ bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& itera
   for (Loop& l : loops) {
     for (size_t i = 0; i < l.samples.size(); ++i) {
       all.push_back(&l.samples[i]);
-      CurveEnd e;
-      if (!l.closed && i == 0) e = l.ends[0];
-      if (!l.closed && i + 1 == l.samples.size() && l.ends[1].onBoundary()) e = l.ends[1];
-      endOf.push_back(e);
+      endOf.push_back(l.endAt(i));
     }
   }
   std::atomic<bool> failed{false};
@@ -165,11 +162,6 @@ bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& itera
 
 namespace {
 
-// True if the samples x and y of one sample's two states lie across a crease of either face.
-bool crossedCrease(const IntersectionPair& pair, const Sample& x, const Sample& y) {
-  return pair.a().base().crossesCrease(x.s, y.s) || pair.b().base().crossesCrease(x.sh, y.sh);
-}
-
 // The number of gaps between neighbouring samples of a loop.
 size_t gapCount(size_t samples, bool closed) { return closed ? samples : (samples == 0 ? 0 : samples - 1); }
 
@@ -186,7 +178,7 @@ size_t firstFold(const IntersectionPair& pair, const std::vector<Sample>& a, con
     const size_t j = (i + 1) % n;
     if (in && (!(*in)[i] || !(*in)[j])) continue;
     if ((a[j].p - a[i].p).norm() <= kink || (b[j].p - b[i].p).norm() <= kink) {
-      if (crossedCrease(pair, a[i], b[i]) || crossedCrease(pair, a[j], b[j])) return i;
+      if (acrossCrease(pair, a[i], b[i]) || acrossCrease(pair, a[j], b[j])) return i;
       continue;
     }
     if ((a[j].p - a[i].p).dot(a[i].tangent) * (b[j].p - b[i].p).dot(b[i].tangent) <= 0) return i;
@@ -205,7 +197,6 @@ size_t firstFold(const IntersectionPair& pair, const std::vector<Sample>& a, con
 // (the kink's other samples stay): it is dropped from the loop before and after the step (never
 // an end point of a segment, nor below three samples of a loop), and the order checked again.
 bool keepOrder(const IntersectionPair& pair, std::vector<Loop>& before, std::vector<Loop>& after) {
-  auto crossed = [&](const Sample& x, const Sample& y) { return crossedCrease(pair, x, y); };
   for (size_t k = 0; k < before.size(); ++k) {
     auto& a = before[k].samples;
     auto& b = after[k].samples;
@@ -225,10 +216,10 @@ bool keepOrder(const IntersectionPair& pair, std::vector<Loop>& before, std::vec
       // may go (the two of a kink can also be in the wrong order from the start: the march
       // leaves them at one point, each evaluated on the side rounding gives).
       const size_t i = fold, j = (fold + 1) % n;
-      const bool straddles = crossed(a[i], a[j]) || crossed(b[i], b[j]);
+      const bool straddles = acrossCrease(pair, a[i], a[j]) || acrossCrease(pair, b[i], b[j]);
       size_t drop = n;
       for (size_t c : {j, i})
-        if ((closed || (c > 0 && c + 1 < n)) && (straddles || crossed(a[c], b[c]))) drop = c;
+        if ((closed || (c > 0 && c + 1 < n)) && (straddles || acrossCrease(pair, a[c], b[c]))) drop = c;
       if (drop == n) return false;
       a.erase(a.begin() + static_cast<long>(drop));
       b.erase(b.begin() + static_cast<long>(drop));
@@ -321,18 +312,15 @@ bool Tracker::interpolateLoops(const std::vector<Loop>& before, const std::vecto
     for (size_t i = 0; i < out[k].samples.size(); ++i) all.emplace_back(k, i);
   std::atomic<bool> failed{false};
   // A sample's parameters at tf: the cubic Hermite interpolant of both ends and their
-  // velocities (at t the step's own, left in lastDs; at t + dt from the jets the refinement
-  // left), whose error is O(dt^4), so refinement mostly only confirms; else the quadratic with
+  // velocities (at t the step's own, left in lastDs; at t + dt those of velocitiesAt), whose
+  // error is O(dt^4), so refinement mostly only confirms; else the quadratic with
   // the velocity at t alone, or the chord where the step had none (a pole's side, a crease, an
   // end point on a boundary curve).
   auto update = [&](size_t n) {
     const auto [k, i] = all[n];
     const Sample &q0 = before[k].samples[i], &q1 = after[k].samples[i];
     Sample& q = out[k].samples[i];
-    const Loop& l = after[k];
-    CurveEnd end;
-    if (!l.closed && i == 0) end = l.ends[0];
-    if (!l.closed && i + 1 == l.samples.size() && l.ends[1].onBoundary()) end = l.ends[1];
+    const CurveEnd end = after[k].endAt(i);
     const Vec2 ds = A.delta(q0.s, q1.s), dsh = B.delta(q0.sh, q1.sh);
     const bool quadratic = q1.lastStep != 0 && !end.onBoundary();
     const Velocity& v1 = atEnd[k][i];
