@@ -66,7 +66,12 @@ int run(int argc, char** argv) {
   const int threads = static_cast<int>(tbb::info::default_concurrency());
   for (int th : {1, threads}) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, th);
-    const tracer::Tracker tr(a, b, 0, 1);
+    tracer::TrackOptions options;
+    // To compare: TRACER_DENSE=0 steps to every frame (TrackOptions::denseFrames off),
+    // TRACER_MAXSTEP sets TrackOptions::maxStep.
+    if (const char* dense = std::getenv("TRACER_DENSE")) options.denseFrames = std::atoi(dense) != 0;
+    if (const char* h = std::getenv("TRACER_MAXSTEP")) options.maxStep = std::atof(h);
+    const tracer::Tracker tr(a, b, 0, 1, options);
     for (int r = 0; r < repeats; ++r) {
       const double c0 = tracer::bench::cpuSeconds(), w0 = wall();
       const tracer::TrackResult res = tr.run(tr.evenTimes(frames));

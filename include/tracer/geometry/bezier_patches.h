@@ -9,6 +9,7 @@
 #include <Geom_BSplineSurface.hxx>
 
 #include <Eigen/Core>
+#include <array>
 #include <vector>
 
 #include "tracer/core/types.h"
@@ -17,12 +18,19 @@ namespace tracer {
 
 using Vec4 = Eigen::Vector4d;
 
+struct PatchJet;
+struct BezierPatch;
+// Evaluates a patch at (u, v) of its knot span, to one derivative order.
+using PatchEvaluator = void (*)(const BezierPatch&, double, double, PatchJet&);
+
 struct BezierPatch {
   int degreeU = 0, degreeV = 0;
   double u0 = 0, u1 = 1, v0 = 0, v1 = 1;  // the patch's knot span
   // (degreeU + 1) x (degreeV + 1) homogeneous control points (w x, w y, w z, w), row i = u index.
   std::vector<Vec4> poles;
   const Vec4& pole(int i, int j) const { return poles[i * (degreeV + 1) + j]; }
+  // Its evaluation of derivative orders 0, 1 and 2 (chosen for its degrees by BezierPatches).
+  std::array<PatchEvaluator, 3> evaluators{};
 };
 
 // Position and derivatives up to second order (second ones only when asked).

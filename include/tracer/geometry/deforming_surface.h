@@ -81,6 +81,10 @@ class DeformingSurface {
 
   Surface base_;
   OffsetFieldPtr field_;
+  // The field's kind and, for a translation, its vector: read on every evaluation, which for
+  // the commonest fields needs no call into the field.
+  FieldKind kind_ = FieldKind::Static;
+  Vec3 shift_ = Vec3::Zero();
   RigidMotionPtr motion_;
 };
 

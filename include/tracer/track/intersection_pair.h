@@ -7,6 +7,7 @@
 
 #include <limits>
 #include <memory>
+#include <utility>
 
 #include "tracer/core/types.h"
 #include "tracer/geometry/deforming_surface.h"
@@ -19,10 +20,6 @@ struct Sample {
   Vec2 sh = Vec2::Zero();  // parameters on B
   Vec3 p = Vec3::Zero();   // 3D point: the midpoint of X(s,t) and X^(s^,t)
   Vec3 tangent = Vec3::Zero();  // unit tangent N x N^ / |N x N^| (consistent along a loop)
-  // Parameter velocity of the previous evolution step and that step's dt (0: none), for the
-  // two-step (Adams-Bashforth) predictor.
-  Vec2 lastDs = Vec2::Zero(), lastDsh = Vec2::Zero();
-  double lastStep = 0;
 };
 
 // Which evolution vector field moves the intersection points (paper §2).
@@ -67,7 +64,9 @@ class IntersectionPair {
 
   // Minimum-norm Gauss-Newton on d(s, s^) = 0 at fixed t (equivalent to Algorithm 2, with
   // quadratic convergence). Updates q (parameters wrapped, p and tangent set) in place.
-  RefineResult refine(Sample& q, double t, double tolerance, int maxIterations) const;
+  // Where it converges, jets (if not null) receives both surfaces' derivatives at the result.
+  RefineResult refine(Sample& q, double t, double tolerance, int maxIterations,
+                      std::pair<DeformedD1, DeformedD1>* jets = nullptr) const;
 
   // Newton on d = 0 together with (X - c).n = 0: the intersection point on the plane through c
   // with normal n. Used to measure how far a fitted curve is from the exact intersection.

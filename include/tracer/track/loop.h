@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "tracer/track/intersection_pair.h"
@@ -17,12 +18,35 @@ struct CurveEnd {
   bool onBoundary() const { return side >= 0; }
 };
 
+// What the evolution knows of a sample beyond its place on the curve, kept beside the loop's
+// samples (Loop::motion) so that a sample stays a point of the curve and nothing more. An entry
+// holds only at the very parameters and time it was made for (at()): anything that moves, adds
+// or removes samples leaves entries that no longer hold, and the next step finds them out.
+struct SampleMotion {
+  Vec2 s = Vec2::Zero(), sh = Vec2::Zero();
+  double t = std::numeric_limits<double>::quiet_NaN();  // where and when it holds (NaN: nowhere)
+  // The parameter velocity the step that arrived here started with, and that step's dt (0:
+  // none): the history of the two-step (Adams-Bashforth) predictor.
+  Vec2 lastDs = Vec2::Zero(), lastDsh = Vec2::Zero();
+  double lastStep = 0;
+  // The evolution velocity here, where the step found it (from the jets its refinement ended
+  // with), so that the next step and the dense frames need not evaluate both surfaces again.
+  bool hasVelocity = false;
+  Velocity v;
+  bool singularA = false, singularB = false;    // that side is near a pole of its parametrisation
+  EvolutionField field = EvolutionField::Zeta;  // the field v was found with
+  bool at(const Sample& q, double time) const { return t == time && s == q.s && sh == q.sh; }
+};
+
 struct Loop {
   std::vector<Sample> samples;  // in order along the curve; a closed loop does not repeat its first
   bool closed = true;
   // For an open segment: ends[0] is at samples.front(), ends[1] at samples.back(). Unused
   // for a closed loop.
   CurveEnd ends[2];
+  // The evolution's knowledge of the samples (tracker_evolution.cpp), in their order where the
+  // last step left them (each entry says where it holds); empty in a result's frames.
+  std::vector<SampleMotion> motion;
   // 3D length of the sample polygon (closing chord included for a closed loop).
   double polygonLength() const;
   // The end on a boundary curve that sample i moves on, or an end with side -1: ends[0] for

@@ -50,7 +50,7 @@ struct TrackOptions {
   double tolerance = 1e-7;             // every reported sample has |X^ - X| below this
   EvolutionField field = EvolutionField::Zeta;  // evolution vector field (paper §2)
   SpacingOptions spacing{-1, -1, 0.2, 8};        // maxSpacing/minSpacing <= 0: size / 20, / 200
-  double maxStep = 0;                  // largest time step; 0: |t1 - t0| / 100
+  double maxStep = 0;                  // largest time step; 0: |t1 - t0| / 100, at most 5 frames
   double minStep = 0;                  // smallest before giving up; 0: |t1 - t0| * 1e-12
   int maxRefineIterations = 6;         // a step whose refinement needs more is retried smaller
   long maxRejectedSteps = 400;         // per evolution between events: past it, seed afresh
@@ -246,6 +246,10 @@ class Tracker {
   double t0_, t1_;
   TrackOptions options_;
   mutable std::vector<double> transitionTimes_;  // of the current run, for step control
+  // The current run's largest time step: options_.maxStep, or where that was left to the
+  // tracker (0), also no longer than kFramesPerStep frame spacings (see run()).
+  mutable double maxStep_ = 0;
+  bool autoMaxStep_ = false;
 };
 
 TrackResult track(std::shared_ptr<const DeformingSurface> a, std::shared_ptr<const DeformingSurface> b,

@@ -76,6 +76,9 @@ int locate(const std::vector<double>& knots, double x) {
   return static_cast<int>(it - knots.begin()) - 1;
 }
 
+template <int Order>
+PatchEvaluator evaluatorFor(int du, int dv);  // below, beside the evaluations
+
 }  // namespace
 
 BezierPatches::BezierPatches(const Handle(Geom_BSplineSurface)& surface) {
@@ -103,6 +106,8 @@ BezierPatches::BezierPatches(const Handle(Geom_BSplineSurface)& surface) {
       p.degreeV = b->VDegree();
       p.u0 = uKnots_[i], p.u1 = uKnots_[i + 1];
       p.v0 = vKnots_[j], p.v1 = vKnots_[j + 1];
+      p.evaluators = {evaluatorFor<0>(p.degreeU, p.degreeV), evaluatorFor<1>(p.degreeU, p.degreeV),
+                      evaluatorFor<2>(p.degreeU, p.degreeV)};
       p.poles.resize(static_cast<size_t>(p.degreeU + 1) * (p.degreeV + 1));
       for (int a = 0; a <= p.degreeU; ++a) {
         for (int c = 0; c <= p.degreeV; ++c) {
@@ -120,19 +125,48 @@ int BezierPatches::locateV(double v) const { return locate(vKnots_, v); }
 
 namespace {
 
+// The closed-form Bernstein bases of degree N <= 3 (as bernstein() above), known at compile time.
+template <int N>
+void fixedBasis(double x, double* b, double* d, double* dd) {
+  const double y = 1 - x;
+  if constexpr (N == 1) {
+    b[0] = y, b[1] = x;
+    d[0] = -1, d[1] = 1;
+    dd[0] = dd[1] = 0;
+  } else if constexpr (N == 2) {
+    b[0] = y * y, b[1] = 2 * x * y, b[2] = x * x;
+    d[0] = -2 * y, d[1] = 2 * (y - x), d[2] = 2 * x;
+    dd[0] = 2, dd[1] = -4, dd[2] = 2;
+  } else {
+    static_assert(N == 3);
+    b[0] = y * y * y, b[1] = 3 * x * y * y, b[2] = 3 * x * x * y, b[3] = x * x * x;
+    d[0] = -3 * y * y, d[1] = 3 * y * (y - 2 * x), d[2] = 3 * x * (2 * y - x), d[3] = 3 * x * x;
+    dd[0] = 6 * y, dd[1] = 6 * (x - 2 * y), dd[2] = 6 * (y - 2 * x), dd[3] = 6 * x;
+  }
+}
+
 // The homogeneous sums of one patch and the quotient rule, for a derivative order known at
-// compile time (the branches on it leave the inner loops).
-template <int Order>
+// compile time (the branches on it leave the inner loops), and for degrees known at compile
+// time where DU, DV > 0 (the loops unrolled; 0: the patch's own degrees). The sums are taken in
+// the same order either way, so both give the same bits.
+template <int Order, int DU = 0, int DV = 0>
 void evaluatePatch(const BezierPatch& p, double u, double v, PatchJet& out) {
   const double su = 1 / (p.u1 - p.u0), sv = 1 / (p.v1 - p.v0);
+  const int du = DU > 0 ? DU : p.degreeU, dv = DV > 0 ? DV : p.degreeV;
   Basis bu, bv;
-  bernstein(p.degreeU, (u - p.u0) * su, Order, bu);
-  bernstein(p.degreeV, (v - p.v0) * sv, Order, bv);
+  if constexpr (DU > 0)
+    fixedBasis<DU>((u - p.u0) * su, bu.b, bu.d, bu.dd);
+  else
+    bernstein(du, (u - p.u0) * su, Order, bu);
+  if constexpr (DV > 0)
+    fixedBasis<DV>((v - p.v0) * sv, bv.b, bv.d, bv.dd);
+  else
+    bernstein(dv, (v - p.v0) * sv, Order, bv);
   // Homogeneous sums H, H_u, H_v, H_uu, H_uv, H_vv.
   Vec4 H = Vec4::Zero(), Hu = Vec4::Zero(), Hv = Vec4::Zero();
   Vec4 Huu = Vec4::Zero(), Huv = Vec4::Zero(), Hvv = Vec4::Zero();
-  const int nv = p.degreeV + 1;
-  for (int a = 0; a <= p.degreeU; ++a) {
+  const int nv = dv + 1;
+  for (int a = 0; a <= du; ++a) {
     Vec4 row = Vec4::Zero(), rowV = Vec4::Zero(), rowVV = Vec4::Zero();
     const Vec4* P = &p.poles[a * nv];
     for (int c = 0; c < nv; ++c) {
@@ -170,17 +204,24 @@ void evaluatePatch(const BezierPatch& p, double u, double v, PatchJet& out) {
   }
 }
 
+// The evaluator of order `Order` for a patch of degrees (du, dv): unrolled for the degrees up to
+// 3 (planes, quadrics, bicubic sheets), else the general loops.
+template <int Order>
+PatchEvaluator evaluatorFor(int du, int dv) {
+  static constexpr PatchEvaluator kFixed[3][3] = {
+      {evaluatePatch<Order, 1, 1>, evaluatePatch<Order, 1, 2>, evaluatePatch<Order, 1, 3>},
+      {evaluatePatch<Order, 2, 1>, evaluatePatch<Order, 2, 2>, evaluatePatch<Order, 2, 3>},
+      {evaluatePatch<Order, 3, 1>, evaluatePatch<Order, 3, 2>, evaluatePatch<Order, 3, 3>}};
+  if (du >= 1 && du <= 3 && dv >= 1 && dv <= 3) return kFixed[du - 1][dv - 1];
+  return evaluatePatch<Order>;
+}
+
 }  // namespace
 
 void BezierPatches::evaluate(double u, double v, int order, PatchJet& out) const {
   const int i = locate(uKnots_, u), j = locate(vKnots_, v);
   const BezierPatch& p = patches_[i * countV() + j];
-  if (order <= 0)
-    evaluatePatch<0>(p, u, v, out);
-  else if (order == 1)
-    evaluatePatch<1>(p, u, v, out);
-  else
-    evaluatePatch<2>(p, u, v, out);
+  p.evaluators[std::clamp(order, 0, 2)](p, u, v, out);
 }
 
 }  // namespace tracer

@@ -1,5 +1,7 @@
 #include "tracer/geometry/deforming_surface.h"
 
+#include "tracer/geometry/bezier_patches.h"
+
 #include <BSplCLib.hxx>
 #include <Standard_Failure.hxx>
 #include <TColStd_Array1OfInteger.hxx>
@@ -50,6 +52,8 @@ DeformingSurface::DeformingSurface(Surface base, OffsetFieldPtr field, RigidMoti
                                    bool requireTransversal)
     : base_(std::move(base)), field_(std::move(field)), motion_(std::move(motion)) {
   if (!field_) throw InvalidInput("DeformingSurface: no offset field");
+  kind_ = field_->kind();
+  shift_ = field_->constant();
   if (motion_) {
     const FieldKind k = field_->kind();
     if (k == FieldKind::Translation)
@@ -74,6 +78,19 @@ Vec3 DeformingSurface::point(const Vec2& s, double t) const {
 }
 
 DeformedD1 DeformingSurface::d1(const Vec2& s, double t) const {
+  if (!motion_ && (kind_ == FieldKind::Static || kind_ == FieldKind::Translation)) {
+    // The commonest surfaces, and the evolution's innermost call: the patch's jet straight into
+    // the result (for a static surface shift_ is zero).
+    const Vec2 w = base_.wrap(s);
+    PatchJet j;
+    base_.patches().evaluate(w.x(), w.y(), 1, j);
+    DeformedD1 r;
+    r.X = kind_ == FieldKind::Static ? j.p : Vec3(j.p + t * shift_);
+    r.X0 = j.du;
+    r.X1 = j.dv;
+    r.U = shift_;
+    return r;
+  }
   DeformedD1 r = bodyD1(s, t);
   if (!motion_) return r;
   // X = R Y + p: X_i = R Y_i, X_t = omega k x (X - c) + v k + R Y_t.
@@ -101,8 +118,12 @@ DeformedD2 DeformingSurface::d2(const Vec2& s, double t) const {
 DeformedD1 DeformingSurface::bodyD1(const Vec2& s, double t) const {
   const SurfaceD1 x = base_.d1(s);
   DeformedD1 r;
-  if (field_->kind() == FieldKind::Static) {
+  if (kind_ == FieldKind::Static) {
     r.X = x.p, r.X0 = x.du, r.X1 = x.dv, r.U.setZero();
+    return r;
+  }
+  if (kind_ == FieldKind::Translation) {  // U constant, its derivatives zero
+    r.X = x.p + t * shift_, r.X0 = x.du, r.X1 = x.dv, r.U = shift_;
     return r;
   }
   const FieldD1 u = field_->d1(base_.wrap(s));

@@ -352,6 +352,7 @@ Vec2 Surface::delta(const Vec2& a, const Vec2& b) const {
 }
 
 bool Surface::crossesCrease(const Vec2& a, const Vec2& b) const {
+  if (creases_[0].empty() && creases_[1].empty()) return false;
   const Vec2 d = delta(a, b);
   for (int dir = 0; dir < 2; ++dir) {
     const double x0 = a[dir], x1 = a[dir] + d[dir], lo = std::min(x0, x1), hi = std::max(x0, x1);

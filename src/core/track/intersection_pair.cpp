@@ -148,7 +148,8 @@ bool IntersectionPair::velocity(const DeformedD1& x, const DeformedD1& y, Evolut
   return false;
 }
 
-RefineResult IntersectionPair::refine(Sample& q, double t, double tolerance, int maxIterations) const {
+RefineResult IntersectionPair::refine(Sample& q, double t, double tolerance, int maxIterations,
+                                      std::pair<DeformedD1, DeformedD1>* jets) const {
   RefineResult r;
   for (int it = 0;; ++it) {
     const DeformedD1 x = a_->d1(q.s, t), y = b_->d1(q.sh, t);
@@ -159,6 +160,7 @@ RefineResult IntersectionPair::refine(Sample& q, double t, double tolerance, int
     if (!std::isfinite(r.residual)) return r;
     if (r.residual <= tolerance) {
       setConverged(q, t, x, y);
+      if (jets) *jets = {x, y};
       r.converged = true;
       return r;
     }
@@ -168,9 +170,13 @@ RefineResult IntersectionPair::refine(Sample& q, double t, double tolerance, int
     J << -x.X0, -x.X1, y.X0, y.X1;
     const Eigen::Matrix3d JJt = J * J.transpose();
     // Coincident tangent planes make J J^T singular (rank 2).
-    const double det = JJt.determinant();
-    if (!(det > 1e-14 * JJt.trace() * JJt.trace() * JJt.trace())) return r;
-    const Eigen::Vector4d delta = -J.transpose() * (JJt.inverse() * d);
+    Eigen::Matrix3d inverse;
+    double det = 0;
+    bool invertible = false;
+    JJt.computeInverseAndDetWithCheck(inverse, det, invertible, 0.0);  // one cofactor pass for both
+    const double trace = JJt.trace();
+    if (!(det > 1e-14 * trace * trace * trace)) return r;
+    const Eigen::Vector4d delta = -J.transpose() * (inverse * d);
     if (!delta.allFinite()) return r;
     q.s = a_->base().wrap(q.s + delta.head<2>());
     q.sh = b_->base().wrap(q.sh + delta.tail<2>());

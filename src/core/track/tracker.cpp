@@ -82,7 +82,9 @@ Tracker::Tracker(std::shared_ptr<const DeformingSurface> a, std::shared_ptr<cons
   if (!(sp.maxTurning > 0) || sp.minSpacing >= sp.maxSpacing)
     throw InvalidInput("Tracker: spacing bounds need 0 < minSpacing < maxSpacing and maxTurning > 0");
   const double range = std::abs(t1 - t0);
-  if (!(options_.maxStep > 0)) options_.maxStep = range / 100;
+  autoMaxStep_ = !(options_.maxStep > 0);
+  if (autoMaxStep_) options_.maxStep = range / 100;
+  maxStep_ = options_.maxStep;
   if (!(options_.minStep > 0)) options_.minStep = range * 1e-12;
 }
 
@@ -114,6 +116,15 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
     prev = t;
   }
 
+  // Dense frames are refined from the cubic Hermite interpolant of a step's ends, whose error
+  // grows as dt^4: a step across many frames makes each of them work (a Gauss-Newton step
+  // more), a shorter one costs less than it saves. So where the step bound is the tracker's
+  // own, a step spans at most kFramesPerStep of the run's mean frame spacing.
+  constexpr double kFramesPerStep = 5;
+  maxStep_ = options_.maxStep;
+  if (autoMaxStep_ && times.size() > 1)
+    maxStep_ = std::min(maxStep_, kFramesPerStep * std::abs(times.back() - times.front()) /
+                                      static_cast<double>(times.size() - 1));
   TrackResult result;
   TrackStats& st = result.stats;
   const double started = processCpuSeconds();
@@ -138,6 +149,7 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
   auto note = [&](const std::string& what) { st.fallbackReasons.push_back(what); };
   // (Takes the loops by value: a frame made for it alone is moved in, not copied.)
   auto frame = [&](int i, std::vector<Loop> loops, double sampleTime, bool verified) {
+    for (Loop& l : loops) std::vector<SampleMotion>().swap(l.motion);  // the evolution's own
     result.frames.push_back({times[i], std::move(loops), sampleTime, verified});
     if (!verified) ++st.unverifiedFrames;
     if (progress && !progress(i + 1, total, times[i])) throw Cancelled("Tracker.run: cancelled");
@@ -254,7 +266,7 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
   std::vector<Loop> loops;
   // The loops are those of a complete seeding carried through events whose counts agree.
   bool vouched = reseed(t, loops, &st.seed);
-  double h = options_.maxStep;
+  double h = maxStep_;
 
   // Evolves to `target`; where the evolution fails (a transition the search missed, a curve
   // that left a face where no boundary point was found), seeds the curves afresh there. The
@@ -267,7 +279,7 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
       ++st.seededFrames;
       vouched = reseed(target, loops) && loops.size() == before;
       t = target;
-      h = options_.maxStep;
+      h = maxStep_;
       return;
     }
     const auto failure = failureOf([&] { evolve(loops, t, target, h, st); }, options_.fallback);
@@ -276,7 +288,7 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
     note("evolution to t=" + std::to_string(target) + ": " + *failure);
     vouched = reseed(target, loops) && loops.size() == before;
     t = target;
-    h = options_.maxStep;
+    h = maxStep_;
   };
 
   // Frames from..to, each evolved to in its own evolution.
@@ -314,7 +326,7 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
     note("evolution to t=" + std::to_string(times[first]) + ": " + *failure);
     vouched = reseed(times[first], loops) && loops.size() == before;
     t = times[first];
-    h = options_.maxStep;
+    h = maxStep_;
     frame(first, loops, t, vouched);
     stepEach(first + 1, j);
   };
@@ -377,7 +389,7 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
       const double after = events[last].t + dir * offset;
       const bool complete = reseed(after, loops);
       t = after;
-      h = options_.maxStep;
+      h = maxStep_;
       std::vector<Event> made = eventsWithoutSurgery(interior, boundary, offset, before,
                                                      static_cast<int>(loops.size()));
       for (Event& e : made) e.reseeded = e.detail != "apex";
@@ -430,7 +442,7 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
     const double after = events[last].t + dir * offset;
     const bool complete = reseed(after, loops);
     t = after;
-    h = options_.maxStep;
+    h = maxStep_;
     const std::vector<Event> made = eventsWithoutSurgery(interior, boundary, offset, before,
                                                          static_cast<int>(loops.size()));
     vouched = complete && countExplained(made, before, static_cast<int>(loops.size()));

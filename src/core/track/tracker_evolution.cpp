@@ -25,12 +25,48 @@ constexpr double kBranchFloor = 1e-6;
 
 }  // namespace
 
+namespace {
+
+// Lines the loop's motion entries up with its samples again after the resampling or trimming
+// inserted or removed samples (both keep the order of the samples they leave): a sample keeps
+// the entry that holds at it, searched a few entries ahead of the last one matched; any other
+// gets an empty one (no history: an Euler step, its velocity evaluated).
+void alignMotion(Loop& l, double t) {
+  constexpr size_t kAhead = 4;
+  const size_t n = l.samples.size();
+  if (l.motion.size() == n) {
+    bool aligned = true;
+    for (size_t i = 0; i < n && aligned; ++i) aligned = l.motion[i].at(l.samples[i], t) || std::isnan(l.motion[i].t);
+    if (aligned) return;
+  }
+  std::vector<SampleMotion> aligned(n);
+  size_t j = 0;
+  for (size_t i = 0; i < n; ++i)
+    for (size_t k = j; k < std::min(j + kAhead, l.motion.size()); ++k)
+      if (l.motion[k].at(l.samples[i], t)) {
+        aligned[i] = l.motion[k];
+        j = k + 1;
+        break;
+      }
+  l.motion.swap(aligned);
+}
+
+// The loop's entry for sample i if it holds there at t, else null.
+const SampleMotion* motionAt(const Loop& l, size_t i, double t) {
+  return i < l.motion.size() && l.motion[i].at(l.samples[i], t) ? &l.motion[i] : nullptr;
+}
+
+}  // namespace
+
 bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& iterations) const {
   std::vector<Sample*> all;
+  std::vector<SampleMotion*> motionOf;  // the sample's entry in its loop's motion
   std::vector<CurveEnd> endOf;  // the boundary a sample is the end point on (side -1: none)
   for (Loop& l : loops) {
+    alignMotion(l, t);
     for (size_t i = 0; i < l.samples.size(); ++i) {
       all.push_back(&l.samples[i]);
+      motionOf.push_back(&l.motion[i]);
       endOf.push_back(l.endAt(i));
     }
   }
@@ -47,7 +83,8 @@ bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& itera
   const double branchFloor = kBranchFloor * pair_->size();
   // An end point moves along I's boundary curve (boundary_end.h): Euler predictor, then Newton
   // on the 3x3 end system at the new time keeps it exactly on the boundary curve.
-  auto updateEnd = [&](Sample& q, const CurveEnd& e) {
+  auto updateEnd = [&](Sample& q, const CurveEnd& e, SampleMotion& m) {
+    m = SampleMotion();  // an end point keeps no history: it moves along its boundary curve
     double dw;
     Vec2 dso;
     if (!endVelocity(*pair_, t, e, q, dw, dso)) {
@@ -71,41 +108,60 @@ bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& itera
     // As for interior samples: a correction large against the step means the prediction left
     // the curve.
     if ((q.p - predicted).norm() > 0.25 * (predicted - before).norm() + 10 * tol) failed = true;
-    q.lastStep = 0;
     iters += 1;
+  };
+  // The velocity of an interior sample from both surfaces' jets there. Near a pole of one
+  // surface it is taken from the field built on the other one's basis (and the singular side
+  // is moved by projecting the predicted point onto it).
+  auto velocityFrom = [&](const DeformedD1& jetA, const DeformedD1& jetB, SampleMotion& k) {
+    k.singularA = regularity(jetA) < kNearPole;
+    k.singularB = regularity(jetB) < kNearPole;
+    k.field = options_.field;
+    if (k.singularA && !k.singularB) k.field = EvolutionField::Eta;
+    if (k.singularB && !k.singularA) k.field = EvolutionField::Zeta;
+    if (pair_->velocity(jetA, jetB, k.field, k.v)) return true;
+    // Where the chosen field's systems are singular, the others may not be.
+    for (EvolutionField other : {EvolutionField::Chi, EvolutionField::Eta}) {
+      k.field = other;
+      if (pair_->velocity(jetA, jetB, other, k.v)) return true;
+    }
+    return false;
   };
   auto update = [&](size_t i) {
     Sample& q = *all[i];
+    SampleMotion& m = *motionOf[i];
     if (endOf[i].onBoundary()) {
-      updateEnd(q, endOf[i]);
+      updateEnd(q, endOf[i], m);
       return;
     }
-    const DeformedD1 jetA = pair_->a().d1(q.s, t), jetB = pair_->b().d1(q.sh, t);
-    const bool singularA = regularity(jetA) < kNearPole, singularB = regularity(jetB) < kNearPole;
-    // Near a pole of one surface, take the velocity from the field built on the other one's
-    // basis, and move the singular side by projecting the predicted point onto it.
-    EvolutionField field = options_.field;
-    if (singularA && !singularB) field = EvolutionField::Eta;
-    if (singularB && !singularA) field = EvolutionField::Zeta;
-    Velocity v;
-    if (!pair_->velocity(jetA, jetB, field, v)) {
-      // Where the chosen field's systems are singular, the others may not be.
-      if (!pair_->velocity(jetA, jetB, EvolutionField::Chi, v) && !pair_->velocity(jetA, jetB, EvolutionField::Eta, v)) {
+    // The velocity where the last step left the sample, or from both surfaces evaluated there
+    // (a sample new to the loop, or moved by other code: no history either).
+    if (!m.at(q, t)) {
+      m = SampleMotion();
+      m.s = q.s;
+      m.sh = q.sh;
+      m.t = t;
+    }
+    if (!m.hasVelocity) {
+      m.hasVelocity = velocityFrom(pair_->a().d1(q.s, t), pair_->b().d1(q.sh, t), m);
+      if (!m.hasVelocity) {
         failed = true;
         return;
       }
     }
+    const bool singularA = m.singularA, singularB = m.singularB;
+    const Velocity v = m.v;
     // Two-step Adams-Bashforth predictor where the sample has a previous velocity (its error
     // is O(dt^3), so refinement mostly only confirms), Euler otherwise.
     Vec2 ds = v.ds, dsh = v.dsh;
-    if (q.lastStep != 0 && !singularA && !singularB) {
-      const double k = dt / (2 * q.lastStep);
-      ds = (1 + k) * v.ds - k * q.lastDs;
-      dsh = (1 + k) * v.dsh - k * q.lastDsh;
+    if (m.lastStep != 0 && !singularA && !singularB) {
+      const double k = dt / (2 * m.lastStep);
+      ds = (1 + k) * v.ds - k * m.lastDs;
+      dsh = (1 + k) * v.dsh - k * m.lastDsh;
     }
-    q.lastDs = v.ds;
-    q.lastDsh = v.dsh;
-    q.lastStep = (singularA || singularB) ? 0 : dt;
+    m.lastDs = v.ds;
+    m.lastDsh = v.dsh;
+    m.lastStep = (singularA || singularB) ? 0 : dt;
     const Vec3 predicted = q.p + dt * v.dp;
     const Vec2 fromS = q.s, fromSh = q.sh;
     if (singularA) {
@@ -119,7 +175,8 @@ bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& itera
       q.sh = pair_->b().base().wrap(q.sh + dt * dsh);
     }
     const Vec2 predictedS = q.s, predictedSh = q.sh;
-    RefineResult r = pair_->refine(q, t + dt, tol, options_.maxRefineIterations);
+    std::pair<DeformedD1, DeformedD1> jets;
+    RefineResult r = pair_->refine(q, t + dt, tol, options_.maxRefineIterations, &jets);
     // A correction that is not small against the step itself means the prediction left the
     // curve (near a transition point it may even reach the other branch): take a smaller step.
     // Across a crease of a face (a C0 knot line) the velocity jumps, and the prediction from one
@@ -136,18 +193,24 @@ bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& itera
       // Gauss-Newton steps to and fro across the crease (the derivatives jump there): more of them.
       const double first = r.initialResidual;
       const int spent = r.iterations;
-      r = pair_->refine(q, t + dt, tol, 4 * options_.maxRefineIterations);
+      r = pair_->refine(q, t + dt, tol, 4 * options_.maxRefineIterations, &jets);
       r.initialResidual = first;
       r.iterations += spent;
       crease = acrossCrease();
     }
     // The velocity from before a crossing says nothing of the next step: Euler there.
-    if (crease) q.lastStep = 0;
+    if (crease) m.lastStep = 0;
     // (Plus a floor far below any separation of two branches outside an event's surgery disk,
     // for a sample that barely moves, whose prediction error is large against its motion.)
     const double allowed = (crease ? 2.0 : 0.25) * std::abs(dt) * v.dp.norm() + 10 * tol + branchFloor;
     if (!r.converged || r.initialResidual > allowed) failed = true;
     iters += r.iterations;
+    // The entry now holds at the new point, with the velocity there (for the next step and the
+    // dense frames) from the jets the refinement ended with.
+    m.s = q.s;
+    m.sh = q.sh;
+    m.t = t + dt;
+    m.hasVelocity = r.converged && velocityFrom(jets.first, jets.second, m);
   };
   if (static_cast<int>(all.size()) >= options_.parallelThreshold) {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, all.size(), 32), [&](const tbb::blocked_range<size_t>& r) {
@@ -223,6 +286,8 @@ bool keepOrder(const IntersectionPair& pair, std::vector<Loop>& before, std::vec
       if (drop == n) return false;
       a.erase(a.begin() + static_cast<long>(drop));
       b.erase(b.begin() + static_cast<long>(drop));
+      for (Loop* l : {&before[k], &after[k]})
+        if (drop < l->motion.size()) l->motion.erase(l->motion.begin() + static_cast<long>(drop));
     }
   }
   return true;
@@ -293,7 +358,13 @@ std::vector<std::vector<Velocity>> Tracker::velocitiesAt(const std::vector<Loop>
       const Sample& q = l.samples[i];
       Velocity& v = out[k][i];
       const bool end = !l.closed && (i == 0 || (i + 1 == l.samples.size() && l.ends[1].onBoundary()));
-      if (end || q.lastStep == 0 || !pair_->velocity(q, t, options_.field, v))
+      // The step's own velocity where it found it with the options' field (else evaluated).
+      const SampleMotion* m = motionAt(l, i, t);
+      if (end || !m || m->lastStep == 0)
+        v.ds = v.dsh = Vec2(nan, nan);
+      else if (m->hasVelocity && m->field == options_.field)
+        v = m->v;
+      else if (!pair_->velocity(q, t, options_.field, v))
         v.ds = v.dsh = Vec2(nan, nan);
     }
   }
@@ -306,35 +377,44 @@ bool Tracker::interpolateLoops(const std::vector<Loop>& before, const std::vecto
   const double tol = 0.1 * options_.tolerance;  // as the steps' refinement
   const double theta = (tf - t) / dt;
   const Surface &A = pair_->a().base(), &B = pair_->b().base();
-  out = after;
+  out.resize(after.size());
+  for (size_t k = 0; k < after.size(); ++k) {  // the frame's own samples, no motion
+    out[k].samples = after[k].samples;
+    out[k].closed = after[k].closed;
+    out[k].ends[0] = after[k].ends[0];
+    out[k].ends[1] = after[k].ends[1];
+  }
   std::vector<std::pair<size_t, size_t>> all;  // (loop, sample)
   for (size_t k = 0; k < out.size(); ++k)
     for (size_t i = 0; i < out[k].samples.size(); ++i) all.emplace_back(k, i);
   std::atomic<bool> failed{false};
   // A sample's parameters at tf: the cubic Hermite interpolant of both ends and their
-  // velocities (at t the step's own, left in lastDs; at t + dt those of velocitiesAt), whose
+  // velocities (at t the step's own, its motion's lastDs; at t + dt those of velocitiesAt), whose
   // error is O(dt^4), so refinement mostly only confirms; else the quadratic with
   // the velocity at t alone, or the chord where the step had none (a pole's side, a crease, an
   // end point on a boundary curve).
   auto update = [&](size_t n) {
     const auto [k, i] = all[n];
     const Sample &q0 = before[k].samples[i], &q1 = after[k].samples[i];
+    // The step's history at its end: the velocity it started with, and its length.
+    const SampleMotion* m1 = motionAt(after[k], i, t + dt);
+    const double lastStep = m1 ? m1->lastStep : 0;
+    const Vec2 lastDs = m1 ? m1->lastDs : Vec2::Zero(), lastDsh = m1 ? m1->lastDsh : Vec2::Zero();
     Sample& q = out[k].samples[i];
     const CurveEnd end = after[k].endAt(i);
     const Vec2 ds = A.delta(q0.s, q1.s), dsh = B.delta(q0.sh, q1.sh);
-    const bool quadratic = q1.lastStep != 0 && !end.onBoundary();
+    const bool quadratic = lastStep != 0 && !end.onBoundary();
     const Velocity& v1 = atEnd[k][i];
     if (quadratic && std::isfinite(v1.ds.x())) {
       const double h01 = theta * theta * (3 - 2 * theta), h10 = theta * (1 - theta) * (1 - theta),
                    h11 = theta * theta * (theta - 1);
-      q.s = A.wrap(q0.s + h01 * ds + dt * (h10 * q1.lastDs + h11 * v1.ds));
-      q.sh = B.wrap(q0.sh + h01 * dsh + dt * (h10 * q1.lastDsh + h11 * v1.dsh));
+      q.s = A.wrap(q0.s + h01 * ds + dt * (h10 * lastDs + h11 * v1.ds));
+      q.sh = B.wrap(q0.sh + h01 * dsh + dt * (h10 * lastDsh + h11 * v1.dsh));
     } else {
       const double bend = quadratic ? theta * (1 - theta) : 0;
-      q.s = A.wrap(q0.s + theta * ds + bend * Vec2(dt * q1.lastDs - ds));
-      q.sh = B.wrap(q0.sh + theta * dsh + bend * Vec2(dt * q1.lastDsh - dsh));
+      q.s = A.wrap(q0.s + theta * ds + bend * Vec2(dt * lastDs - ds));
+      q.sh = B.wrap(q0.sh + theta * dsh + bend * Vec2(dt * lastDsh - dsh));
     }
-    q.lastStep = 0;
     // As for a step: a correction that is not small against the sample's motion in the step
     // means the guess left the curve.
     const double allowed = 0.25 * (q1.p - q0.p).norm() + 10 * tol + kBranchFloor * pair_->size();
@@ -472,7 +552,7 @@ void Tracker::evolve(std::vector<Loop>& loops, double& t, double target, double&
     // Grow the step while refinement is cheap, shrink it when it works hard.
     const double mean = samples ? double(iterations) / samples : 0;
     if (mean <= 1.5)
-      h = std::min(1.5 * h, options_.maxStep);
+      h = std::min(1.5 * h, maxStep_);
     else if (mean > 3)
       h *= 0.7;
   }
