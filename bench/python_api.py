@@ -1,7 +1,9 @@
 """Benchmark of the Python API on the demo's torus-through-plane scenario, in one run:
 
 - the C++ run (timed inside the binding: res.core_cpu_seconds) and the whole Tracker.run
-  through Python (minimum of 5 runs), so the share of making the Python result;
+  through Python (minimum of 5 runs), so the share of making the Python result; and the first
+  of those runs alone, whose result's pages are new to the process (a later run reuses those of
+  a freed result: the module keeps glibc from giving them back at once, see module.cpp);
 - touching every frame's loops afterwards: the points as arrays (loop.array), the (u, v) arrays
   of both faces (loop.uv_a_array, uv_b_array: the core locates each sample on the face's own
   surface), the FreeCAD.Vector and tuple lists made from them, and to_json;
@@ -92,9 +94,11 @@ def main():
     for t0, t1, frames in CASES:
         build, tracker = cpu(lambda: Tracer.Tracker(torus, plane, fieldA=Tracer.Translation(MOTION),
                                                     fieldB=Tracer.Static(), t0=t0, t1=t1, tolerance=1e-7))
-        run, res = float("inf"), None
+        run, res, first = float("inf"), None, None
         for _ in range(REPEATS):  # keeps the fastest run's result
             seconds, out = cpu(lambda: tracker.run(frames=frames))
+            if first is None:
+                first = seconds
             if seconds < run:
                 run, res = seconds, out
             del out
@@ -115,7 +119,7 @@ def main():
         intss_nurbs = intss_every_frame(torus_nurbs.Surface, plane_nurbs.Surface, times)
         section = section_every_frame(torus, plane, times) if SECTION else float("nan")
         rows.append(dict(t0=t0, t1=t1, frames=frames, samples=samples, loops=len(loops), build=build, core=core,
-                         run=run, points_arrays=points_arrays, uv_arrays=uv_arrays, lists=lists,
+                         run=run, first=first, points_arrays=points_arrays, uv_arrays=uv_arrays, lists=lists,
                          all_lists=all_lists, to_json=to_json, intss=intss, intss_nurbs=intss_nurbs,
                          section=section))
         print(f"  [{t0:g}, {t1:g}] {frames} frames done: {len(loops)} loops, {samples} samples")
@@ -135,6 +139,7 @@ def main():
     line("Tracer.Tracker(...) (faces to B-splines, fields)", lambda r: f"{r['build'] * ms:.1f} ms")
     line("C++ run (`res.core_cpu_seconds`)", total("core"))
     line("`tr.run` through Python", total("run"))
+    line("`tr.run`, the tracker's first run (its memory new to the process)", total("first"))
     line("of it making the Python result", lambda r: f"{(r['run'] - r['core']) * ms:.2f} ms "
          f"({(r['run'] - r['core']) / r['run']:.1%})")
     line("then every loop's `array`", total("points_arrays"))
@@ -151,6 +156,7 @@ def main():
     print("| Tracer through Python | reference | " + " | ".join(f"{r['frames']} frames" for r in rows) + " |")
     print("|---|---|" + "---|" * len(rows))
     tracer_sides = (("`tr.run`", lambda r: r["run"]),
+                    ("`tr.run`, first run", lambda r: r["first"]),
                     ("`tr.run` + every `array`", lambda r: r["run"] + r["points_arrays"]),
                     ("`tr.run` + every list", lambda r: r["run"] + r["all_lists"]))
     references = (("IntSS analytic", "intss"), ("IntSS B-spline", "intss_nurbs"), ("section", "section"))

@@ -10,6 +10,10 @@
 #include <array>
 #include <sstream>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include "conversions.h"
 #include "tracer/core/error.h"
 #include "tracer/track/curve_fit.h"
@@ -127,6 +131,17 @@ void bindShape(py::module_& m);
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "Tracer C++ core: deforming-surface intersection tracking (conversions only).";
+
+#if defined(__GLIBC__)
+  // A run's frames are many small blocks (the demo's 1001 frames: 10 MB of samples). glibc gives
+  // free memory at the top of its heap back to the system once 128 KB lie there, so a run after
+  // a freed result (a feature recomputed, a macro run again) faults every page in again, which
+  // on a virtual machine can cost as much as the tracking itself. glibc raises both thresholds
+  // on its own (to the size of a large freed block: at most 32 MB, and twice that) once such a
+  // block is freed; they are set to those values at once.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
+#endif
 
   // Exceptions: one Python class per C++ class, translated once here.
   static py::exception<Error> tracerError(m, "TracerError", PyExc_RuntimeError);
