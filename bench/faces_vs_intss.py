@@ -10,8 +10,9 @@ faces of issue 12 with a sphere, issue 12's random sheets with a tilted plane), 
   (the moving one translated to that frame outside the timing), and face.section of the faces
   (at 21 and 101 frames; at 1001 only with TRACER_BENCH_SECTION_1001=1, it is slow);
 
-at 21, 101 and 1001 frames over t in [0, 1], CPU time (process time, one thread's worth: TBB
-runs the search on the machine's cores, and process time counts every thread). Then the
+at 21, 101 and 1001 frames over t in [0, 1], CPU time (process time: TBB runs the search on the
+machine's cores, and process time counts every thread), and for Tracer also the wall time a
+user waits (IntSS runs on one thread: its CPU time is its wall time). Then the
 scaling check: the bumpy torus at 8, 16, 32 and 64 poles a side, 21 frames, cost per patch.
 Printed as Markdown tables. Run it in freecadcmd from the source tree:
 
@@ -45,17 +46,20 @@ def cpu(fn):
 
 
 def tracer_run(case, frames):
-    """(CPU seconds of Tracker(...) + run, the fastest run's result)."""
-    best, result = float("inf"), None
+    """(CPU seconds of Tracker(...) + run, wall seconds of the same, the fastest run's result):
+    the minimum of each over the runs."""
+    best, best_wall, result = float("inf"), float("inf"), None
     for _ in range(REPEATS):
         def go():
             fa, fb = case.fields()
             tr = Tracer.Tracker(case.face_a, case.tool_face, fieldA=fa, fieldB=fb, t0=0.0, t1=1.0, tolerance=1e-7)
             return tr.run(frames=frames)
+        start = time.perf_counter()
         seconds, res = cpu(go)
+        best_wall = min(best_wall, time.perf_counter() - start)
         if seconds < best:
             best, result = seconds, res
-    return best, result
+    return best, best_wall, result
 
 
 def every_frame(case, times, intersect):
@@ -69,31 +73,34 @@ def every_frame(case, times, intersect):
 
 
 def main():
-    print(f"Tracer vs IntSS at every frame: CPU seconds, Tracer minimum of {REPEATS} runs, tolerance 1e-7")
+    print(f"Tracer vs IntSS at every frame: CPU seconds (and Tracer's wall), Tracer minimum of {REPEATS} runs, "
+          f"tolerance 1e-7")
     rows = []
     for name, build in C.all_cases():
         if ONLY and ONLY not in name:
             continue
         case = build()
         for frames in FRAMES:
-            seconds, res = tracer_run(case, frames)
+            seconds, wall, res = tracer_run(case, frames)
             times = res.times
             ref = every_frame(case, times, "intss")
             sec = every_frame(case, times, "section") if (frames <= 101 or SECTION_1001) else float("nan")
             st = res.stats
-            rows.append(dict(name=name, frames=frames, tracer=seconds, core=res.core_cpu_seconds, intss=ref, section=sec,
+            rows.append(dict(name=name, frames=frames, tracer=seconds, wall=wall, core=res.core_cpu_seconds, intss=ref,
+                             section=sec,
                              search=st["search_seconds"], boundary=st["boundary_seconds"], seed=st["seed_seconds"],
                              evolve=st["evolve_seconds"], events=len(res.events), fallbacks=st["fallbacks"]))
             r = rows[-1]
-            print(f"  {name}, {frames} frames: Tracer {seconds:.3f} s, IntSS {ref:.3f} s, ratio {ref / seconds:.2f}",
-                  flush=True)
+            print(f"  {name}, {frames} frames: Tracer {seconds:.3f} s CPU, {wall:.3f} s wall, IntSS {ref:.3f} s, "
+                  f"ratio {ref / seconds:.2f} (CPU), {ref / wall:.2f} (wall)", flush=True)
     print()
-    print("| case | frames | Tracer (Python API) s | IntSS s | IntSS / Tracer | section / Tracer "
-          "| core: search, boundary, seed, evolve s | events |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| case | frames | Tracer (Python API) s CPU | wall | IntSS s | IntSS / Tracer CPU | wall "
+          "| section / Tracer CPU | core: search, boundary, seed, evolve s | events |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         sec = "" if r["section"] != r["section"] else f"{r['section'] / r['tracer']:.2f}"
-        print(f"| {r['name']} | {r['frames']} | {r['tracer']:.3f} | {r['intss']:.3f} | {r['intss'] / r['tracer']:.2f} "
+        print(f"| {r['name']} | {r['frames']} | {r['tracer']:.3f} | {r['wall']:.3f} | {r['intss']:.3f} "
+              f"| {r['intss'] / r['tracer']:.2f} | {r['intss'] / r['wall']:.2f} "
               f"| {sec} | {r['search']:.3f}, {r['boundary']:.3f}, {r['seed']:.3f}, {r['evolve']:.3f} | {r['events']} |")
     if not SCALING:
         return
@@ -104,7 +111,7 @@ def main():
     print("|---|---|---|---|---|---|")
     for n in (8, 16, 32, 64):
         case = C.bumpy_torus_case(n)
-        seconds, res = tracer_run(case, 21)
+        seconds, _, res = tracer_run(case, 21)
         ref = every_frame(case, res.times, "intss")
         search = res.stats["search_seconds"]
         print(f"| {n} | {n * n} | {seconds:.3f} | {search:.3f} | {1e3 * search / (n * n):.3f} | {ref:.3f} |", flush=True)

@@ -12,7 +12,8 @@
   has for them), on their B-spline forms (what Tracer tracks; as bench/track_vs_intss does in
   C++), and Part's face.section (the analytic faces, with the BRep built);
 
-at 301 frames over t in [0.1, 0.4] and 1001 frames over [0, 1]. CPU times (process time;
+at 301 frames over t in [0.1, 0.4] and 1001 frames over [0, 1]. CPU times (process time, every
+thread's; Tracker.run's wall time too, the references run on one thread;
 NumPy is imported before them, as the first array of a session would), printed as Markdown
 tables with the ratios IntSS / tracking per frame. Run it in freecadcmd against the built
 workbench, from the source tree:
@@ -94,9 +95,11 @@ def main():
     for t0, t1, frames in CASES:
         build, tracker = cpu(lambda: Tracer.Tracker(torus, plane, fieldA=Tracer.Translation(MOTION),
                                                     fieldB=Tracer.Static(), t0=t0, t1=t1, tolerance=1e-7))
-        run, res, first = float("inf"), None, None
+        run, res, first, wall = float("inf"), None, None, float("inf")
         for _ in range(REPEATS):  # keeps the fastest run's result
+            start = time.perf_counter()
             seconds, out = cpu(lambda: tracker.run(frames=frames))
+            wall = min(wall, time.perf_counter() - start)
             if first is None:
                 first = seconds
             if seconds < run:
@@ -119,7 +122,7 @@ def main():
         intss_nurbs = intss_every_frame(torus_nurbs.Surface, plane_nurbs.Surface, times)
         section = section_every_frame(torus, plane, times) if SECTION else float("nan")
         rows.append(dict(t0=t0, t1=t1, frames=frames, samples=samples, loops=len(loops), build=build, core=core,
-                         run=run, first=first, points_arrays=points_arrays, uv_arrays=uv_arrays, lists=lists,
+                         run=run, first=first, wall=wall, points_arrays=points_arrays, uv_arrays=uv_arrays, lists=lists,
                          all_lists=all_lists, to_json=to_json, intss=intss, intss_nurbs=intss_nurbs,
                          section=section))
         print(f"  [{t0:g}, {t1:g}] {frames} frames done: {len(loops)} loops, {samples} samples")
@@ -140,6 +143,7 @@ def main():
     line("C++ run (`res.core_cpu_seconds`)", total("core"))
     line("`tr.run` through Python", total("run"))
     line("`tr.run`, the tracker's first run (its memory new to the process)", total("first"))
+    line("`tr.run`, wall time (minimum)", total("wall"))
     line("of it making the Python result", lambda r: f"{(r['run'] - r['core']) * ms:.2f} ms "
          f"({(r['run'] - r['core']) / r['run']:.1%})")
     line("then every loop's `array`", total("points_arrays"))
@@ -157,6 +161,7 @@ def main():
     print("|---|---|" + "---|" * len(rows))
     tracer_sides = (("`tr.run`", lambda r: r["run"]),
                     ("`tr.run`, first run", lambda r: r["first"]),
+                    ("`tr.run`, wall", lambda r: r["wall"]),
                     ("`tr.run` + every `array`", lambda r: r["run"] + r["points_arrays"]),
                     ("`tr.run` + every list", lambda r: r["run"] + r["all_lists"]))
     references = (("IntSS analytic", "intss"), ("IntSS B-spline", "intss_nurbs"), ("section", "section"))

@@ -67,6 +67,7 @@ const Field<TrackStats> kTrackStats[] = {
     {"dense_frames", [](const TrackStats& s) { return pyValue(s.denseFrames); }},
     {"rejected_steps", [](const TrackStats& s) { return pyValue(s.rejectedSteps); }},
     {"samples_evolved", [](const TrackStats& s) { return pyValue(s.samplesEvolved); }},
+    {"velocities_evaluated", [](const TrackStats& s) { return pyValue(s.velocitiesEvaluated); }},
     {"refine_iterations", [](const TrackStats& s) { return pyValue(s.refineIterations); }},
     {"mean_refine_iterations", [](const TrackStats& s) { return pyValue(s.meanRefineIterations()); }},
     {"inserted", [](const TrackStats& s) { return pyValue(s.inserted); }},

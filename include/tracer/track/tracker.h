@@ -129,6 +129,9 @@ struct TrackStats {
   long steps = 0;              // accepted evolution steps
   long rejectedSteps = 0;      // steps retried with a smaller dt
   long samplesEvolved = 0;     // sample updates in accepted steps
+  // Of those, the interior samples whose velocity was evaluated at the step's start: the others
+  // reuse the one their previous step's refinement ended with (Loop::motion).
+  long velocitiesEvaluated = 0;
   long refineIterations = 0;   // Gauss-Newton iterations in accepted steps
   long inserted = 0, deleted = 0;  // resampling
   long denseFrames = 0;        // frames refined from inside a step (TrackOptions::denseFrames)
@@ -217,7 +220,8 @@ class Tracker {
                         const std::vector<std::vector<Velocity>>& atEnd, double t, double dt, double tf,
                         std::vector<Loop>& out) const;
   // One step of every sample from t to t + dt; false if any sample fails.
-  bool stepAll(std::vector<Loop>& loops, double t, double dt, long& iterations) const;
+  // `evaluated` counts the samples whose velocity had to be evaluated (none kept for them).
+  bool stepAll(std::vector<Loop>& loops, double t, double dt, long& iterations, long& evaluated) const;
   // Applies the event at p: loops at t = p.t - dir offset on entry, at p.t + dir offset on exit.
   Event applyEvent(const TransitionPoint& p, double offset, std::vector<Loop>& loops, double& t,
                    double& h, TrackStats& st) const;

@@ -58,7 +58,7 @@ const SampleMotion* motionAt(const Loop& l, size_t i, double t) {
 
 }  // namespace
 
-bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& iterations) const {
+bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& iterations, long& evaluated) const {
   std::vector<Sample*> all;
   std::vector<SampleMotion*> motionOf;  // the sample's entry in its loop's motion
   std::vector<CurveEnd> endOf;  // the boundary a sample is the end point on (side -1: none)
@@ -71,7 +71,7 @@ bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& itera
     }
   }
   std::atomic<bool> failed{false};
-  std::atomic<long> iters{0};
+  std::atomic<long> iters{0}, fresh{0};
   const double tol = 0.1 * options_.tolerance;  // margin: the midpoint is within |d|/2 of both
   // |X_0 x X_1| / max(|X_0|, |X_1|)^2: near 0 at a pole of a parametrisation, where one
   // tangent shrinks to nothing.
@@ -143,6 +143,7 @@ bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& itera
       m.t = t;
     }
     if (!m.hasVelocity) {
+      ++fresh;
       m.hasVelocity = velocityFrom(pair_->a().d1(q.s, t), pair_->b().d1(q.sh, t), m);
       if (!m.hasVelocity) {
         failed = true;
@@ -220,6 +221,7 @@ bool Tracker::stepAll(std::vector<Loop>& loops, double t, double dt, long& itera
     for (size_t i = 0; i < all.size() && !failed; ++i) update(i);
   }
   iterations = iters;
+  evaluated = fresh;
   return !failed;
 }
 
@@ -490,8 +492,8 @@ void Tracker::evolve(std::vector<Loop>& loops, double& t, double target, double&
     if (stepToFrame && pending() < wanted && dir * (passed->times[pending()] - t) <= std::abs(dt))
       dt = passed->times[pending()] - t;
     std::vector<Loop> trial = loops;
-    long iterations = 0;
-    bool ok = stepAll(trial, t, dt, iterations) && keepOrder(*pair_, loops, trial);
+    long iterations = 0, evaluated = 0;
+    bool ok = stepAll(trial, t, dt, iterations, evaluated) && keepOrder(*pair_, loops, trial);
     // Frames strictly inside the step are made from its two ends: the samples as stepped, before
     // trimming and resampling change them.
     const bool passes = ok && pending() < wanted && dir * (passed->times[pending()] - (t + dt)) < 0;
@@ -547,6 +549,7 @@ void Tracker::evolve(std::vector<Loop>& loops, double& t, double target, double&
     ++st.steps;
     st.samplesEvolved += samples;
     st.refineIterations += iterations;
+    st.velocitiesEvaluated += evaluated;
     st.inserted += rs.inserted;
     st.deleted += rs.deleted;
     // Grow the step while refinement is cheap, shrink it when it works hard.

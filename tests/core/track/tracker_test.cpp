@@ -63,6 +63,29 @@ TEST(TrackTracker, TorusThroughPlaneBetweenEventsIsExact) {
   EXPECT_EQ(res.stats.rejectedSteps, 0);
 }
 
+// The velocity a step ends with is the next step's (Loop::motion): only samples new to a loop
+// (inserted by the resampling, made by an event's surgery, seeded) are evaluated at a step's
+// start. Frames and events are those of a run whose steps evaluate every sample, since the kept
+// velocity is the same function of the same jets.
+TEST(TrackTracker, StepsReuseTheVelocitiesTheirRefinementEndedWith) {
+  const TorusThroughPlane sc;
+  Tracker tracker(sc.torus(), sc.plane(), 0.0, 1.0);
+  const TrackResult res = tracker.run(tracker.evenTimes(1001));
+  const TrackStats& st = res.stats;
+  EXPECT_GT(st.velocitiesEvaluated, 0);  // the seeded and surgery-made samples' first steps
+  EXPECT_LT(st.velocitiesEvaluated, st.samplesEvolved / 4) << st.velocitiesEvaluated << " of " << st.samplesEvolved;
+  EXPECT_EQ(res.events.size(), 4u);
+  EXPECT_EQ(st.unverifiedFrames, 0);
+  // Every sample on both exact surfaces at its frame's own time (a frame at an event shows the
+  // curves just after it).
+  double worst = 0;
+  for (const Frame& f : res.frames)
+    for (const Loop& l : f.loops)
+      for (const Sample& q : l.samples)
+        worst = std::max({worst, sc.torusAt(f.sampleTime).distance(q.p), TorusThroughPlane::planeDistance(q.p)});
+  EXPECT_LE(worst, 1e-7);
+}
+
 TEST(TrackTracker, SamplingStaysWithinItsBounds) {
   const TorusThroughPlane sc;
   TrackOptions o;
