@@ -207,11 +207,22 @@ void elevateAlong(const double* src, const std::vector<int>& degrees, int k, int
     double* d = dst + o * sk * (target + 1);
     for (int j = 0; j <= target; ++j) {
       const int i0 = std::max(0, j - (target - from)), i1 = std::min(from, j);
-      for (size_t inner = 0; inner < sk; ++inner) {
+      double* row = d + j * sk;
+      if (sk == 1) {
         double sum = 0;
-        for (int i = i0; i <= i1; ++i) sum += w[j * (from + 1) + i] * s[i * sk + inner];
-        d[j * sk + inner] = sum / denom[j];
+        for (int i = i0; i <= i1; ++i) sum += w[j * (from + 1) + i] * s[i];
+        row[0] = sum / denom[j];
+        continue;
       }
+      // Whole rows at a time (contiguous, so the compiler vectorises them): each coefficient
+      // is still the sum over i in increasing order, then divided, as one at a time would be.
+      std::fill(row, row + sk, 0.0);
+      for (int i = i0; i <= i1; ++i) {
+        const double c = w[j * (from + 1) + i];
+        const double* si = s + i * sk;
+        for (size_t inner = 0; inner < sk; ++inner) row[inner] += c * si[inner];
+      }
+      for (size_t inner = 0; inner < sk; ++inner) row[inner] /= denom[j];
     }
   }
 }

@@ -154,12 +154,11 @@ ShapeTrackResult ShapeTracker::run(const std::vector<double>& times, const Progr
     const PairTimes& pt = own[p];
     TrackResult& res = out.pairResults[p];
     if (!pt.times.empty()) {
-      // Limit: a pair of a whole object steps to every frame (no dense output). With dense
-      // frames, one wire of the filleted box through a holed cylinder (test_objects) was left
-      // unjoined at one frame: the cause, at a shared edge, is not yet found.
-      TrackOptions pairOptions = options_.track;
-      pairOptions.denseFrames = false;
-      const Tracker tracker(a_->surface(sp.faceA), b_->surface(sp.faceB), sp.t0, sp.t1, pairOptions);
+      // Dense output as for a single pair. (It was off here: once, a pair of the filleted box
+      // through a holed cylinder carried an open segment of one sample at a corner, which
+      // Tracker::evolve now refuses, so the frames are seeded afresh instead; the step pattern
+      // that made it is gone, and no test makes one.)
+      const Tracker tracker(a_->surface(sp.faceA), b_->surface(sp.faceB), sp.t0, sp.t1, options_.track);
       out.pairGeometry[p] = tracker.pairPtr();
       const ProgressCallback cb = [&](int, int, double t) { return report(t); };
       try {
