@@ -154,11 +154,16 @@ ShapeTrackResult ShapeTracker::run(const std::vector<double>& times, const Progr
     const PairTimes& pt = own[p];
     TrackResult& res = out.pairResults[p];
     if (!pt.times.empty()) {
-      // Dense output as for a single pair. (It was off here: once, a pair of the filleted box
-      // through a holed cylinder carried an open segment of one sample at a corner, which
-      // Tracker::evolve now refuses, so the frames are seeded afresh instead; the step pattern
-      // that made it is gone, and no test makes one.)
-      const Tracker tracker(a_->surface(sp.faceA), b_->surface(sp.faceB), sp.t0, sp.t1, options_.track);
+      // Limit: a pair of a whole object steps to every frame (no dense output). With dense
+      // frames, one wire of the filleted box through a holed cylinder (test_objects) was once
+      // left unjoined at one frame: an open segment of a single sample at a corner follows one
+      // of its two ends only (Loop::endAt). Such segments come into evolutions often (from the
+      // events' surgery or seeding: refusing them made 103 more fallbacks in the 1100 fuzz runs),
+      // and single pairs pass every check with them; dense frames bought whole objects no CPU
+      // time on objects_vs_section (0.337 s against 0.339 s), so they stay off here.
+      TrackOptions pairOptions = options_.track;
+      pairOptions.denseFrames = false;
+      const Tracker tracker(a_->surface(sp.faceA), b_->surface(sp.faceB), sp.t0, sp.t1, pairOptions);
       out.pairGeometry[p] = tracker.pairPtr();
       const ProgressCallback cb = [&](int, int, double t) { return report(t); };
       try {

@@ -459,19 +459,6 @@ bool Tracker::interpolateLoops(const std::vector<Loop>& before, const std::vecto
 void Tracker::evolve(std::vector<Loop>& loops, double& t, double target, double& h, TrackStats& st,
                      double crossing, double crossingLast, PassedFrames* passed) const {
   const ScopedSeconds timer(st.evolveSeconds);
-  // An open segment needs a sample for each of its ends (each moves along its own boundary
-  // curve, Loop::endAt): one of a single sample would follow one end only. No step or surgery
-  // is known to leave one (a whole object's pair once did, at a corner, with dense frames); if
-  // one does, the evolution fails here, and the caller seeds afresh (a counted fallback).
-  auto requireBothEnds = [&](const std::vector<Loop>& ls, double at) {
-    for (const Loop& l : ls)
-      if (!l.closed && l.samples.size() < 2) {
-        std::ostringstream msg;
-        msg << "Tracker: at t=" << at << " an open segment has " << l.samples.size() << " sample(s)";
-        throw NotConverged(msg.str());
-      }
-  };
-  requireBothEnds(loops, t);
   if (std::isnan(crossingLast)) crossingLast = crossing;
   const double crossLo = std::min(crossing, crossingLast),
                crossHi = std::max(crossing, crossingLast);
@@ -552,7 +539,6 @@ void Tracker::evolve(std::vector<Loop>& loops, double& t, double target, double&
       }
       if (stepToFrame && pending() < wanted && dir * (passed->times[pending()] - (t + dt)) < 0) continue;
     }
-    requireBothEnds(trial, t + dt);
     long samples = 0;
     for (const Loop& l : loops) samples += static_cast<long>(l.samples.size());
     loops.swap(trial);
