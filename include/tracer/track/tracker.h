@@ -207,9 +207,10 @@ class Tracker {
               double crossing = std::numeric_limits<double>::quiet_NaN(),
               double crossingLast = std::numeric_limits<double>::quiet_NaN(),
               PassedFrames* passed = nullptr) const;
-  // The parameter velocities (ds, ds^) of the samples of `loops` at t (both surfaces evaluated
-  // at each sample); NaN where a sample has none (a singular point, an end on a boundary curve,
-  // a sample the step did not predict).
+  // The parameter velocities (ds, ds^) of the samples of `loops` at t: the one the step found
+  // there (Loop::motion) where it used the options' field, else both surfaces evaluated; NaN
+  // where a sample has none (a singular point, an end on a boundary curve, a sample the step
+  // did not predict).
   std::vector<std::vector<Velocity>> velocitiesAt(const std::vector<Loop>& loops, double t) const;
   // The loops at tf, inside the step from `before` at t to `after` at t + dt (the same samples:
   // `after` before trimming and resampling, with its velocities `atEnd` at t + dt): each
