@@ -1,7 +1,5 @@
 #include "tracer/geometry/deforming_surface.h"
 
-#include "tracer/geometry/bezier_patches.h"
-
 #include <BSplCLib.hxx>
 #include <Standard_Failure.hxx>
 #include <TColStd_Array1OfInteger.hxx>
@@ -12,6 +10,7 @@
 #include <algorithm>
 
 #include "tracer/core/error.h"
+#include "tracer/geometry/bezier_patches.h"
 #include "tracer/geometry/fit_surface.h"
 
 namespace tracer {
