@@ -155,12 +155,13 @@ ShapeTrackResult ShapeTracker::run(const std::vector<double>& times, const Progr
     TrackResult& res = out.pairResults[p];
     if (!pt.times.empty()) {
       // Limit: a pair of a whole object steps to every frame (no dense output). With dense
-      // frames, one wire of the filleted box through a holed cylinder (test_objects) was once
-      // left unjoined at one frame: an open segment of a single sample at a corner follows one
-      // of its two ends only (Loop::endAt). Such segments come into evolutions often (from the
-      // events' surgery or seeding: refusing them made 103 more fallbacks in the 1100 fuzz runs),
-      // and single pairs pass every check with them; dense frames bought whole objects no CPU
-      // time on objects_vs_section (0.337 s against 0.339 s), so they stay off here.
+      // frames, the filleted box through a holed cylinder (test_objects) has one frame left
+      // unverified (t = 0.47): one pair carries an open segment of a single sample at a corner,
+      // which follows one of its two ends only (Loop::endAt); its origin is not found. (Open
+      // segments of one sample are also the events' cut pieces, evolved across an event by
+      // their boundary end: refusing them in the evolution made 103 more fallbacks over the
+      // 1100 fuzz scenarios.) Dense frames would buy the objects bench nothing: 0.268 s
+      // against 0.265 s stepped.
       TrackOptions pairOptions = options_.track;
       pairOptions.denseFrames = false;
       const Tracker tracker(a_->surface(sp.faceA), b_->surface(sp.faceB), sp.t0, sp.t1, pairOptions);
