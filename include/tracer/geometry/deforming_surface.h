@@ -75,6 +75,9 @@ class DeformingSurface {
 
  private:
   DeformedD2 bodyD2(const Vec2& s, double t) const;
+  // A static or translated body (U constant): bodyD1 without any call into the field.
+  bool translated() const { return kind_ == FieldKind::Static || kind_ == FieldKind::Translation; }
+  DeformedD1 translatedD1(const Vec2& s, double t) const;
   Handle(Geom_BSplineSurface) bodySnapshot(double t, double tolerance, SnapshotReport* report) const;
   // The morph's exact snapshot, or null where the two B-splines are not compatible.
   Handle(Geom_BSplineSurface) exactMorphSnapshot(double t, double tolerance) const;

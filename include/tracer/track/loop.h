@@ -47,6 +47,15 @@ struct Loop {
   // The evolution's knowledge of the samples (tracker_evolution.cpp), in their order where the
   // last step left them (each entry says where it holds); empty in a result's frames.
   std::vector<SampleMotion> motion;
+  // The same curve without the evolution's motion entries (a frame's copy).
+  Loop withoutMotion() const {
+    Loop l;
+    l.samples = samples;
+    l.closed = closed;
+    l.ends[0] = ends[0];
+    l.ends[1] = ends[1];
+    return l;
+  }
   // 3D length of the sample polygon (closing chord included for a closed loop).
   double polygonLength() const;
   // The end on a boundary curve that sample i moves on, or an end with side -1: ends[0] for

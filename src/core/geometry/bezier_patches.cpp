@@ -19,30 +19,43 @@ struct Basis {
   double b[kMaxDegree + 1], d[kMaxDegree + 1], dd[kMaxDegree + 1];
 };
 
+// The Bernstein bases of degree N <= 3 in closed form (planes, quadrics, bicubic sheets), known
+// at compile time: the same values as the triangle of bernstein() below, without its loops.
+template <int N>
+void fixedBasis(double x, double* b, double* d, double* dd) {
+  const double y = 1 - x;
+  if constexpr (N == 1) {
+    b[0] = y, b[1] = x;
+    d[0] = -1, d[1] = 1;
+    dd[0] = dd[1] = 0;
+  } else if constexpr (N == 2) {
+    b[0] = y * y, b[1] = 2 * x * y, b[2] = x * x;
+    d[0] = -2 * y, d[1] = 2 * (y - x), d[2] = 2 * x;
+    dd[0] = 2, dd[1] = -4, dd[2] = 2;
+  } else {
+    static_assert(N == 3);
+    b[0] = y * y * y, b[1] = 3 * x * y * y, b[2] = 3 * x * x * y, b[3] = x * x * x;
+    d[0] = -3 * y * y, d[1] = 3 * y * (y - 2 * x), d[2] = 3 * x * (2 * y - x), d[3] = 3 * x * x;
+    dd[0] = 6 * y, dd[1] = 6 * (x - 2 * y), dd[2] = 6 * (y - 2 * x), dd[3] = 6 * x;
+  }
+}
+
 // Bernstein triangle up to level n; levels n-1 and n-2 give the derivatives.
 void bernstein(int n, double x, int order, Basis& out) {
-  const double y = 1 - x;
-  // Closed forms for the degrees of most faces (planes, quadrics, bicubic sheets): the same
-  // values as the triangle below, without its loops.
-  switch (n) {
+  switch (n) {  // the closed forms where they exist
     case 1:
-      out.b[0] = y, out.b[1] = x;
-      out.d[0] = -1, out.d[1] = 1;
-      out.dd[0] = out.dd[1] = 0;
+      fixedBasis<1>(x, out.b, out.d, out.dd);
       return;
     case 2:
-      out.b[0] = y * y, out.b[1] = 2 * x * y, out.b[2] = x * x;
-      out.d[0] = -2 * y, out.d[1] = 2 * (y - x), out.d[2] = 2 * x;
-      out.dd[0] = 2, out.dd[1] = -4, out.dd[2] = 2;
+      fixedBasis<2>(x, out.b, out.d, out.dd);
       return;
     case 3:
-      out.b[0] = y * y * y, out.b[1] = 3 * x * y * y, out.b[2] = 3 * x * x * y, out.b[3] = x * x * x;
-      out.d[0] = -3 * y * y, out.d[1] = 3 * y * (y - 2 * x), out.d[2] = 3 * x * (2 * y - x), out.d[3] = 3 * x * x;
-      out.dd[0] = 6 * y, out.dd[1] = 6 * (x - 2 * y), out.dd[2] = 6 * (y - 2 * x), out.dd[3] = 6 * x;
+      fixedBasis<3>(x, out.b, out.d, out.dd);
       return;
     default:
       break;
   }
+  const double y = 1 - x;
   double level[kMaxDegree + 1], level1[kMaxDegree + 1], level2[kMaxDegree + 1];  // n, n-1, n-2
   level[0] = 1;
   level1[0] = level2[0] = n == 1 ? 1 : 0;
@@ -124,26 +137,6 @@ int BezierPatches::locateU(double u) const { return locate(uKnots_, u); }
 int BezierPatches::locateV(double v) const { return locate(vKnots_, v); }
 
 namespace {
-
-// The closed-form Bernstein bases of degree N <= 3 (as bernstein() above), known at compile time.
-template <int N>
-void fixedBasis(double x, double* b, double* d, double* dd) {
-  const double y = 1 - x;
-  if constexpr (N == 1) {
-    b[0] = y, b[1] = x;
-    d[0] = -1, d[1] = 1;
-    dd[0] = dd[1] = 0;
-  } else if constexpr (N == 2) {
-    b[0] = y * y, b[1] = 2 * x * y, b[2] = x * x;
-    d[0] = -2 * y, d[1] = 2 * (y - x), d[2] = 2 * x;
-    dd[0] = 2, dd[1] = -4, dd[2] = 2;
-  } else {
-    static_assert(N == 3);
-    b[0] = y * y * y, b[1] = 3 * x * y * y, b[2] = 3 * x * x * y, b[3] = x * x * x;
-    d[0] = -3 * y * y, d[1] = 3 * y * (y - 2 * x), d[2] = 3 * x * (2 * y - x), d[3] = 3 * x * x;
-    dd[0] = 6 * y, dd[1] = 6 * (x - 2 * y), dd[2] = 6 * (y - 2 * x), dd[3] = 6 * x;
-  }
-}
 
 // The homogeneous sums of one patch and the quotient rule, for a derivative order known at
 // compile time (the branches on it leave the inner loops), and for degrees known at compile

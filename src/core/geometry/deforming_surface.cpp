@@ -54,15 +54,14 @@ DeformingSurface::DeformingSurface(Surface base, OffsetFieldPtr field, RigidMoti
   kind_ = field_->kind();
   shift_ = field_->constant();
   if (motion_) {
-    const FieldKind k = field_->kind();
-    if (k == FieldKind::Translation)
+    if (kind_ == FieldKind::Translation)
       throw InvalidInput("a rigid motion (" + motion_->describe() + ") cannot be combined with a "
                          "Translation: a turn with a slide along its axis is a Screw, any other "
                          "path of placements is Placements");
-    if (k == FieldKind::Morph)
+    if (kind_ == FieldKind::Morph)
       throw InvalidInput("a rigid motion (" + motion_->describe() + ") cannot be combined with a Morph");
     if (!requireTransversal) return;
-    if (k != FieldKind::Static) checkTransversal(base_, *field_);
+    if (kind_ != FieldKind::Static) checkTransversal(base_, *field_);
     checkMotionTransversal(*this);
     return;
   }
@@ -76,20 +75,23 @@ Vec3 DeformingSurface::point(const Vec2& s, double t) const {
   return motion_ ? motion_->at(t).apply(y) : y;
 }
 
+// (Inline: d1's hot path, called only in this file.)
+inline DeformedD1 DeformingSurface::translatedD1(const Vec2& s, double t) const {
+  // U constant (zero when static), its derivatives zero: the patch's jet straight into the result.
+  const Vec2 w = base_.wrap(s);
+  PatchJet j;
+  base_.patches().evaluate(w.x(), w.y(), 1, j);
+  DeformedD1 r;
+  r.X = kind_ == FieldKind::Static ? j.p : Vec3(j.p + t * shift_);
+  r.X0 = j.du;
+  r.X1 = j.dv;
+  r.U = shift_;
+  return r;
+}
+
 DeformedD1 DeformingSurface::d1(const Vec2& s, double t) const {
-  if (!motion_ && (kind_ == FieldKind::Static || kind_ == FieldKind::Translation)) {
-    // The commonest surfaces, and the evolution's innermost call: the patch's jet straight into
-    // the result (for a static surface shift_ is zero).
-    const Vec2 w = base_.wrap(s);
-    PatchJet j;
-    base_.patches().evaluate(w.x(), w.y(), 1, j);
-    DeformedD1 r;
-    r.X = kind_ == FieldKind::Static ? j.p : Vec3(j.p + t * shift_);
-    r.X0 = j.du;
-    r.X1 = j.dv;
-    r.U = shift_;
-    return r;
-  }
+  // The commonest surfaces, and the evolution's innermost call: no layer between.
+  if (!motion_ && translated()) return translatedD1(s, t);
   DeformedD1 r = bodyD1(s, t);
   if (!motion_) return r;
   // X = R Y + p: X_i = R Y_i, X_t = omega k x (X - c) + v k + R Y_t.
@@ -115,16 +117,9 @@ DeformedD2 DeformingSurface::d2(const Vec2& s, double t) const {
 }
 
 DeformedD1 DeformingSurface::bodyD1(const Vec2& s, double t) const {
-  const SurfaceD1 x = base_.d1(s);
+  if (translated()) return translatedD1(s, t);
   DeformedD1 r;
-  if (kind_ == FieldKind::Static) {
-    r.X = x.p, r.X0 = x.du, r.X1 = x.dv, r.U.setZero();
-    return r;
-  }
-  if (kind_ == FieldKind::Translation) {  // U constant, its derivatives zero
-    r.X = x.p + t * shift_, r.X0 = x.du, r.X1 = x.dv, r.U = shift_;
-    return r;
-  }
+  const SurfaceD1 x = base_.d1(s);
   const FieldD1 u = field_->d1(base_.wrap(s));
   r.X = x.p + t * u.u;
   r.X0 = x.du + t * u.du;

@@ -379,13 +379,9 @@ bool Tracker::interpolateLoops(const std::vector<Loop>& before, const std::vecto
   const double tol = 0.1 * options_.tolerance;  // as the steps' refinement
   const double theta = (tf - t) / dt;
   const Surface &A = pair_->a().base(), &B = pair_->b().base();
-  out.resize(after.size());
-  for (size_t k = 0; k < after.size(); ++k) {  // the frame's own samples, no motion
-    out[k].samples = after[k].samples;
-    out[k].closed = after[k].closed;
-    out[k].ends[0] = after[k].ends[0];
-    out[k].ends[1] = after[k].ends[1];
-  }
+  out.clear();
+  out.reserve(after.size());
+  for (const Loop& l : after) out.push_back(l.withoutMotion());
   std::vector<std::pair<size_t, size_t>> all;  // (loop, sample)
   for (size_t k = 0; k < out.size(); ++k)
     for (size_t i = 0; i < out[k].samples.size(); ++i) all.emplace_back(k, i);
