@@ -3,6 +3,8 @@
 include(${CMAKE_CURRENT_SOURCE_DIR}/trace/sources.cmake)
 # triple/ (triple points of three surfaces) lists its sources in triple/sources.cmake.
 include(${CMAKE_CURRENT_SOURCE_DIR}/triple/sources.cmake)
+# clash/ (the clash study of many moving parts) lists its sources in clash/sources.cmake.
+include(${CMAKE_CURRENT_SOURCE_DIR}/clash/sources.cmake)
 add_library(tracer_core STATIC
   geometry/bezier_patches.cpp
   geometry/surface.cpp
@@ -40,6 +42,7 @@ add_library(tracer_core STATIC
   track/wire_shape.cpp
   ${TRACER_TRACE_SOURCES}
   ${TRACER_TRIPLE_SOURCES}
+  ${TRACER_CLASH_SOURCES}
 )
 target_include_directories(tracer_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_include_directories(tracer_core SYSTEM PUBLIC ${OpenCASCADE_INCLUDE_DIR})

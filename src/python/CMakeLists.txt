@@ -7,7 +7,7 @@ endif()
 find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
 find_package(pybind11 CONFIG REQUIRED)
 
-pybind11_add_module(_core module.cpp bind_trace.cpp bind_triple.cpp bind_shape.cpp)
+pybind11_add_module(_core module.cpp bind_trace.cpp bind_triple.cpp bind_shape.cpp bind_clash.cpp)
 target_link_libraries(_core PRIVATE tracer_core)
 target_compile_options(_core PRIVATE -Wno-deprecated-declarations)
 

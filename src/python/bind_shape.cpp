@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "conversions.h"
+#include "shape_result.h"
 #include "tracer/core/error.h"
 #include "tracer/track/curve_fit.h"
 #include "tracer/track/shape_tracker.h"
@@ -35,22 +36,6 @@ TopoDS_Shape shapeFromBrep(const std::string& brep, const char* what) {
   if (shape.IsNull()) throw InvalidInput(std::string(what) + ": the BREP string holds no shape");
   return shape;
 }
-
-// A run's result (its pairs' geometry keeps the faces' surfaces) and its tolerance.
-struct PyShapeResult {
-  ShapeTrackResult result;
-  double tolerance = 1e-7;
-  double coreSeconds = 0, coreCpuSeconds = 0;
-
-  const ShapeFrame& frame(size_t i) const {
-    if (i >= result.frames.size()) throw py::index_error("frame index out of range");
-    return result.frames[i];
-  }
-  const TrackResult& pair(size_t p) const {
-    if (p >= result.pairResults.size()) throw py::index_error("pair index out of range");
-    return result.pairResults[p];
-  }
-};
 
 const Field<ShapeTrackStats> kShapeStats[] = {
     {"faces_a", [](const ShapeTrackStats& s) { return pyValue(s.facesA); }},

@@ -129,6 +129,8 @@ void bindTrace(py::module_& m);
 void bindTriple(py::module_& m);
 // bind_shape.cpp: whole shapes (many faces on either side).
 void bindShape(py::module_& m);
+// bind_clash.cpp: the clash study of many moving parts.
+void bindClash(py::module_& m);
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "Tracer C++ core: deforming-surface intersection tracking (conversions only).";
@@ -460,4 +462,5 @@ PYBIND11_MODULE(_core, m) {
   bindTrace(m);
   bindTriple(m);
   bindShape(m);
+  bindClash(m);
 }

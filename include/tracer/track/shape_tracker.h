@@ -76,6 +76,11 @@ class ShapeTracker {
   // non-finite times, or a non-positive tolerance.
   ShapeTracker(std::shared_ptr<const ShapeSide> a, std::shared_ptr<const ShapeSide> b, double t0, double t1,
                ShapeTrackOptions options = {});
+  // The face pairs given (culled by the caller, e.g. the clash study's boxes of rigid parts);
+  // options.cullSlabs is not used. Throws InvalidInput as above, and for a pair whose faces or
+  // times are out of range.
+  ShapeTracker(std::shared_ptr<const ShapeSide> a, std::shared_ptr<const ShapeSide> b, double t0, double t1,
+               std::vector<ShapePair> pairs, ShapeTrackOptions options = {});
 
   // Frames at `times` (in [t0, t1], from t0 towards t1). progress(done, total, time) is called
   // on the calling thread only, as the pairs' frames it tracks are made (done counts every
@@ -98,6 +103,7 @@ class ShapeTracker {
   ShapeTrackOptions options_;
   std::vector<ShapePair> pairs_;
   double cullSeconds_ = 0;
+  void checkInput() const;
 };
 
 }  // namespace tracer

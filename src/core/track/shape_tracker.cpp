@@ -39,11 +39,8 @@ std::vector<PairCurves> ShapeTrackResult::curves(size_t frame) const {
 ShapeTracker::ShapeTracker(std::shared_ptr<const ShapeSide> a, std::shared_ptr<const ShapeSide> b, double t0,
                            double t1, ShapeTrackOptions options)
     : a_(std::move(a)), b_(std::move(b)), t0_(t0), t1_(t1), options_(std::move(options)) {
-  if (!a_ || !b_) throw InvalidInput("ShapeTracker: a shape is missing");
-  if (!std::isfinite(t0) || !std::isfinite(t1)) throw InvalidInput("ShapeTracker: t0 and t1 must be finite");
-  if (t0 == t1) throw InvalidInput("ShapeTracker: t1 == t0; the time range is empty");
+  checkInput();
   const double tol = options_.track.tolerance;
-  if (!(tol > 0) || !std::isfinite(tol)) throw InvalidInput("ShapeTracker: the tolerance must be positive");
   if (options_.cullSlabs < 1) throw InvalidInput("ShapeTracker: cullSlabs must be at least 1");
   const auto clock = std::chrono::steady_clock::now();
   const int n = options_.cullSlabs;
@@ -70,6 +67,25 @@ ShapeTracker::ShapeTracker(std::shared_ptr<const ShapeSide> a, std::shared_ptr<c
       pairs_.push_back(p);
     }
   cullSeconds_ = secondsSince(clock);
+}
+
+void ShapeTracker::checkInput() const {
+  if (!a_ || !b_) throw InvalidInput("ShapeTracker: a shape is missing");
+  if (!std::isfinite(t0_) || !std::isfinite(t1_)) throw InvalidInput("ShapeTracker: t0 and t1 must be finite");
+  if (t0_ == t1_) throw InvalidInput("ShapeTracker: t1 == t0; the time range is empty");
+  const double tol = options_.track.tolerance;
+  if (!(tol > 0) || !std::isfinite(tol)) throw InvalidInput("ShapeTracker: the tolerance must be positive");
+}
+
+ShapeTracker::ShapeTracker(std::shared_ptr<const ShapeSide> a, std::shared_ptr<const ShapeSide> b, double t0,
+                           double t1, std::vector<ShapePair> pairs, ShapeTrackOptions options)
+    : a_(std::move(a)), b_(std::move(b)), t0_(t0), t1_(t1), options_(std::move(options)), pairs_(std::move(pairs)) {
+  checkInput();
+  const double lo = std::min(t0, t1), hi = std::max(t0, t1);
+  for (const ShapePair& p : pairs_)
+    if (p.faceA < 0 || p.faceA >= a_->faceCount() || p.faceB < 0 || p.faceB >= b_->faceCount() ||
+        !(std::min(p.t0, p.t1) >= lo && std::max(p.t0, p.t1) <= hi))
+      throw InvalidInput("ShapeTracker: a given face pair's faces or times are out of range");
 }
 
 std::vector<double> ShapeTracker::evenTimes(int frames) const {
