@@ -5,7 +5,7 @@ ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 BUILD=${TRACER_BUILD_DIR:-$ROOT/build}
 PACKAGES=(cmake g++ make freecad-python3 libocct-modeling-algorithms-dev libocct-data-exchange-dev
           libeigen3-dev pybind11-dev python3-dev libboost-dev libtbb-dev libgtest-dev
-          libbenchmark-dev xvfb xauth python3-numpy python3-scipy python3-pil dpkg-dev)
+          libbenchmark-dev xvfb xauth python3-numpy python3-scipy python3-pil dpkg-dev file)
 
 tracer_install_packages() {
   local missing=() p
