@@ -23,6 +23,7 @@ from .api import (  # noqa: F401
     Frame,
     Loop,
     Event,
+    ClashStudy,  # the clash study of many moving parts (api/clash.py)
     TracerError,
     InvalidInputError,
     DegenerateGeometryError,

@@ -16,4 +16,5 @@ from .errors import (  # noqa: F401
 from .fields import Static, Translation, Morph, NormalOffset, Poles, Rotation, Screw, Placements, pole_counts  # noqa: F401
 from .tracking import Tracker, TrackResult, Frame, Loop, Event  # noqa: F401
 from .objects import ObjectTracker, ObjectTrackResult, ObjectFrame, Wire, ContactEvent  # noqa: F401
+from .clash import ClashStudy, ClashResult, ClashRow, ClashFrame  # noqa: F401
 from . import curves  # noqa: F401
