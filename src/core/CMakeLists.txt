@@ -26,6 +26,7 @@ add_library(tracer_core STATIC
   track/transition.cpp
   track/degenerate.cpp
   track/events.cpp
+  track/pole_transition.cpp
   track/boundary_end.cpp
   track/boundary_pieces.cpp
   track/boundary_transition.cpp

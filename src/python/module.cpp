@@ -65,6 +65,8 @@ struct PyTrackResult {
 const Field<TrackStats> kTrackStats[] = {
     {"steps", [](const TrackStats& s) { return pyValue(s.steps); }},
     {"dense_frames", [](const TrackStats& s) { return pyValue(s.denseFrames); }},
+    {"pole_passes", [](const TrackStats& s) { return pyValue(s.polePasses); }},
+    {"pole_duplicates", [](const TrackStats& s) { return pyValue(s.poleDuplicates); }},
     {"rejected_steps", [](const TrackStats& s) { return pyValue(s.rejectedSteps); }},
     {"samples_evolved", [](const TrackStats& s) { return pyValue(s.samplesEvolved); }},
     {"velocities_evaluated", [](const TrackStats& s) { return pyValue(s.velocitiesEvaluated); }},

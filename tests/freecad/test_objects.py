@@ -164,6 +164,58 @@ class ObjectsThroughEachOther(unittest.TestCase):
               f"{points} points checked, {len(res.pairs)} of {res.stats['pairs']} pairs tracked, {res.core_seconds:.2f} s")
 
 
+def wire_length(w):
+    """The length of a wire's sample polygon (closed ones round)."""
+    import numpy
+
+    a = numpy.asarray(w.array)
+    d = float(numpy.linalg.norm(numpy.diff(a, axis=0), axis=1).sum())
+    return d + (float(numpy.linalg.norm(a[0] - a[-1])) if w.closed else 0.0)
+
+
+class PoleContacts(unittest.TestCase):
+    """Issue 24, case 1: a ball in FreeCAD's default orientation (poles on z) touches the
+    horizontal faces of a drilled plate with its poles. The times are closed form: the north
+    pole z_c + r reaches the bottom face z = -0.25 at t = (1.6 - 0.395 - 0.25) / 2.45, and the
+    circle it cuts there has radius sqrt(r^2 - d^2), d the centre's distance to the face. Before
+    the pole search the first contact came out 0.4538 (the hole's edge) and the frames between
+    held no wire, each marked verified."""
+
+    def test_ball_rising_into_a_drilled_plate(self):
+        plate = Part.makeBox(3, 2, 0.5, V(-1.5, -1, -0.25)).cut(Part.makeCylinder(0.24, 2, V(-0.25, -0.31, -1)))
+        r, c0, v = 0.395, V(1.8, 1.35, -1.6), V(-3.59, -2.86, 2.45)
+        sph = Part.makeSphere(r, c0)
+        for t0, t1 in ((0.0, 1.0), (1.0, 0.0)):
+            res = Tracer.Tracker(plate, sph, fieldB=Tracer.Translation(v), t0=t0, t1=t1, tolerance=TOL).run(frames=41)
+            touch = (1.6 - r - 0.25) / 2.45
+            if t1 > t0:
+                self.assertAlmostEqual(res.first_contact, touch, delta=1e-9)
+            ends = [x for iv in res.contact_intervals for x in iv[:2]]
+            self.assertTrue(any(abs(x - touch) < 1e-9 for x in ends), (touch, res.contact_intervals))
+            self.assertEqual(res.stats["unverified_frames"], 0)
+            kind = "create" if t1 > t0 else "annihilate"
+            self.assertEqual(len([e for e in res.events if e.kind == kind and abs(e.time - touch) < 1e-9]), 1)
+            for k, f in enumerate(res.frames):
+                res.shape(k)  # never raises
+                c = c0 + v * f.time
+                d = abs(c.z + 0.25)
+                if not (touch < f.time < 0.44):
+                    continue  # only the bottom face is cut before t = 0.44
+                self.assertEqual(len(f.wires), 1, f.time)
+                self.assertTrue(f.wires[0].closed)
+                radius = math.sqrt(r * r - d * d)
+                for p in f.wires[0].points:
+                    self.assertAlmostEqual(p.z, -0.25, delta=1e-7)
+                    self.assertAlmostEqual(math.hypot(p.x - c.x, p.y - c.y), radius, delta=1e-7)
+                self.assertAlmostEqual(wire_length(f.wires[0]), 2 * math.pi * radius, delta=4e-3 * 2 * math.pi * radius)  # the polygon's chords
+            # Everywhere else: the wires' lengths against FreeCAD's section (valid here: planes,
+            # a cylinder and a sphere), every frame.
+            for k, f in enumerate(res.frames):
+                s = sph.translated(v * f.time)
+                sec = plate.section(s).Length
+                self.assertAlmostEqual(sum(wire_length(w) for w in f.wires), sec, delta=5e-3 * max(sec, 1e-3), msg=f.time)
+
+
 class ObjectInput(unittest.TestCase):
     def test_list_of_faces_and_one_face(self):
         box = Part.makeBox(2, 2, 2)

@@ -53,6 +53,7 @@
 #include "tracer/geometry/boundary.h"
 #include "tracer/solver/subdivision.h"
 #include "tracer/track/intersection_pair.h"
+#include "tracer/track/transition_system.h"
 
 namespace tracer {
 
@@ -92,6 +93,19 @@ struct BoundaryStats {
 std::vector<BoundaryPoint> findBoundaryPoints(const IntersectionPair& pair, double t0, double t1,
                                               const SolverOptions& options = {},
                                               BoundaryStats* stats = nullptr);
+
+// The roots of the corner system: the times t in [lo, hi] and H's parameters sh where the
+// point X_O(s, t) of side O (a corner, an apex, a pole) lies on the other side H, solved on
+// H's cells `cellsH` over [lo, hi] (one rigid-motion time piece: timePieces). Roots outside
+// H's domain or at H's singular points are the caller's to drop.
+struct PointOnFace {
+  Vec2 sh = Vec2::Zero();
+  double t = 0;
+  bool certified = false;
+};
+std::vector<PointOnFace> pointOnOtherFace(const IntersectionPair& pair, int side, const Vec2& s,
+                                          const std::vector<DeformedCell>& cellsH, double lo, double hi,
+                                          const SolverOptions& options, BoundaryStats& stats);
 
 // Fills curvature, inwardSlope, speed (tangency) or slopes, speeds (corner) and point.
 // Throws DegenerateGeometry where N_H.dU = 0 (the relative motion is tangent to H).

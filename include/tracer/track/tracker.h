@@ -135,6 +135,9 @@ struct TrackStats {
   long refineIterations = 0;   // Gauss-Newton iterations in accepted steps
   long inserted = 0, deleted = 0;  // resampling
   long denseFrames = 0;        // frames refined from inside a step (TrackOptions::denseFrames)
+  // Pole points (pole_transition.h): curves passing over a pole (no event), and tangent pole
+  // points the interior search had found too (kept once).
+  long polePasses = 0, poleDuplicates = 0;
   SeedReport seed;
   // Fallbacks (each the exception, not the rule): events applied by seeding afresh after
   // their surgery failed; surgeries that succeeded on a later, closer try; evolutions

@@ -43,6 +43,12 @@ struct TransitionPoint {
   int branches = -1;
   // Root sets: the points found on the set (their s, sh; all at time t), to seed from.
   std::vector<Sample> set;
+  // Points at a pole of a parametrisation (pole_transition.h): the side (0 A, 1 B) on whose
+  // pole row the point lies, -1 for none. The pole side's parameters give no directions there,
+  // so `hessian` is d2t/dx2 in the orthonormal basis `frame` of the common tangent plane (its
+  // columns, 3D) instead of A's parameters, and sigma is unused (zero).
+  int poleSide = -1;
+  Eigen::Matrix<double, 3, 2> frame = Eigen::Matrix<double, 3, 2>::Zero();
 };
 
 struct TransitionOptions {
@@ -70,8 +76,9 @@ struct TransitionStats {
   long pairsSolved = 0;    // pairs whose bounding boxes overlap, given to the solver
   long rootsFound = 0;     // solver roots before merging across cells
   long rootSetPairs = 0;   // pairs over the set budget that hold a root set of positive dimension
-  long singularRoots = 0;  // roots at singular points of a parametrisation, dropped (limit:
-                           // a real transition exactly at a sphere's pole is dropped too)
+  long singularRoots = 0;  // roots at singular points of a parametrisation, dropped (a real
+                           // transition exactly at a sphere's pole is found by the pole
+                           // search instead: pole_transition.h)
   SolverStats solver;      // summed over pairs
   bool timeEliminated = false;  // the search solved translationSystem (t eliminated)
   long systems = 0;        // systems solved (translations: on pairs of cell parts, each

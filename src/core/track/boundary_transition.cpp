@@ -277,6 +277,47 @@ bool boxesOverlap(const Vec3& alo, const Vec3& ahi, const Vec3& blo, const Vec3&
 
 }  // namespace
 
+std::vector<PointOnFace> pointOnOtherFace(const IntersectionPair& pair, int side, const Vec2& s,
+                                          const std::vector<DeformedCell>& cellsH, double lo, double hi,
+                                          const SolverOptions& o, BoundaryStats& st) {
+  const DeformingSurface& O = sideSurface(pair, side);
+  const Surface& hs = sideSurface(pair, 1 - side).base();
+  const double slack = 1e-9 * pair.size();
+  // The point moves on a straight line, X = x + t U: exact degree-1 forms in t (then moved by a
+  // rigid motion's exact forms).
+  const DeformedD1 x = O.bodyD1(s, 0);
+  Bernstein Nc[3];
+  for (int k = 0; k < 3; ++k) {
+    Nc[k] = Bernstein({1});
+    Nc[k].coeffs() = {x.X[k] + lo * x.U[k], x.X[k] + hi * x.U[k]};
+  }
+  if (const RigidMotion* m = O.motion()) applyMotion(motionForms(*m, lo, hi), Nc, Bernstein({0}, 1.0), 1, 0);
+  Vec3 clo = Vec3::Constant(1e300), chi = Vec3::Constant(-1e300);
+  for (size_t f = 0; f < Nc[0].size(); ++f) {
+    const Vec3 q(Nc[0].coeffs()[f], Nc[1].coeffs()[f], Nc[2].coeffs()[f]);
+    clo = clo.cwiseMin(q);
+    chi = chi.cwiseMax(q);
+  }
+  const std::vector<Bernstein> No = lifted(Nc, 3, {2});
+  std::vector<PointOnFace> out;
+  for (const DeformedCell& cb : cellsH) {
+    if (!boxesOverlap(clo, chi, cb.lo, cb.hi, slack)) continue;
+    std::vector<Bernstein> f;
+    for (int k = 0; k < 3; ++k) f.push_back(cb.N[k] - No[k] * cb.D);
+    Eigen::VectorXd dlo(3), dhi(3);
+    dlo << cb.box.u0, cb.box.v0, lo;
+    dhi << cb.box.u1, cb.box.v1, hi;
+    ++st.systems;
+    for (const SolverRoot& root : solveGrown(f, dlo, dhi, {{&hs, 0}, {&hs, 1}, {}}, o)) {
+      ++st.roots;
+      const double t = root.x(2);
+      if (t < lo - 1e-12 * (hi - lo) || t > hi + 1e-12 * (hi - lo)) continue;
+      out.push_back({Vec2(root.x(0), root.x(1)), t, root.certified});
+    }
+  }
+  return out;
+}
+
 std::vector<BoundaryPoint> findBoundaryPoints(const IntersectionPair& pair, double t0, double t1,
                                               const SolverOptions& o, BoundaryStats* statsOut) {
   const double lo = std::min(t0, t1), hi = std::max(t0, t1);
@@ -544,46 +585,17 @@ std::vector<BoundaryPoint> findBoundaryPoints(const IntersectionPair& pair, doub
         if (point) targets.push_back({BoundaryPointKind::Apex, 2 * dir + end, s, "apex"});
       }
     for (const PointOfO& v : targets) {
-      // The point moves on a straight line, X = x + t U: exact degree-1 forms in t (then
-      // moved by a rigid motion's exact forms).
-      const DeformedD1 x = O.bodyD1(v.s, 0);
-      Bernstein Nc[3];
-      for (int k = 0; k < 3; ++k) {
-        Nc[k] = Bernstein({1});
-        Nc[k].coeffs() = {x.X[k] + lo * x.U[k], x.X[k] + hi * x.U[k]};
-      }
-      if (const RigidMotion* m = O.motion()) applyMotion(motionForms(*m, lo, hi), Nc, Bernstein({0}, 1.0), 1, 0);
-      Vec3 clo = Vec3::Constant(1e300), chi = Vec3::Constant(-1e300);
-      for (size_t f = 0; f < Nc[0].size(); ++f) {
-        const Vec3 q(Nc[0].coeffs()[f], Nc[1].coeffs()[f], Nc[2].coeffs()[f]);
-        clo = clo.cwiseMin(q);
-        chi = chi.cwiseMax(q);
-      }
-      const std::vector<Bernstein> No = lifted(Nc, 3, {2});
-      for (const DeformedCell& cb : cells[1 - side]) {
-        if (!boxesOverlap(clo, chi, cb.lo, cb.hi, slack)) continue;
-        std::vector<Bernstein> f;
-        for (int k = 0; k < 3; ++k) f.push_back(cb.N[k] - No[k] * cb.D);
-        Eigen::VectorXd dlo(3), dhi(3);
-        dlo << cb.box.u0, cb.box.v0, lo;
-        dhi << cb.box.u1, cb.box.v1, hi;
-        ++st.systems;
-        for (const SolverRoot& root : solveGrown(f, dlo, dhi, {{&hs, 0}, {&hs, 1}, {}}, o)) {
-          ++st.roots;
-          const double t = root.x(2);
-          if (!inTime(t)) continue;
-          const Vec2 sH(root.x(0), root.x(1));
-          if (!regularOnH(sH, t)) continue;
-          BoundaryPoint p;
-          p.kind = v.kind;
-          p.side = side;
-          p.vertex = v.index;
-          p.name = v.name;
-          p.t = t;
-          p.certified = root.certified;
-          assign(p, v.s, sH);
-          add(p);
-        }
+      for (const PointOnFace& r : pointOnOtherFace(pair, side, v.s, cells[1 - side], lo, hi, o, st)) {
+        if (!regularOnH(r.sh, r.t)) continue;
+        BoundaryPoint p;
+        p.kind = v.kind;
+        p.side = side;
+        p.vertex = v.index;
+        p.name = v.name;
+        p.t = r.t;
+        p.certified = r.certified;
+        assign(p, v.s, r.sh);
+        add(p);
       }
     }
   }

@@ -7,12 +7,15 @@
 
 #include "tracer/core/error.h"
 #include "tracer/core/segment_distance.h"
+#include "tracer/track/pole_transition.h"
 
 namespace tracer {
 namespace {
 
-// 3D length of a parameter offset ds on A at p (first fundamental form).
+// 3D length of a parameter offset ds on A at p (first fundamental form); at a pole point, of
+// the offset ds in p's tangent frame.
 double metricLength(const IntersectionPair& pair, const TransitionPoint& p, const Vec2& ds) {
+  if (p.poleSide >= 0) return (p.frame * ds).norm();
   const DeformedD1 x = pair.a().d1(p.s, p.t);
   return (x.X0 * ds.x() + x.X1 * ds.y()).norm();
 }
@@ -49,8 +52,12 @@ Loop createLoop(const IntersectionPair& pair, const TransitionPoint& p, double t
   if (!(lambda * dt > 0)) throw NotConverged("createLoop: no loop on this side of the transition point");
   const Vec2 v = std::sqrt(2 * dt / lambda) * eig.eigenvectors().col(k);
   Sample q;
-  q.s = pair.a().base().wrap(p.s + v);  // Algorithm 3: ds = v, ds^ = sigma v
-  q.sh = pair.b().base().wrap(p.sh + p.sigma * v);
+  if (p.poleSide >= 0) {
+    q = poleOffsetSample(pair, p, p.frame * v, t);  // v is in the tangent frame there
+  } else {
+    q.s = pair.a().base().wrap(p.s + v);  // Algorithm 3: ds = v, ds^ = sigma v
+    q.sh = pair.b().base().wrap(p.sh + p.sigma * v);
+  }
   if (!pair.refine(q, t, march.tolerance, 20).converged)
     throw NotConverged("createLoop: the new loop's first sample does not refine onto the intersection");
   // Steps small against the loop (its radius is about |v| in parameters).

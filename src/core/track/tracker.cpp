@@ -2,6 +2,7 @@
 // and the order in which evolution (tracker_evolution.cpp) and event surgery
 // (tracker_surgery.cpp) are applied between the frames.
 #include "tracer/track/tracker.h"
+#include "tracer/track/pole_transition.h"
 
 #include <algorithm>
 #include <cmath>
@@ -178,6 +179,21 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
             [&] {
               const ScopedSeconds timer(st.searchSeconds);
               result.transitions = findTransitionPoints(*pair_, t0_, t1_, options_.transitions);
+              // Transitions at a pole of a parametrisation, where the system above is singular;
+              // one the interior search also found (next to the pole) is kept once.
+              PoleStats ps;
+              for (TransitionPoint& p : findPoleTransitions(*pair_, t0_, t1_, options_.transitions, &ps)) {
+                const bool found = std::any_of(result.transitions.begin(), result.transitions.end(),
+                                               [&](const TransitionPoint& q) {
+                                                 return std::abs(q.t - p.t) <= 1e-7 * range &&
+                                                        (q.point - p.point).norm() <= 1e-4 * pair_->size();
+                                               });
+                if (!found) result.transitions.push_back(std::move(p));
+                else ++st.poleDuplicates;
+              }
+              st.polePasses += ps.passes;
+              std::stable_sort(result.transitions.begin(), result.transitions.end(),
+                               [](const TransitionPoint& x, const TransitionPoint& y) { return x.t < y.t; });
             },
             options_.fallback)) {
       searched = false;
