@@ -153,3 +153,63 @@ class IssueCases(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data")
+
+
+class DegeneratePieces(unittest.TestCase):
+    """Issue 24, case 2: pieces of one or two samples at one point. A segment cut down to its
+    boundary end by an event's surgery was marched from there out of its face, not into it: the
+    curve it should have become was lost, and a segment of length 0 was left in its place
+    (frames verified, a whole object's wire open, `res.shape` raising)."""
+
+    check = IssueCases.check
+
+    def test_sheet_swept_by_plane(self):
+        # The random bicubic sheet of the issue swept by a plane (its polygon face, as the issue
+        # builds it): at t = 0.6 and 0.625 there were 4 and 3 curves, one of length 0 on the
+        # sheet's edge u0, where the grid counts 3 and 2.
+        sheet = Part.read(os.path.join(DATA, "sheet_swept_by_plane.brep")).Faces[0]
+        n = V(-0.19835434, 0.01627472, 0.97999525)
+        e1 = V(0, 0.99986213, -0.01660465)
+        e2 = n.cross(e1)
+        p0 = n * -1.8
+        tool = tools.Plane((p0.x, p0.y, p0.z), (n.x, n.y, n.z), 24, velocity=(3.6 * n.x, 3.6 * n.y, 3.6 * n.z))
+        tool.face = Part.Face(Part.makePolygon([p0 + e1 * 12 + e2 * 12, p0 - e1 * 12 + e2 * 12, p0 - e1 * 12 - e2 * 12,
+                                                p0 + e1 * 12 - e2 * 12, p0 + e1 * 12 + e2 * 12]))
+        r = self.check(scenario("sheet swept by plane", sheet, tool), "sheet swept by plane")
+        self.assertEqual(r["stats"].get("degenerate_pieces"), 0)
+
+    def test_pin_through_a_filleted_box(self):
+        # The issue's pin through the box filleted on every edge: at t = 0.8, 0.85 and 0.9 the
+        # wire was open where the curve is closed, and res.shape raised.
+        import math
+        import Tracer
+
+        box = Part.makeBox(2, 1.5, 1, V(-1, -0.75, -0.5))
+        fb = box.makeFillet(0.11, box.Edges)
+        pin = Part.makeCylinder(0.175, 2.5, V(-1.108, 3.74, 0.375), V(-0.00356, -0.99025, -0.13924))
+        v = V(2.5, -4.535, -0.477)
+        res = Tracer.Tracker(fb, pin, fieldB=Tracer.Translation(v), t0=0, t1=1, tolerance=1e-7).run(frames=21)
+        self.assertEqual(res.stats["degenerate_pieces"], 0)
+        self.assertEqual(res.stats["unverified_frames"], 0)
+        for k, f in enumerate(res.frames):
+            shape = res.shape(k)
+            moved = pin.translated(v * f.time)
+            # The boundaries of two solids meet in closed curves: every wire is closed, and
+            # every sample lies on both shells.
+            for w in f.wires:
+                self.assertTrue(w.closed, f.time)
+                for p in w.points[::5]:
+                    vp = Part.Vertex(p)
+                    self.assertLess(vp.distToShape(fb)[0], 1e-7, f.time)
+                    self.assertLess(vp.distToShape(moved)[0], 1e-7, f.time)
+            # The curves' length against FreeCAD's section (planes, fillet cylinders and spheres,
+            # a cylinder and its discs: the section is valid here).
+            exact = fb.section(moved).Length
+            self.assertAlmostEqual(sum(e.Length for e in shape.Edges), exact, delta=1e-3 * max(exact, 1e-3) + 1e-6,
+                                   msg=f"t={f.time}")
+            if 0.78 <= f.time <= 0.9:
+                self.assertEqual(len(f.wires), 1, f.time)
+        self.assertFalse(math.isnan(res.first_contact))

@@ -54,6 +54,10 @@ struct ShapeTrackStats {
   int fallbacks = 0;         // pairs whose Tracker failed and were seeded afresh at every frame
   std::vector<std::string> fallbackReasons;
   int unverifiedFrames = 0;
+  // Summed over the pairs' own runs (TrackStats): events applied by seeding afresh, evolutions
+  // recovered by seeding afresh, curves of no extent dropped, curves passing over a pole.
+  int eventFallbacks = 0, evolutionReseeds = 0, degeneratePieces = 0;
+  long polePasses = 0;
   int contactMismatches = 0; // ContactSummary::mismatches
   double cullSeconds = 0, trackSeconds = 0, joinSeconds = 0;  // wall time of each stage
 };

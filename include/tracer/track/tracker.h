@@ -148,6 +148,9 @@ struct TrackStats {
   int evolutionReseeds = 0;
   int seededFrames = 0;        // (also those seeded while the tracker could not vouch)
   int unverifiedFrames = 0;
+  // Curves of no extent (every sample at one point) dropped from frames, which are then not
+  // vouched for (none is expected: each was a curve the surgery had lost).
+  int degeneratePieces = 0;
   // Seedings that intersected a snapshot fitted above its tolerance (SeedReport::looseSnapshots).
   int snapshotFallbacks = 0;
   std::vector<std::string> fallbackReasons;  // one line per fallback: what failed, where

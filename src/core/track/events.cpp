@@ -7,6 +7,8 @@
 
 #include "tracer/core/error.h"
 #include "tracer/core/segment_distance.h"
+#include "tracer/core/tangent_coordinates.h"
+#include "tracer/track/boundary_end.h"
 #include "tracer/track/pole_transition.h"
 
 namespace tracer {
@@ -18,6 +20,18 @@ double metricLength(const IntersectionPair& pair, const TransitionPoint& p, cons
   if (p.poleSide >= 0) return (p.frame * ds).norm();
   const DeformedD1 x = pair.a().d1(p.s, p.t);
   return (x.X0 * ds.x() + x.X1 * ds.y()).norm();
+}
+
+// +1 if the sample's tangent points into the face whose boundary curve `end` the sample lies on,
+// else -1: the sign of the tangent's component along the boundary's inward normal, in that
+// face's parameters.
+double intoFace(const IntersectionPair& pair, double t, const CurveEnd& end, const Sample& q) {
+  const BoundaryCurve c = endCurve(pair, end);
+  const Vec2& s = sideParameters(q, end.side);
+  const DeformedD1 x = sideSurface(pair, end.side).d1(s, t);
+  Vec2 ds = Vec2::Zero();
+  if (!tangentCoordinates(x.X0, x.X1, q.tangent, ds)) return 1.0;
+  return c.inward(c.parameterOf(s)).dot(ds) >= 0 ? 1.0 : -1.0;
 }
 
 }  // namespace
@@ -179,10 +193,19 @@ std::vector<Loop> reconnect(const IntersectionPair& pair, double t, std::vector<
     for (int e = 0; e < 2; ++e) {
       Node n;
       n.sample = e == 0 ? q.front() : q.back();
-      const Vec3 away = q.size() >= 2
-                            ? (e == 0 ? q[0].p - q[1].p : q[q.size() - 1].p - q[q.size() - 2].p)
-                            : n.sample.tangent;
-      n.outward = n.sample.tangent.dot(away) >= 0 ? 1.0 : -1.0;
+      if (q.size() >= 2) {
+        const Vec3 away = e == 0 ? q[0].p - q[1].p : q[q.size() - 1].p - q[q.size() - 2].p;
+        n.outward = n.sample.tangent.dot(away) >= 0 ? 1.0 : -1.0;
+      } else {
+        // A piece of one sample has no direction of its own: its first end marches backwards
+        // along the tangent, its last forwards; where its other end is a boundary end (a
+        // segment cut down to its end on a face's edge), the cut end marches into the face.
+        // (Marching it out of the face gave a segment of two samples at one point, and lost
+        // the curve it should have joined.)
+        n.outward = e == 0 ? -1.0 : 1.0;
+        if (const CurveEnd& other = p.curve.ends[1 - e]; other.onBoundary() && !p.curve.ends[e].onBoundary())
+          n.outward = intoFace(pair, t, other, n.sample);
+      }
       n.boundary = p.curve.ends[e].onBoundary();
       n.where = p.curve.ends[e];
       nodes.push_back(n);

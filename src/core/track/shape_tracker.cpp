@@ -170,16 +170,10 @@ ShapeTrackResult ShapeTracker::run(const std::vector<double>& times, const Progr
     const PairTimes& pt = own[p];
     TrackResult& res = out.pairResults[p];
     if (!pt.times.empty()) {
-      // Limit: a pair of a whole object steps to every frame (no dense output). With dense
-      // frames, the filleted box through a holed cylinder (test_objects) has one frame left
-      // unverified (t = 0.47): one pair carries an open segment of a single sample at a corner,
-      // which follows one of its two ends only (Loop::endAt); its origin is not found. (Open
-      // segments of one sample are also the events' cut pieces, evolved across an event by
-      // their boundary end: refusing them in the evolution made 103 more fallbacks over the
-      // 1100 fuzz scenarios.) Dense frames would buy the objects bench nothing: 0.268 s
-      // against 0.265 s stepped.
-      TrackOptions pairOptions = options_.track;
-      pairOptions.denseFrames = false;
+      // Dense frames, as for a single pair. (They were off while the open segments of one
+      // sample at one point, which the surgery left where it marched a segment's cut end out of
+      // its face, broke the objects' wires: reconnect marches such an end into the face now.)
+      const TrackOptions& pairOptions = options_.track;
       const Tracker tracker(a_->surface(sp.faceA), b_->surface(sp.faceB), sp.t0, sp.t1, pairOptions);
       out.pairGeometry[p] = tracker.pairPtr();
       const ProgressCallback cb = [&](int, int, double t) { return report(t); };
@@ -252,11 +246,17 @@ ShapeTrackResult ShapeTracker::run(const std::vector<double>& times, const Progr
   }
   if (cancel) std::rethrow_exception(cancel);
   st.trackSeconds = secondsSince(clock);
-  for (size_t p = 0; p < np; ++p)
+  for (size_t p = 0; p < np; ++p) {
     if (!reasons[p].empty()) {
       ++st.fallbacks;
       st.fallbackReasons.push_back(reasons[p]);
     }
+    const TrackStats& ps = out.pairResults[p].stats;
+    st.eventFallbacks += ps.fallbacks;
+    st.evolutionReseeds += ps.evolutionReseeds;
+    st.degeneratePieces += ps.degeneratePieces;
+    st.polePasses += ps.polePasses;
+  }
 
   const auto joinClock = std::chrono::steady_clock::now();
   const double distance =

@@ -150,6 +150,19 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
   auto note = [&](const std::string& what) { st.fallbackReasons.push_back(what); };
   // (Takes the loops by value: a frame made for it alone is moved in, not copied.)
   auto frame = [&](int i, std::vector<Loop> loops, double sampleTime, bool verified) {
+    // A curve of no extent (its samples at one point: a segment cut down to its end) is no
+    // curve; one the tracker made means it lost the curve there, so the frame is not vouched for.
+    const auto degenerate = [&](const Loop& l) {
+      return std::all_of(l.samples.begin(), l.samples.end(), [&](const Sample& q) {
+        return (q.p - l.samples.front().p).norm() <= 1e-9 * pair_->size();
+      });
+    };
+    const size_t before = loops.size();
+    loops.erase(std::remove_if(loops.begin(), loops.end(), degenerate), loops.end());
+    if (loops.size() != before) {
+      st.degeneratePieces += static_cast<int>(before - loops.size());
+      verified = false;
+    }
     for (Loop& l : loops) std::vector<SampleMotion>().swap(l.motion);  // the evolution's own
     result.frames.push_back({times[i], std::move(loops), sampleTime, verified});
     if (!verified) ++st.unverifiedFrames;

@@ -58,6 +58,7 @@ TopoDS_Compound wiresToCompound(const ShapeTrackResult& result, size_t frame, do
     // The pieces' curves, and their first and last points in the wire's order.
     std::vector<Handle(Geom_BSplineCurve)> fitted;
     std::vector<Vec3> starts, ends;
+    std::vector<bool> reversed;
     for (const WirePiece& p : w.pieces) {
       Loop copy = (*curves[p.pair].loops)[p.loop];
       Handle(Geom_BSplineCurve) curve;
@@ -71,21 +72,25 @@ TopoDS_Compound wiresToCompound(const ShapeTrackResult& result, size_t frame, do
         // a singular point): the exact samples joined by straight spans, counted.
         copy = (*curves[p.pair].loops)[p.loop];
         curve = polyline(copy);
-        if (curve.IsNull()) throw NotConverged("wiresToCompound: a wire piece has fewer than two distinct points");
+        // A piece of no length (the tracker drops such pieces from its frames, so only a
+        // result put together by hand has one) is a point of the wire: its neighbours' vertex.
+        if (curve.IsNull()) continue;
         ++polylinePieces;
       }
       fitted.push_back(curve);
+      reversed.push_back(p.reversed);
       const Vec3 a = copy.samples.front().p, b = copy.samples.back().p;
       starts.push_back(p.reversed ? b : a);
       ends.push_back(p.reversed ? a : b);
     }
-    if (w.pieces.size() == 1 && w.closed) {
+    if (fitted.empty()) continue;
+    if (fitted.size() == 1 && w.closed) {
       BRepBuilderAPI_MakeEdge edge(fitted[0]);
       if (!edge.IsDone()) throw NotConverged("wiresToCompound: OCCT could not make an edge");
       builder.Add(compound, BRepBuilderAPI_MakeWire(edge.Edge()).Wire());
       continue;
     }
-    const size_t n = w.pieces.size();
+    const size_t n = fitted.size();
     // Vertex k lies between piece k - 1's end and piece k's start (0: the wire's start, n: its
     // end, which is vertex 0 for a closed wire).
     std::vector<TopoDS_Vertex> vertices(n + 1);
@@ -101,7 +106,7 @@ TopoDS_Compound wiresToCompound(const ShapeTrackResult& result, size_t frame, do
     std::vector<TopoDS_Edge> edges;
     bool ok = true;
     for (size_t k = 0; k < n && ok; ++k) {
-      const bool rev = w.pieces[k].reversed;
+      const bool rev = reversed[k];
       const TopoDS_Vertex& first = rev ? vertices[k + 1] : vertices[k];
       const TopoDS_Vertex& last = rev ? vertices[k] : vertices[k + 1];
       BRepBuilderAPI_MakeEdge edge(fitted[k], first, last);
