@@ -30,9 +30,12 @@ const Field<ClashStats> kClashStats[] = {
     {"face_fallbacks", [](const ClashStats& s) { return pyValue(s.faceFallbacks); }},
     {"unverified_frames", [](const ClashStats& s) { return pyValue(s.unverifiedFrames); }},
     {"box_tests", [](const ClashStats& s) { return pyValue(s.boxTests); }},
+    {"proven", [](const ClashStats& s) { return pyValue(s.proven); }},
+    {"distance_checks", [](const ClashStats& s) { return pyValue(s.distanceChecks); }},
     {"box_seconds", [](const ClashStats& s) { return pyValue(s.boxSeconds); }},
     {"cull_seconds", [](const ClashStats& s) { return pyValue(s.cullSeconds); }},
     {"permanent_seconds", [](const ClashStats& s) { return pyValue(s.permanentSeconds); }},
+    {"prove_seconds", [](const ClashStats& s) { return pyValue(s.proveSeconds); }},
     {"track_seconds", [](const ClashStats& s) { return pyValue(s.trackSeconds); }},
 };
 

@@ -9,7 +9,12 @@
 // pair's face pairs are culled the same way with the faces' swept boxes, each face's boxes made
 // once whatever the number of pairs it is in, and the surviving pairs are handed to a
 // ShapeTracker; the ShapeSides (each face converted and its field bound once) are shared by all
-// the pairs a part is in. The near pairs are tracked in parallel (TBB).
+// the pairs a part is in. A near pair of rigid parts is then cut to the time where it is not
+// proven apart by separation certificates: the distance of the two parts' faces at the middle
+// of an interval, less the most it can shrink in half the interval (the largest speed of the
+// smaller part's points relative to the other's frame, from the two motions' twists), above
+// the margin proves them apart over the interval; else it is halved (down to proveShortest).
+// A pair proven apart for all time is culled. The rest are tracked in parallel (TBB).
 //
 // Permanent contacts. Two parts whose relative motion is the identity (both static, or moved by
 // the same motion: the placements agree at every sample time and at every break of their
@@ -43,6 +48,9 @@ struct ClashOptions {
   double margin = 0;          // boxes enlarged by this; 0: 10 x tolerance
   double contactDistance = 0; // faces this close touch (permanent contacts); 0: 10 x tolerance
   int permanentSamples = 17;  // times at which a permanent contact is checked (and each break)
+  bool prove = true;          // separation certificates for near pairs of rigid parts
+  double proveShortest = 1.0 / 4096;  // shortest interval a certificate halves down to, as a
+                                      // fraction of [t0, t1]
   bool parallel = true;       // track the near pairs in parallel (TBB)
 };
 
@@ -73,7 +81,8 @@ struct ClashStats {
   int parts = 0;
   int pairs = 0;              // N (N - 1) / 2
   int near = 0;               // pairs whose part boxes meet in some slab
-  int culled = 0;             // pairs in all that were never tracked and never touch
+  int culled = 0;             // pairs in all that were never tracked and never touch (boxes
+                              // apart, same motion and apart, or proven apart)
   int tracked = 0;
   int permanent = 0;
   int sampled = 0;            // fallbacks: pairs whose tracker failed (checked per frame)
@@ -82,7 +91,9 @@ struct ClashStats {
   int faceFallbacks = 0;      // face pairs seeded afresh at every frame (ShapeTrackStats)
   int unverifiedFrames = 0;   // frames some pair could not vouch for
   long boxTests = 0;          // box-box tests of the part culling (all slabs)
-  double boxSeconds = 0, cullSeconds = 0, permanentSeconds = 0, trackSeconds = 0;  // wall
+  int proven = 0;             // near pairs proven apart for all time by separation certificates
+  long distanceChecks = 0;    // distances computed by the certificates
+  double boxSeconds = 0, cullSeconds = 0, permanentSeconds = 0, proveSeconds = 0, trackSeconds = 0;  // wall
 };
 
 struct ClashResult {

@@ -4,11 +4,11 @@
 
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepBndLib.hxx>
-#include <BRepBuilderAPI_Transform.hxx>
 #include <BRepExtrema_DistShapeShape.hxx>
 #include <BRep_Builder.hxx>
 #include <Bnd_Box.hxx>
 #include <Standard_Failure.hxx>
+#include <TopLoc_Location.hxx>
 #include <TopoDS_Compound.hxx>
 #include <gp_Trsf.hxx>
 #include <tbb/parallel_for.h>
@@ -58,6 +58,43 @@ struct Motion {
     return out;
   }
 };
+
+// The velocity field v(y) = w x y + u of a rigid motion's frame at world points y, on one of
+// its pieces.
+struct Twist {
+  Vec3 w = Vec3::Zero(), u = Vec3::Zero();
+};
+
+// The twists of `m` on the pieces that meet [ta, tb].
+std::vector<Twist> twists(const Motion& m, double ta, double tb) {
+  if (!m.rigid) return {Twist{Vec3::Zero(), m.shift}};
+  std::vector<Twist> out;
+  const auto& pieces = m.rigid->pieces();
+  for (size_t i = 0; i < pieces.size(); ++i) {
+    const ScrewPiece& p = pieces[i];
+    if ((i > 0 && tb < p.t0) || (i + 1 < pieces.size() && ta > p.t1)) continue;
+    const Vec3 w = p.rate * p.axis;
+    out.push_back({w, -w.cross(p.point) + p.advanceRate * p.axis});
+  }
+  return out;
+}
+
+// A bound on how fast the distance of two rigid parts can change over [ta, tb]: the largest
+// speed of A's points relative to B's frame. A point of A at world y moves relative to B's frame
+// at |v_A(y) - v_B(y)| (the twist difference), and y stays within A's ball (centre c, radius
+// r, as given) carried by A's motion, enlarged by how far A moves in half the slab.
+double relativeSpeed(const Motion& ma, const Motion& mb, double ta, double tb, const Vec3& c, double r) {
+  const double tm = 0.5 * (ta + tb);
+  const Vec3 y = ma.at(tm).apply(c);
+  const double reach = r + ma.speed(ta, tb, c, r) * 0.5 * (tb - ta);
+  double out = 0;
+  for (const Twist& a : twists(ma, ta, tb))
+    for (const Twist& b : twists(mb, ta, tb)) {
+      const Vec3 w = a.w - b.w, u = a.u - b.u;
+      out = std::max(out, (w.cross(y) + u).norm() + w.norm() * reach);
+    }
+  return out;
+}
 
 // The face's motion if it moves rigidly (a static field, or a translation, without a
 // deformation), else none.
@@ -181,9 +218,8 @@ gp_Trsf toTrsf(const Rigid& g) {
   return t;
 }
 
-TopoDS_Shape moved(const TopoDS_Shape& s, const Rigid& g) {
-  return BRepBuilderAPI_Transform(s, toTrsf(g), true).Shape();
-}
+// The shape placed by g (a location: no geometry is copied).
+TopoDS_Shape moved(const TopoDS_Shape& s, const Rigid& g) { return s.Moved(TopLoc_Location(toTrsf(g))); }
 
 TopoDS_Shape facesCompound(const ShapeSide& side) {
   TopoDS_Compound c;
@@ -277,6 +313,41 @@ const char* surfaceName(int kind) {
 }
 
 std::string partName(const ClashPart& p, int i) { return p.name.empty() ? "part " + std::to_string(i) : p.name; }
+
+// Separation certificates for two rigid parts over [t0, t1]: the distance of their faces at
+// the middle of an interval, less how far it can shrink in half the interval (relativeSpeed),
+// still above `margin` proves the parts apart over the whole interval; otherwise the interval
+// is halved, down to `shortest`, or kept where they are within `touch`. Returns the hull of the
+// intervals not proven apart (empty: apart for all time) and counts the distances computed.
+struct Hull {
+  double lo = 1e300, hi = -1e300;
+  bool empty() const { return lo > hi; }
+};
+
+Hull unproven(const TopoDS_Shape& a, const TopoDS_Shape& b, const Motion& ma, const Motion& mb, double t0, double t1,
+              const Vec3& c, double r, double margin, double touch, double shortest, long& evaluations) {
+  Hull hull;
+  std::vector<std::pair<double, double>> todo = {{t0, t1}};
+  while (!todo.empty()) {
+    const auto [ta, tb] = todo.back();
+    todo.pop_back();
+    const double tm = 0.5 * (ta + tb);
+    // A carried into B's frame: one placement, then the distance of the faces.
+    const Rigid h = mb.at(tm).inverse() * ma.at(tm);
+    ++evaluations;
+    const double d = distance(moved(a, h), b);
+    const double shrink = relativeSpeed(ma, mb, ta, tb, c, r) * 0.5 * (tb - ta);
+    if (d - shrink > margin) continue;
+    if (d <= touch || tb - ta <= shortest) {
+      hull.lo = std::min(hull.lo, ta);
+      hull.hi = std::max(hull.hi, tb);
+      continue;
+    }
+    todo.push_back({tm, tb});
+    todo.push_back({ta, tm});
+  }
+  return hull;
+}
 
 }  // namespace
 
@@ -472,6 +543,48 @@ ClashStudy::ClashStudy(std::vector<ClashPart> parts, double t0, double t1, Clash
       // The check failed (OCCT): the pair is tracked like any other.
     }
   });
+  st.permanentSeconds = secondsSince(clock);
+
+  // Separation certificates for the tracked pairs of rigid parts: the time where they are not
+  // proven apart, to which their face pairs are cut (none: culled).
+  clock = std::chrono::steady_clock::now();
+  std::vector<long> evaluations(pairs_.size(), 0);
+  if (options_.prove)
+    tbb::parallel_for(size_t(0), pairs_.size(), [&](size_t q) {
+      ClashPair& p = pairs_[q];
+      if (drop[q] || p.kind != ClashKind::Tracked || !partMotion[p.a] || !partMotion[p.b]) return;
+      // A: the part of the smaller ball (the relative speed is bounded over A's points).
+      int a = p.a, b = p.b;
+      Box3 ba = restBox(parts_[a].side->shape()), bb = restBox(parts_[b].side->shape());
+      if ((bb.hi - bb.lo).norm() < (ba.hi - ba.lo).norm()) std::swap(a, b), std::swap(ba, bb);
+      const Vec3 c = 0.5 * (ba.lo + ba.hi);
+      const double r = 0.5 * (ba.hi - ba.lo).norm();
+      try {
+        const Hull h = unproven(facesCompound(*parts_[a].side), facesCompound(*parts_[b].side), *partMotion[a],
+                                *partMotion[b], p.t0, p.t1, c, r, margin, touch, options_.proveShortest * (t1 - t0),
+                                evaluations[q]);
+        if (h.empty()) {
+          drop[q] = 2;
+          return;
+        }
+        std::vector<ShapePair> cut;
+        for (ShapePair sp : p.facePairs) {
+          sp.t0 = std::max(sp.t0, h.lo);
+          sp.t1 = std::min(sp.t1, h.hi);
+          if (sp.t1 > sp.t0) cut.push_back(sp);
+        }
+        p.facePairs = std::move(cut);
+        p.t0 = std::max(p.t0, h.lo);
+        p.t1 = std::min(p.t1, h.hi);
+        if (p.facePairs.empty()) drop[q] = 2;
+      } catch (const Standard_Failure&) {
+        // The distance failed (OCCT): the pair is tracked over its slabs.
+      }
+    });
+  for (size_t q = 0; q < pairs_.size(); ++q) {
+    st.distanceChecks += evaluations[q];
+    st.proven += drop[q] == 2;
+  }
   std::vector<ClashPair> kept;
   for (size_t q = 0; q < pairs_.size(); ++q)
     if (!drop[q]) kept.push_back(std::move(pairs_[q]));
@@ -482,7 +595,7 @@ ClashStudy::ClashStudy(std::vector<ClashPart> parts, double t0, double t1, Clash
     if (p.kind == ClashKind::Tracked) st.facePairs += static_cast<int>(p.facePairs.size());
   }
   st.culled = st.pairs - st.tracked - st.permanent;
-  st.permanentSeconds = secondsSince(clock);
+  st.proveSeconds = secondsSince(clock);
 }
 
 ClashResult ClashStudy::run(const std::vector<double>& times, const ProgressCallback& progress) const {

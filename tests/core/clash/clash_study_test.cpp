@@ -163,6 +163,28 @@ TEST(ClashStudy, PinTurningInItsHoleIsPermanent) {
   EXPECT_EQ(res.stats.tracked, 0);
 }
 
+TEST(ClashStudy, PinWithClearanceIsProvenApart) {
+  // The same plate, a hole of radius 0.36; the pin of radius 0.3 turns about an axis 0.02 off
+  // its own: its axis stays within 0.04 of the hole's, so the gap is at least 0.02 and they
+  // never touch. The boxes always meet; the separation certificates prove the pair apart and
+  // it is culled without tracking.
+  const TopoDS_Shape plate = BRepAlgoAPI_Cut(BRepPrimAPI_MakeBox(gp_Pnt(-1, -1, 0), 2, 2, 0.5).Shape(),
+                                             BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(0, 0, -1), gp::DZ()), 0.36, 3).Shape())
+                                 .Shape();
+  const TopoDS_Shape pin = BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(0, 0, -0.5), gp::DZ()), 0.3, 1.5).Shape();
+  const RigidMotionPtr wobble = makeRotationMotion(Vec3(0.02, 0, 0), Vec3(0, 0, 1), 2 * M_PI, 0, 1);
+  ClashStudy study({{side(plate, makeStaticField()), "plate"}, {side(pin, makeStaticField(), wobble), "pin"}}, 0, 1);
+  EXPECT_EQ(study.stats().near, 1);
+  EXPECT_EQ(study.stats().proven, 1);
+  EXPECT_GT(study.stats().distanceChecks, 0);
+  EXPECT_TRUE(study.pairs().empty());
+  // Pushed 0.05 further off its axis, the pin does meet the hole: not proven, tracked.
+  const RigidMotionPtr far = makeRotationMotion(Vec3(0.045, 0, 0), Vec3(0, 0, 1), 2 * M_PI, 0, 1);
+  ClashStudy meets({{side(plate, makeStaticField()), "plate"}, {side(pin, makeStaticField(), far), "pin"}}, 0, 1);
+  EXPECT_EQ(meets.stats().proven, 0);
+  EXPECT_EQ(meets.stats().tracked, 1);
+}
+
 TEST(ClashStudy, RejectsBadInput) {
   EXPECT_THROW(ClashStudy({box()}, 0, 1), InvalidInput);
   EXPECT_THROW(ClashStudy({box(), box()}, 1, 0), InvalidInput);
