@@ -165,6 +165,28 @@ def at(shape, motion, t):
     return s
 
 
+def sampled_check(parts, times, progress=None):
+    """The sampled approach of digital mock-up tools: at each time, every pair of parts whose
+    bounding boxes meet (Part's BoundBox at that time) checked by `shapeA.section(shapeB)`
+    (their surfaces meet where the section has an edge or a vertex). Returns {(i, j): [times
+    of contact]} over the pairs that touch at one of `times`, i < j."""
+    hits = {}
+    n = len(parts)
+    for k, t in enumerate(times):
+        placed = [at(s, m, t) for s, m, *_ in parts]
+        boxes = [p.BoundBox for p in placed]
+        for i in range(n):
+            for j in range(i + 1, n):
+                if not boxes[i].intersect(boxes[j]):
+                    continue
+                sec = placed[i].section(placed[j])
+                if sec.Edges or sec.Vertexes:
+                    hits.setdefault((i, j), []).append(t)
+        if progress:
+            progress(k + 1, len(times), t)
+    return hits
+
+
 def make_document(doc=None, copies=1):
     """The parts as Part::Feature objects of `doc` (a new document if None): [(object, motion)]."""
     doc = doc or FreeCAD.newDocument("Mechanism")

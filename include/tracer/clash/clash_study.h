@@ -13,7 +13,8 @@
 // proven apart by separation certificates: the distance of the two parts' faces at the middle
 // of an interval, less the most it can shrink in half the interval (the largest speed of the
 // smaller part's points relative to the other's frame, from the two motions' twists), above
-// the margin proves them apart over the interval; else it is halved (down to proveShortest).
+// the margin proves them apart over the interval; the certificates march from both ends in such
+// windows (shortened where the distance proves less, down to proveShortest).
 // A pair proven apart for all time is culled. The rest are tracked in parallel (TBB).
 //
 // Permanent contacts. Two parts whose relative motion is the identity (both static, or moved by
@@ -49,8 +50,9 @@ struct ClashOptions {
   double contactDistance = 0; // faces this close touch (permanent contacts); 0: 10 x tolerance
   int permanentSamples = 17;  // times at which a permanent contact is checked (and each break)
   bool prove = true;          // separation certificates for near pairs of rigid parts
-  double proveShortest = 1.0 / 4096;  // shortest interval a certificate halves down to, as a
-                                      // fraction of [t0, t1]
+  double proveShortest = 1.0 / 256;  // shortest window a certificate's march tries, as a
+                                     // fraction of [t0, t1] (shorter: tighter ranges, more
+                                     // distances)
   bool parallel = true;       // track the near pairs in parallel (TBB)
 };
 

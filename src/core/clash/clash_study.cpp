@@ -81,17 +81,27 @@ std::vector<Twist> twists(const Motion& m, double ta, double tb) {
 
 // A bound on how fast the distance of two rigid parts can change over [ta, tb]: the largest
 // speed of A's points relative to B's frame. A point of A at world y moves relative to B's frame
-// at |v_A(y) - v_B(y)| (the twist difference), and y stays within A's ball (centre c, radius
-// r, as given) carried by A's motion, enlarged by how far A moves in half the slab.
-double relativeSpeed(const Motion& ma, const Motion& mb, double ta, double tb, const Vec3& c, double r) {
+// at |v_A(y) - v_B(y)| = |w x y + u| (the twist difference), y within A's rest box carried by A
+// at the middle of the slab, enlarged by how far A moves in half the slab: at most
+// |w x c + u| + max over the box's corners of |w x (corner - c)| + |w| x (that enlargement),
+// c the box's centre (|w x .| is convex: its largest value on the box is at a corner).
+double relativeSpeed(const Motion& ma, const Motion& mb, double ta, double tb, const Box3& box) {
   const double tm = 0.5 * (ta + tb);
-  const Vec3 y = ma.at(tm).apply(c);
-  const double reach = r + ma.speed(ta, tb, c, r) * 0.5 * (tb - ta);
+  const Rigid g = ma.at(tm);
+  const Vec3 c = 0.5 * (box.lo + box.hi);
+  const Vec3 y = g.apply(c);
+  const double slack = ma.speed(ta, tb, c, 0.5 * (box.hi - box.lo).norm()) * 0.5 * (tb - ta);
   double out = 0;
   for (const Twist& a : twists(ma, ta, tb))
     for (const Twist& b : twists(mb, ta, tb)) {
       const Vec3 w = a.w - b.w, u = a.u - b.u;
-      out = std::max(out, (w.cross(y) + u).norm() + w.norm() * reach);
+      double spin = 0;
+      for (int k = 0; k < 8; ++k) {
+        const Vec3 corner(k & 1 ? box.hi.x() : box.lo.x(), k & 2 ? box.hi.y() : box.lo.y(),
+                          k & 4 ? box.hi.z() : box.lo.z());
+        spin = std::max(spin, w.cross(g.R * (corner - c)).norm());
+      }
+      out = std::max(out, (w.cross(y) + u).norm() + spin + w.norm() * slack);
     }
   return out;
 }
@@ -231,7 +241,11 @@ TopoDS_Shape facesCompound(const ShapeSide& side) {
 
 // Distance of two shapes, with a point of the first where they come closest.
 double distance(const TopoDS_Shape& a, const TopoDS_Shape& b, Vec3* point = nullptr) {
-  BRepExtrema_DistShapeShape d(a, b);
+  BRepExtrema_DistShapeShape d;
+  d.SetFlag(Extrema_ExtFlag_MIN);
+  d.LoadS1(a);
+  d.LoadS2(b);
+  d.Perform();
   if (!d.IsDone() || d.NbSolution() < 1) return 1e300;
   if (point) {
     const gp_Pnt p = d.PointOnShape1(1);
@@ -314,38 +328,49 @@ const char* surfaceName(int kind) {
 
 std::string partName(const ClashPart& p, int i) { return p.name.empty() ? "part " + std::to_string(i) : p.name; }
 
-// Separation certificates for two rigid parts over [t0, t1]: the distance of their faces at
-// the middle of an interval, less how far it can shrink in half the interval (relativeSpeed),
-// still above `margin` proves the parts apart over the whole interval; otherwise the interval
-// is halved, down to `shortest`, or kept where they are within `touch`. Returns the hull of the
-// intervals not proven apart (empty: apart for all time) and counts the distances computed.
+// Separation certificates for two rigid parts over [t0, t1], marched in windows from t0
+// forwards and from t1 backwards: the distance of their faces at the middle of a window, less
+// how far it can shrink in half the window (relativeSpeed over the window), still above
+// `margin` proves the parts apart over the window, and the next one is longer; otherwise the
+// window is shortened to what that distance proves and tried again, down to `shortest`, where
+// the march stops (as where the parts are within `touch`). Returns the hull of what neither
+// march proved apart (empty: apart for all time) and counts the distances computed.
 struct Hull {
   double lo = 1e300, hi = -1e300;
   bool empty() const { return lo > hi; }
 };
 
 Hull unproven(const TopoDS_Shape& a, const TopoDS_Shape& b, const Motion& ma, const Motion& mb, double t0, double t1,
-              const Vec3& c, double r, double margin, double touch, double shortest, long& evaluations) {
-  Hull hull;
-  std::vector<std::pair<double, double>> todo = {{t0, t1}};
-  while (!todo.empty()) {
-    const auto [ta, tb] = todo.back();
-    todo.pop_back();
-    const double tm = 0.5 * (ta + tb);
-    // A carried into B's frame: one placement, then the distance of the faces.
-    const Rigid h = mb.at(tm).inverse() * ma.at(tm);
-    ++evaluations;
-    const double d = distance(moved(a, h), b);
-    const double shrink = relativeSpeed(ma, mb, ta, tb, c, r) * 0.5 * (tb - ta);
-    if (d - shrink > margin) continue;
-    if (d <= touch || tb - ta <= shortest) {
-      hull.lo = std::min(hull.lo, ta);
-      hull.hi = std::max(hull.hi, tb);
-      continue;
+              const Box3& box, double margin, double touch, double shortest, long& evaluations) {
+  // Marches from `from` towards `to` (either way); returns how far it proved them apart.
+  auto march = [&](double from, double to) {
+    const double dir = to > from ? 1 : -1;
+    double t = from, h = std::max(shortest, std::abs(to - from) / 16);
+    while (dir * (to - t) > 0) {
+      const double end = dir > 0 ? std::min(to, t + h) : std::max(to, t - h), tm = 0.5 * (t + end);
+      // A carried into B's frame: one placement, then the distance of the faces.
+      const Rigid g = mb.at(tm).inverse() * ma.at(tm);
+      ++evaluations;
+      const double d = distance(moved(a, g), b);
+      const double speed = relativeSpeed(ma, mb, std::min(t, end), std::max(t, end), box);
+      const double reach = speed > 0 ? (d - margin) / speed : 1e300;  // proven apart within reach of tm
+      const double half = 0.5 * std::abs(end - t);
+      if (reach >= half) {
+        t = end;
+        h *= 1.5;
+        continue;
+      }
+      if (d <= touch || 2 * half <= shortest) return t;
+      // The window that distance proves (the speed bound only falls as the window shortens).
+      h = std::max(shortest, std::min(half, 1.8 * reach));
     }
-    todo.push_back({tm, tb});
-    todo.push_back({ta, tm});
-  }
+    return to;
+  };
+  Hull hull;
+  const double lo = march(t0, t1);
+  if (lo >= t1) return hull;
+  hull.lo = lo;
+  hull.hi = march(t1, lo);
   return hull;
 }
 
@@ -553,15 +578,13 @@ ClashStudy::ClashStudy(std::vector<ClashPart> parts, double t0, double t1, Clash
     tbb::parallel_for(size_t(0), pairs_.size(), [&](size_t q) {
       ClashPair& p = pairs_[q];
       if (drop[q] || p.kind != ClashKind::Tracked || !partMotion[p.a] || !partMotion[p.b]) return;
-      // A: the part of the smaller ball (the relative speed is bounded over A's points).
+      // A: the part of the smaller box (the relative speed is bounded over A's points).
       int a = p.a, b = p.b;
       Box3 ba = restBox(parts_[a].side->shape()), bb = restBox(parts_[b].side->shape());
       if ((bb.hi - bb.lo).norm() < (ba.hi - ba.lo).norm()) std::swap(a, b), std::swap(ba, bb);
-      const Vec3 c = 0.5 * (ba.lo + ba.hi);
-      const double r = 0.5 * (ba.hi - ba.lo).norm();
       try {
         const Hull h = unproven(facesCompound(*parts_[a].side), facesCompound(*parts_[b].side), *partMotion[a],
-                                *partMotion[b], p.t0, p.t1, c, r, margin, touch, options_.proveShortest * (t1 - t0),
+                                *partMotion[b], p.t0, p.t1, ba, margin, touch, options_.proveShortest * (t1 - t0),
                                 evaluations[q]);
         if (h.empty()) {
           drop[q] = 2;
