@@ -22,6 +22,9 @@ set(TRACER_MOD_DIR "$ENV{HOME}/.local/share/FreeCAD/Mod" CACHE PATH "FreeCAD Mod
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCASCADE REQUIRED COMPONENTS FoundationClasses ModelingData ModelingAlgorithms)
 find_package(TBB REQUIRED)
+if(POLICY CMP0167)  # CMake 3.30 on (Debian 13): Boost's own BoostConfig.cmake, which Debian ships
+  cmake_policy(SET CMP0167 NEW)
+endif()
 find_package(Boost 1.70 REQUIRED)
 
 add_subdirectory(src/core)

@@ -96,7 +96,7 @@ class SpaceCurve : public ConstrainedCurve {
   }
   int dim() const override { return 3; }
   void equations(const VecX& x, VecX& F, MatX& J) const override;
-  MatX pointJacobian(const VecX& x) const override { return MatX::Identity(3, 3); }
+  MatX pointJacobian(const VecX& /*x*/) const override { return MatX::Identity(3, 3); }
   Vec3 point(const VecX& x) const override { return x.head<3>(); }
   std::vector<DomainBound> bounds() const override;
   double size() const override { return size_; }

@@ -170,7 +170,8 @@ RefineResult IntersectionPair::refine(Sample& q, double t, double tolerance, int
     J << -x.X0, -x.X1, y.X0, y.X1;
     const Eigen::Matrix3d JJt = J * J.transpose();
     // Coincident tangent planes make J J^T singular (rank 2).
-    Eigen::Matrix3d inverse;
+    // Zero first: the call leaves it unwritten when JJt is singular (a GCC 14 warning otherwise).
+    Eigen::Matrix3d inverse = Eigen::Matrix3d::Zero();
     double det = 0;
     bool invertible = false;
     JJt.computeInverseAndDetWithCheck(inverse, det, invertible, 0.0);  // one cofactor pass for both
