@@ -8,7 +8,6 @@ TRACER_FUZZ_ONLY=family:seed TRACER_FUZZ_PROFILE=ci (tests/fuzz/run_fuzz.py).
 TruthOnKnownCounts checks the truth itself on faces whose counts are known by construction
 (wraps, poles, trimmed domains, open and closed curves)."""
 
-import json
 import math
 import os
 import sys
@@ -23,7 +22,6 @@ from fuzz.families import TOLERANCE  # noqa: E402
 from fuzz.truth import FaceGrid  # noqa: E402
 
 PROFILE = "ci"
-RESULTS = []
 
 
 class TruthOnKnownCounts(unittest.TestCase):
@@ -159,48 +157,23 @@ class TruthOnKnownCounts(unittest.TestCase):
         self.assertGreater(checked, 20)
 
 
-class FuzzSubset(unittest.TestCase):
-    """One test per scenario of harness.SUBSET (generated below)."""
-
-    @classmethod
-    def tearDownClass(cls):
-        out = os.environ.get("TRACER_TEST_OUT")
-        if out and RESULTS:
-            os.makedirs(out, exist_ok=True)
-            with open(os.path.join(out, "fuzz_subset.md"), "w") as f:
-                f.write(harness.summary_table(RESULTS, "Fuzz subset (ci profile)"))
-            with open(os.path.join(out, "fuzz_subset.json"), "w") as f:
-                json.dump(RESULTS, f, indent=1, default=str)
-
-
-def _make_test(family, seed):
-    def test(self):
-        r = harness.run(family, seed, PROFILE)
-        RESULTS.append(r)
-        problems = []
-        if r.get("exception"):
-            problems.append(f"{r['exception']['type']}: {r['exception']['message']}")
-        if r.get("wrong_frames"):
-            w = r["wrong_frames"][0]
-            problems.append(f"{r['n_wrong']} wrong frames of {r['checked_frames']} checked; first at t={w['time']:.6g}: "
-                            f"tracker {tuple(w['tracker'])} (closed, open) vs truth {tuple(w['truth'])}")
-        for what in ("missed_points", "spurious_points"):
-            if r.get(what):
-                problems.append(f"{len(r[what])} {what.replace('_', ' ')}: {r[what][0]}")
-        tol = r.get("tolerance", TOLERANCE) + 1e-9
-        if not r.get("exception") and r.get("worst_dev", 0) > tol:
-            problems.append(f"deviation {r['worst_dev']:.3g} > {tol:.3g} (face A {r.get('dev_a', 0):.3g}, "
-                            f"tool {r.get('dev_f', 0):.3g}, outside the face {r.get('dev_out', 0):.3g})")
-        self.assertFalse(problems, "; ".join(problems) +
-                         f" [reproduce: TRACER_FUZZ_ONLY={family}:{seed} TRACER_FUZZ_PROFILE={PROFILE}]")
-    return test
-
-
-def _name(family, seed):
-    try:
-        return harness.scenario_name(family, seed, PROFILE)
-    except Exception:  # noqa: BLE001 - the test itself reports the construction's failure
-        return f"{family}_seed{seed}"
+def _problems(r):
+    """What is wrong with a scenario's result (empty: it passed)."""
+    problems = []
+    if r.get("exception"):
+        problems.append(f"{r['exception']['type']}: {r['exception']['message']}")
+    if r.get("wrong_frames"):
+        w = r["wrong_frames"][0]
+        problems.append(f"{r['n_wrong']} wrong frames of {r['checked_frames']} checked; first at t={w['time']:.6g}: "
+                        f"tracker {tuple(w['tracker'])} (closed, open) vs truth {tuple(w['truth'])}")
+    for what in ("missed_points", "spurious_points"):
+        if r.get(what):
+            problems.append(f"{len(r[what])} {what.replace('_', ' ')}: {r[what][0]}")
+    tol = r.get("tolerance", TOLERANCE) + 1e-9
+    if not r.get("exception") and r.get("worst_dev", 0) > tol:
+        problems.append(f"deviation {r['worst_dev']:.3g} > {tol:.3g} (face A {r.get('dev_a', 0):.3g}, "
+                        f"tool {r.get('dev_f', 0):.3g}, outside the face {r.get('dev_out', 0):.3g})")
+    return problems
 
 
 # Open failure classes of the subset, kept visible: each must still fail (an unexpected
@@ -209,11 +182,9 @@ def _name(family, seed):
 # truth's trimming mask, fixed in tests/fuzz/truth.py).
 KNOWN_FAILURES = {}
 
-for _family, _seed in harness.SUBSET:
-    _test = _make_test(_family, _seed)
-    if (_family, _seed) in KNOWN_FAILURES:
-        _test = unittest.expectedFailure(_test)
-    setattr(FuzzSubset, "test_" + _name(_family, _seed), _test)
+FuzzSubset = harness.subset_case("FuzzSubset", harness.SUBSET, _problems, KNOWN_FAILURES, PROFILE,
+                                 "fuzz_subset", harness.summary_table,
+                                 doc="One test per scenario of harness.SUBSET.")
 
 
 if __name__ == "__main__":

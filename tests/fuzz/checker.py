@@ -71,6 +71,36 @@ def _outside_distance(face, grid, uv, pts, trimmed):
     return worst
 
 
+def timed_track(out, track):
+    """Runs track() (the Tracker and its run) and returns its result, its process CPU in
+    out['cpu_tracker'], its stats, fallbacks and events in out; an exception is a finding: recorded in out['exception'] (type and
+    message, out['passed'] False), and None returned."""
+    c0 = time.process_time()
+    try:
+        res = track()
+    except Exception as e:  # noqa: BLE001 - every failure is a finding
+        out["cpu_tracker"] = time.process_time() - c0
+        out["exception"] = {"type": type(e).__name__, "message": str(e)[:2000]}
+        out["passed"] = False
+        return None
+    out["cpu_tracker"] = time.process_time() - c0
+    out["stats"] = stats = result_stats(res)
+    out["fallbacks"] = _fallbacks(stats)
+    out["events"] = [[e.kind, e.time] for e in res.events][:200]
+    return res
+
+
+def result_stats(res):
+    """res.stats as a JSON-able dict (None when the result has none)."""
+    stats = getattr(res, "stats", None)
+    if stats is not None:
+        try:
+            stats = {k: (v if isinstance(v, (int, float, str, bool)) else repr(v)) for k, v in dict(stats).items()}
+        except (TypeError, ValueError):
+            stats = {k: getattr(stats, k) for k in dir(stats) if not k.startswith("_")}
+    return stats
+
+
 def check_scenario(sc, truth=None):
     """Tracks the scenario and checks it (see the module docstring)."""
     import Tracer
@@ -84,27 +114,15 @@ def check_scenario(sc, truth=None):
            "samples": 0, "bad_samples": 0, "nan_uv": 0, "cpu_tracker": 0.0, "cpu_truth": 0.0,
            "stats": None, "fallbacks": None, "events": [], "event_error": None, "missed_events": [],
            "scenario": sc.describe()}
-    c0 = time.process_time()
-    try:
+    def track():
         fa, fb = sc.fields()
         tr = Tracer.Tracker(sc.face_a, sc.tool.face, fieldA=fa, fieldB=fb, t0=sc.t0, t1=sc.t1,
                             tolerance=sc.tolerance, **sc.options)
-        res = tr.run(times=sc.times)
-    except Exception as e:  # noqa: BLE001 - every failure is a finding
-        out["cpu_tracker"] = time.process_time() - c0
-        out["exception"] = {"type": type(e).__name__, "message": str(e)[:2000]}
-        out["passed"] = False
+        return tr.run(times=sc.times)
+
+    res = timed_track(out, track)
+    if res is None:
         return out
-    out["cpu_tracker"] = time.process_time() - c0
-    stats = getattr(res, "stats", None)
-    if stats is not None:
-        try:
-            stats = {k: (v if isinstance(v, (int, float, str, bool)) else repr(v)) for k, v in dict(stats).items()}
-        except (TypeError, ValueError):
-            stats = {k: getattr(stats, k) for k in dir(stats) if not k.startswith("_")}
-    out["stats"] = stats
-    out["fallbacks"] = _fallbacks(stats)
-    out["events"] = [[e.kind, e.time] for e in res.events][:200]
 
     c1 = time.process_time()
     truth = truth or Truth(sc)

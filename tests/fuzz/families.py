@@ -355,8 +355,63 @@ def _exact_family(family, seed, profile):
     return sc
 
 
+def _pole_plane_family(family, seed, profile):
+    """A sphere (Part.makeSphere) or a revolved face closed on its axis (a B-spline profile
+    meeting the axis at right angles: a tangent plane at both poles), in FreeCAD's default
+    orientation (axis z; one in five turned, with the plane turned alike), against a plane
+    normal to the axis moving along it (with some slide): the plane touches the poles at exact
+    times, which are frames of the run."""
+    import FreeCAD
+    import Part
+
+    rng = random.Random(f"{family}:{seed}")
+    sc = Scenario(family, seed, profile)
+    axis = np.array([0.0, 0.0, 1.0]) if rng.random() < 0.8 else unit([rng.uniform(-1, 1) for _ in range(3)])
+    centre = np.array([rng.uniform(-2, 2) for _ in range(3)])
+    rot = FreeCAD.Rotation(FreeCAD.Vector(0, 0, 1), tools.vec(axis))
+    if rng.random() < 0.5:
+        R = rng.uniform(0.8, 2.5)
+        face = Part.makeSphere(R, tools.vec(centre), tools.vec(axis)).Faces[0]
+        poles = [-R, R]
+        sc.face_info = {"kind": "sphere", "R": R}
+    else:
+        n = rng.randint(2, 4)
+        z0, z1 = -rng.uniform(0.8, 2.0), rng.uniform(0.8, 2.0)
+        pts = [FreeCAD.Vector(rng.uniform(0.6, 1.8), 0, z0 + (z1 - z0) * (k + 1) / (n + 1)) for k in range(n)]
+        curve = Part.BSplineCurve()
+        curve.interpolate([FreeCAD.Vector(0, 0, z0)] + pts + [FreeCAD.Vector(0, 0, z1)],
+                          InitialTangent=FreeCAD.Vector(1, 0, 0), FinalTangent=FreeCAD.Vector(-1, 0, 0))
+        face = Part.Edge(curve).revolve(FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(0, 0, 1), 360).Faces[0]
+        face.Placement = FreeCAD.Placement(tools.vec(centre), rot)
+        poles = [z0, z1]
+        sc.face_info = {"kind": "revolution", "profile": [[p.x, p.z] for p in pts], "z": [z0, z1]}
+    sc.face_info["axis"] = axis.tolist()
+    lo, hi = min(poles), max(poles)
+    margin = rng.uniform(0.2, 0.6)
+    down = rng.random() < 0.5
+    h0, h1 = (hi + margin, lo - margin) if down else (lo - margin, hi + margin)
+    if rng.random() < 0.3:  # only past one pole
+        h1 = 0.5 * (lo + hi) + rng.uniform(-0.2, 0.2) * (hi - lo)
+    slide = tools.perpendicular(axis, rng) * rng.uniform(0, 0.5) * (hi - lo)
+    size = 6 * (hi - lo) + 8
+    v = (h1 - h0) * axis + slide
+    sc.tool = tools.Plane(centre + h0 * axis, axis, size, velocity=v)
+    frames = PROFILES[profile]["frames"]
+    backwards = rng.random() < 0.3
+    sc.t0, sc.t1 = (1.0, 0.0) if backwards else (0.0, 1.0)
+    sc.variant = "reverse" if backwards else "forward"
+    events = [(p - h0) / (h1 - h0) for p in poles]
+    events = sorted(t for t in events if 1e-3 < t < 1 - 1e-3)
+    sc.times = sorted(set(_even(0.0, 1.0, frames)) | set(events), reverse=backwards)
+    sc.event_times = list(events)
+    sc.event_frames = list(events)
+    sc.face_a = face
+    sc.face_info["events"] = [[t, "pole"] for t in events]
+    return sc
+
+
 FAMILIES = list(FACE_FAMILIES) + ["growing_sphere", "morph_tool", "rigid_tool", "reverse_time", "event_frame",
-                                  "tangent_t0"]
+                                  "tangent_t0", "pole_plane"]
 
 
 def make_scenario(family, seed, profile="full"):
@@ -369,4 +424,6 @@ def make_scenario(family, seed, profile="full"):
         return _motion_family(family, seed, profile)
     if family in ("event_frame", "tangent_t0"):
         return _exact_family(family, seed, profile)
+    if family == "pole_plane":
+        return _pole_plane_family(family, seed, profile)
     raise ValueError(f"unknown family {family!r}; known: {', '.join(FAMILIES)}")

@@ -18,7 +18,7 @@ them). Conventions of each part are in its module's docstring.
 
 import re
 
-from . import static_pairs
+from . import objects, static_pairs
 from .checker import check_scenario  # noqa: F401
 from .families import FAMILIES as TRACK_FAMILIES, PROFILES, make_scenario  # noqa: F401
 from .truth import FaceGrid, Truth  # noqa: F401
@@ -26,6 +26,10 @@ from .truth import FaceGrid, Truth  # noqa: F401
 # Every family: the tracking families (families.py), then the static one (static_pairs.py:
 # curves.intersect and contact points, no motion).
 FAMILIES = list(TRACK_FAMILIES) + [static_pairs.FAMILY]
+# The object families (objects.py: two solids, checked by objects_truth.py), apart: their rows
+# have their own table (objects_truth.summary_objects_table).
+OBJECT_FAMILIES = list(objects.OBJECT_FAMILY_NAMES)
+FAMILIES += OBJECT_FAMILIES
 
 # Families too slow to run at every seed of a bulk run: only the seeds divisible by the
 # stride run. None at present (the growing sphere's NormalOffset field took 10-60 s a scenario
@@ -57,6 +61,10 @@ REGRESSIONS = [("bicubic_sheet", 36), ("bspline_sheet", 17), ("rational_sheet", 
                ("growing_sphere", 25), ("sweep_face", 48)]
 SUBSET = [(family, seed) for family in FAMILIES for seed in _SUBSET_SEEDS.get(family, range(4))]
 SUBSET += [r for r in REGRESSIONS if r not in SUBSET]
+SUBSET = [r for r in SUBSET if r[0] not in OBJECT_FAMILIES]
+# The objects' CI subset (tests/freecad/test_objects_fuzz_subset.py): three seeds of every
+# object family.
+OBJECT_SUBSET = [(family, seed) for family in OBJECT_FAMILIES for seed in range(3)]
 
 
 def family_seeds(family, seeds):
@@ -70,7 +78,54 @@ def scenario_name(family, seed, profile="full"):
     """The scenario's name (family, tool, motion, variant and seed), without running it."""
     if family == static_pairs.FAMILY:
         return static_pairs.make_scenario(seed, profile).name
+    if family in OBJECT_FAMILIES:
+        return objects.make_object_scenario(family, seed, profile).name
     return make_scenario(family, seed, profile).name
+
+
+def subset_case(name, subset, problems_of, known_failures, profile, out_stem, table, doc=None):
+    """A unittest.TestCase class `name` with one test per (family, seed) of `subset`, named
+    test_<scenario name> (the family and seed when the scenario cannot be built: the test then
+    reports why). Each runs the scenario and fails with problems_of(result) (a list of strings)
+    and the reproduction; those in `known_failures` are marked unittest.expectedFailure. After
+    the tests, with TRACER_TEST_OUT set, the results go to <out_stem>.md (table(results,
+    title)) and <out_stem>.json there."""
+    import json
+    import os
+    import unittest
+
+    results = []
+
+    def tear_down(cls):
+        out = os.environ.get("TRACER_TEST_OUT")
+        if out and results:
+            os.makedirs(out, exist_ok=True)
+            with open(os.path.join(out, out_stem + ".md"), "w") as f:
+                f.write(table(results, f"{name} ({profile} profile)"))
+            with open(os.path.join(out, out_stem + ".json"), "w") as f:
+                json.dump(results, f, indent=1, default=str)
+
+    case = type(name, (unittest.TestCase,), {"__doc__": doc, "tearDownClass": classmethod(tear_down)})
+
+    def make_test(family, seed):
+        def test(self):
+            r = run(family, seed, profile)
+            results.append(r)
+            problems = problems_of(r)
+            self.assertFalse(problems, "; ".join(problems) +
+                             f" [reproduce: TRACER_FUZZ_ONLY={family}:{seed} TRACER_FUZZ_PROFILE={profile}]")
+        return test
+
+    for family, seed in subset:
+        test = make_test(family, seed)
+        if (family, seed) in known_failures:
+            test = unittest.expectedFailure(test)
+        try:
+            test_name = scenario_name(family, seed, profile)
+        except Exception:  # noqa: BLE001 - the test itself reports the construction's failure
+            test_name = f"{family}_seed{seed}"
+        setattr(case, "test_" + test_name, test)
+    return case
 
 
 def run(family, seed, profile="full"):
@@ -79,12 +134,19 @@ def run(family, seed, profile="full"):
     if family == static_pairs.FAMILY:
         return static_pairs.run(seed, profile)
     try:
-        sc = make_scenario(family, seed, profile)
+        if family in OBJECT_FAMILIES:
+            sc = objects.make_object_scenario(family, seed, profile)
+        else:
+            sc = make_scenario(family, seed, profile)
     except Exception as e:  # noqa: BLE001
         return {"name": f"{family}_seed{seed}", "family": family, "seed": seed, "profile": profile,
                 "exception": {"type": "ScenarioError", "message": f"{type(e).__name__}: {e}"},
                 "passed": False, "n_wrong": 0, "wrong_frames": [], "worst_dev": 0.0, "cpu_tracker": 0.0,
                 "cpu_truth": 0.0, "fallbacks": None, "frames": 0, "checked_frames": 0}
+    if family in OBJECT_FAMILIES:
+        from .objects_truth import check_object_scenario
+
+        return check_object_scenario(sc)
     return check_scenario(sc)
 
 

@@ -195,14 +195,23 @@ def supervise():
 def write_outputs(results, out_md, profile, seeds, families, wall, write_json=True, quiet=False):
     n = len(results)
     title = f"Tracer fuzz table: {n} scenarios, profile '{profile}'"
-    md = [harness.summary_table(results, title)]
+    from fuzz.objects_truth import object_failure_classes, summary_objects_table
+
+    object_results = [r for r in results if r.get("objects")]
+    results_faces = [r for r in results if not r.get("objects")]
+    md = []
+    if results_faces:
+        md.append(harness.summary_table(results_faces, title))
+    if object_results:
+        md.append(summary_objects_table(object_results, None if results_faces else title))
     cpu = sum(r.get("cpu_tracker", 0) for r in results)
     cpu_truth = sum(r.get("cpu_truth", 0) for r in results)
     md.append(f"\nSeeds {seeds[0]}..{seeds[-1]} of {len(families)} families; wall {wall:.0f} s; CPU tracker "
               f"{cpu:.0f} s ({cpu / max(1, n):.2f} s per scenario), truth {cpu_truth:.0f} s. "
               "Wrong frames are counted only where the grid truth is stable (see tests/fuzz/truth.py); "
               "worst deviation is the largest distance of a sample from face A or from the tool.\n")
-    groups = harness.failure_classes(results)
+    groups = harness.failure_classes(results_faces)
+    groups.update(object_failure_classes(object_results))
     if groups:
         md.append("\n## Failures by class\n")
         for key, names in sorted(groups.items(), key=lambda kv: -len(kv[1])):

@@ -1,0 +1,140 @@
+"""The object families of the fuzz harness (tests/fuzz/objects.py, objects_truth.py): two
+solids moving through each other, three seeds of every family (harness.OBJECT_SUBSET), one test
+each (test_<family>_<solid>_<tool>_<motion>[_<variant>]_seed<N>), at the 'ci' profile. Each
+asserts no exception, no frame marked verified that is wrong (a curve missed, a sample off a
+shape, an open wire, a degenerate piece, a duplicate wire), no sample off a shape at any
+frame, res.shape(i) at every frame, and the first contact against the truth's bisection. A
+failure names its reproduction: TRACER_FUZZ_ONLY=family:seed TRACER_FUZZ_PROFILE=ci
+(tests/fuzz/run_fuzz.py).
+
+ObjectTruthOnKnownAnswers checks the truth itself where the answer is analytic."""
+
+import math
+import os
+import sys
+import unittest
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+
+from fuzz import harness, objects  # noqa: E402
+from fuzz.objects_truth import ObjectTruth, summary_objects_table  # noqa: E402
+
+PROFILE = "ci"
+
+
+def _scenario(shape_a, shape_b, motion_b, t0=0.0, t1=1.0, div=30):
+    sc = objects.ObjectScenario("known", 0, PROFILE)
+    sc.shape_a, sc.shape_b, sc.motion_b = shape_a, shape_b, motion_b
+    sc.a_kind, sc.b_kind, sc.motion_kind = "known", "known", motion_b.kind
+    sc.t0, sc.t1 = t0, t1
+    sc.grid_div = div
+    return sc
+
+
+class ObjectTruthOnKnownAnswers(unittest.TestCase):
+    """The object truth against analytic answers, independently of Tracer."""
+
+    def test_sphere_through_a_plate(self):
+        """A sphere of radius r from below through a plate z in [-h, h] along z: first contact
+        at the analytic time; at each time the crossing grid edges lie on the circles of the
+        analytic radii in the planes z = +-h (and nowhere else)."""
+        import FreeCAD
+        import Part
+
+        h, r = 0.25, 0.4
+        plate = Part.makeBox(3, 2, 2 * h, FreeCAD.Vector(-1.5, -1, -h))
+        sphere = Part.makeSphere(r, FreeCAD.Vector(0.1, -0.2, -1.2))
+        v = np.array([0.0, 0.0, 2.4])
+        sc = _scenario(plate, sphere, objects.Translation(v))
+        truth = ObjectTruth(sc)
+        fc = truth.first_contact()
+        exact = (-h - r + 1.2) / 2.4
+        self.assertTrue(fc["precise"])
+        self.assertLess(abs(fc["time"] - exact), 1e-9, fc)
+        for t in (0.3, 0.45, 0.5, 0.6):
+            zc = -1.2 + 2.4 * t
+            Q, inside = truth.classify(t)
+            E = truth.grid.edges
+            cross = np.nonzero(inside[E[:, 0]] != inside[E[:, 1]])[0]
+            expected = [z for z in (-h, h) if abs(zc - z) < r]
+            self.assertEqual(bool(len(cross)), bool(expected), t)
+            for e in cross:
+                m = 0.5 * (Q[E[e, 0]] + Q[E[e, 1]])
+                L = truth.grid.length[e]
+                # the edge is within its length of one of the analytic circles
+                best = min(math.hypot(math.hypot(m[0] - 0.1, m[1] + 0.2) - math.sqrt(r * r - (z - zc) ** 2), m[2] - z)
+                           for z in expected)
+                self.assertLess(best, L, (t, m))
+
+    def test_sphere_inside_a_box_touches_its_top(self):
+        """A sphere inside a box rising to its top face: the first contact is the touch from
+        inside, at the analytic time."""
+        import FreeCAD
+        import Part
+
+        box = Part.makeBox(2, 2, 2, FreeCAD.Vector(-1, -1, -1))
+        sphere = Part.makeSphere(0.3, FreeCAD.Vector(0.2, 0.1, -0.2))
+        sc = _scenario(box, sphere, objects.Translation(np.array([0.0, 0.0, 1.0])))
+        fc = ObjectTruth(sc).first_contact()
+        self.assertTrue(fc["precise"])
+        self.assertLess(abs(fc["time"] - 0.9), 1e-9, fc)
+
+    def test_rotation_and_keyframes_follow_placements(self):
+        """The truth's motions against FreeCAD placements: a Screw's rigid(t) is the rotation
+        about the axis plus the advance; Keyframes pass through their placements."""
+        import FreeCAD
+
+        m = objects.Screw((1, 0, 0), (0, 0, 1), 90, 0.5, 0.0, 1.0)
+        R, o = m.rigid(1.0)
+        p = R @ np.array([2.0, 0, 0]) + o
+        self.assertLess(np.linalg.norm(p - np.array([1.0, 1.0, 0.5])), 1e-12)
+        rig = [(np.eye(3), np.zeros(3)), (objects._rot((0, 0, 1), math.pi / 2), np.array([1.0, 2, 3]))]
+        k = objects.Keyframes([0.0, 1.0], rig)
+        R1, o1 = k.rigid(1.0)
+        self.assertLess(np.abs(R1 - rig[1][0]).max(), 1e-12)
+        self.assertLess(np.abs(o1 - rig[1][1]).max(), 1e-12)
+        R5, _ = k.rigid(0.5)
+        angle = math.degrees(math.acos(max(-1, min(1, (np.trace(R5) - 1) / 2))))
+        self.assertAlmostEqual(angle, 45.0, places=9)
+        self.assertIsInstance(k.pls[1], FreeCAD.Placement)
+
+    def test_scenarios_reproduce(self):
+        """(family, seed) builds the same shapes twice."""
+        for family in harness.OBJECT_FAMILIES[:4]:
+            a = objects.make_object_scenario(family, 7, PROFILE)
+            b = objects.make_object_scenario(family, 7, PROFILE)
+            self.assertEqual(a.name, b.name)
+            self.assertAlmostEqual(a.shape_a.Volume, b.shape_a.Volume, places=12)
+            self.assertEqual(a.times, b.times)
+
+
+def _problems(r):
+    """What is wrong with a scenario's result (empty: it passed)."""
+    problems = []
+    if r.get("exception"):
+        problems.append(f"{r['exception']['type']}: {r['exception']['message']}")
+    for w in r.get("wrong_frames", [])[:3]:
+        problems.append(f"verified frame t={w['time']:.9g} wrong: {w['problems']}")
+    for w in r.get("flagged_frames", []):
+        if "off_surface" in w["problems"] or "shape_error" in w["problems"]:
+            problems.append(f"unverified frame t={w['time']:.9g}: {w['problems']}")
+    fc = r.get("first_contact") or {}
+    if fc.get("ok") is False:
+        problems.append(f"first contact {fc.get('tracer')} against the truth's {fc.get('time')} "
+                        f"(precise {fc.get('precise')})")
+    return problems
+
+
+# Scenarios of the subset that fail on the known tracker bugs of issue 24, each with the bug:
+# an unexpected success fails the run, so a fix removes its line here.
+KNOWN_FAILURES = {}
+
+ObjectFuzzSubset = harness.subset_case("ObjectFuzzSubset", harness.OBJECT_SUBSET, _problems, KNOWN_FAILURES, PROFILE,
+                                       "objects_fuzz_subset", summary_objects_table,
+                                       doc="One test per scenario of harness.OBJECT_SUBSET.")
+
+
+if __name__ == "__main__":
+    unittest.main()
