@@ -68,6 +68,66 @@ class ObjectTruthOnKnownAnswers(unittest.TestCase):
                            for z in expected)
                 self.assertLess(best, L, (t, m))
 
+    def test_missed_curves_on_analytic_circles(self):
+        """The 'every curve is found' check on the sphere through a plate at t = 0.5 (two
+        circles, in z = +-h): the analytic circles sampled at a spacing of 0.05 miss nothing;
+        without one of them, its edges are missed (and confirmed by the distance to A);
+        without samples, both are."""
+        import FreeCAD
+        import Part
+
+        h, r = 0.25, 0.4
+        plate = Part.makeBox(3, 2, 2 * h, FreeCAD.Vector(-1.5, -1, -h))
+        sphere = Part.makeSphere(r, FreeCAD.Vector(0.1, -0.2, -1.2))
+        sc = _scenario(plate, sphere, objects.Translation(np.array([0.0, 0.0, 2.4])))
+        truth = ObjectTruth(sc)
+        t, zc = 0.5, 0.0
+        rho = math.sqrt(r * r - h * h)
+        n = int(2 * math.pi * rho / 0.05) + 1
+        a = np.linspace(0, 2 * math.pi, n, endpoint=False)
+        circles = {z: np.stack([0.1 + rho * np.cos(a), -0.2 + rho * np.sin(a), np.full(n, z)], axis=1) for z in (-h, h)}
+        spacing = 2 * rho * math.sin(math.pi / n)
+        both = np.concatenate([circles[-h], circles[h]])
+        missed, touches, misjudged, n_cross = truth.missed_crossings(t, both, np.full(len(both), spacing))
+        self.assertGreater(n_cross, 20)
+        self.assertEqual((missed, touches, misjudged), ([], [], 0))
+        missed, _, _, _ = truth.missed_crossings(t, circles[h], np.full(n, spacing))
+        self.assertTrue(missed)
+        for m in missed:
+            if m:
+                # on the bottom circle (to the chords of the 16-segment arc the distance is taken from)
+                self.assertLess(abs(m["point"][2] + h), 1e-5)
+                self.assertLess(abs(math.hypot(m["point"][0] - 0.1, m["point"][1] + 0.2) - rho), 1e-5)
+        missed, _, _, _ = truth.missed_crossings(t, np.zeros((0, 3)), np.zeros(0))
+        self.assertEqual({round(m["point"][2], 4) for m in missed if m}, {-h, h})
+        self.assertAlmostEqual(zc, -1.2 + 2.4 * t)
+
+    def test_samples_off_a_shape_are_found(self):
+        """The deviation check: points of a drilled plate's top face pass; moved off it by
+        1e-6 they do not; on the face's surface but inside its hole (uv outside the domain)
+        they are measured to the shell, and fail by the distance to the hole's wall."""
+        import FreeCAD
+        import Part
+
+        from fuzz.objects_truth import _SurfaceCheck
+
+        plate = Part.makeBox(3, 2, 0.5).cut(Part.makeCylinder(0.3, 2, FreeCAD.Vector(1.5, 1, -1)))
+        k, top = [(i, f) for i, f in enumerate(plate.Faces)
+                  if isinstance(f.Surface, Part.Plane) and abs(f.CenterOfMass.z - 0.5) < 1e-9][0]
+        check = _SurfaceCheck(plate, 1e-7 + 1e-9)
+        P = np.array([[0.2 + 0.1 * j, 0.3 + 0.05 * j, 0.5] for j in range(10)])
+        uv = np.array([top.Surface.parameter(FreeCAD.Vector(*p)) for p in P])
+        dev, over = check.deviation(k, uv, P)
+        self.assertLess(dev, 1e-12)
+        self.assertEqual(over, 0)
+        dev, over = check.deviation(k, uv, P + np.array([0, 0, 1e-6]))
+        self.assertEqual(over, 10)
+        self.assertAlmostEqual(dev, 1e-6, delta=1e-12)
+        Q = np.array([[1.5 + 0.1, 1.0, 0.5]])  # in the hole: 0.2 from its wall
+        dev, over = check.deviation(k, np.array([top.Surface.parameter(FreeCAD.Vector(*Q[0]))]), Q)
+        self.assertEqual(over, 1)
+        self.assertAlmostEqual(dev, 0.2, delta=1e-9)
+
     def test_sphere_inside_a_box_touches_its_top(self):
         """A sphere inside a box rising to its top face: the first contact is the touch from
         inside, at the analytic time."""

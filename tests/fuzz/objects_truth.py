@@ -278,6 +278,47 @@ class ObjectTruth:
         return d, x, sag
 
 
+    def missed_crossings(self, t, S, spacing, budget=12):
+        """The crossing grid edges at time t without a sample of S (points in A's frame, with
+        their local spacings) within the edge's length plus half the spacing: (missed: one
+        dict per confirmed edge, None past the budget of confirmations; touches: points of
+        edges with an end within 10 tolerances of A's shell; edges that isInside misjudged;
+        crossing edges)."""
+        grid = self.grid
+        Q, inside = self.classify(t)
+        E = grid.edges
+        cross = np.nonzero(inside[E[:, 0]] != inside[E[:, 1]])[0]
+        stree = cKDTree(S) if len(S) else None
+        smax = float(spacing.max()) if len(spacing) else 0.0
+        missed, touches, misjudged = [], [], 0
+        for e in cross:
+            a_, b_ = Q[E[e, 0]], Q[E[e, 1]]
+            L = float(grid.length[e])
+            if stree is not None:
+                idx = stree.query_ball_point(0.5 * (a_ + b_), 1.5 * L + 0.5 * smax + 1e-12)
+                if idx:
+                    idx = np.array(idx)
+                    if np.any(_point_segment(S[idx], a_, b_) <= L + 0.5 * spacing[idx] + 1e-12):
+                        continue
+            if len(missed) >= budget:
+                missed.append(None)  # counted, not confirmed (budget)
+                continue
+            dist, x, sag = self.confirm(t, e)
+            if dist > CONFIRM + sag:
+                misjudged += 1
+                continue
+            # An end within 10 tolerances of A's shell: a touch within the tolerance (a tangency
+            # at this very time), not a curve across the edge: counted apart.
+            ends = [self.a_shell.distToShape(_vertex(p))[0] for p in (a_, b_)]
+            if min(ends) <= 10 * self.sc.tolerance:
+                touches.append(x)
+                continue
+            near = float(stree.query(x)[0]) if stree is not None else math.inf
+            missed.append({"b_face": grid.arcs[e][0], "point": x.tolist(), "edge_length": L, "nearest_sample": near,
+                           "arc_distance": dist})
+        return missed, touches, misjudged, int(len(cross))
+
+
 # ------------------------------------------------------------ checker
 
 
@@ -515,9 +556,6 @@ def check_object_scenario(sc):
             out["shape_errors"] += 1
             problems["shape_error"] = f"{type(e).__name__}: {str(e)[:200]}"
         # -- every curve found
-        Q, inside = truth.classify(t)
-        E = grid.edges
-        cross = np.nonzero(inside[E[:, 0]] != inside[E[:, 1]])[0]
         samples = all_pts
         spacing = np.concatenate([_spacing(np.asarray(lp.array, float).reshape(-1, 3), lp.closed) for lp in loops]) \
             if loops else np.zeros(0)
@@ -525,42 +563,8 @@ def check_object_scenario(sc):
         if cps:
             samples = np.concatenate([samples, np.array(cps)])
             spacing = np.concatenate([spacing, np.zeros(len(cps))])
-        # in A's frame
-        S = _to_local(Ra, oa, samples) if len(samples) else samples
-        stree = cKDTree(S) if len(S) else None
-        smax = float(spacing.max()) if len(spacing) else 0.0
-        missed = []
-        touches = []
-        misjudged = 0
-        for e in cross:
-            a_, b_ = Q[E[e, 0]], Q[E[e, 1]]
-            L = float(grid.length[e])
-            found = False
-            if stree is not None:
-                idx = stree.query_ball_point(0.5 * (a_ + b_), 1.5 * L + 0.5 * smax + 1e-12)
-                if idx:
-                    idx = np.array(idx)
-                    d = _point_segment(S[idx], a_, b_)
-                    found = bool(np.any(d <= L + 0.5 * spacing[idx] + 1e-12))
-            if found:
-                continue
-            if len(missed) >= 12:
-                missed.append(None)  # counted, not confirmed (budget)
-                continue
-            dist, x, sag = truth.confirm(t, e)
-            if dist > CONFIRM + sag:
-                misjudged += 1
-                continue
-            # An end within 10 tolerances of A's shell: a touch within the tolerance (a tangency
-            # at this very time), not a curve across the edge: counted apart.
-            ends = truth.a_shell.distToShape(_vertex(a_)), truth.a_shell.distToShape(_vertex(b_))
-            if min(ends[0][0], ends[1][0]) <= 10 * sc.tolerance:
-                touches.append(x)
-                continue
-            near = float(stree.query(x)[0]) if stree is not None else math.inf
-            face_b = grid.arcs[e][0]
-            missed.append({"b_face": face_b, "point": x.tolist(), "edge_length": L, "nearest_sample": near,
-                           "arc_distance": dist})
+        S = _to_local(Ra, oa, samples) if len(samples) else samples  # in A's frame
+        missed, touches, misjudged, n_cross = truth.missed_crossings(t, S, spacing)
         out["inside_misjudged"] += misjudged
         if missed:
             # distinct places: misses within 3 grid spacings are one
@@ -585,7 +589,7 @@ def check_object_scenario(sc):
                     out[flag] += 1
             rec = {"time": t, "verified": verified, "problems": problems, "detail": detail,
                    "event_frame": t in sc.event_frames, "wires": len(wires), "closed": sum(1 for w in wires if w.closed),
-                   "crossing_edges": int(len(cross))}
+                   "crossing_edges": n_cross}
             (out["wrong_frames"] if verified else out["flagged_frames"]).append(rec)
     out["n_wrong"] = len(out["wrong_frames"])
     out["cpu_truth"] += time.process_time() - c1
@@ -603,9 +607,10 @@ def summary_objects_table(results, title=None):
     contacts wrong (of those checked precisely), worst deviation, CPU, fallbacks."""
     head = ("| family | scenarios | passed | exceptions | timeouts | frames | verified but wrong | missed | "
             "off surface | open wires | degenerate pieces | duplicates | shape() raised | unverified (wrong) | "
-            "first contact wrong / precise | worst deviation | CPU tracker mean (s) | CPU truth mean (s) | fallbacks |")
+            "first contact wrong / precise | touch points not reported | worst deviation | CPU tracker mean (s) | "
+            "CPU truth mean (s) | fallbacks |")
     lines = [f"# {title}", ""] if title else []
-    lines += [head, "|" + "---|" * 19]
+    lines += [head, "|" + "---|" * 20]
     rows = {}
     for r in results:
         rows.setdefault(r["family"], []).append(r)
@@ -625,7 +630,7 @@ def summary_objects_table(results, title=None):
         return (f"| {name} | {len(rs)} | {sum(1 for r in rs if r.get('passed'))} | {exc} | {tmo} | "
                 f"{s('checked_frames')} | {s('n_wrong')} | {s('missed_frames')} | {s('off_surface_frames')} | "
                 f"{s('open_wire_frames')} | {s('degenerate_frames')} | {s('duplicate_frames')} | {s('shape_errors')} | "
-                f"{s('unverified_frames')} ({flagged}) | {fc_bad} / {fc_precise} | {dev:.2g} | "
+                f"{s('unverified_frames')} ({flagged}) | {fc_bad} / {fc_precise} | {s('touch_frames')} | {dev:.2g} | "
                 f"{sum(cpu) / max(1, len(cpu)):.2f} | {sum(cput) / max(1, len(cput)):.2f} | {sum(fb) if fb else 0} |")
 
     for fam in rows:
