@@ -30,6 +30,7 @@ import FreeCAD
 import FreeCADGui
 
 from ..api.errors import CancelledError, InvalidInputError, UnsupportedError
+from ..api.fields import placement_of
 from ..features import export as _export
 from ..features import samples as _samples
 
@@ -74,39 +75,31 @@ class _Motions:
     def __init__(self, track):
         self.moves = []  # (transform node, placement at rest, t -> FreeCAD.Placement of the motion)
         seen = set()
-        for side in "ABC":
+        # A feature may list its moving objects itself (a Clash study: every part and its motion).
+        listed = getattr(getattr(track, "Proxy", None), "rigid_parts", None)
+        for obj, motion in listed(track) if listed is not None else []:
+            self._add(obj, lambda motion=motion: motion, seen)
+        for side in "ABC" if listed is None else "":
             link = getattr(track, f"Face{side}", None)
             if not link or link[0] is None or getattr(track, f"Field{side}", "") not in self.RIGID:
                 continue
-            obj = link[0]
-            if obj.Name in seen or obj.ViewObject is None:
-                continue
-            seen.add(obj.Name)
-            node = self._transform(obj.ViewObject)
-            if node is not None:
-                rest = FreeCAD.Placement(FreeCAD.Vector(*node.translation.getValue().getValue()),
-                                         FreeCAD.Rotation(*node.rotation.getValue().getValue()))
-                self.moves.append((node, rest, self.motion_of(track, side)))
+            self._add(link[0], lambda side=side: self.motion_of(track, side), seen)
+
+    def _add(self, obj, motion, seen):
+        """Moves obj's display by motion() (t -> FreeCAD.Placement), once per object."""
+        if obj.Name in seen or obj.ViewObject is None:
+            return
+        seen.add(obj.Name)
+        node = self._transform(obj.ViewObject)
+        if node is not None:
+            rest = FreeCAD.Placement(FreeCAD.Vector(*node.translation.getValue().getValue()),
+                                     FreeCAD.Rotation(*node.rotation.getValue().getValue()))
+            self.moves.append((node, rest, motion()))
 
     @staticmethod
     def motion_of(track, side):
-        """t -> the rigid motion g(t) of the face as a FreeCAD.Placement: t v for a Translation
-        (X = x + t v), else the core's motion, read off where it takes the origin and the unit
-        points (a conversion: g(y) = R y + b)."""
-        field = track.Proxy.field_of(track, side)
-        if getattr(track, f"Field{side}") == "Translation":
-            v = FreeCAD.Vector(*field.vector)
-            return lambda t: FreeCAD.Placement(v * t, FreeCAD.Rotation())
-        motion = field.motion(track.T0, track.T1)
-
-        def at(t):
-            b = FreeCAD.Vector(*motion.apply((0.0, 0.0, 0.0), t))
-            cols = [FreeCAD.Vector(*motion.apply(e, t)) - b for e in ((1.0, 0, 0), (0, 1.0, 0), (0, 0, 1.0))]
-            m = FreeCAD.Matrix(cols[0].x, cols[1].x, cols[2].x, b.x, cols[0].y, cols[1].y, cols[2].y, b.y,
-                               cols[0].z, cols[1].z, cols[2].z, b.z, 0, 0, 0, 1)
-            return FreeCAD.Placement(m)
-
-        return at
+        """t -> the rigid motion g(t) of the face as a FreeCAD.Placement (fields.placement_of)."""
+        return placement_of(track.Proxy.field_of(track, side), track.T0, track.T1)
 
     @staticmethod
     def _transform(vobj):
@@ -284,7 +277,9 @@ def export_animation(track, path, width=640, height=480, fps=10, background="Cur
     if not FreeCAD.GuiUp:
         raise UnsupportedError("export_animation renders the 3D view: run it in FreeCAD's GUI "
                                "(or under Xvfb: xvfb-run -a freecad macro.py)")
-    _export._check_track(track, "export_animation")
+    from ..features.clash import ClashFeature
+
+    _export._check_track(track, "export_animation", also=(ClashFeature,))
     path = os.fspath(path)
     kind = os.path.splitext(path)[1].lower()
     if kind not in (".gif", ".mp4"):
