@@ -129,6 +129,16 @@ void bindShape(py::module_& m) {
         }
         return out;
       }, py::arg("index"))
+      .def("frame_points", [](const PyShapeResult& r, size_t i) {
+        // Every pair's isolated points at frame i (a creation or annihilation at its very time).
+        py::list out;
+        for (size_t p = 0; p < r.result.pairResults.size(); ++p) {
+          const TrackResult& res = r.pair(p);
+          if (i >= res.frames.size()) throw py::index_error("frame index out of range");
+          for (const Vec3& q : res.frames[i].points) out.append(py::make_tuple(q.x(), q.y(), q.z()));
+        }
+        return out;
+      }, py::arg("index"))
       .def("pair_frame", [](const PyShapeResult& r, size_t p, size_t i) {
         // Pair p's curves at frame i: (sample_time, verified, [(points, closed, ends)]).
         const TrackResult& res = r.pair(p);

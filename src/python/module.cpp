@@ -379,6 +379,12 @@ PYBIND11_MODULE(_core, m) {
                     "Process CPU time of the C++ run (every thread), seconds.")
       .def("__len__", [](const PyTrackResult& r) { return r.result.frames.size(); })
       .def("frame_fields", [](const PyTrackResult& r) { return toLists(r.result.frames, kFrameFields); }, "Per-frame scalars (time, sample_time, loop_count, ...): name -> list over the frames.")
+      .def("frame_points", [](const PyTrackResult& r, size_t i) {
+        // The isolated points of frame i (a creation or annihilation at its very time).
+        py::list out;
+        for (const Vec3& p : r.frame(i).points) out.append(py::make_tuple(p.x(), p.y(), p.z()));
+        return out;
+      }, py::arg("index"))
       .def("frame_loops", [](const PyTrackResult& r, size_t i) {
         // Per loop: (points, closed, ends): points an n x 3 read-only float64 array.
         py::list out;

@@ -216,6 +216,56 @@ class PoleContacts(unittest.TestCase):
                 self.assertAlmostEqual(sum(wire_length(w) for w in f.wires), sec, delta=5e-3 * max(sec, 1e-3), msg=f.time)
 
 
+class FramesAtEventTimes(unittest.TestCase):
+    """Issue 24, case 3: the filleted box and a ball (radius 0.35 from (-1.2, 2.6, 1.9) moving by
+    (3.4, -3, -1.6)) touching the face y = 0 from inside at t = 0.75 exactly (the centre's y is
+    then the radius). The frame at 0.75 held a loop 0.15 long, 9e-4 off the ball at 0.75, and
+    said verified. Now the curve there is the contact point (1.35, 0, 0.7), in frame.points, and
+    the frame has no wire; run backwards, the same."""
+
+    def test_ball_touching_a_face_at_a_frame_time(self):
+        box = Part.makeBox(2, 2, 2)
+        fb = box.makeFillet(0.3, box.Edges)
+        r, c0, v = 0.35, V(-1.2, 2.6, 1.9), V(3.4, -3, -1.6)
+        sph = Part.makeSphere(r, c0)
+        for t0, t1 in ((0.0, 1.0), (1.0, 0.0)):
+            res = Tracer.Tracker(fb, sph, fieldB=Tracer.Translation(v), t0=t0, t1=t1, tolerance=TOL).run(frames=21)
+            self.assertEqual(res.stats["unverified_frames"], 0)
+            for k, f in enumerate(res.frames):
+                res.shape(k)
+                c = c0 + v * f.time
+                for w in f.wires:
+                    for p in w.points:
+                        self.assertLess(abs((p - c).Length - r), 1e-7, f.time)
+                if abs(f.time - 0.75) < 1e-12:
+                    self.assertEqual(len(f.wires), 0)
+                    self.assertEqual(len(f.points), 1)
+                    self.assertLess((f.points[0] - V(1.35, 0, 0.7)).Length, 1e-9)
+                else:
+                    self.assertEqual(f.points, [])
+
+
+    def test_first_contact_with_a_frame_at_its_time(self):
+        """The objects harness's first finding: a drilled plate and a ball dropped onto it, with
+        a frame at the exact time te its pole touches the top face. The frame's touch (no wire,
+        its point) was read as no contact, and first_contact moved to the next event."""
+        w, d, h = 2.7625958153842074, 2.941540343117787, 0.33714988153749775
+        plate = Part.makeBox(w, d, h, V(-w / 2, -d / 2, -h / 2))
+        for x, y, r in [(-0.6956839651588018, 0.9656358623201722, 0.18565574145067662),
+                        (0.4998264181172031, -0.5776737155444771, 0.37732998138028795)]:
+            plate = plate.cut(Part.makeCylinder(r, 3 * h, V(x, y, -1.5 * h)))
+        r, c0, speed = 0.32756148126803086, V(-0.43933315651988114, 0.8303481480893591, 2.715271147033978), 5.1539603153484075
+        sph = Part.makeSphere(r, c0)
+        te = (c0.z - r - h / 2) / speed
+        tr = Tracer.Tracker(plate, sph, fieldB=Tracer.Translation(V(0, 0, -speed)), t0=0, t1=1, tolerance=TOL)
+        res = tr.run(times=sorted(set([k / 20 for k in range(21)] + [te])))
+        self.assertAlmostEqual(res.first_contact, te, delta=1e-9)
+        f = [f for f in res.frames if f.time == te][0]
+        self.assertEqual(len(f.wires), 0)
+        self.assertEqual(len(f.points), 1)
+        self.assertLess((f.points[0] - V(c0.x, c0.y, h / 2)).Length, 1e-9)
+
+
 class ObjectInput(unittest.TestCase):
     def test_list_of_faces_and_one_face(self):
         box = Part.makeBox(2, 2, 2)

@@ -26,7 +26,7 @@ from .. import _core
 from .errors import InvalidInputError
 from .fields import Field, Morph, Poles, Static
 from .shapes import shape_from_brep
-from .tracking import Event, Loop, Tracker, _FrameFields, _vector, _vectors
+from .tracking import Event, Loop, Tracker, _FrameFields, _vector, _vector_list, _vectors
 
 
 def _faces_of_list(items, what):
@@ -185,7 +185,7 @@ class Wire:
 class ObjectFrame(_FrameFields):
     """The intersection at one time: `wires` and every pair's `loops` (made when first asked
     for), `verified` (every pair's frame verified and every curve continued across the shared
-    edges it reaches), `wire_count`, `loop_count`, `unjoined`."""
+    edges it reaches), `wire_count`, `loop_count`, `unjoined`, `points`."""
 
     __slots__ = ("time", "_core", "_fields", "_index", "_pairs", "_loops", "_wires")
 
@@ -208,6 +208,12 @@ class ObjectFrame(_FrameFields):
     @property
     def loops(self):
         return [l for p in sorted(self._pair_loops()) for l in self._pair_loops()[p]]
+
+    @property
+    def points(self):
+        """The isolated points of the intersection at this time: at a frame at the very time
+        of a first contact (or a last one), the contact point (FreeCAD.Vector), with no wire."""
+        return _vector_list(self._core.frame_points(self._index))
 
     @property
     def wires(self):

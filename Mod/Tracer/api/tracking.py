@@ -33,6 +33,13 @@ def _vectors(rows):
     return list(map(FreeCAD.Vector, *rows.T.tolist())) if len(rows) else []
 
 
+def _vector_list(points):
+    """FreeCAD.Vector list of (x, y, z) tuples."""
+    import FreeCAD
+
+    return [FreeCAD.Vector(*p) for p in points]
+
+
 def _tuples(rows):
     """List of (u, v) tuples of an n x 2 array's rows."""
     return list(zip(*rows.T.tolist())) if len(rows) else []
@@ -137,21 +144,24 @@ class _FrameFields:
 
 
 class Frame(_FrameFields):
-    """The curves at one time. `sample_time` is the time the samples are exact at: `time`,
-    except for a frame at an event's very time, which shows the curves just after it.
+    """The curves at one time. `sample_time` is the time the samples are exact at: `time`
+    (even at an event's very time; only a frame there that cannot be vouched for, `verified`
+    False, shows the curves just after the event).
     `loop_count` is len(loops) without making them. `loops` are made from the C++ result when
     first asked for (and kept): a frame whose loops are never asked for costs nothing more.
     Every per-frame field of the C++ frame is an attribute (see TrackResult.frame_fields).
-    `points`: where two static faces only touch, their isolated contact points
-    (Tracer.curves.ContactPoint, kind 'contact', the same at every time); [] for moving faces,
-    whose tangencies happen at event times (res.events), not at frame times."""
+    `points`: the isolated points of the intersection at the frame's time: where two static
+    faces only touch, their contact points (Tracer.curves.ContactPoint, kind 'contact', the
+    same at every time); for moving faces, at a frame at the very time of a creation or an
+    annihilation, the contact point itself (FreeCAD.Vector; the curve there is that point, and
+    no loop)."""
 
     __slots__ = ("time", "sample_time", "points", "_core", "_fields", "_index", "_loops")
 
     def __init__(self, core, fields, index, points=()):
         self._core, self._fields, self._index = core, fields, index
         self.time, self.sample_time = fields["time"][index], fields["sample_time"][index]
-        self.points = list(points)
+        self.points = list(points) + _vector_list(core.frame_points(index))
         self._loops = None
 
     @property

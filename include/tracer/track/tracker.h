@@ -116,13 +116,16 @@ struct Event {
 struct Frame {
   double time = 0;        // the time asked for
   std::vector<Loop> loops;
-  // The time the loops are exact at: `time`, except for a frame at an event's very time, which
-  // shows the curves just after the event (at time + offset in the run's direction), since the
-  // curves at the event itself are degenerate (a point, or two arcs that touch).
+  // The time the loops are exact at: `time`. (Only where the picture at an event's very time
+  // is not made, see curvesAtEvents, a frame there shows the curves just after the event, at
+  // time + offset in the run's direction.)
   double sampleTime = 0;
   // False where the tracker cannot vouch for the loops: a reseed after an event found a
   // count the events do not explain, or a seeding could not march one of its curves.
   bool verified = true;
+  // Isolated points of the intersection: at a creation or annihilation at the frame's very
+  // time, the contact point itself (the curve there is that point, no loop).
+  std::vector<Vec3> points;
 };
 
 struct TrackStats {
@@ -229,6 +232,15 @@ class Tracker {
   // One step of every sample from t to t + dt; false if any sample fails.
   // `evaluated` counts the samples whose velocity had to be evaluated (none kept for them).
   bool stepAll(std::vector<Loop>& loops, double t, double dt, long& iterations, long& evaluated) const;
+  // The curves at the very time te of a group of events, from the loops just before it (at t,
+  // the group's offset before it): the curves away from the events' points evolved to te, the
+  // parts cut out round the points re-joined by marching at te (the arcs through a saddle, an
+  // end's contact with an edge); a point-like event (a creation or annihilation of a loop or a
+  // segment) adds its point to out.points. False where that cannot be made (a re-join that
+  // does not converge).
+  bool curvesAtEvents(const std::vector<const TransitionPoint*>& interior,
+                      const std::vector<const BoundaryPoint*>& boundary, double offset,
+                      std::vector<Loop> loops, double t, double te, TrackStats& st, Frame& out) const;
   // Applies the event at p: loops at t = p.t - dir offset on entry, at p.t + dir offset on exit.
   Event applyEvent(const TransitionPoint& p, double offset, std::vector<Loop>& loops, double& t,
                    double& h, TrackStats& st) const;

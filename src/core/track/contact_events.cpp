@@ -111,6 +111,9 @@ ContactSummary contactEvents(const std::vector<const TrackResult*>& pairs, const
     // The frame's own counts: where they differ, the frame is right (it is what is reported).
     bool differs = false;
     for (int p = 0; p < static_cast<int>(pairs.size()); ++p) {
+      // A frame at the very time of a creation or annihilation shows the contact point, not a
+      // curve: its count is the events' (the carried one).
+      if (!pairs[p]->frames[i].points.empty()) continue;
       const int c = static_cast<int>(pairs[p]->frames[i].loops.size());
       if (c != count[p]) differs = true;
       count[p] = c;

@@ -5,6 +5,7 @@
 #include "tracer/track/pole_transition.h"
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -164,7 +165,7 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
       verified = false;
     }
     for (Loop& l : loops) std::vector<SampleMotion>().swap(l.motion);  // the evolution's own
-    result.frames.push_back({times[i], std::move(loops), sampleTime, verified});
+    result.frames.push_back({times[i], std::move(loops), sampleTime, verified, {}});
     if (!verified) ++st.unverifiedFrames;
     if (progress && !progress(i + 1, total, times[i])) throw Cancelled("Tracker.run: cancelled");
   };
@@ -327,13 +328,25 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
       frame(k, loops, t, vouched);
     }
   };
+  // Frames at an event's very time, made when the event is applied (curvesAtEvents) and emitted
+  // in their turn.
+  std::map<int, Frame> atEvents;
   // Frames i..j, with no event due before frame j, in one evolution: the frames before j are
   // made on the way (dense output: TrackOptions::denseFrames). Where the evolution fails, the
   // curves are seeded afresh at the first frame not made, and the rest go frame by frame.
   auto advanceFrames = [&](int i, int j) {
     // A frame at or before the current time (an event at its very time was just applied) shows
     // the curves as they are, at their own time.
-    for (; i <= j && !(dir * (times[i] - t) > 0); ++i) frame(i, loops, t, vouched);
+    for (; i <= j && !(dir * (times[i] - t) > 0); ++i) {
+      const auto made = atEvents.find(i);
+      if (made == atEvents.end()) {
+        frame(i, loops, t, vouched);  // the curves just after an event (sampleTime says so)
+        continue;
+      }
+      frame(i, std::move(made->second.loops), made->second.sampleTime, made->second.verified && vouched);
+      result.frames.back().points = std::move(made->second.points);
+      atEvents.erase(made);
+    }
     if (i > j) return;
     if (j == i || !vouched || !options_.denseFrames) {
       stepEach(i, j);
@@ -388,6 +401,19 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
         if (!apex || (events[k].boundary && result.boundaryPoints[events[k].index].kind == BoundaryPointKind::Apex))
           offset = std::min(offset, offsetFor(k, first, last));
     advance(events[first].t - dir * offset);
+    // A frame at the group's very time: its curves at that time, from those just before it.
+    for (int fi = 0; fi < total; ++fi) {
+      if (std::abs(times[fi] - events[first].t) > atEvent && std::abs(times[fi] - events[last].t) > atEvent) continue;
+      Frame f;
+      const auto failure = failureOf([&] {
+        if (!curvesAtEvents(interior, boundary, offset, loops, t, times[fi], st, f)) f.verified = false;
+      }, true);
+      if (failure) {
+        note("frame at an event's time t=" + std::to_string(times[fi]) + ": " + *failure);
+        f.verified = false;
+      }
+      if (f.verified) atEvents[fi] = std::move(f);  // else the frame shows the curves after it, unverified
+    }
     const int before = static_cast<int>(loops.size());
     if (apex && first == last) {
       // An apex alone: a loop born or dying round it is marched from the apex's picture, or

@@ -378,6 +378,59 @@ void Tracker::applyApex(const BoundaryPoint& p, double offset, std::vector<Loop>
   loops.push_back(std::move(born));
 }
 
+bool Tracker::curvesAtEvents(const std::vector<const TransitionPoint*>& interior,
+                             const std::vector<const BoundaryPoint*>& boundary, double offset,
+                             std::vector<Loop> loops, double t, double te, TrackStats& st, Frame& out) const {
+  const double tol = 0.1 * options_.tolerance;
+  // Disks round the points that hold the curves near each event on both sides (the surgeries'
+  // radii), and whether the event is point-like (its curve at te is the point itself).
+  std::vector<Disk> disks;
+  double smallest = 1e300;
+  for (const TransitionPoint* p : interior) {
+    if (p->type == TransitionType::Degenerate) return false;  // no local picture is known
+    const LocalScale scale = localScale(*pair_, *p, offset);
+    disks.push_back({p->point, 3 * scale.radius});
+    smallest = std::min(smallest, scale.minRadius);
+    if (p->type != TransitionType::Saddle) out.points.push_back(p->point);
+  }
+  // Limit: boundary events keep the curves just after the event. Where a curve touches an
+  // edge or runs through a corner at te (a boundary split or merge, an end jumping across a
+  // corner, arcs over an apex) the pieces at te are not told apart, and a whole object's pairs
+  // must all show one time for their wires to join (a ball through a box's corner is a segment
+  // born on one face pair and ends jumping on the others at the same time).
+  if (!boundary.empty()) return false;
+  std::vector<Piece> pieces = cutAround(loops, disks);
+  const size_t kept = loops.size();
+  for (const Piece& q : pieces) loops.push_back(q.curve);
+  double h = maxStep_;
+  const double first = interior.front()->t;
+  const double last = interior.back()->t;
+  evolve(loops, t, te, h, st, first, last);
+  for (size_t k = 0; k < pieces.size(); ++k) pieces[k].curve = loops[kept + k];
+  loops.resize(kept);
+  if (!pieces.empty()) {
+    // Marched at te from the cut ends: through a saddle (the arcs cross there), to an edge.
+    MarchOptions local;
+    local.spacing = options_.spacing;
+    local.tolerance = tol;
+    local.spacing.maxSpacing = std::min(options_.spacing.maxSpacing, smallest / 3);
+    local.spacing.minSpacing = std::min(options_.spacing.minSpacing, local.spacing.maxSpacing / 10);
+    std::vector<Loop> joined;
+    try {
+      joined = reconnect(*pair_, te, pieces, local);
+    } catch (const NotConverged&) {
+      return false;
+    }
+    for (Loop& l : joined) {
+      if (!resampleLoop(*pair_, te, options_.spacing, tol, l)) return false;
+      loops.push_back(std::move(l));
+    }
+  }
+  out.loops = std::move(loops);
+  out.sampleTime = te;
+  return true;
+}
+
 std::vector<Event> Tracker::eventsWithoutSurgery(const std::vector<const TransitionPoint*>& interior,
                                                  const std::vector<const BoundaryPoint*>& boundary,
                                                  double offset, int before, int after) const {

@@ -72,7 +72,8 @@ TEST(BoundaryTrimmed, TiltedPlaneSweepsAHoledSquare) {
         worstEnd = std::max(worstEnd, off);
       }
     }
-    EXPECT_EQ(segments, segmentsOnLine(a)) << "t=" << f.time;
+    // (A frame at a segment's birth or death holds its point instead: the line touches there.)
+    EXPECT_EQ(segments + static_cast<int>(f.points.size()), segmentsOnLine(a)) << "t=" << f.time;
     framesWithTwo += segments == 2 ? 1 : 0;
   }
   EXPECT_LT(worstEnd, 1e-8);

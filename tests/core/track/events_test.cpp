@@ -64,15 +64,16 @@ TEST(TrackEvents, TorusThroughPlaneBackwardsMirrorsTheEvents) { checkTorusRun(fa
 
 TEST(TrackEvents, RunsThatStartOrEndAtAnEvent) {
   // Seeding at an event's time is degenerate: the run seeds just before and applies the event
-  // first; a frame at an event's time shows the curves just after it.
+  // first; a frame at a creation's or an annihilation's very time shows the contact point (in
+  // Frame::points) and no loop.
   const TorusThroughPlane sc;
   struct Case {
     double t0, t1;
     std::vector<std::string> kinds;
     size_t firstLoops, lastLoops;
   };
-  for (const Case& c : {Case{0.075, 0.5, {"create", "split"}, 1, 2}, Case{0.0, 0.925, {"create", "split", "merge", "annihilate"}, 0, 0},
-                        Case{0.925, 0.2, {"create", "split", "merge"}, 1, 1}}) {
+  for (const Case& c : {Case{0.075, 0.5, {"create", "split"}, 0, 2}, Case{0.0, 0.925, {"create", "split", "merge", "annihilate"}, 0, 0},
+                        Case{0.925, 0.2, {"create", "split", "merge"}, 0, 1}}) {
     Tracker tracker(sc.torus(), sc.plane(), c.t0, c.t1);
     const TrackResult res = tracker.run(tracker.evenTimes(11));
     std::vector<std::string> kinds;
@@ -80,6 +81,12 @@ TEST(TrackEvents, RunsThatStartOrEndAtAnEvent) {
     EXPECT_EQ(kinds, c.kinds) << c.t0 << " -> " << c.t1;
     EXPECT_EQ(res.frames.front().loops.size(), c.firstLoops);
     EXPECT_EQ(res.frames.back().loops.size(), c.lastLoops);
+    // The run's ends at 0.075 and 0.925 are events: their frames hold the contact point.
+    for (const Frame* f : {&res.frames.front(), &res.frames.back()}) {
+      const bool atEvent = std::abs(f->time - 0.075) < 1e-12 || std::abs(f->time - 0.925) < 1e-12;
+      EXPECT_EQ(f->points.size(), atEvent ? 1u : 0u) << f->time;
+      EXPECT_EQ(f->sampleTime, f->time);
+    }
     for (const Frame& f : res.frames) {
       const scenarios::Torus torus = sc.torusAt(f.sampleTime);
       for (const Loop& l : f.loops)

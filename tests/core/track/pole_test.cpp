@@ -94,6 +94,15 @@ TEST_P(PoleTransitions, BodyOfRevolutionThroughAPlaneTouchesWithItsPoles) {
   for (const Frame& f : res.frames) {
     EXPECT_TRUE(f.verified) << f.time;
     const double z = c0.z() + v.z() * f.sampleTime;  // the plane's height in the body's frame: -z
+    if (std::abs(f.time - tIn) < 1e-12 || std::abs(f.time - tOut) < 1e-12) {
+      // A frame at the event's very time (the oblate body's tOut = 0.7 is one of the 21): the
+      // pole point itself, and no loop.
+      EXPECT_TRUE(f.loops.empty()) << "t=" << f.time;
+      ASSERT_EQ(f.points.size(), 1u) << "t=" << f.time;
+      EXPECT_LE((f.points[0] - Vec3(c0.x(), c0.y(), 0)).norm(), 1e-9);
+      continue;
+    }
+    EXPECT_TRUE(f.points.empty());
     const bool inside = std::abs(z) < pc.c;
     ASSERT_EQ(f.loops.size(), inside ? 1u : 0u) << "t=" << f.time;
     if (!inside) continue;
