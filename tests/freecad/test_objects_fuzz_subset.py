@@ -128,6 +128,32 @@ class ObjectTruthOnKnownAnswers(unittest.TestCase):
         self.assertEqual(over, 1)
         self.assertAlmostEqual(dev, 0.2, delta=1e-9)
 
+    def test_revolved_inside_test_agrees_with_isinside(self):
+        """The exact inside test of the solids of revolution (their profile region in (r, z))
+        against Part's isInside on 400 random points: the same answer wherever the point is
+        more than 1e-6 from the shell."""
+        import random
+
+        import FreeCAD
+        import Part
+
+        from fuzz.objects_truth import _in_polygon
+
+        agreed = 0
+        for seed in range(3):
+            sc = objects.make_object_scenario("obj_revolved_sphere", seed, PROFILE)
+            truth = ObjectTruth(sc)
+            rng = random.Random(seed)
+            lo, hi = truth.a_lo, truth.a_hi
+            P = np.array([[rng.uniform(lo[k], hi[k]) for k in range(3)] for _ in range(400)])
+            mine = _in_polygon(np.hypot(P[:, 0], P[:, 1]), P[:, 2], sc.a_region)
+            for p, m in zip(P, mine):
+                v = FreeCAD.Vector(*p)
+                if truth.a_shell.distToShape(Part.Vertex(v))[0] > 1e-6:
+                    self.assertEqual(bool(m), sc.shape_a.isInside(v, 1e-9, True), (seed, p))
+                    agreed += 1
+        self.assertGreater(agreed, 1000)
+
     def test_sphere_inside_a_box_touches_its_top(self):
         """A sphere inside a box rising to its top face: the first contact is the touch from
         inside, at the analytic time."""

@@ -249,7 +249,14 @@ def _revolved(rng):
     solid = face.revolve(V(0, 0, 0), V(0, 0, 1), 360)
     if solid.ShapeType != "Solid":
         solid = Part.Solid(Part.Shell(solid.Faces))
-    return solid, {"profile": kind, "points": [[p.x, p.z] for p in pts], "z": [z0, z1]}
+    # The profile region in (r, z), for the truth's exact inside test of a solid of revolution
+    # (the profile's chords within 1e-9; BRepClass3d is slow on a revolved B-spline face).
+    polygon = [(0.0, z0)]
+    for e in edges[:-1]:
+        polygon += [(math.hypot(q.x, q.y), q.z) for q in e.discretize(Deflection=1e-9)[1:]]
+    info = {"profile": kind, "points": [[p.x, p.z] for p in pts], "z": [z0, z1]}
+    info["_region"] = np.array(polygon)
+    return solid, info
 
 
 def _loft(rng):
@@ -414,6 +421,7 @@ class ObjectScenario:
     def __init__(self, family, seed, profile):
         self.family, self.seed, self.profile = family, seed, profile
         self.shape_a = self.shape_b = None
+        self.a_region = None  # a solid of revolution about z: its profile region in (r, z)
         self.a_kind = self.b_kind = None
         self.a_info, self.b_info = {}, {}
         self.motion_a, self.motion_b = Motion(), Motion()
@@ -554,6 +562,7 @@ def make_object_scenario(family, seed, profile="full"):
     sc.b_kind = b_kinds[seed % len(b_kinds)] if rng.random() < 0.5 else rng.choice(b_kinds)
     sc.motion_kind = rng.choice(motions)
     sc.shape_a, sc.a_info = build_a(sc.a_kind, rng)
+    sc.a_region = sc.a_info.pop("_region", None)
     shape_b, sc.b_info, reach = B_BUILDERS[sc.b_kind](rng)
     # time range: forwards, backwards (the obj_reverse family always), or a window
     if family == "obj_reverse" or rng.random() < 0.15:

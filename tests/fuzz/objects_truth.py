@@ -104,6 +104,20 @@ class BGrid:
         return pts[0::2], float(np.linalg.norm(mids - chord, axis=1).max())
 
 
+def _in_polygon(x, y, poly, chunk=256):
+    """Points (x, y) inside the closed polygon poly (M, 2): crossing number, vectorised."""
+    px, py = poly[:, 0], poly[:, 1]
+    qx, qy = np.roll(px, -1), np.roll(py, -1)
+    out = np.zeros(len(x), bool)
+    for k in range(0, len(x), chunk):
+        X, Y = x[k:k + chunk, None], y[k:k + chunk, None]
+        straddle = (py <= Y) != (qy <= Y)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            xc = px + (Y - py) * (qx - px) / (qy - py)
+        out[k:k + chunk] = (np.count_nonzero(straddle & (X < xc), axis=1) % 2) == 1
+    return out
+
+
 def _apply(R, o, P):
     return P @ R.T + o
 
@@ -257,6 +271,12 @@ class ObjectTruth:
         Q = _apply(*self.sc.relative(t), self.grid.P)
         inside = np.zeros(len(Q), bool)
         near = np.nonzero(((Q >= self.a_lo) & (Q <= self.a_hi)).all(axis=1))[0]
+        if self.sc.a_region is not None:
+            # a solid of revolution about z: inside its profile region in (r, z), exactly
+            # (vectorised crossing number; the confirmation by distance below stays)
+            X = Q[near]
+            inside[near] = _in_polygon(np.hypot(X[:, 0], X[:, 1]), X[:, 2], self.sc.a_region)
+            return Q, inside
         a = self.a
         from .tools import vec
 
@@ -428,7 +448,12 @@ def check_object_scenario(sc):
 
     def track():
         fa, fb = sc.fields()
-        tr = Tracer.Tracker(sc.shape_a, sc.shape_b, fieldA=fa, fieldB=fb, t0=sc.t0, t1=sc.t1, tolerance=sc.tolerance)
+        a, b = sc.shape_a, sc.shape_b
+        if len(a.Faces) == 1 and len(b.Faces) == 1:
+            # Two one-face solids (a revolved knob and a sphere) would get the two-face
+            # Tracker (no wires, no first contact): the object form takes lists of faces.
+            a, b = list(a.Faces), list(b.Faces)
+        tr = Tracer.Tracker(a, b, fieldA=fa, fieldB=fb, t0=sc.t0, t1=sc.t1, tolerance=sc.tolerance)
         return tr.run(times=times)
 
     res = timed_track(out, track)
