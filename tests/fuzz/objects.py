@@ -510,8 +510,8 @@ def _screw_about_side(rng, shape_a, advance_share, k=None):
 
 def _frames(sc, rng, n):
     lo, hi = sc.t0, sc.t1
-    ts = [lo + (hi - lo) * k / (n - 1) for k in range(n)]
-    return ts
+    ts = [lo + (hi - lo) * k / (n - 1) for k in range(n - 1)]
+    return ts + [hi]  # exactly t1 (lo + (hi - lo) can be an ulp past it)
 
 
 def _sphere_plane_events(sc):

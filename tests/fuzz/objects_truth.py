@@ -145,6 +145,7 @@ class ObjectTruth:
         kinds = (Part.Plane, Part.Cylinder, Part.Sphere, Part.Cone, Part.Toroid)
         self.analytic = all(isinstance(f.Surface, kinds) for f in list(sc.shape_a.Faces) + list(sc.shape_b.Faces))
         self.d_evals = 0
+        self.common_evals = 0
 
     # ------------------------------------------------------------ motion
 
@@ -167,6 +168,25 @@ class ObjectTruth:
         self.d_evals += 1
         return self.a_shell.distToShape(self.b_at(t))[0]
 
+    def overlap(self, t):
+        """The volume A and B share at t (a boolean common: a witness of contact where
+        BRepExtrema, on B-spline faces, reports overlapping shells as apart)."""
+        self.common_evals += 1
+        b = self.sc.shape_b.copy()
+        b.Placement = _placement_matrix(*self.sc.relative(t)).multiply(b.Placement)
+        try:
+            return self.a.common(b).Volume
+        except Exception:  # noqa: BLE001 - a failed boolean is no witness
+            return 0.0
+
+    def touching(self, t, d=None):
+        """A and B meet at t: D <= 1e-10, or (D below 1e-3 of the size, where BRepExtrema can
+        be wrong on B-spline faces) a common volume."""
+        d = self.distance(t) if d is None else d
+        if d <= CONTACT_EPS:
+            return True
+        return not self.analytic and d < 1e-3 * self.size and self.overlap(t) > 1e-13 * self.size ** 3
+
     # ------------------------------------------------------------ first contact
 
     def first_contact(self):
@@ -178,7 +198,7 @@ class ObjectTruth:
         span = abs(t1 - t0)
         out = {"time": None, "bracket": None, "precise": False, "rate": None, "from_start": False, "safe": True}
         d = self.distance(t0)
-        if d <= CONTACT_EPS:
+        if self.touching(t0, d):
             out.update(time=t0, from_start=True, precise=True, bracket=[t0, t0])
             return out
         t = t0
@@ -192,7 +212,7 @@ class ObjectTruth:
             if (tn - t1) * direction >= 0:
                 tn = t1
             dn = self.distance(tn)
-            if dn <= CONTACT_EPS:
+            if self.touching(tn, dn):
                 hit = (t, tn)
                 break
             if tn == t1:
@@ -207,7 +227,7 @@ class ObjectTruth:
             if abs(hi - lo) < 1e-13 * max(1.0, span):
                 break
             mid = 0.5 * (lo + hi)
-            if self.distance(mid) <= CONTACT_EPS:
+            if self.touching(mid):
                 hi = mid
             else:
                 lo = mid
@@ -233,6 +253,8 @@ class ObjectTruth:
                 est = tb + direction * db / rate
                 break
             ts = tb - db * (tb - ta) / (db - da)
+            if (ts - hi) * direction > 0:
+                ts = hi  # never past the bisection's contact, where D can be wrong
             ds = self.distance(ts)
             if ds <= CONTACT_EPS:
                 # at (or just past) the contact: a point just before it, where D is resolved
@@ -480,12 +502,18 @@ def check_object_scenario(sc):
         else:
             # not resolved at 1e-7: the truth's bracket widened by what D resolves
             fcr["ok"] = fcr["error"] <= 1e-5
-        if not fcr["ok"] and not fc["safe"]:
-            # a contact shorter than the scan's smallest step may come first: measure D there
+        if not fcr["ok"] and (tracer_fc - fc["time"]) * (sc.t1 - sc.t0) < 0:
+            # Tracer's contact comes first: the truth's scan may have stepped over it (a short
+            # contact, or BRepExtrema calling overlapping B-spline shells apart). A witness:
+            # they meet just after Tracer's time and not just before it.
+            delta = 2e-7 * abs(sc.t1 - sc.t0)
+            step = delta if sc.t1 > sc.t0 else -delta
             fcr["d_at_tracer"] = truth.distance(tracer_fc)
-            if fcr["d_at_tracer"] <= 1e-7 and (tracer_fc - fc["time"]) * (sc.t1 - sc.t0) < 0:
+            after, before = truth.touching(tracer_fc + step), truth.touching(tracer_fc - step)
+            fcr["witness"] = [before, after]
+            if after and not before:
                 fcr["ok"] = True
-                fcr["note"] = "a contact the scan stepped over"
+                fcr["note"] = "the truth's scan stepped over this contact (witnessed at Tracer's time +- 2e-7)"
     out["first_contact"] = fcr
 
     check_a = _SurfaceCheck(sc.shape_a, tol)
@@ -619,6 +647,7 @@ def check_object_scenario(sc):
     out["n_wrong"] = len(out["wrong_frames"])
     out["cpu_truth"] += time.process_time() - c1
     out["distance_evals"] = truth.d_evals
+    out["common_evals"] = truth.common_evals
     out["passed"] = (out["n_wrong"] == 0 and out["off_surface_frames"] == 0 and out["shape_errors"] == 0
                      and fcr["ok"] is not False)
     return out

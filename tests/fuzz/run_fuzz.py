@@ -79,6 +79,7 @@ def _freecadcmd():
 
 def _failure_record(family, seed, profile, kind, message):
     return {"name": f"{family}_seed{seed}", "family": family, "seed": seed, "profile": profile,
+            "objects": family in harness.OBJECT_FAMILIES,
             "exception": {"type": kind, "message": message}, "passed": False, "n_wrong": 0,
             "wrong_frames": [], "worst_dev": 0.0, "cpu_tracker": 0.0, "cpu_truth": 0.0,
             "fallbacks": None, "frames": 0, "checked_frames": 0}
