@@ -8,13 +8,17 @@
   <license file="LICENSE">LGPL-2.1-or-later</license>
   <url type="repository" branch="main">https://example.org/tracer</url>
   <icon>Resources/icons/Tracer.svg</icon>
+  <freecadmin>0.20</freecadmin>
+  <freecadmax>1.0.99</freecadmax>
   <content>
     <workbench>
       <name>Tracer</name>
       <classname>TracerWorkbench</classname>
       <subdirectory>./</subdirectory>
       <icon>Resources/icons/Tracer.svg</icon>
+      <!-- Tested on FreeCAD 0.20 (Debian 12) and 1.0 (Debian 13): every 1.0.x bug-fix release, not 1.1 -->
       <freecadmin>0.20</freecadmin>
+      <freecadmax>1.0.99</freecadmax>
       <pythonmin>3.8</pythonmin>
       <tag>intersection</tag>
       <tag>surface</tag>

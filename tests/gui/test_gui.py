@@ -533,7 +533,9 @@ def run_three():
     for x in range(0, image.width(), 2):
         for y in range(0, image.height(), 2):
             c = QtGui.QColor(image.pixel(x, y))
-            yellow += c.red() > 200 and c.green() > 160 and c.blue() < 90
+            # Yellow by hue: the dot lies on the three translucent planes, which tint it, and
+            # FreeCAD 1.0's scene is bluer than 0.20's (its yellow there is (211, 192, 96)).
+            yellow += c.red() > 180 and c.green() > 150 and c.green() - c.blue() > 60
     check("the triple point shows (yellow pixels in the screenshot)", yellow > 4, yellow)
     # Save and reopen.
     path = os.path.join(OUT, "TracerThreeGui.FCStd")
@@ -558,6 +560,7 @@ def run_objects():
     """Two whole objects selected in the tree (a box and a sphere): the Track command tracks
     their intersection as wires across the box's faces, with the first contact and the contact
     intervals in the event sheet; one undo step; it recomputes when the box changes."""
+    from Tracer import compat
     from Tracer.gui import is_track, task_track
 
     doc = FreeCAD.newDocument("TracerObjectsGui")
@@ -607,9 +610,9 @@ def run_objects():
     check("t = 0.4: one closed wire across two faces", len(wires) == 1 and wires[0].isClosed()
           and len(track.Curves[4].TracerWireFaces[0].split()) == 2, list(track.Curves[4].TracerWireFaces))
     sheet = track.EventSheet
-    cells = [sheet.getContents(f"A{r}") for r in range(1, 40)]
-    check("the event sheet has the contact intervals", "Contact intervals" in "".join(cells), cells)
-    check("its Faces column", sheet.getContents("L1") == "Faces", sheet.getContents("L1"))
+    cells = [compat.cell_text(sheet, f"A{r}") for r in range(1, 40)]
+    check("the event sheet has the contact intervals", "Contact intervals" in cells, cells)
+    check("its Faces column", compat.cell_text(sheet, "L1") == "Faces", sheet.getContents("L1"))
     screenshot(FreeCADGui.getDocument(doc.Name), "objects.png", 1000, 700)
     # One undo step: undo removes the Track and all it made.
     name = track.Name

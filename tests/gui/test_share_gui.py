@@ -159,7 +159,7 @@ def run_animation():
     from PIL import Image, ImageChops
 
     import Tracer
-    from Tracer import demo
+    from Tracer import compat, demo
     from Tracer.gui import animation, share_menu
 
     doc = FreeCAD.newDocument("TracerAnimationGui")
@@ -204,8 +204,8 @@ def run_animation():
           (track.Time, track.State))
     check("the frame sketches and curves are shown again (hidden while rendering)",
           [c.ViewObject.Visibility for c in list(track.Frames) + list(track.Curves)] == visible
-          and all(c.ViewObject.RootNode.getChild(2).whichChild.getValue() != -1 for c in track.Curves))
-    check("the torus is back in place", abs(torus.ViewObject.RootNode.getChild(0).translation.getValue()[2]) < 1e-12)
+          and all(compat.coin_child(c.ViewObject, "Switch").whichChild.getValue() != -1 for c in track.Curves))
+    check("the torus is back in place", abs(compat.coin_child(torus.ViewObject, "Transform", first_only=True).translation.getValue()[2]) < 1e-12)
     if not result:
         return
     gif = Image.open(path)
@@ -272,6 +272,7 @@ def run_rotation_animation():
     from PIL import Image, ImageChops
 
     import Tracer
+    from Tracer import compat
     from Tracer.gui import animation
 
     doc = FreeCAD.newDocument("TracerRotationAnimation")
@@ -288,7 +289,7 @@ def run_rotation_animation():
                              t0=0.0, t1=1.0, frames=5, tolerance=1e-7)
     motions = animation._Motions(track)
     check("rotation: the plate's display is moved, the sphere's not", len(motions.moves) == 1)
-    node = plate.ViewObject.RootNode.getChild(0)
+    node = compat.coin_child(plate.ViewObject, "Transform", first_only=True)
     worst = 0.0
     for t in (0.25, 0.6):
         motions.at(t)

@@ -1,8 +1,9 @@
 """The Debian package: built by CPack from a build tree, then installed into a clean place and
 used from there (registered in CMakeLists.txt as package.deb; run by /usr/bin/python3):
 
-1. the .deb's control fields (Depends: freecad-python3 and the OCCT and TBB runtime libraries
-   dpkg-shlibdeps found) and its files (the Mod folder in /usr/share/freecad/Mod/Tracer, the
+1. the .deb's control fields (Depends: freecad-python3 and the packages of this system's OCCT
+   and TBB runtime libraries the module links, as dpkg-shlibdeps finds them: libocct-*-7.6 on
+   Debian 12, libocct-*-7.8 on Debian 13) and its files (the Mod folder in /usr/share/freecad/Mod/Tracer, the
    module, no byte code);
 2. extracted with dpkg -x into a temporary root, linked as the only Tracer of a fresh HOME:
    `import Tracer` comes from there, the demo runs, and (unless step 3 runs it) a document
@@ -31,8 +32,8 @@ SYSTEM_MOD = "/usr/share/freecad/Mod/Tracer"
 SHARED_DIRS = {"usr", "usr/share", "usr/share/freecad", "usr/share/freecad/Mod"}  # FreeCAD's own
 REQUIRED = ["Init.py", "InitGui.py", "package.xml", "Tracer/__init__.py", "Tracer/features/track.py",
             "Tracer/gui/preferences_page.py", "Resources/ui/preferences.ui", "Resources/icons/Tracer.svg"]
-NEEDED_DEPENDS = ["freecad-python3", "python3-numpy", "libocct-foundation-7.6", "libocct-modeling-data-7.6",
-                  "libocct-modeling-algorithms-7.6", "libtbb12"]
+NEEDED_DEPENDS = ["freecad-python3", "python3-numpy"]  # by name; the libraries' packages are this system's
+OCCT_PACKAGES = ["libocct-foundation", "libocct-modeling-data", "libocct-modeling-algorithms"]  # + "-7.6", "-7.8"
 
 failures = []
 
@@ -87,13 +88,35 @@ def package_entries(deb):
     return files, dirs
 
 
-def check_package(deb):
+def linked_packages(build):
+    """The packages of this system that hold the OCCT and TBB libraries the built module links
+    (ldd, then dpkg -S): libocct-*-7.6 and libtbb12 on Debian 12, libocct-*-7.8 on Debian 13."""
+    modules = glob.glob(os.path.join(build, "Mod", "Tracer", "Tracer", "_core*.so"))
+    if len(modules) != 1:
+        raise RuntimeError(f"not one staged module in {build}: {modules}")
+    needed = {line.split("[", 1)[1].rstrip("]") for line in run(["readelf", "-d", modules[0]]).stdout.splitlines()
+              if "(NEEDED)" in line}  # what it links itself (ldd also lists what those link)
+    owners = set()
+    for line in run(["ldd", modules[0]]).stdout.splitlines():
+        name, _, where = line.strip().partition(" => ")
+        if name in needed and name.startswith(("libTK", "libtbb")) and where.startswith("/"):
+            path = os.path.realpath(where.split(" (")[0])
+            owners.add(run(["dpkg", "-S", path]).stdout.split(":")[0])
+    return owners
+
+
+def check_package(deb, build):
     fields = run(["dpkg-deb", "-f", deb, "Package", "Depends"]).stdout
     check("package name", f"Package: {PACKAGE}" in fields, fields)
     depends = fields.split("Depends:", 1)[-1]
     names = {d.strip().split()[0] for d in depends.replace("|", ",").split(",") if d.strip()}
-    check("Depends: FreeCAD, NumPy and the OCCT and TBB libraries the module links",
-          all(n in names for n in NEEDED_DEPENDS), sorted(names))
+    linked = linked_packages(build)
+    print("the module links the libraries of", " ".join(sorted(linked)))
+    occt = [p for p in linked if p.rsplit("-", 1)[0] in OCCT_PACKAGES]
+    check("the module links this system's OCCT (foundation, modeling data and algorithms) and TBB",
+          len(occt) == len(OCCT_PACKAGES) and any(p.startswith("libtbb") for p in linked), sorted(linked))
+    check("Depends: FreeCAD, NumPy and this system's packages of the OCCT and TBB libraries the module links",
+          all(n in names for n in NEEDED_DEPENDS + sorted(linked)), sorted(names))
     files, dirs = package_entries(deb)
     mod = SYSTEM_MOD.lstrip("/")
     check("every file in FreeCAD's system Mod folder", all(f.startswith(mod + "/") for f in files),
@@ -120,6 +143,12 @@ if not found.startswith(expected + os.sep):
 import Tracer._core  # noqa: F401  (the C++ module of the installed copy)
 if not os.path.realpath(Tracer._core.__file__).startswith(expected + os.sep):
     raise SystemExit(f"Tracer._core comes from {Tracer._core.__file__}")
+import FreeCAD
+meta = FreeCAD.Metadata(os.path.join(expected, "package.xml"))
+workbenches = meta.Content.get("workbench", [])
+if not (meta.supportsCurrentFreeCAD() and workbenches and all(w.supportsCurrentFreeCAD() for w in workbenches)):
+    raise SystemExit(f"package.xml (FreeCAD {meta.FreeCADMin} to {meta.FreeCADMax}) excludes FreeCAD {FreeCAD.Version()[:3]}")
+print("package.xml: FreeCAD", meta.FreeCADMin, "to", meta.FreeCADMax, "takes this FreeCAD,", ".".join(FreeCAD.Version()[:3]))
 path, res = demo.run(os.environ["TRACER_DEMO_OUT"], frames=11, log=lambda s: None)
 wrong = [f.time for f in res.frames if demo.exact_loop_count(f.time) not in (None, len(f.loops))]
 if wrong or not os.path.isfile(path):
@@ -140,7 +169,7 @@ def freecad_checks(label, home, expect_dir, source, out, document_test=True):
     done = run(["freecadcmd", fcrun], env=env, check_status=False)
     ok = check(f"{label}: import Tracer from the installed copy, and the demo", done.returncode == 0, done.stdout[-3000:])
     if ok:
-        print("\n".join(l for l in done.stdout.splitlines() if l.startswith(("Tracer imported", "demo ran"))))
+        print("\n".join(l for l in done.stdout.splitlines() if l.startswith(("Tracer imported", "package.xml:", "demo ran"))))
     if not document_test:
         return
     env.update(TRACER_RUN=os.path.join(source, "tests", "freecad", "run_unittest.py"),
@@ -171,7 +200,7 @@ def main():
     out = os.path.abspath(args.out)
     deb = build_deb(os.path.abspath(args.build), os.path.join(out, "deb"))
     print("package:", deb, os.path.getsize(deb), "bytes")
-    files, dirs = check_package(deb)
+    files, dirs = check_package(deb, os.path.abspath(args.build))
 
     # 2. Extracted into a temporary root, the only Tracer of a fresh HOME.
     scratch = tempfile.mkdtemp(prefix="tracer_package_")

@@ -29,6 +29,7 @@ import tempfile
 import FreeCAD
 import FreeCADGui
 
+from .. import compat
 from ..api.errors import CancelledError, InvalidInputError, UnsupportedError
 from ..api.fields import placement_of
 from ..features import export as _export
@@ -103,14 +104,7 @@ class _Motions:
 
     @staticmethod
     def _transform(vobj):
-        try:
-            root = vobj.RootNode
-            node = root.getChild(0) if root.getNumChildren() else None
-        except Exception:
-            return None
-        if node is None or node.getTypeId().getName().getString() != "Transform":
-            return None
-        return node
+        return compat.coin_child(vobj, "Transform", first_only=True)
 
     @staticmethod
     def _set(node, placement):
@@ -142,14 +136,7 @@ class _HiddenChildren:
 
     @staticmethod
     def _switch(vobj):
-        try:
-            root = vobj.RootNode
-            for i in range(root.getNumChildren()):
-                if root.getChild(i).getTypeId().getName().getString() == "Switch":
-                    return root.getChild(i)
-        except Exception:
-            pass
-        return None
+        return compat.coin_child(vobj, "Switch")
 
     def restore(self):
         for switch, child in self.switches:
