@@ -66,6 +66,7 @@ const Field<TrackStats> kTrackStats[] = {
     {"steps", [](const TrackStats& s) { return pyValue(s.steps); }},
     {"dense_frames", [](const TrackStats& s) { return pyValue(s.denseFrames); }},
     {"pole_passes", [](const TrackStats& s) { return pyValue(s.polePasses); }},
+    {"edge_contacts", [](const TrackStats& s) { return pyValue(s.edgeContacts); }},
     {"degenerate_pieces", [](const TrackStats& s) { return pyValue(s.degeneratePieces); }},
     {"pole_duplicates", [](const TrackStats& s) { return pyValue(s.poleDuplicates); }},
     {"rejected_steps", [](const TrackStats& s) { return pyValue(s.rejectedSteps); }},

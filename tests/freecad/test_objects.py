@@ -266,6 +266,38 @@ class FramesAtEventTimes(unittest.TestCase):
         self.assertLess((f.points[0] - V(c0.x, c0.y, h / 2)).Length, 1e-9)
 
 
+class EdgeOnFace(unittest.TestCase):
+    """The objects harness's finding F3: a pin in FreeCAD's default orientation (axis z) moved
+    along its axis through a box: its rims lie in the box's top and bottom faces at one instant
+    each (no generic event: the tangency system holds along the whole rim), and every frame
+    came out empty and verified. The contact intervals are closed form: the pin (length L,
+    shorter than the box) is cut by the top face while its bottom is below it and its top
+    above, then by the bottom face."""
+
+    def test_pin_along_its_axis_through_a_box(self):
+        w, d, h = 3.682398977183669, 2.1452656083881174, 1.9183127939176403
+        r, L, zc, speed = 0.2455610797593353, 1.747185625652509, 4.360070, 8.247946016882667
+        for name, box in (("box", Part.makeBox(w, d, h, V(-w / 2, -d / 2, -h / 2))),
+                          ("chamfered", Part.makeBox(w, d, h, V(-w / 2, -d / 2, -h / 2)))):
+            if name == "chamfered":
+                box = box.makeChamfer(0.1967, box.Edges)
+            pin = Part.makeCylinder(r, L, V(-0.159027, -0.628629, zc - L / 2))
+            v = V(0, 0, -speed)
+            res = Tracer.Tracker(box, pin, fieldB=Tracer.Translation(v), t0=0, t1=1, tolerance=TOL).run(frames=21)
+            exact = [((zc - L / 2 - h / 2) / speed, (zc + L / 2 - h / 2) / speed),
+                     ((zc - L / 2 + h / 2) / speed, (zc + L / 2 + h / 2) / speed)]
+            self.assertEqual(len(res.contact_intervals), 2, (name, res.contact_intervals))
+            for got, want in zip(res.contact_intervals, exact):
+                self.assertAlmostEqual(got[0], want[0], delta=1e-9, msg=name)
+                self.assertAlmostEqual(got[1], want[1], delta=1e-9, msg=name)
+            self.assertEqual(res.stats["unverified_frames"], 0, name)
+            for k, f in enumerate(res.frames):
+                inside = any(a < f.time < b for a, b in exact)
+                self.assertEqual(len(f.wires), 1 if inside else 0, (name, f.time))
+                if inside:
+                    self.assertAlmostEqual(sum(e.Length for e in res.shape(k).Edges), 2 * math.pi * r, delta=1e-6)
+
+
 class ObjectInput(unittest.TestCase):
     def test_list_of_faces_and_one_face(self):
         box = Part.makeBox(2, 2, 2)

@@ -82,10 +82,25 @@ struct BoundaryPoint {
   bool certified = false;
 };
 
+// A boundary curve of one face lying on the other face at one instant (all of it that the
+// check samples): a contact along a curve, no generic boundary event. The tracker takes it as a
+// degenerate contact ('degenerate', detail 'contact_curve') and seeds the curves afresh after it.
+struct EdgeContact {
+  int side = 0;       // the face whose boundary curve it is
+  int curve = -1;     // its index (boundary.h), and name
+  std::string name;
+  double t = 0;
+  Vec2 s = Vec2::Zero(), sh = Vec2::Zero();  // a point of it on A and B
+  Vec3 point = Vec3::Zero(), extentLo = Vec3::Zero(), extentHi = Vec3::Zero();
+};
+
 struct BoundaryStats {
   long systems = 0;  // cell systems given to the solver
   long roots = 0;    // roots before merging
   long parallel = 0; // edge/cell pairs skipped: the curve runs parallel to the edge there
+  // Edges found lying on the other face at one instant (their tangency systems skipped above,
+  // or over the solver's budget).
+  std::vector<EdgeContact> edgeContacts;
 };
 
 // Every tangency and corner point of either surface's boundary, and every apex point, with t

@@ -141,6 +141,9 @@ struct TrackStats {
   // Pole points (pole_transition.h): curves passing over a pole (no event), and tangent pole
   // points the interior search had found too (kept once).
   long polePasses = 0, poleDuplicates = 0;
+  // Edges found lying on the other face at one instant (boundary_transition.h, EdgeContact),
+  // applied as degenerate contacts (the curves seeded afresh after them).
+  int edgeContacts = 0;
   SeedReport seed;
   // Fallbacks (each the exception, not the rule): events applied by seeding afresh after
   // their surgery failed; surgeries that succeeded on a later, closer try; evolutions

@@ -29,7 +29,8 @@ struct VarOwner {
 };
 
 std::vector<SolverRoot> solveGrown(std::vector<Bernstein> f, Eigen::VectorXd lo, Eigen::VectorXd hi,
-                                   const std::vector<VarOwner>& owners, const SolverOptions& o) {
+                                   const std::vector<VarOwner>& owners, const SolverOptions& o,
+                                   bool* overflow = nullptr) {
   const int n = static_cast<int>(lo.size());
   for (int k = 0; k < n; ++k) {
     const double w = hi(k) - lo(k);
@@ -54,6 +55,7 @@ std::vector<SolverRoot> solveGrown(std::vector<Bernstein> f, Eigen::VectorXd lo,
   try {
     return solvePolynomialSystem(f, lo, hi, bounded);
   } catch (const NotConverged&) {
+    if (overflow) *overflow = true;
     return {};
   }
 }
@@ -336,6 +338,7 @@ std::vector<BoundaryPoint> findBoundaryPoints(const IntersectionPair& pair, doub
       sum.systems += st.systems;
       sum.roots += st.roots;
       sum.parallel += st.parallel;
+      sum.edgeContacts.insert(sum.edgeContacts.end(), st.edgeContacts.begin(), st.edgeContacts.end());
     }
     if (statsOut) *statsOut = sum;
     return all;
@@ -376,6 +379,13 @@ std::vector<BoundaryPoint> findBoundaryPoints(const IntersectionPair& pair, doub
     const DeformingSurface& O = sideSurface(pair, side);
     const DeformingSurface& H = sideSurface(pair, 1 - side);
     const Surface& hs = H.base();
+    // Pieces of O's boundary curves whose tangency system has a curve of roots (it runs along
+    // H: parallel, or over the solver's budget): checked below for a contact along the edge.
+    struct AlongH {
+      const BoundaryCurve* curve;
+      const EdgePiece* piece;
+    };
+    std::vector<AlongH> alongH;
     // Roots must lie on H's face, and H's normal must exist there (not at a pole).
     auto regularOnH = [&](const Vec2& sH, double t) {
       if (!hs.contains(sH, 1e-12)) return false;
@@ -506,13 +516,17 @@ std::vector<BoundaryPoint> findBoundaryPoints(const IntersectionPair& pair, doub
             f.push_back(outerDot({T[0], T[1], T[2]}, n));
             if (parallelRun(f[2], T, {n[0], n[1], n[2]})) {
               ++st.parallel;
+              alongH.push_back({&c, &piece});
               continue;
             }
             Eigen::VectorXd dlo(3), dhi(3);
             dlo << piece.w0, h.box.u0, h.box.v0;
             dhi << piece.w1, h.box.u1, h.box.v1;
             ++st.systems;
-            for (const SolverRoot& root : solveGrown(f, dlo, dhi, {{}, {&hs, 0}, {&hs, 1}}, o)) {
+            bool overflow = false;
+            const auto found = solveGrown(f, dlo, dhi, {{}, {&hs, 0}, {&hs, 1}}, o, &overflow);
+            if (overflow) alongH.push_back({&c, &piece});
+            for (const SolverRoot& root : found) {
               ++st.roots;
               Eigen::VectorXd x(4);
               x << root.x(0), root.x(1), root.x(2), 0;
@@ -542,18 +556,77 @@ std::vector<BoundaryPoint> findBoundaryPoints(const IntersectionPair& pair, doub
           f.push_back(Nw[0] * n[0] + Nw[1] * n[1] + Nw[2] * n[2]);
           if (parallelRun(f[3], Nw, n)) {
             ++st.parallel;
+            alongH.push_back({&c, &piece});
             continue;
           }
           Eigen::VectorXd dlo(4), dhi(4);
           dlo << piece.w0, cb.box.u0, cb.box.v0, lo;
           dhi << piece.w1, cb.box.u1, cb.box.v1, hi;
           ++st.systems;
-          const auto roots = solveGrown(f, dlo, dhi, {{}, {&hs, 0}, {&hs, 1}, {}}, o);
+          bool overflow = false;
+          const auto roots = solveGrown(f, dlo, dhi, {{}, {&hs, 0}, {&hs, 1}, {}}, o, &overflow);
+          if (overflow) alongH.push_back({&c, &piece});
           for (const SolverRoot& root : roots) {
             ++st.roots;
             tangencyRoot(c, piece, root.x, root.certified);
           }
         }
+      }
+    }
+    // An edge lying on the other face at one instant (a pin's rim as it reaches a plate's face,
+    // a box's edge as it lands on a table): a contact along a curve, which the tangency system
+    // cannot single out (it holds along the whole edge). Five points of the piece (inside it)
+    // on H, each by the corner system: where they all reach H at one time, that is the
+    // contact's time, reported to the tracker, which seeds the curves afresh after it.
+    std::sort(alongH.begin(), alongH.end(), [](const AlongH& x, const AlongH& y) {
+      return std::make_pair(x.curve->index, x.piece->w0) < std::make_pair(y.curve->index, y.piece->w0);
+    });
+    alongH.erase(std::unique(alongH.begin(), alongH.end(),
+                             [](const AlongH& x, const AlongH& y) { return x.piece == y.piece; }),
+                 alongH.end());
+    for (const AlongH& a : alongH) {
+      std::vector<double> common;
+      Vec3 elo = Vec3::Constant(1e300), ehi = Vec3::Constant(-1e300);
+      EdgeContact contact;
+      bool first = true;
+      for (int k = 1; k <= 5 && (first || !common.empty()); ++k) {
+        const double w = a.piece->w0 + (a.piece->w1 - a.piece->w0) * k / 6;
+        const Vec2 so = O.base().wrap(a.curve->point(w));
+        std::vector<double> times;
+        for (const PointOnFace& r : pointOnOtherFace(pair, side, so, cells[1 - side], lo, hi, o, st)) {
+          if (!hs.contains(r.sh, 1e-9)) continue;
+          times.push_back(r.t);
+          if (k == 3) {
+            contact.s = side == 0 ? so : r.sh;
+            contact.sh = side == 0 ? r.sh : so;
+          }
+          const Vec3 x = H.point(r.sh, r.t);
+          elo = elo.cwiseMin(x);
+          ehi = ehi.cwiseMax(x);
+        }
+        if (first) {
+          common = times;
+          first = false;
+        } else {
+          std::vector<double> kept;
+          for (double t : common)
+            if (std::any_of(times.begin(), times.end(), [&](double u) { return std::abs(u - t) <= 1e-9 * (hi - lo); }))
+              kept.push_back(t);
+          common = kept;
+        }
+      }
+      for (double t : common) {
+        contact.side = side;
+        contact.curve = a.curve->index;
+        contact.name = a.curve->name;
+        contact.t = t;
+        contact.point = 0.5 * (elo + ehi);
+        contact.extentLo = elo;
+        contact.extentHi = ehi;
+        const bool seen = std::any_of(st.edgeContacts.begin(), st.edgeContacts.end(), [&](const EdgeContact& e) {
+          return e.side == side && e.curve == contact.curve && std::abs(e.t - t) <= 1e-9 * (hi - lo);
+        });
+        if (!seen) st.edgeContacts.push_back(contact);
       }
     }
     // Corners and apexes: a point of O, X_O(s, t), on H.

@@ -226,9 +226,10 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
       // an event is seeded afresh where it went (the evolution's fallback).
       const bool contact = std::any_of(result.transitions.begin(), result.transitions.end(),
                                        [](const TransitionPoint& p) { return p.dimension > 0; });
+      BoundaryStats bst;
       try {
         const ScopedSeconds timer(st.boundarySeconds);
-        result.boundaryPoints = findBoundaryPoints(*pair_, t0_, t1_, options_.transitions.solver);
+        result.boundaryPoints = findBoundaryPoints(*pair_, t0_, t1_, options_.transitions.solver, &bst);
       } catch (const Cancelled&) {
         throw;
       } catch (const std::exception& ex) {
@@ -242,6 +243,27 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
       for (size_t k = 0; k < result.boundaryPoints.size(); ++k) {
         transitionTimes_.push_back(result.boundaryPoints[k].t);
         events.push_back({result.boundaryPoints[k].t, true, k});
+      }
+      // An edge lying on the other face at one instant: a degenerate contact along a curve,
+      // after which the curves are seeded afresh (once for a time, whatever edges share it).
+      for (const EdgeContact& c : bst.edgeContacts) {
+        if (std::any_of(result.transitions.begin(), result.transitions.end(), [&](const TransitionPoint& q) {
+              return q.type == TransitionType::Degenerate && std::abs(q.t - c.t) <= 1e-9 * range;
+            }))
+          continue;
+        TransitionPoint p;
+        p.type = TransitionType::Degenerate;
+        p.dimension = 1;
+        p.t = c.t;
+        p.s = c.s;
+        p.sh = c.sh;
+        p.point = c.point;
+        p.extentLo = c.extentLo;
+        p.extentHi = c.extentHi;
+        ++st.edgeContacts;
+        result.transitions.push_back(p);
+        transitionTimes_.push_back(p.t);
+        events.push_back({p.t, false, result.transitions.size() - 1});
       }
     }
     std::stable_sort(events.begin(), events.end(),
