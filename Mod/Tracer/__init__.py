@@ -36,6 +36,8 @@ from .api import (  # noqa: F401
 from .features import (  # noqa: F401
     makeTrack,
     events_of,
+    makeClashStudy,
+    clashes_of,
     makeSection,
     makeGradient,
     makeClosestPoint,

@@ -5,6 +5,12 @@
   within 0.5 of the face it crosses (entering, and leaving); two spheres meet while their
   centres are less than 1 apart (a quadratic in t). Every interval within 1e-9 of those times;
   the pairs that never meet are culled (never tracked);
+- the example mechanism (Tracer/examples/mechanism.py) against the sampled check at 1001 frames
+  (every pair whose boxes meet, by shape.section at each frame): every sampled contact lies in
+  the table's intervals; the knob's graze of the guard is at its analytic times, between two of
+  101 frames, and the 101-frame sampled check misses it;
+- the Clash study feature: one undo step, its spreadsheet row for row the API's table, its
+  Shape at a time, and a recompute when a part moves;
 - bad input raises InvalidInputError naming the problem.
 """
 
@@ -17,6 +23,9 @@ import FreeCAD
 import Part
 
 import Tracer
+
+sys.path.insert(0, os.path.join(os.path.dirname(Tracer.__file__), "examples"))
+import mechanism  # noqa: E402  (Tracer/examples/mechanism.py)
 
 V = FreeCAD.Vector
 R = 0.5
@@ -140,6 +149,108 @@ class Permanent(unittest.TestCase):
         self.assertEqual(row.intervals, [(0.0, 1.0)])
         self.assertIn("coincident cylinders", row.reason)
         self.assertEqual(res.stats["tracked"], 0)
+
+
+class Mechanism(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.parts = mechanism.build()
+        cls.res = Tracer.ClashStudy(cls.parts).run(frames=101)
+        cls.names = [name for _, _, name in cls.parts]
+
+    def row(self, a, b):
+        key = (self.names.index(a), self.names.index(b))
+        return next((r for r in self.res.clashes if r.parts == key), None)
+
+    def test_sampled_contacts_lie_in_the_table(self):
+        times = [i / 1000 for i in range(1001)]
+        hits = mechanism.sampled_check(self.parts, times)
+        rows = {r.parts: r for r in self.res.clashes}
+        self.assertIn((self.names.index("Guard"), self.names.index("Knob")), hits)
+        for pair, ts in hits.items():
+            self.assertIn(pair, rows, f"{self.names[pair[0]]} / {self.names[pair[1]]} touch at {ts[:3]}")
+            for t in ts:
+                self.assertTrue(any(b - 1e-9 <= t <= e + 1e-9 for b, e in rows[pair].intervals),
+                                f"{rows[pair]}: sampled contact at t={t}")
+        # And every transient row of the table is seen by the dense sampled check.
+        for r in self.res.clashes:
+            if not r.permanent:
+                self.assertIn(r.parts, hits, r)
+
+    def test_graze_between_frames(self):
+        row = self.row("Guard", "Knob")
+        self.assertIsNotNone(row)
+        self.assertEqual(len(row.intervals), 1)
+        (b, e), (xb, xe) = row.intervals[0], mechanism.GRAZE
+        self.assertAlmostEqual(b, xb, delta=1e-9)  # an exact rotation of a ball against a plane
+        self.assertAlmostEqual(e, xe, delta=1e-9)
+        frames = [f.time for f in self.res.frames]
+        self.assertFalse(any(b <= t <= e for t in frames))  # between frames 34 and 35 of 101
+        hits = mechanism.sampled_check(self.parts, frames)
+        self.assertNotIn(row.parts, hits)  # what the 101-frame sampled check misses
+        for r in self.res.clashes:
+            if r.parts in hits:
+                self.assertTrue(all(any(b - 1e-9 <= t <= e + 1e-9 for b, e in r.intervals) for t in hits[r.parts]))
+
+    def test_permanent_and_culled(self):
+        s = self.res.stats
+        self.assertEqual(s["pairs"], 14 * 13 // 2)
+        for a, b in (("Bearing", "Shaft"), ("RailLeft", "Slider"), ("Arm", "Knob"), ("Slider", "SliderPin")):
+            self.assertTrue(self.row(a, b).permanent, (a, b))
+        # The pins in the rod's holes have a clearance: near, never touching, proven apart.
+        self.assertIsNone(self.row("CrankPin", "Rod"))
+        self.assertGreaterEqual(s["proven"], 2)
+        self.assertEqual(s["tracked"] + s["permanent"] + s["culled"], s["pairs"])
+        self.assertEqual(s["fallbacks"], 0)
+        self.assertEqual(s["unverified_frames"], 0)
+
+
+class ClashDocument(unittest.TestCase):
+    def test_feature(self):
+        doc, parts = mechanism.make_document(FreeCAD.newDocument("ClashDoc"))
+        doc.UndoMode = 1
+        before = len(doc.Objects)
+        study = Tracer.makeClashStudy(doc, parts, frames=101)
+        self.assertEqual(doc.UndoCount, 1)
+        res = Tracer.ClashStudy([(o, m) for o, m in parts]).run(frames=101)
+        table = Tracer.clashes_of(study)
+        self.assertEqual(len(table), len(res.table))
+        for got, (na, nb, i, j, b, e, kind) in zip(table, res.table):
+            self.assertEqual(got["parts"], (i, j))
+            self.assertEqual(got["names"], (na, nb))
+            self.assertEqual((got["begin"], got["end"], got["kind"]), (b, e, kind))
+        sheet = study.ClashSheet
+        self.assertEqual(sheet.get("A1"), "Part A")
+        for row, (na, nb, i, j, b, e, kind) in enumerate(res.table, start=2):
+            self.assertEqual((sheet.get(f"A{row}"), sheet.get(f"B{row}"), sheet.get(f"E{row}")), (na, nb, kind))
+            self.assertEqual(float(sheet.get(f"C{row}")), b)
+            self.assertEqual(float(sheet.get(f"D{row}")), e)
+        self.assertEqual(len(study.Curves), 101)
+        self.assertEqual(len(doc.Objects), before + 1 + 1 + 101)
+        study.Time = sum(mechanism.GRAZE) / 2  # between frames: the knob's curve, evolved there
+        self.assertEqual(len(study.Shape.Edges), 1)
+        study.Time = 0.5
+        self.assertTrue(study.Shape.isNull())
+        # Moving a part recomputes the study: the guard sunk into the base, the knob misses it.
+        guard = doc.getObject("Guard")
+        guard.Placement = FreeCAD.Placement(V(0, 0, -3), FreeCAD.Rotation())
+        doc.recompute()
+        names = {(g["names"]) for g in Tracer.clashes_of(study)}
+        self.assertNotIn(("Guard", "Knob"), names)
+        self.assertIn(("Base", "Guard"), names)
+        self.assertIn(("Bumper", "Slider"), names)
+        FreeCAD.closeDocument(doc.Name)
+
+    def test_bad_input(self):
+        doc = FreeCAD.newDocument("ClashBad")
+        box = doc.addObject("Part::Feature", "Box")
+        box.Shape = Part.makeBox(1, 1, 1)
+        with self.assertRaises(Tracer.InvalidInputError):
+            Tracer.makeClashStudy(doc, [(box, Tracer.Static())])
+        with self.assertRaises(Tracer.InvalidInputError):
+            Tracer.makeClashStudy(doc, [(box, Tracer.Static()), (box, Tracer.Static())])
+        self.assertEqual(len(doc.Objects), 1)
+        FreeCAD.closeDocument(doc.Name)
 
 
 class BadInput(unittest.TestCase):

@@ -277,6 +277,32 @@ class Placements(_Motion):
         return f"Placements({len(self.times)} keyframes{self._extra()})"
 
 
+def placement_of(field, t0, t1):
+    """t -> the rigid placement (FreeCAD.Placement) by which a rigid `field` (Static,
+    Translation, Rotation, Screw, Placements without a deformation) carries its face as given
+    to time t over the run [t0, t1]: t v for a Translation (X = x + t v), else the core's motion
+    read off where it takes the origin and the unit points (a conversion: g(y) = R y + b)."""
+    import FreeCAD
+
+    if isinstance(field, Static):
+        return lambda t: FreeCAD.Placement()
+    if isinstance(field, Translation):
+        v = FreeCAD.Vector(*field.vector)
+        return lambda t: FreeCAD.Placement(v * t, FreeCAD.Rotation())
+    if not isinstance(field, _Motion):
+        raise InvalidInputError(f"placement_of: {field!r} is not a rigid motion")
+    motion = field.motion(t0, t1)
+
+    def at(t):
+        b = FreeCAD.Vector(*motion.apply((0.0, 0.0, 0.0), t))
+        cols = [FreeCAD.Vector(*motion.apply(e, t)) - b for e in ((1.0, 0, 0), (0, 1.0, 0), (0, 0, 1.0))]
+        m = FreeCAD.Matrix(cols[0].x, cols[1].x, cols[2].x, b.x, cols[0].y, cols[1].y, cols[2].y, b.y,
+                           cols[0].z, cols[1].z, cols[2].z, b.z, 0, 0, 0, 1)
+        return FreeCAD.Placement(m)
+
+    return at
+
+
 def pole_counts(face):
     """(rows, columns) of poles that a Poles field on `face` needs."""
     return _core.pole_counts(surface_of(face))

@@ -7,7 +7,7 @@ Imports go one way: commands -> gui -> features -> api -> _core.
 
 import FreeCADGui  # noqa: F401  (the commands below register with it)
 
-from . import curves, share, track
+from . import clash, curves, share, track
 
-TOOLBAR = [*track.TOOLBAR, "Separator", *curves.TOOLBAR, "Separator", "Tracer_Demo"]
-MENU = [*track.MENU, "Separator", *curves.MENU, "Separator", *share.MENU, "Separator", "Tracer_Demo"]
+TOOLBAR = [*track.TOOLBAR, *clash.TOOLBAR, "Separator", *curves.TOOLBAR, "Separator", "Tracer_Demo"]
+MENU = [*track.MENU, *clash.MENU, "Separator", *curves.MENU, "Separator", *share.MENU, "Separator", "Tracer_Demo"]

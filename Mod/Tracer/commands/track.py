@@ -7,7 +7,7 @@ import os
 import FreeCAD
 import FreeCADGui
 
-from ..gui import icon, selected_faces, selected_tracks, tracks
+from ..gui import icon, is_timed, selected_faces, selected_tracks, tracks
 
 ICONS = os.path.dirname(icon("Tracer"))
 
@@ -56,12 +56,12 @@ class TimeSliderCommand:
     def IsActive(self):
         if FreeCAD.ActiveDocument is None:
             return False
-        return bool(selected_tracks()) or bool(tracks(FreeCAD.ActiveDocument))
+        return bool(selected_tracks(is_timed)) or bool(tracks(FreeCAD.ActiveDocument, is_timed))
 
     def Activated(self):
         from ..gui import time_slider
 
-        chosen = selected_tracks()
+        chosen = selected_tracks(is_timed)
         time_slider.show(chosen[0] if chosen else None)
 
 

@@ -25,6 +25,7 @@ import FreeCAD
 import Part
 
 import Tracer
+from Tracer.api.fields import placement_of
 
 V = FreeCAD.Vector
 
@@ -69,12 +70,12 @@ def vertical(e):
 
 def _rod_local():
     """The rod along +x from the crank pin (origin) to the slider pin (L, 0), holes with a
-    clearance of 0.06 round the pins of radius 0.3."""
+    clearance of 0.1 round the pins of radius 0.3."""
     body = Part.makeBox(L, 0.7, 0.6, V(0, -0.35, 1.0))
     for x in (0.0, L):
         body = body.fuse(Part.makeCylinder(0.6, 0.6, V(x, 0, 1.0)))
     for x in (0.0, L):
-        body = body.cut(Part.makeCylinder(0.36, 0.6, V(x, 0, 1.0)))
+        body = body.cut(Part.makeCylinder(0.4, 0.6, V(x, 0, 1.0)))
     return body.removeSplitter()
 
 
@@ -143,19 +144,7 @@ def build(copies=1, spacing=SPACING, keyframes=KEYFRAMES):
 def placement(motion, t, t0=0.0, t1=1.0):
     """The FreeCAD.Matrix that carries a part as given to its place at time t under `motion`
     (Static, Translation, Rotation, Screw, Placements): the core's own motion, for checks."""
-    m = FreeCAD.Matrix()
-    if isinstance(motion, Tracer.Static):
-        return m
-    if isinstance(motion, Tracer.Translation):
-        m.move(V(*motion.vector) * t)
-        return m
-    g = motion.motion(t0, t1)
-    o = V(*g.apply((0.0, 0.0, 0.0), t))
-    cols = [V(*g.apply(e, t)) - o for e in ((1.0, 0, 0), (0, 1.0, 0), (0, 0, 1.0))]
-    return FreeCAD.Matrix(cols[0].x, cols[1].x, cols[2].x, o.x,
-                          cols[0].y, cols[1].y, cols[2].y, o.y,
-                          cols[0].z, cols[1].z, cols[2].z, o.z,
-                          0, 0, 0, 1)
+    return placement_of(motion, t0, t1)(t).toMatrix()
 
 
 def at(shape, motion, t):

@@ -50,6 +50,22 @@ def transaction(doc, name):
     doc.commitTransaction()
 
 
+@contextlib.contextmanager
+def keeping_error(proxy):
+    """Around a feature's execute(): its error is kept in proxy.last_error (the make* function
+    re-raises it; FreeCAD itself only marks the object invalid) and raised on. FreeCAD 0.20 takes
+    a NotImplementedError from execute() for "no execute" and would swallow it: it is raised as
+    a plain error instead, so that the feature shows invalid."""
+    proxy.last_error = None
+    try:
+        yield
+    except Exception as e:
+        proxy.last_error = e
+        if isinstance(e, NotImplementedError):
+            raise RuntimeError(str(e)) from e
+        raise
+
+
 def recompute_new(obj, what):
     """Recomputes a freshly made feature on its own; raises the error its execute() kept (a
     proxy's `last_error`: FreeCAD itself only marks the object invalid)."""
@@ -62,6 +78,31 @@ def recompute_new(obj, what):
 
         raise TracerError(f"{what}: the feature did not recompute: {obj.State}")
     obj.purgeTouched()  # recomputed: the next document recompute need not run it again
+
+
+def property_adder(obj):
+    """add(kind, name, group, doc, value=None): adds a property to obj unless it has it already
+    (a document of an older version gets the newer ones on restore), set to value if given."""
+
+    def add(kind, name, group, doc, value=None):
+        if name not in obj.PropertiesList:
+            obj.addProperty(kind, name, group, doc)
+            if value is not None:
+                setattr(obj, name, value)
+
+    return add
+
+
+def attach_view_provider(obj, module, name):
+    """Gives obj the view provider class `name` of Tracer.gui.<module> (nothing where the GUI
+    modules cannot be imported)."""
+    import importlib
+
+    try:
+        provider = getattr(importlib.import_module(f"..gui.{module}", __package__), name)
+    except ImportError:
+        return
+    provider(obj.ViewObject)
 
 
 class NoState:

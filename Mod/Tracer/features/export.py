@@ -26,8 +26,10 @@ THREE_CSV_COLUMNS = CSV_COLUMNS + ["pair", "uC", "vC"]
 assert len(CSV_COLUMNS) == len(EVENT_COLUMNS) and len(THREE_CSV_COLUMNS) == len(THREE_EVENT_COLUMNS)
 
 
-def _check_track(track, what):
-    if not isinstance(getattr(track, "Proxy", None), TrackFeature):
+def _check_track(track, what, also=()):
+    """A Track (or one of the feature classes `also`: the animation takes a Clash study) that is
+    up to date."""
+    if not isinstance(getattr(track, "Proxy", None), (TrackFeature, *also)):
         raise InvalidInputError(f"{what}: expected a Tracer Track, got {getattr(track, 'Label', track)!r}")
     if not track.isValid() or "Touched" in track.State:
         raise InvalidInputError(f"{what}: {track.Label} is not up to date; recompute it first")

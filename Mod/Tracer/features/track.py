@@ -27,7 +27,7 @@ import FreeCAD
 
 from ..api import fields as F
 from . import preferences, samples
-from .document import NoState, linked_shape, recompute_new, transaction
+from .document import NoState, keeping_error, linked_shape, property_adder, recompute_new, transaction
 from ..api.errors import InvalidInputError, TracerError
 from ..api.tracking import Tracker
 
@@ -68,12 +68,7 @@ class TrackFeature(NoState):
 
     @staticmethod
     def _add_properties(obj):
-        def add(kind, name, group, doc, value=None):
-            if name not in obj.PropertiesList:
-                obj.addProperty(kind, name, group, doc)
-                if value is not None:
-                    setattr(obj, name, value)
-
+        add = property_adder(obj)
         for side in ("A", "B", "C"):
             group = f"Surface {side}"
             add("App::PropertyLinkSub", f"Face{side}", group, f"Face {side}: (object, 'FaceN')" +
@@ -162,21 +157,13 @@ class TrackFeature(NoState):
     # --- recompute -------------------------------------------------------------------------
 
     def execute(self, obj):
-        self.last_error = None
-        try:
+        with keeping_error(self):  # for makeTrack, which re-raises it
             tracker = self.tracker(obj)
             # A three-face run reports the three pairs' frames and the triple points' (4 per frame).
             steps = obj.FrameCount * (4 if is_three(obj) else 1)
             res = tracker.run(frames=obj.FrameCount, progress=_Progress(steps))
             self._store(obj, res)  # fitting the edges may fail too (GeometryKernelError)
             self._show_time(obj, tracker, res)
-        except Exception as e:  # kept for makeTrack, which re-raises it; FreeCAD marks obj invalid
-            self.last_error = e
-            if isinstance(e, NotImplementedError):
-                # FreeCAD 0.20 takes a NotImplementedError from execute() for "no execute" and
-                # would swallow it: raise it as a plain error so that the Track shows invalid.
-                raise RuntimeError(str(e)) from e
-            raise
 
     def _store(self, obj, res):
         import Part

@@ -54,21 +54,35 @@ def is_track(obj):
     return all(p in props for p in TRACK_PROPERTIES)
 
 
-def tracks(doc):
-    """The Track objects of a document (none for no document)."""
+def is_clash_study(obj):
+    """True for a Tracer Clash study (Tracer.features.clash)."""
+    try:
+        return obj.TypeId == "Part::FeaturePython" and getattr(obj, "TracerKind", "") == "ClashStudy"
+    except Exception:
+        return False
+
+
+def is_timed(obj):
+    """True for what the time slider moves: a Track or a Clash study (T0, T1, FrameCount, Time)."""
+    return is_track(obj) or is_clash_study(obj)
+
+
+def tracks(doc, kind=is_track):
+    """The Track objects of a document (none for no document); with kind=is_timed, the Clash
+    studies too."""
     if doc is None:
         return []
-    return [o for o in doc.Objects if is_track(o)]
+    return [o for o in doc.Objects if kind(o)]
 
 
-def selected_tracks():
+def selected_tracks(kind=is_track):
     """Selected Track objects, in selection order; a selected child of a Track (a frame, a
-    curve, the event sheet) stands for its Track."""
+    curve, the event sheet) stands for its Track. kind=is_timed: Clash studies too."""
     import FreeCADGui
 
     found = []
     for obj in FreeCADGui.Selection.getSelection():
-        candidates = [obj] if is_track(obj) else [o for o in obj.InList if is_track(o)]
+        candidates = [obj] if kind(obj) else [o for o in obj.InList if kind(o)]
         for c in candidates:
             if c not in found:
                 found.append(c)

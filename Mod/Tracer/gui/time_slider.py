@@ -13,7 +13,7 @@ import FreeCAD
 import FreeCADGui
 from PySide import QtCore, QtGui
 
-from . import alive as _alive, icon, is_track, selected_tracks, tracks
+from . import alive as _alive, icon, is_timed, selected_tracks, tracks
 
 SLIDER_STEPS = 1000
 PLAY_INTERVAL_MS = 40
@@ -38,7 +38,7 @@ def show(track=None):
     _dock.show()
     _dock.raise_()
     if track is None:
-        chosen = selected_tracks()
+        chosen = selected_tracks(is_timed)
         track = chosen[0] if chosen else None
     _dock.refresh(track)
     return _dock
@@ -98,7 +98,7 @@ class _SelectionObserver:
         o = d.getObject(obj) if d else None
         if o is None:
             return
-        candidates = [o] if is_track(o) else [p for p in o.InList if is_track(p)]
+        candidates = [o] if is_timed(o) else [p for p in o.InList if is_timed(p)]
         if candidates and not dock.is_current(candidates[0]):
             track = candidates[0]
             QtCore.QTimer.singleShot(0, lambda: _alive(dock) and dock.refresh(track))
@@ -172,7 +172,7 @@ class TimeSliderDock(QtGui.QDockWidget):
     def track(self):
         doc = FreeCAD.getDocument(self._doc_name) if self._doc_name in FreeCAD.listDocuments() else None
         obj = doc.getObject(self._track_name) if doc is not None and self._track_name else None
-        return obj if obj is not None and is_track(obj) else None
+        return obj if obj is not None and is_timed(obj) else None
 
     def is_current(self, obj):
         try:
@@ -183,10 +183,10 @@ class TimeSliderDock(QtGui.QDockWidget):
     def refresh(self, track=None, keep=False):
         """Lists the active document's Tracks and shows `track` (or keeps the current one, or
         takes the first)."""
-        if track is None or not is_track(track):
+        if track is None or not is_timed(track):
             track = self.track() if keep or track is None else None
         doc = track.Document if track is not None else FreeCAD.ActiveDocument
-        found = tracks(doc)
+        found = tracks(doc, is_timed)
         if track is None and found:
             track = found[0]
         self.combo.blockSignals(True)

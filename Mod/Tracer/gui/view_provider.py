@@ -57,15 +57,21 @@ class ViewProviderTrack(NoState):
         pass
 
     # --- editing: double click or "Edit Track" opens the task panel on this Track -----------
+    EDIT_TEXT, EDIT_ICON = "Edit Track...", "Tracer_Track"
+
+    def task(self, obj):
+        """The task panel that edits obj."""
+        from .task_track import TaskTrack
+
+        return TaskTrack(track=obj)
+
     def setEdit(self, vobj, mode=0):
         if mode != 0:
             return None  # let FreeCAD handle the other modes (transform, colour)
-        from .task_track import TaskTrack
-
         if FreeCADGui.Control.activeDialog():
             FreeCAD.Console.PrintWarning("Tracer: close the open task dialog before editing the Track\n")
             return False
-        FreeCADGui.Control.showDialog(TaskTrack(track=vobj.Object))
+        FreeCADGui.Control.showDialog(self.task(vobj.Object))
         return True
 
     def unsetEdit(self, vobj, mode=0):
@@ -82,10 +88,11 @@ class ViewProviderTrack(NoState):
             FreeCAD.Console.PrintWarning("Tracer: close the open task dialog before editing the Track\n")
         return True
 
-    def setupContextMenu(self, vobj, menu):
+    def add_edit_actions(self, vobj, menu):
+        """'Edit ...' (the task panel) and 'Time slider' in the context menu."""
         from PySide import QtGui
 
-        edit = QtGui.QAction(QtGui.QIcon(icon("Tracer_Track")), "Edit Track...", menu)
+        edit = QtGui.QAction(QtGui.QIcon(icon(self.EDIT_ICON)), self.EDIT_TEXT, menu)
         edit.triggered.connect(lambda: self.doubleClicked(vobj))
         menu.addAction(edit)
         slider = QtGui.QAction(QtGui.QIcon(icon("Tracer_TimeSlider")), "Time slider", menu)
@@ -98,6 +105,12 @@ class ViewProviderTrack(NoState):
 
         slider.triggered.connect(show_slider)
         menu.addAction(slider)
+
+    def setupContextMenu(self, vobj, menu):
+        from PySide import QtGui
+
+        self.add_edit_actions(vobj, menu)
+        obj = vobj.Object
         timeline = QtGui.QAction(QtGui.QIcon(icon("Tracer_Timeline")), "Timeline plot", menu)
 
         def show_timeline():

@@ -14,8 +14,10 @@
 // of an interval, less the most it can shrink in half the interval (the largest speed of the
 // smaller part's points relative to the other's frame, from the two motions' twists), above
 // the margin proves them apart over the interval; the certificates march from both ends in such
-// windows (shortened where the distance proves less, down to proveShortest).
-// A pair proven apart for all time is culled. The rest are tracked in parallel (TBB).
+// windows (shortened where the distance proves less, down to proveShortest). The distance is
+// bounded below by the faces' rest boxes carried into the other part's frame, and computed
+// exactly (BRepExtrema) only between the faces whose boxes come nearer than what the window
+// needs. A pair proven apart for all time is culled. The rest are tracked in parallel (TBB).
 //
 // Permanent contacts. Two parts whose relative motion is the identity (both static, or moved by
 // the same motion: the placements agree at every sample time and at every break of their
@@ -94,7 +96,8 @@ struct ClashStats {
   int unverifiedFrames = 0;   // frames some pair could not vouch for
   long boxTests = 0;          // box-box tests of the part culling (all slabs)
   int proven = 0;             // near pairs proven apart for all time by separation certificates
-  long distanceChecks = 0;    // distances computed by the certificates
+  long distanceChecks = 0;    // exact distances computed by the certificates (the faces' boxes
+                              // prove the rest)
   double boxSeconds = 0, cullSeconds = 0, permanentSeconds = 0, proveSeconds = 0, trackSeconds = 0;  // wall
 };
 

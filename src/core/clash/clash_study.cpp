@@ -340,29 +340,91 @@ struct Hull {
   bool empty() const { return lo > hi; }
 };
 
-Hull unproven(const TopoDS_Shape& a, const TopoDS_Shape& b, const Motion& ma, const Motion& mb, double t0, double t1,
-              const Box3& box, double margin, double touch, double shortest, long& evaluations) {
-  // Marches from `from` towards `to` (either way); returns how far it proved them apart.
-  auto march = [&](double from, double to) {
-    const double dir = to > from ? 1 : -1;
-    double t = from, h = std::max(shortest, std::abs(to - from) / 16);
-    while (dir * (to - t) > 0) {
-      const double end = dir > 0 ? std::min(to, t + h) : std::max(to, t - h), tm = 0.5 * (t + end);
-      // A carried into B's frame: one placement, then the distance of the faces.
-      const Rigid g = mb.at(tm).inverse() * ma.at(tm);
-      ++evaluations;
-      const double d = distance(moved(a, g), b);
-      const double speed = relativeSpeed(ma, mb, std::min(t, end), std::max(t, end), box);
-      const double reach = speed > 0 ? (d - margin) / speed : 1e300;  // proven apart within reach of tm
-      const double half = 0.5 * std::abs(end - t);
-      if (reach >= half) {
-        t = end;
-        h *= 1.5;
+// The faces of a part with their rest boxes, for the certificates' distances.
+struct BoxedFaces {
+  std::vector<TopoDS_Face> faces;
+  std::vector<Box3> boxes;
+  explicit BoxedFaces(const ShapeSide& s) {
+    for (int f = 0; f < s.faceCount(); ++f) {
+      faces.push_back(s.face(f));
+      boxes.push_back(restBox(s.face(f)));
+    }
+  }
+};
+
+// The box of `b` carried by g (its corners').
+Box3 carried(const Box3& b, const Rigid& g) {
+  Box3 out;
+  for (int c = 0; c < 8; ++c)
+    out.add(g.apply(Vec3(c & 1 ? b.hi.x() : b.lo.x(), c & 2 ? b.hi.y() : b.lo.y(), c & 4 ? b.hi.z() : b.lo.z())));
+  return out;
+}
+
+double boxDistance(const Box3& a, const Box3& b) {
+  return (a.lo - b.hi).cwiseMax(b.lo - a.hi).cwiseMax(0.0).norm();
+}
+
+// A lower bound on the distance of A's faces placed by g (in B's frame) and B's, exact below
+// `enough`: face pairs whose boxes are `enough` apart or more are left out, and the exact
+// distance (BRepExtrema) is taken between the faces of the pairs that remain (none: the boxes'
+// distance). Counts the exact distances.
+double distanceBelow(const BoxedFaces& a, const BoxedFaces& b, const Rigid& g, double enough, long& exact) {
+  std::vector<Box3> moved(a.boxes.size());
+  for (size_t i = 0; i < a.boxes.size(); ++i) moved[i] = carried(a.boxes[i], g);
+  std::vector<char> nearA(a.faces.size(), 0), nearB(b.faces.size(), 0);
+  double lower = 1e300;
+  bool any = false;
+  for (size_t i = 0; i < moved.size(); ++i)
+    for (size_t j = 0; j < b.boxes.size(); ++j) {
+      const double d = boxDistance(moved[i], b.boxes[j]);
+      if (d >= enough) {
+        lower = std::min(lower, d);
         continue;
       }
-      if (d <= touch || 2 * half <= shortest) return t;
-      // The window that distance proves (the speed bound only falls as the window shortens).
-      h = std::max(shortest, std::min(half, 1.8 * reach));
+      nearA[i] = nearB[j] = 1;
+      any = true;
+    }
+  if (!any) return lower;
+  TopoDS_Compound ca, cb;
+  BRep_Builder builder;
+  builder.MakeCompound(ca);
+  builder.MakeCompound(cb);
+  for (size_t i = 0; i < a.faces.size(); ++i)
+    if (nearA[i]) builder.Add(ca, a.faces[i]);
+  for (size_t j = 0; j < b.faces.size(); ++j)
+    if (nearB[j]) builder.Add(cb, b.faces[j]);
+  ++exact;
+  return std::min(lower, distance(ca.Moved(TopLoc_Location(toTrsf(g))), cb));
+}
+
+Hull unproven(const BoxedFaces& a, const BoxedFaces& b, const Motion& ma, const Motion& mb, double t0, double t1,
+              const Box3& box, double margin, double touch, double shortest, long& evaluations) {
+  // Marches from `from` towards `to` (either way); returns how far it proved them apart. Each
+  // step takes the distance at p, `guess` ahead of t: it proves [p - reach, p + reach], reach
+  // from the speed bound over the window [t, p + guess]; where that covers the window the march
+  // moves on to its end and guesses the next reach from this one, else it tries a shorter one.
+  auto march = [&](double from, double to) {
+    const double dir = to > from ? 1 : -1;
+    double t = from, guess = std::max(0.5 * shortest, std::abs(to - from) / 32);
+    while (dir * (to - t) > 0) {
+      const double end = dir > 0 ? std::min(to, t + 2 * guess) : std::max(to, t - 2 * guess);
+      const double p = 0.5 * (t + end), half = 0.5 * std::abs(end - t);
+      // A carried into B's frame: one placement, then the distance of the faces (exact where
+      // it could fail to prove the window: below margin + speed x half, by the faces' boxes).
+      const double speed = relativeSpeed(ma, mb, std::min(t, end), std::max(t, end), box);
+      const Rigid g = mb.at(p).inverse() * ma.at(p);
+      const double d = distanceBelow(a, b, g, margin + speed * half + touch, evaluations);
+      if (d <= touch) return t;
+      const double reach = speed > 0 ? (d - margin) / speed : 1e300;  // proven apart within reach of p
+      // The next window's half: a little less than this reach (the speed bound changes slowly
+      // from one window to the next, and falls as the window shortens), at most 2.5 x longer.
+      if (reach >= half) {
+        t = end;  // the speed bound holds over the window only
+        guess = std::max(0.5 * shortest, std::min(2.5 * guess, 0.95 * reach));
+      } else {
+        if (2 * half <= shortest) return t;
+        guess = std::max(0.5 * shortest, 0.9 * reach);
+      }
     }
     return to;
   };
@@ -551,8 +613,10 @@ ClashStudy::ClashStudy(std::vector<ClashPart> parts, double t0, double t1, Clash
         if (!coincident) continue;
         Vec3 point = Vec3::Zero(), first = Vec3::Zero();
         bool touching = true;
-        for (size_t k = 0; touching && k < times.size(); ++k) {
-          touching = distance(moved(A.face(sp.faceA), ma.at(times[k])), moved(B.face(sp.faceB), mb.at(times[k])),
+        // The surfaces coincide at every sample time and break; the faces are checked for
+        // touching at the evenly spaced samples only (a distance each).
+        for (size_t k = 0; touching && k < samples.size(); ++k) {
+          touching = distance(moved(A.face(sp.faceA), ma.at(samples[k])), moved(B.face(sp.faceB), mb.at(samples[k])),
                               &point) <= touch;
           if (k == 0) first = point;
         }
@@ -583,7 +647,7 @@ ClashStudy::ClashStudy(std::vector<ClashPart> parts, double t0, double t1, Clash
       Box3 ba = restBox(parts_[a].side->shape()), bb = restBox(parts_[b].side->shape());
       if ((bb.hi - bb.lo).norm() < (ba.hi - ba.lo).norm()) std::swap(a, b), std::swap(ba, bb);
       try {
-        const Hull h = unproven(facesCompound(*parts_[a].side), facesCompound(*parts_[b].side), *partMotion[a],
+        const Hull h = unproven(BoxedFaces(*parts_[a].side), BoxedFaces(*parts_[b].side), *partMotion[a],
                                 *partMotion[b], p.t0, p.t1, ba, margin, touch, options_.proveShortest * (t1 - t0),
                                 evaluations[q]);
         if (h.empty()) {
