@@ -298,6 +298,42 @@ class EdgeOnFace(unittest.TestCase):
                     self.assertAlmostEqual(sum(e.Length for e in res.shape(k).Edges), 2 * math.pi * r, delta=1e-6)
 
 
+class CornerOctants(unittest.TestCase):
+    """The objects harness's finding F2: a revolved knob through a box rounded with small
+    fillets ran for minutes without finishing. Its corner faces are sphere octants whose row
+    v0 collapses to one point (a boundary of no length, not a pole: u is not periodic); an
+    end point moving there drove the steps towards a transition time they were not to cross,
+    halving for ever. The evolution now stops at the smallest time step and the curves are
+    seeded afresh at its target (counted). Checked: the run ends, and every wire point lies on
+    both shells."""
+
+    def test_knob_through_a_rounded_box_finishes(self):
+        import time
+
+        pts = [V(0.6909254977668308, 0, -0.36949853419366274), V(1.145213678776308, 0, 0.39334177267104575)]
+        z0, z1 = -1.1323388410583712, 1.1561820795357542
+        curve = Part.BSplineCurve()
+        curve.interpolate([V(0, 0, z0)] + pts + [V(0, 0, z1)], InitialTangent=V(1, 0, 0), FinalTangent=V(-1, 0, 0))
+        face = Part.Face(Part.Wire([Part.Edge(curve), Part.LineSegment(V(0, 0, z1), V(0, 0, z0)).toShape()]))
+        knob = face.revolve(V(0, 0, 0), V(0, 0, 1), 360)
+        w, d, h, r = 0.700483755843002, 0.6035963193760405, 0.3264004329689968, 0.04864165654569835
+        box = Part.makeBox(w, d, h, V(-w / 2, -d / 2, -h / 2))
+        rb = box.makeFillet(r, box.Edges)
+        rb.translate(V(1.1747488466111111, -1.1172364644313406, 2.3796064915323525))
+        v = V(-1.609956537836218, 1.3613814492716093, -5.352938093756052)
+        start = time.process_time()
+        res = Tracer.Tracker(knob, rb, fieldB=Tracer.Translation(v), t0=0, t1=1, tolerance=TOL).run(frames=21)
+        self.assertLess(time.process_time() - start, 120)
+        for k, f in enumerate(res.frames):
+            res.shape(k)
+            moved = rb.translated(v * f.time)
+            for wire in f.wires:
+                for p in wire.points[::4]:
+                    vp = Part.Vertex(p)
+                    self.assertLess(vp.distToShape(knob)[0], 1e-6, f.time)
+                    self.assertLess(vp.distToShape(moved)[0], 1e-6, f.time)
+
+
 class ObjectInput(unittest.TestCase):
     def test_list_of_faces_and_one_face(self):
         box = Part.makeBox(2, 2, 2)

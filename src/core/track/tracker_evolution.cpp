@@ -487,6 +487,14 @@ void Tracker::evolve(std::vector<Loop>& loops, double& t, double target, double&
     double dt = dir * (remaining <= 1.1 * hNow ? remaining : hNow);
     if (stepToFrame && pending() < wanted && dir * (passed->times[pending()] - t) <= std::abs(dt))
       dt = passed->times[pending()] - t;
+    // Steps halve towards a transition time this evolution is not to cross: one that lies
+    // before the target (an event not applied there) would stall it for ever (an octant of a
+    // fillet's corner sphere, whose collapsed row is a boundary of no length, gave such a time).
+    if (!(std::abs(dt) >= options_.minStep)) {
+      std::ostringstream msg;
+      msg << "Tracker: the evolution from t=" << t << " to " << target << " stalls (time step " << dt << ")";
+      throw NotConverged(msg.str());
+    }
     std::vector<Loop> trial = loops;
     long iterations = 0, evaluated = 0;
     bool ok = stepAll(trial, t, dt, iterations, evaluated) && keepOrder(*pair_, loops, trial);
