@@ -576,8 +576,8 @@ std::vector<BoundaryPoint> findBoundaryPoints(const IntersectionPair& pair, doub
     // An edge lying on the other face at one instant (a pin's rim as it reaches a plate's face,
     // a box's edge as it lands on a table): a contact along a curve, which the tangency system
     // cannot single out (it holds along the whole edge). Five points of the piece (inside it)
-    // on H, each by the corner system: where they all reach H at one time, that is the
-    // contact's time, reported to the tracker, which seeds the curves afresh after it.
+    // on H, each by the corner system: where two or more reach H's face at one time, that is
+    // the contact's time, reported to the tracker, which seeds the curves afresh after it.
     std::sort(alongH.begin(), alongH.end(), [](const AlongH& x, const AlongH& y) {
       return std::make_pair(x.curve->index, x.piece->w0) < std::make_pair(y.curve->index, y.piece->w0);
     });
@@ -585,48 +585,54 @@ std::vector<BoundaryPoint> findBoundaryPoints(const IntersectionPair& pair, doub
                              [](const AlongH& x, const AlongH& y) { return x.piece == y.piece; }),
                  alongH.end());
     for (const AlongH& a : alongH) {
-      std::vector<double> common;
-      Vec3 elo = Vec3::Constant(1e300), ehi = Vec3::Constant(-1e300);
-      EdgeContact contact;
-      bool first = true;
-      for (int k = 1; k <= 5 && (first || !common.empty()); ++k) {
+      // Each point's times on H (inside H's face), and the times that two or more share: the
+      // edge's points reach H at one instant only where the edge lies on H then (the pieces
+      // checked are those whose tangency system holds along them). A point outside H's face
+      // at that instant (a rim only partly over a plate's face) is no counter-example.
+      struct Hit {
+        double t;
+        Vec2 so, sh;
+      };
+      std::vector<Hit> hits;
+      for (int k = 1; k <= 5; ++k) {
         const double w = a.piece->w0 + (a.piece->w1 - a.piece->w0) * k / 6;
         const Vec2 so = O.base().wrap(a.curve->point(w));
-        std::vector<double> times;
+        std::vector<double> own;
         for (const PointOnFace& r : pointOnOtherFace(pair, side, so, cells[1 - side], lo, hi, o, st)) {
           if (!hs.contains(r.sh, 1e-9)) continue;
-          times.push_back(r.t);
-          if (k == 3) {
-            contact.s = side == 0 ? so : r.sh;
-            contact.sh = side == 0 ? r.sh : so;
-          }
-          const Vec3 x = H.point(r.sh, r.t);
-          elo = elo.cwiseMin(x);
-          ehi = ehi.cwiseMax(x);
-        }
-        if (first) {
-          common = times;
-          first = false;
-        } else {
-          std::vector<double> kept;
-          for (double t : common)
-            if (std::any_of(times.begin(), times.end(), [&](double u) { return std::abs(u - t) <= 1e-9 * (hi - lo); }))
-              kept.push_back(t);
-          common = kept;
+          if (std::any_of(own.begin(), own.end(), [&](double u) { return std::abs(u - r.t) <= 1e-9 * (hi - lo); }))
+            continue;  // one point found from two cells
+          own.push_back(r.t);
+          hits.push_back({r.t, so, r.sh});
         }
       }
-      for (double t : common) {
-        contact.side = side;
-        contact.curve = a.curve->index;
-        contact.name = a.curve->name;
-        contact.t = t;
-        contact.point = 0.5 * (elo + ehi);
-        contact.extentLo = elo;
-        contact.extentHi = ehi;
-        const bool seen = std::any_of(st.edgeContacts.begin(), st.edgeContacts.end(), [&](const EdgeContact& e) {
-          return e.side == side && e.curve == contact.curve && std::abs(e.t - t) <= 1e-9 * (hi - lo);
-        });
-        if (!seen) st.edgeContacts.push_back(contact);
+      std::sort(hits.begin(), hits.end(), [](const Hit& x, const Hit& y) { return x.t < y.t; });
+      for (size_t i = 0; i < hits.size();) {
+        size_t j = i + 1;
+        while (j < hits.size() && hits[j].t - hits[i].t <= 1e-9 * (hi - lo)) ++j;
+        if (j - i >= 2) {
+          EdgeContact contact;
+          contact.side = side;
+          contact.curve = a.curve->index;
+          contact.name = a.curve->name;
+          contact.t = hits[i].t;
+          contact.s = side == 0 ? hits[i].so : hits[i].sh;
+          contact.sh = side == 0 ? hits[i].sh : hits[i].so;
+          Vec3 elo = Vec3::Constant(1e300), ehi = Vec3::Constant(-1e300);
+          for (size_t k = i; k < j; ++k) {
+            const Vec3 x = H.point(hits[k].sh, hits[k].t);
+            elo = elo.cwiseMin(x);
+            ehi = ehi.cwiseMax(x);
+          }
+          contact.point = H.point(hits[i].sh, hits[i].t);
+          contact.extentLo = elo;
+          contact.extentHi = ehi;
+          const bool seen = std::any_of(st.edgeContacts.begin(), st.edgeContacts.end(), [&](const EdgeContact& e) {
+            return e.side == side && e.curve == contact.curve && std::abs(e.t - contact.t) <= 1e-9 * (hi - lo);
+          });
+          if (!seen) st.edgeContacts.push_back(contact);
+        }
+        i = j;
       }
     }
     // Corners and apexes: a point of O, X_O(s, t), on H.
