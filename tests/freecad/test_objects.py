@@ -409,6 +409,20 @@ class ObjectInput(unittest.TestCase):
         self.assertAlmostEqual(res.first_contact, 0.5 * (lo + hi), delta=1e-6)
         self.assertEqual(res.stats["unverified_frames"], 0)
 
+    def test_frame_times_an_ulp_past_the_end_are_the_end(self):
+        """t0 + (t1 - t0) k / (n - 1) can land an ulp past t1 (the objects harness found such
+        times refused): they are taken as t1, as the two-face Tracker takes them."""
+        import numpy
+
+        box = Part.makeBox(2, 2, 2)
+        sphere = Part.makeSphere(0.5, V(3, 1, 1))
+        t0, t1 = 0.14224537, 0.8679934
+        past = float(numpy.nextafter(t1, 2.0))
+        res = Tracer.Tracker(sphere, box, fieldA=Tracer.Translation(V(-2, 0, 0)), t0=t0, t1=t1).run(times=[t0, 0.5, past])
+        self.assertEqual(res.frames[-1].time, t1)
+        with self.assertRaisesRegex(Tracer.InvalidInputError, "lies outside"):
+            Tracer.Tracker(sphere, box, fieldA=Tracer.Translation(V(-2, 0, 0)), t0=t0, t1=t1).run(times=[t0, t1 + 1e-9])
+
     def test_bad_input_names_the_problem(self):
         box = Part.makeBox(2, 2, 2)
         sphere = Part.makeSphere(0.5, V(3, 1, 1))

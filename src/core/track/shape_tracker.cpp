@@ -7,6 +7,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <limits>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -96,18 +97,23 @@ std::vector<double> ShapeTracker::evenTimes(int frames) const {
   return times;
 }
 
-ShapeTrackResult ShapeTracker::run(const std::vector<double>& times, const ProgressCallback& progress) const {
-  if (times.empty()) throw InvalidInput("ShapeTracker.run: no times given");
+ShapeTrackResult ShapeTracker::run(const std::vector<double>& requested, const ProgressCallback& progress) const {
+  if (requested.empty()) throw InvalidInput("ShapeTracker.run: no times given");
   const double dir = t1_ > t0_ ? 1 : -1;
   const double lo = std::min(t0_, t1_), hi = std::max(t0_, t1_);
+  // Times computed as t0 + (t1 - t0) k / n can round a few ulps past an end: those are the end
+  // (as Tracker::run takes them).
+  const double slack = 8 * std::numeric_limits<double>::epsilon() * std::max({std::abs(lo), std::abs(hi), hi - lo});
+  std::vector<double> times = requested;
   double prev = t0_;
-  for (double t : times) {
+  for (double& t : times) {
     if (!std::isfinite(t)) throw InvalidInput("ShapeTracker.run: a time is NaN or infinite");
-    if (t < lo || t > hi) {
+    if (t < lo - slack || t > hi + slack) {
       std::ostringstream msg;
       msg << "ShapeTracker.run: time " << t << " lies outside [t0, t1] = [" << t0_ << ", " << t1_ << "]";
       throw InvalidInput(msg.str());
     }
+    t = std::clamp(t, lo, hi);
     if (dir * (t - prev) < 0) throw InvalidInput("ShapeTracker.run: times must run from t0 towards t1");
     prev = t;
   }
