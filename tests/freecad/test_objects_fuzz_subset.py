@@ -213,9 +213,23 @@ def _problems(r):
     return problems
 
 
-# Scenarios of the subset that fail on the known tracker bugs of issue 24, each with the bug:
-# an unexpected success fails the run, so a fix removes its line here.
-KNOWN_FAILURES = {}
+# Scenarios of the subset that fail on the known tracker bugs of issue 24, each with the bug
+# (build/objects_fuzz_findings.md has the reproductions): an unexpected success fails the
+# run, so a fix removes its line here.
+_ITEM3 = ("issue 24 item 3: a frame at an event's very time (here the first contact) holds a curve "
+          "of a later time, its samples off the shapes by 1e-3 and more, and is verified")
+_F1 = ("issue 24, findings F1: a frame at (or within 1e-10 after) the first create event's time "
+       "moves contact_begin and first_contact to the next event")
+_F9 = ("issue 24, findings F9: a curve missed at a frame that is no event's time, the frame verified "
+       "(a default sphere against a revolved knob's pole; a torus turned beside a fused block)")
+KNOWN_FAILURES = {
+    ("obj_chamfer_box_pin", 0): _ITEM3,
+    ("obj_chamfer_box_pin", 1): _ITEM3,
+    ("obj_reverse", 1): _ITEM3,
+    ("obj_fillet_box_sphere", 9): _F1,
+    ("obj_revolved_sphere", 32): _F9,
+    ("obj_fused_block_torus", 44): _F9,
+}
 
 ObjectFuzzSubset = harness.subset_case("ObjectFuzzSubset", harness.OBJECT_SUBSET, _problems, KNOWN_FAILURES, PROFILE,
                                        "objects_fuzz_subset", summary_objects_table,
