@@ -185,8 +185,18 @@ class BoxFace(unittest.TestCase):
         res = Tracer.Tracker(top, sphere, Tracer.Static(), Tracer.Translation(v)).run(frames=41)
         rho = math.sqrt(r * r - h * h)
         kinds = set()
+        event_times = [e.time for e in res.events]
         for f in res.frames:
             centre = c0 + v * f.sample_time
+            self.assertEqual(f.sample_time, f.time)
+            if any(abs(t - f.time) < 1e-12 for t in event_times):
+                # The circle touches the hole's edge at this very time: how it splits into
+                # segments there is a convention (the touch point an end or not); its points lie
+                # on the circle at the frame's own time.
+                for l in f.loops:
+                    for p in l.points:
+                        self.assertAlmostEqual((p - FreeCAD.Vector(centre.x, centre.y, 0.5)).Length, rho, delta=1e-7)
+                continue
             expected = circle_components(top, FreeCAD.Vector(centre.x, centre.y, 0.5), rho, normal=FreeCAD.Vector(0, 0, 1))
             got = (sum(1 for l in f.loops if l.closed), sum(1 for l in f.loops if not l.closed))
             self.assertEqual(got, expected, f"t={f.time}")

@@ -393,18 +393,28 @@ bool Tracker::curvesAtEvents(const std::vector<const TransitionPoint*>& interior
     smallest = std::min(smallest, scale.minRadius);
     if (p->type != TransitionType::Saddle) out.points.push_back(p->point);
   }
-  // Limit: boundary events keep the curves just after the event. Where a curve touches an
-  // edge or runs through a corner at te (a boundary split or merge, an end jumping across a
-  // corner, arcs over an apex) the pieces at te are not told apart, and a whole object's pairs
-  // must all show one time for their wires to join (a ball through a box's corner is a segment
-  // born on one face pair and ends jumping on the others at the same time).
-  if (!boundary.empty()) return false;
+  for (const BoundaryPoint* p : boundary) {
+    // A segment born or dying on an edge or at a corner, a loop round an apex: their point.
+    // Where a curve touches an edge or runs through a corner at te (a boundary split or merge,
+    // an end jumping across a corner, arcs over an apex), the curve through the point.
+    double reach = boundaryRadius(*p, offset);
+    bool pointLike = p->slopes[0] * p->slopes[1] > 0;
+    if (p->kind == BoundaryPointKind::Tangency) {
+      reach = std::max(reach, p->inwardSpeed * offset / std::max(std::abs(p->inwardSlope), 1e-300));
+      pointLike = p->curvature * p->inwardSlope > 0;
+    } else if (p->kind == BoundaryPointKind::Apex) {
+      reach = 3 * offset / std::max(std::min(std::abs(p->slopes[0]), std::abs(p->slopes[1])), 1e-300);
+    }
+    disks.push_back({p->point, 2.5 * reach});
+    smallest = std::min(smallest, reach);
+    if (pointLike) out.points.push_back(p->point);
+  }
   std::vector<Piece> pieces = cutAround(loops, disks);
   const size_t kept = loops.size();
   for (const Piece& q : pieces) loops.push_back(q.curve);
   double h = maxStep_;
-  const double first = interior.front()->t;
-  const double last = interior.back()->t;
+  const double first = !interior.empty() ? interior.front()->t : boundary.front()->t;
+  const double last = !boundary.empty() ? boundary.back()->t : interior.back()->t;
   evolve(loops, t, te, h, st, first, last);
   for (size_t k = 0; k < pieces.size(); ++k) pieces[k].curve = loops[kept + k];
   loops.resize(kept);

@@ -72,8 +72,12 @@ TEST(BoundaryTrimmed, TiltedPlaneSweepsAHoledSquare) {
         worstEnd = std::max(worstEnd, off);
       }
     }
-    // (A frame at a segment's birth or death holds its point instead: the line touches there.)
-    EXPECT_EQ(segments + static_cast<int>(f.points.size()), segmentsOnLine(a)) << "t=" << f.time;
+    // A frame at a segment's birth or death holds its point instead (the line touches there,
+    // which the line's count takes as a segment or as none).
+    if (f.points.empty())
+      EXPECT_EQ(segments, segmentsOnLine(a)) << "t=" << f.time;
+    else
+      EXPECT_LE(std::abs(segments - segmentsOnLine(a)), static_cast<int>(f.points.size())) << "t=" << f.time;
     framesWithTwo += segments == 2 ? 1 : 0;
   }
   EXPECT_LT(worstEnd, 1e-8);

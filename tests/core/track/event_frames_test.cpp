@@ -68,8 +68,7 @@ TEST(EventFrames, TorusThroughPlaneAtItsExactEventTimes) {
 }
 
 // Boundary events at frame times: the plane through the cylinder segment's vertex, merge and
-// annihilation events (PlaneThroughCylinder). Limit: such a frame shows the curves just after
-// the event (curvesAtEvents), at its sampleTime, on both surfaces there, and verified.
+// annihilation events (PlaneThroughCylinder): every frame on both surfaces at its own time.
 TEST(EventFrames, BoundaryEventsAtFrameTimesStayOnBothSurfaces) {
   const scenarios::PlaneThroughCylinder sc;
   Tracker tracker(sc.cylinder(), sc.plane(), 0, 1);
@@ -82,8 +81,7 @@ TEST(EventFrames, BoundaryEventsAtFrameTimesStayOnBothSurfaces) {
   for (const Frame& f : res.frames) {
     SCOPED_TRACE("t=" + std::to_string(f.time));
     EXPECT_TRUE(f.verified);
-    const bool atEvent = std::any_of(events.begin(), events.end(), [&](double e) { return std::abs(e - f.time) < 1e-12; });
-    if (!atEvent) EXPECT_EQ(f.sampleTime, f.time);
+    EXPECT_EQ(f.sampleTime, f.time);
     for (const Loop& l : f.loops)
       for (const Sample& q : l.samples) {
         const IntersectionPair& pair = tracker.pair();
