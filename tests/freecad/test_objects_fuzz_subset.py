@@ -222,9 +222,8 @@ _F1 = ("issue 24, findings F1: a frame at (or within 1e-10 after) the first crea
        "moves contact_begin and first_contact to the next event")
 _F9 = ("issue 24, findings F9: a curve missed at a frame that is no event's time, the frame verified "
        "(a default sphere against a revolved knob's pole; a torus turned beside a fused block)")
+# (obj_chamfer_box_pin 0 and 1, item 3 in the full run, pass on the build of 01:17 UTC.)
 KNOWN_FAILURES = {
-    ("obj_chamfer_box_pin", 0): _ITEM3,
-    ("obj_chamfer_box_pin", 1): _ITEM3,
     ("obj_reverse", 1): _ITEM3,
     ("obj_fillet_box_sphere", 9): _F1,
     ("obj_revolved_sphere", 32): _F9,

@@ -111,7 +111,11 @@ def subset_case(name, subset, problems_of, known_failures, profile, out_stem, ta
             with open(os.path.join(out, out_stem + ".json"), "w") as f:
                 json.dump(results, f, indent=1, default=str)
 
-    case = type(name, (unittest.TestCase,), {"__doc__": doc, "tearDownClass": classmethod(tear_down)})
+    import sys
+
+    module = sys._getframe(1).f_globals.get("__name__", __name__)  # the test module's, for test ids
+    case = type(name, (unittest.TestCase,), {"__doc__": doc, "__module__": module,
+                                             "tearDownClass": classmethod(tear_down)})
 
     def make_test(family, seed):
         def test(self):

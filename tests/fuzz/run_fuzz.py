@@ -225,7 +225,8 @@ def write_outputs(results, out_md, profile, seeds, families, wall, write_json=Tr
     base = os.path.splitext(out_md)[0]
     failures = [r for r in results if not r.get("passed")]
     compact = ("name", "family", "seed", "profile", "passed", "variant", "tool", "motion", "tolerance", "frames",
-               "checked_frames", "unstable_frames", "worst_dev", "cpu_tracker", "cpu_truth", "fallbacks", "stats")
+               "checked_frames", "unstable_frames", "worst_dev", "cpu_tracker", "cpu_truth", "fallbacks", "stats",
+               "objects", "unverified_frames", "first_contact", "touch_frames", "solid")
     passed = [{k: r.get(k) for k in compact} for r in results if r.get("passed")]
     if not write_json:
         print(f"wrote {out_md}")
