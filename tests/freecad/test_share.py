@@ -221,20 +221,19 @@ class Share(unittest.TestCase):
             self.make(frames=3, sketch_every=-2)
 
     def test_a_sketch_at_the_creation_time(self):
-        # 1001 frames put one at t = 0.075 exactly, where the new loop is so small that its
-        # curve is fitted in pieces (line segments among them): its sketch holds them all.
+        # 1001 frames put one at t = 0.075 exactly, the torus's first touch of the plane: the
+        # curve there is the contact point itself (issue 24), so the sketch holds that point
+        # (on the plane, at the torus's lowest point), and the frame's curves no edge.
         track = self.make(frames=1001, sketch_every=75)
         self.assertEqual(len(track.Frames), 15)  # frames 0, 75, ..., 975 and 1000
         sketch, curves = track.Frames[1], track.Curves[1]
         self.assertAlmostEqual(sketch.TracerTime, 0.075, places=12)
-        self.assertTrue(curves.Shape.Edges)
-        self.assertEqual(len(sketch.Geometry), len(curves.Shape.Edges))
-        # (the curves just after the event: at its sample time, a little after 0.075)
-        for g in sketch.Geometry:
-            for p in g.toShape().discretize(5):
-                q = sketch.Placement.multVec(p)
-                self.assertAlmostEqual(q.z, 0.0, delta=1e-9)
-                self.assertLessEqual(Part.Vertex(q).distToShape(curves.Shape)[0], 0.1 * TOL)
+        self.assertFalse(curves.Shape.Edges)
+        self.assertEqual(len(sketch.Geometry), 1)
+        self.assertIsInstance(sketch.Geometry[0], Part.Point)
+        q = sketch.Placement.multVec(FreeCAD.Vector(sketch.Geometry[0].X, sketch.Geometry[0].Y, sketch.Geometry[0].Z))
+        self.assertAlmostEqual(q.z, 0.0, delta=1e-9)
+        self.assertLessEqual(off_surfaces((q.x, q.y, q.z), 0.075), 1e-7)
 
     # --- preferences ---------------------------------------------------------------------------
     def test_preferences_reach_a_new_track(self):

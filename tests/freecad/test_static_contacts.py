@@ -205,9 +205,12 @@ class TouchingFaces(unittest.TestCase):
             self.assertEqual(len(f.points), 1)
             self.assertEqual(f.points[0].kind, "contact")
             self.assertLess((f.points[0].point - exact).Length, 1e-9)
-        # A moving face has no frame points: its contacts are events.
+        # A moving face's contacts are events: a frame at one's very time (here t0, the plane
+        # leaving the sphere) holds its point, the others none.
         moving = Tracer.Tracker(sphere, plane_square(exact, d, 0.6), fieldB=Tracer.Translation(d * 0.1)).run(frames=2)
-        self.assertEqual([f.points for f in moving.frames], [[], []])
+        self.assertEqual([len(f.points) for f in moving.frames], [1, 0])
+        self.assertLess((moving.frames[0].points[0] - exact).Length, 1e-9)
+        self.assertEqual(moving.frames[0].loop_count, 0)
 
     def test_a_flat_patch_on_an_elliptic_one(self):
         bowl = graph_face(2, 2, -1, 1, -1, 1, lambda x, y: x * x + 0.5 * y * y + 0.3 * x * y)

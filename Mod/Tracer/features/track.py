@@ -319,12 +319,26 @@ def _fill_object_sketch(sketch, frame, shape):
     sketch.deleteAllGeometry()
     sketch.Placement = FreeCAD.Placement()
     if not frame.wire_count:
+        _add_points(sketch, getattr(frame, "points", []))
         return "3D"
     plane = _plane_of(shape)
     if plane is None:
         return "none"
     _fill_planar(sketch, shape, plane, frame.wires[0].points[0])
     return "3D"
+
+
+def _add_points(sketch, points):
+    """A frame at the very time of a creation or an annihilation: its curve is the contact
+    point. One point: the sketch placed there, holding a point at its origin (more than one
+    point lie in no one plane in general: the first is taken, the rest are in frame.points)."""
+    import Part
+
+    points = [p for p in points if isinstance(p, FreeCAD.Vector)]
+    if not points:
+        return
+    sketch.Placement = FreeCAD.Placement(points[0], FreeCAD.Rotation())
+    sketch.addGeometry(Part.Point(FreeCAD.Vector(0, 0, 0)), False)
 
 
 def _fill_planar(sketch, shape, plane, point):
@@ -452,6 +466,7 @@ def _fill_sketch(sketch, frame, shape, periods=(0.0, 0.0)):
     sketch.deleteAllGeometry()
     if not frame.loops:
         sketch.Placement = FreeCAD.Placement()
+        _add_points(sketch, getattr(frame, "points", []))
         return "3D"
     plane = _plane_of(shape)
     if plane is not None:

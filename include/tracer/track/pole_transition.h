@@ -20,9 +20,14 @@
 //    Hessian in that 3D basis (TransitionPoint::frame, poleSide): its signs give Minimum,
 //    Maximum, Saddle or Degenerate, and the surgery (events.h) works in 3D there.
 //
-// Limits: a pole of one face on a pole of the other (two balls stacked on one axis) is not
-// searched (the system holds along the other's pole row too); a pole row that the field opens
-// (a normal offset) or that is not one point under it is skipped, as for apexes.
+// A pole of one face on a pole of the other (two balls stacked on one axis) is not a root of
+// that system (it holds along the other's pole row too): there the two pole points, each on its
+// own path in time, coincide, found as zeros of their distance (a grid of 256 steps, golden
+// sections), with both second forms from the meridians.
+//
+// Limits: a pole row that the field opens (a normal offset) or that is not one point under it
+// is skipped, as for apexes; two poles that meet for less than 1/256 of the run between grid
+// points where their distance has no local minimum are missed.
 #pragma once
 
 #include <vector>

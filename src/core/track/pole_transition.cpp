@@ -187,6 +187,61 @@ std::vector<TransitionPoint> findPoleTransitions(const IntersectionPair& pair, d
       }
     }
   }
+  // A pole of A on a pole of B (two balls in the default orientation, one above the other):
+  // the two pole points, each moving on its own path, coincide. Found by the distance between
+  // them over time: its local minima on a grid of 256 steps, refined by golden sections, zero
+  // to 1e-10 of the size. (Hand-written: a one-dimensional search OCCT has no call for.)
+  for (const PoleRow& ra : rows[0])
+    for (const PoleRow& rb : rows[1]) {
+      const Vec2 sa = ra.at(pair.a().base(), 0), sb = rb.at(pair.b().base(), 0);
+      auto gap = [&](double t) { return (pair.a().point(sa, t) - pair.b().point(sb, t)).norm(); };
+      constexpr int kSteps = 256;
+      std::vector<double> g(kSteps + 1);
+      for (int k = 0; k <= kSteps; ++k) g[k] = gap(lo + (hi - lo) * k / kSteps);
+      for (int k = 0; k <= kSteps; ++k) {
+        if ((k > 0 && g[k - 1] < g[k]) || (k < kSteps && g[k + 1] < g[k])) continue;
+        double x0 = lo + (hi - lo) * std::max(k - 1, 0) / kSteps, x1 = lo + (hi - lo) * std::min(k + 1, kSteps) / kSteps;
+        const double phi = 0.5 * (std::sqrt(5.0) - 1);
+        for (int it = 0; it < 200 && x1 - x0 > 1e-15 * (hi - lo); ++it) {
+          const double m0 = x1 - phi * (x1 - x0), m1 = x0 + phi * (x1 - x0);
+          if (gap(m0) < gap(m1)) x1 = m1; else x0 = m0;
+        }
+        const double t = 0.5 * (x0 + x1);
+        ++st.roots;
+        if (!(gap(t) <= 1e-10 * pair.size())) continue;
+        Vec3 na, nb;
+        if (!poleNormal(meridianDirections(pair.a(), ra, t), na) || !poleNormal(meridianDirections(pair.b(), rb, t), nb))
+          continue;
+        if (na.cross(nb).norm() > kParallel) {
+          ++st.passes;
+          continue;
+        }
+        TransitionPoint p;
+        p.poleSide = 0;
+        p.s = sa;
+        p.sh = sb;
+        p.t = t;
+        p.point = 0.5 * (pair.a().point(sa, t) + pair.b().point(sb, t));
+        const Vec3 e1 = na.unitOrthogonal();
+        p.frame.col(0) = e1;
+        p.frame.col(1) = na.cross(e1);
+        const Vec3 Ua = pair.a().d1(sa, t).U, Ub = pair.b().d1(sb, t).U;
+        const double normalSpeed = na.dot(Ub - Ua);
+        if (!(std::abs(normalSpeed) > 1e-14 * (Ub - Ua).norm())) continue;
+        p.hessian = (poleSecondForm(pair.a(), ra, t, na, p.frame) - poleSecondForm(pair.b(), rb, t, na, p.frame)) / normalSpeed;
+        const double det = p.hessian.determinant(), norm2 = p.hessian.squaredNorm();
+        if (!(std::abs(det) > options.degenerateRatio * norm2))
+          p.type = TransitionType::Degenerate;
+        else if (det < 0)
+          p.type = TransitionType::Saddle;
+        else
+          p.type = p.hessian.trace() > 0 ? TransitionType::Minimum : TransitionType::Maximum;
+        const bool duplicate = std::any_of(points.begin(), points.end(), [&](const TransitionPoint& q) {
+          return std::abs(q.t - p.t) <= 1e-9 * (hi - lo) && (q.point - p.point).norm() <= 1e-7 * pair.size();
+        });
+        if (!duplicate) points.push_back(p);
+      }
+    }
   std::sort(points.begin(), points.end(), [](const TransitionPoint& x, const TransitionPoint& y) { return x.t < y.t; });
   if (statsOut) *statsOut = st;
   return points;
@@ -199,7 +254,7 @@ Sample poleOffsetSample(const IntersectionPair& pair, const TransitionPoint& p, 
     const Vec2& s = side == 0 ? p.s : p.sh;
     Vec2& out = sideParameters(q, side);
     PoleRow r;
-    if (side == p.poleSide && poleRowOf(S.base(), s, r)) {
+    if (poleRowOf(S.base(), s, r)) {
       // Along the meridian nearest x's direction, by x's length over the meridian's speed.
       int best = 0;
       double bestDot = -2;

@@ -161,3 +161,46 @@ TEST(PoleSearch, SphereHessianIsTheClosedFormAndSidewaysPolesPass) {
 
 }  // namespace
 }  // namespace tracer
+
+namespace tracer {
+namespace {
+
+// A pole on a pole: two spheres in the default orientation, B (radius 0.3) lowered along the z
+// axis onto A (radius 0.5) and through it. B's south pole meets A's north pole at t = 0.6 (a
+// loop is born), B's north pole meets A's north pole from inside at t = 0.9 (B inside A: the
+// loop dies). Between, the circle of two spheres at centre distance d = 2 - 2t: at height
+// (d^2 + rA^2 - rB^2) / (2 d) above A's centre, radius sqrt(rA^2 - that^2).
+TEST(PoleTransitions2, SphereLoweredOntoASpherePoleToPole) {
+  const double rA = 0.5, rB = 0.3;
+  const auto a = std::make_shared<DeformingSurface>(Surface::fromFace(scenarios::makeSphereFace(Vec3(0, 0, 0), rA)),
+                                                    makeStaticField());
+  const auto b = std::make_shared<DeformingSurface>(Surface::fromFace(scenarios::makeSphereFace(Vec3(0, 0, 2), rB)),
+                                                    makeTranslationField(Vec3(0, 0, -2)));
+  Tracker tracker(a, b, 0, 1);
+  const TrackResult res = tracker.run(tracker.evenTimes(21));
+  ASSERT_EQ(res.events.size(), 2u);
+  EXPECT_EQ(res.events[0].kind, "create");
+  EXPECT_NEAR(res.events[0].time, 0.6, 1e-9);
+  EXPECT_EQ(res.events[1].kind, "annihilate");
+  EXPECT_NEAR(res.events[1].time, 0.9, 1e-9);
+  EXPECT_EQ(res.stats.fallbacks, 0);
+  double worst = 0;
+  for (const Frame& f : res.frames) {
+    const double d = 2 - 2 * f.sampleTime;
+    const bool inside = d > rA - rB + 1e-12 && d < rA + rB - 1e-12;
+    if (std::abs(f.time - 0.6) < 1e-12 || std::abs(f.time - 0.9) < 1e-12) {
+      EXPECT_TRUE(f.loops.empty()) << f.time;
+      EXPECT_EQ(f.points.size(), 1u) << f.time;
+      continue;
+    }
+    ASSERT_EQ(f.loops.size(), inside ? 1u : 0u) << "t=" << f.time;
+    if (!inside) continue;
+    const double h = (d * d + rA * rA - rB * rB) / (2 * d), radius = std::sqrt(rA * rA - h * h);
+    for (const Sample& q : f.loops[0].samples)
+      worst = std::max({worst, std::abs(q.p.z() - h), std::abs(std::hypot(q.p.x(), q.p.y()) - radius)});
+  }
+  EXPECT_LE(worst, 1e-7);
+}
+
+}  // namespace
+}  // namespace tracer
