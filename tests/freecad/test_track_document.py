@@ -74,7 +74,8 @@ class TrackDocument(unittest.TestCase):
                     self.assertLessEqual(torus_distance(p, t), 1e-7, f"t={t}")
                     self.assertAlmostEqual(p.z, lift, delta=1e-7)
         for i, curves in enumerate(track.Curves):
-            self.assertEqual(len(curves.Shape.Edges), len(track.Frames[i].Geometry))
+            # (a frame at a creation's very time holds the contact point: a sketch point, no edge)
+            self.assertEqual(len(curves.Shape.Edges), len([g for g in track.Frames[i].Geometry if not isinstance(g, Part.Point)]))
 
     def test_frames_events_and_sheet(self):
         track = self.make()
@@ -164,8 +165,8 @@ class TrackDocument(unittest.TestCase):
 
     def test_non_planar_loops_go_into_the_uv_plane_of_face_a(self):
         # A sphere of radius 0.8 sinks onto the static torus's top: the loops are not planar.
-        # (Its axis is horizontal, so that the first contact is not at one of its poles, where
-        # a transition is not found: a documented limit.)
+        # (Its axis is horizontal; the first contact, at the frame t = 0.1, is a sketch holding
+        # the contact point only, in 3D.)
         sphere = self.doc.addObject("Part::Sphere", "Sphere")
         sphere.Radius = 0.8
         torus = self.doc.addObject("Part::Torus", "Flat")
@@ -178,7 +179,7 @@ class TrackDocument(unittest.TestCase):
         face = torus.Shape.Faces[0]
         seen = 0
         for sketch in track.Frames:
-            if not sketch.Geometry:
+            if not sketch.Geometry or all(isinstance(g, Part.Point) for g in sketch.Geometry):
                 continue
             seen += 1
             self.assertEqual(sketch.TracerSpace, "uv A")
