@@ -192,9 +192,9 @@ def run():
         if answers.running and not answers.texts:
             QtGui.QApplication.postEvent(
                 mw, QtGui.QKeyEvent(QtCore.QEvent.KeyPress, QtCore.Qt.Key_Escape, QtCore.Qt.NoModifier))
-            QtCore.QTimer.singleShot(300, press_escape)
+            QtCore.QTimer.singleShot(50, press_escape)
 
-    QtCore.QTimer.singleShot(400, press_escape)
+    QtCore.QTimer.singleShot(50, press_escape)  # (an unloaded machine runs the 20000 frames in well under a second)
     start = len(report_view())
     ok = panel.accept()
     pump(200)
