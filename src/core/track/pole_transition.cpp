@@ -97,6 +97,38 @@ Eigen::Matrix2d regularSecondForm(const DeformedD2& x, const Vec3& n, const Eige
   return xi.transpose() * P * xi;
 }
 
+// An orthonormal basis of the plane normal to n (its columns).
+Eigen::Matrix<double, 3, 2> tangentFrame(const Vec3& n) {
+  Eigen::Matrix<double, 3, 2> f;
+  f.col(0) = n.unitOrthogonal();
+  f.col(1) = n.cross(f.col(0));
+  return f;
+}
+
+// Completes the pole point p (s, sh, t, frame set): its Hessian M = (II_A - II_B) / (n.(U_B -
+// U_A)) and type, and adds it to `points` unless it is there already. False (nothing added)
+// where the relative motion is tangent (no event).
+bool addPolePoint(const IntersectionPair& pair, TransitionPoint p, const Vec3& n, const Eigen::Matrix2d& IIa,
+                  const Eigen::Matrix2d& IIb, double degenerateRatio, double range, std::vector<TransitionPoint>& points) {
+  const Vec3 Ua = pair.a().d1(p.s, p.t).U, Ub = pair.b().d1(p.sh, p.t).U;
+  const double normalSpeed = n.dot(Ub - Ua);
+  if (!(std::abs(normalSpeed) > 1e-14 * (Ub - Ua).norm())) return false;
+  p.hessian = (IIa - IIb) / normalSpeed;
+  p.sigma.setZero();
+  const double det = p.hessian.determinant(), norm2 = p.hessian.squaredNorm();
+  if (!(std::abs(det) > degenerateRatio * norm2))
+    p.type = TransitionType::Degenerate;
+  else if (det < 0)
+    p.type = TransitionType::Saddle;
+  else
+    p.type = p.hessian.trace() > 0 ? TransitionType::Minimum : TransitionType::Maximum;
+  const bool duplicate = std::any_of(points.begin(), points.end(), [&](const TransitionPoint& q) {
+    return std::abs(q.t - p.t) <= 1e-9 * range && (q.point - p.point).norm() <= 1e-7 * pair.size();
+  });
+  if (!duplicate) points.push_back(std::move(p));
+  return true;
+}
+
 }  // namespace
 
 std::vector<TransitionPoint> findPoleTransitions(const IntersectionPair& pair, double t0, double t1,
@@ -160,29 +192,10 @@ std::vector<TransitionPoint> findPoleTransitions(const IntersectionPair& pair, d
           p.t = t;
           p.certified = root.certified;
           p.point = 0.5 * (O.point(so, t) + y.X);
-          const Vec3 e1 = n.unitOrthogonal();
-          p.frame.col(0) = e1;
-          p.frame.col(1) = n.cross(e1);
+          p.frame = tangentFrame(n);
           const Eigen::Matrix2d IIo = poleSecondForm(O, r, t, n, p.frame);
           const Eigen::Matrix2d IIh = regularSecondForm(y, n, p.frame);
-          const Eigen::Matrix2d& IIa = side == 0 ? IIo : IIh;
-          const Eigen::Matrix2d& IIb = side == 0 ? IIh : IIo;
-          const Vec3 Ua = pair.a().d1(p.s, t).U, Ub = pair.b().d1(p.sh, t).U;
-          const double normalSpeed = n.dot(Ub - Ua);
-          if (!(std::abs(normalSpeed) > 1e-14 * (Ub - Ua).norm())) continue;  // tangent motion: no event
-          p.hessian = (IIa - IIb) / normalSpeed;
-          p.sigma.setZero();
-          const double det = p.hessian.determinant(), norm2 = p.hessian.squaredNorm();
-          if (!(std::abs(det) > options.degenerateRatio * norm2))
-            p.type = TransitionType::Degenerate;
-          else if (det < 0)
-            p.type = TransitionType::Saddle;
-          else
-            p.type = p.hessian.trace() > 0 ? TransitionType::Minimum : TransitionType::Maximum;
-          const bool duplicate = std::any_of(points.begin(), points.end(), [&](const TransitionPoint& q) {
-            return std::abs(q.t - p.t) <= 1e-9 * (hi - lo) && (q.point - p.point).norm() <= 1e-7 * pair.size();
-          });
-          if (!duplicate) points.push_back(p);
+          addPolePoint(pair, p, n, side == 0 ? IIo : IIh, side == 0 ? IIh : IIo, options.degenerateRatio, hi - lo, points);
         }
       }
     }
@@ -222,24 +235,9 @@ std::vector<TransitionPoint> findPoleTransitions(const IntersectionPair& pair, d
         p.sh = sb;
         p.t = t;
         p.point = 0.5 * (pair.a().point(sa, t) + pair.b().point(sb, t));
-        const Vec3 e1 = na.unitOrthogonal();
-        p.frame.col(0) = e1;
-        p.frame.col(1) = na.cross(e1);
-        const Vec3 Ua = pair.a().d1(sa, t).U, Ub = pair.b().d1(sb, t).U;
-        const double normalSpeed = na.dot(Ub - Ua);
-        if (!(std::abs(normalSpeed) > 1e-14 * (Ub - Ua).norm())) continue;
-        p.hessian = (poleSecondForm(pair.a(), ra, t, na, p.frame) - poleSecondForm(pair.b(), rb, t, na, p.frame)) / normalSpeed;
-        const double det = p.hessian.determinant(), norm2 = p.hessian.squaredNorm();
-        if (!(std::abs(det) > options.degenerateRatio * norm2))
-          p.type = TransitionType::Degenerate;
-        else if (det < 0)
-          p.type = TransitionType::Saddle;
-        else
-          p.type = p.hessian.trace() > 0 ? TransitionType::Minimum : TransitionType::Maximum;
-        const bool duplicate = std::any_of(points.begin(), points.end(), [&](const TransitionPoint& q) {
-          return std::abs(q.t - p.t) <= 1e-9 * (hi - lo) && (q.point - p.point).norm() <= 1e-7 * pair.size();
-        });
-        if (!duplicate) points.push_back(p);
+        p.frame = tangentFrame(na);
+        addPolePoint(pair, p, na, poleSecondForm(pair.a(), ra, t, na, p.frame), poleSecondForm(pair.b(), rb, t, na, p.frame),
+                     options.degenerateRatio, hi - lo, points);
       }
     }
   std::sort(points.begin(), points.end(), [](const TransitionPoint& x, const TransitionPoint& y) { return x.t < y.t; });
