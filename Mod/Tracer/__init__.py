@@ -24,6 +24,7 @@ from .api import (  # noqa: F401
     Loop,
     Event,
     ClashStudy,  # the clash study of many moving parts (api/clash.py)
+    AssemblyMotion,  # a FreeCAD 1.0 Assembly driven by a joint, as a clash study's parts (api/assembly.py)
     TracerError,
     InvalidInputError,
     DegenerateGeometryError,

@@ -66,3 +66,16 @@ def cell_text(sheet, address):
     if VERSION >= (0, 21) and contents.startswith("'"):
         return contents[1:]
     return contents
+
+
+def has_assembly():
+    """True where FreeCAD has the Assembly workbench of 1.0 (its Assembly::AssemblyObject, the
+    OndselSolver, its JointObject and UtilsAssembly modules); 0.20 has none."""
+    if VERSION < (1, 0):
+        return False
+    try:
+        import JointObject  # noqa: F401
+        import UtilsAssembly  # noqa: F401
+    except ImportError:
+        return False
+    return hasattr(JointObject, "JointTypes")

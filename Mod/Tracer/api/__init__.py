@@ -17,4 +17,5 @@ from .fields import Static, Translation, Morph, NormalOffset, Poles, Rotation, S
 from .tracking import Tracker, TrackResult, Frame, Loop, Event  # noqa: F401
 from .objects import ObjectTracker, ObjectTrackResult, ObjectFrame, Wire, ContactEvent  # noqa: F401
 from .clash import ClashStudy, ClashResult, ClashRow, ClashFrame  # noqa: F401
+from .assembly import AssemblyMotion  # noqa: F401  (a FreeCAD 1.0 Assembly driven by a joint)
 from . import curves  # noqa: F401
