@@ -20,6 +20,7 @@ Assembly workbench, checked against answers made without the tracker or the solv
   workbench) the assembly tests skip and AssemblyMotion raises InvalidInputError saying so.
 """
 
+import json
 import math
 import unittest
 import warnings
@@ -383,6 +384,67 @@ class CrankSlider(AssemblyDocument):
         err = self.chain_error(m, mids)
         self.assertGreater(m.departure, 1e-7)
         self.assertAlmostEqual(m.departure, err, delta=1e-6 * err + 1e-9)
+
+
+@unittest.skipUnless(HAS_ASSEMBLY, NO_ASSEMBLY)
+class AssemblyFeature(AssemblyDocument):
+    def test_feature(self):
+        doc = self.doc
+        doc.UndoMode = 1
+        before = document_state(doc)
+        count = len(doc.Objects)
+        study = Tracer.makeClashStudy(doc, assembly=self.asm, joint=self.joint, start=0.0, end=90.0, frames=101,
+                                      tolerance=1e-7, sketch_every=0)
+        self.assertEqual(doc.UndoCount, 1)
+        self.assertEqual(len(doc.Objects), count + 2)  # the study and its spreadsheet
+        state = document_state(doc)
+        for name, props in before.items():  # the assembly as it was
+            self.assertEqual(state[name], props, name)
+        motion = Tracer.AssemblyMotion(self.asm, self.joint, 0.0, 90.0, tolerance=1e-7)
+        res = motion.study().run(frames=101)
+        table = Tracer.clashes_of(study)
+        self.assertEqual([(g["names"], g["begin"], g["end"]) for g in table],
+                         [((na, nb), b, e) for na, nb, i, j, b, e, kind in res.table])
+        self.assertEqual(len(table), 3)
+        self.assertEqual(list(study.AssemblyParts), [pm.object for pm in motion.part_motions])
+        self.assertEqual([json.loads(m)["kind"] for m in study.Motions], motion.kinds)
+        self.assertEqual(list(study.Keyframes), motion.keyframes)
+        self.assertEqual(study.Departure, motion.departure)
+        self.assertFalse(study.Capped)
+        self.assertEqual(list(study.MotionReport), motion.report)
+        # What the animation export moves the parts by: the arm at t = 0.5 turned by 45 degrees.
+        moves = dict((p.Name, at) for p, at in study.Proxy.rigid_parts(study))
+        r = FreeCAD.Rotation(V(0, 0, 1), 45)
+        self.assertTrue(moves["Arm"](0.5).isSame(FreeCAD.Placement(PIVOT - r.multVec(PIVOT), r), 1e-9))
+        self.assertTrue(moves["Post"](0.5).isSame(FreeCAD.Placement(), 1e-12))
+        # A document recompute leaves it be; moving the wall out of the clamp's way recomputes it.
+        doc.recompute()
+        self.assertFalse("Touched" in study.State)
+        wall = self.objects["Wall"]
+        ground = next(j for j in self.asm.Group[0].Group if getattr(j, "ObjectToGround", None) == wall)
+        ground.Placement = wall.Placement = FreeCAD.Placement(V(0, 0, 40), FreeCAD.Rotation(V(0, 0, 1), 75))
+        doc.recompute()
+        names = {g["names"] for g in Tracer.clashes_of(study)}
+        self.assertEqual(names, {("Arm", "Post"), ("Clamp", "Post")})
+        self.assertFalse([o.Name for o in doc.Objects if "Touched" in o.State or "Invalid" in o.State])
+        # The driving joint's end changed: the study follows.
+        study.JointEnd = 40.0
+        doc.recompute()
+        names = {g["names"] for g in Tracer.clashes_of(study)}
+        self.assertEqual(names, {("Arm", "Post"), ("Clamp", "Post")})
+        self.assertAlmostEqual(Tracer.clashes_of(study)[0]["begin"] * 40, 45 - math.degrees(math.asin(0.18)), delta=1e-6)
+
+    def test_bad_input(self):
+        doc = self.doc
+        count = len(doc.Objects)
+        fixed = next(j for j in self.asm.Group[0].Group if getattr(j, "JointType", "") == "Fixed")
+        with self.assertRaises(Tracer.InvalidInputError) as ctx:
+            Tracer.makeClashStudy(doc, assembly=self.asm, joint=fixed, start=0, end=90)
+        self.assertIn("is a Fixed joint", str(ctx.exception))
+        with self.assertRaises(Tracer.InvalidInputError) as ctx:
+            Tracer.makeClashStudy(doc, assembly=self.asm, joint=self.joint)
+        self.assertIn("needs joint, start and end", str(ctx.exception))
+        self.assertEqual(len(doc.Objects), count)
 
 
 @unittest.skipUnless(HAS_ASSEMBLY, NO_ASSEMBLY)

@@ -24,6 +24,19 @@ def selected_parts():
     return out
 
 
+def selected_assembly():
+    """(assembly, joint) of a selected FreeCAD 1.0 Assembly, or of a selected joint of one (the
+    joint then None for the assembly alone); (None, None) when none is selected."""
+    for obj in FreeCADGui.Selection.getSelection():
+        if obj.isDerivedFrom("Assembly::AssemblyObject"):
+            return obj, None
+        if hasattr(obj, "JointType") and hasattr(obj, "Reference1"):
+            for parent in obj.InListRecursive:
+                if parent.isDerivedFrom("Assembly::AssemblyObject"):
+                    return parent, obj
+    return None, None
+
+
 class ClashCommand:
     """Opens the task panel that makes a Clash study of the selected parts."""
 
@@ -33,7 +46,9 @@ class ClashCommand:
             "MenuText": "Clash study",
             "ToolTip": "Which parts of a mechanism touch while it moves, from when to when, and where.\n"
                        "Select two or more parts (in the tree), then set each part's motion in the task "
-                       "panel (static, translation, rotation, screw, keyframed placements).\nMakes a "
+                       "panel (static, translation, rotation, screw, keyframed placements).\nOr select "
+                       "an Assembly (FreeCAD 1.0) or one of its joints: its solver moves the parts, the joint "
+                       "going from a start to an end value.\nMakes a "
                        "Clash study: a spreadsheet of the clashes (one row per pair and interval) with "
                        "exact contact times, and the contact curves of every frame.",
         }
@@ -41,11 +56,15 @@ class ClashCommand:
     def IsActive(self):
         if FreeCAD.ActiveDocument is None or FreeCADGui.Control.activeDialog():
             return False
-        return len(selected_parts()) >= 2
+        return selected_assembly()[0] is not None or len(selected_parts()) >= 2
 
     def Activated(self):
         from ..gui.task_clash import TaskClash
 
+        assembly, joint = selected_assembly()
+        if assembly is not None:
+            FreeCADGui.Control.showDialog(TaskClash(assembly=assembly, joint=joint))
+            return
         parts = selected_parts()
         if len(parts) < 2:
             FreeCAD.Console.PrintError(f"Tracer: select two or more parts, not {len(parts)}\n")

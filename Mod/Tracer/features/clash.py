@@ -12,7 +12,13 @@ Macro equivalent of the Clash study command::
     study.ClashSheet     # the same as a spreadsheet
     study.Time = 0.345   # the curves at exactly that time become the study's Shape
 
-execute() reads the properties and calls Tracer.ClashStudy (api/clash.py) once.
+    # The Assembly form (FreeCAD 1.0): the assembly's parts, moved by its solver with `joint`
+    # going from start to end over [t0, t1] (Tracer.AssemblyMotion, api/assembly.py)
+    study = Tracer.makeClashStudy(doc, assembly=asm, joint=revolute, start=0.0, end=90.0, frames=101)
+    study.Keyframes, study.Departure, study.MotionReport
+
+execute() reads the properties and calls Tracer.ClashStudy (api/clash.py) once (and, for an
+assembly, Tracer.AssemblyMotion before it, which writes the parts' motions).
 """
 
 import json
@@ -103,18 +109,69 @@ class ClashFeature(NoState):
         add("App::PropertyFloatList", "UnverifiedTimes", "Results", "Times of the frames the tracker could not vouch for")
         add("App::PropertyStringList", "Stats", "Results", "The study's counters: pairs, culled, tracked, seconds ...")
         add("App::PropertyInteger", "Fallbacks", "Results", "Pairs whose tracker failed (checked frame by frame)")
-        for name in ("TracerKind", "ClashSheet", "Clashes", "Curves", "UnverifiedTimes", "Stats", "Fallbacks"):
+        add("App::PropertyLinkGlobal", "Assembly", "Assembly", "A FreeCAD 1.0 Assembly: its parts, moved by its solver "
+            "with Joint going from JointStart to JointEnd over [T0, T1] (Parts and Motions then follow from it)")
+        add("App::PropertyLinkGlobal", "Joint", "Assembly", "The assembly's revolute, slider or cylindrical joint that drives it")
+        add("App::PropertyFloat", "JointStart", "Assembly", "The joint's value at T0 (degrees, or mm for a length)", 0.0)
+        add("App::PropertyFloat", "JointEnd", "Assembly", "The joint's value at T1 (degrees, or mm for a length)", 90.0)
+        add("App::PropertyString", "JointQuantity", "Assembly", "What the joint's value is: 'angle' or 'length' "
+            "(empty: a slider's length, else the angle)", "")
+        add("App::PropertyInteger", "MaxKeyframes", "Assembly", "The most keyframes the solved motion is refined to", 257)
+        add("App::PropertyLinkListGlobal", "AssemblyParts", "Assembly", "The assembly's parts (Parts stays empty: "
+            "these are the solver's), each moved by its motion")
+        add("App::PropertyFloatList", "Keyframes", "Assembly", "The times the assembly was solved at (keyframes)")
+        add("App::PropertyFloat", "Departure", "Assembly", "How far the keyframe chains depart from the solved motion")
+        add("App::PropertyBool", "Capped", "Assembly", "MaxKeyframes was reached above the tolerance", False)
+        add("App::PropertyStringList", "MotionReport", "Assembly", "Each part's motion, the keyframes, the departure")
+        for name in ("TracerKind", "ClashSheet", "Clashes", "Curves", "UnverifiedTimes", "Stats", "Fallbacks",
+                     "AssemblyParts", "Keyframes", "Departure", "Capped", "MotionReport"):
             obj.setEditorMode(name, 1)
 
     # --- inputs ---------------------------------------------------------------------------
 
     @staticmethod
+    def linked_parts(obj):
+        """The parts: Parts, or for an assembly study AssemblyParts."""
+        return obj.AssemblyParts if getattr(obj, "Assembly", None) is not None else obj.Parts
+
+    @staticmethod
     def motions(obj):
-        if len(obj.Motions) != len(obj.Parts):
-            raise InvalidInputError(f"{obj.Label}: {len(obj.Parts)} parts but {len(obj.Motions)} motions")
-        return [motion_from_json(m, f"{obj.Label}: motion of {p.Label}") for p, m in zip(obj.Parts, obj.Motions)]
+        parts = ClashFeature.linked_parts(obj)
+        if len(obj.Motions) != len(parts):
+            raise InvalidInputError(f"{obj.Label}: {len(parts)} parts but {len(obj.Motions)} motions")
+        return [motion_from_json(m, f"{obj.Label}: motion of {p.Label}") for p, m in zip(parts, obj.Motions)]
+
+    def assembly_motion(self, obj, refresh=False):
+        """The Tracer.AssemblyMotion of an assembly study (solved again when `refresh` or not
+        yet solved since the document was opened), or None."""
+        if obj.Assembly is None:
+            return None
+        cached = getattr(self, "_assembly_motion", None)
+        if refresh or cached is None:
+            from ..api.assembly import AssemblyMotion
+
+            cached = AssemblyMotion(obj.Assembly, obj.Joint, obj.JointStart, obj.JointEnd, t0=obj.T0, t1=obj.T1,
+                                    tolerance=obj.Tolerance, max_keyframes=obj.MaxKeyframes,
+                                    quantity=obj.JointQuantity or None)
+            self._assembly_motion = cached
+        return cached
+
+    def _from_assembly(self, obj):
+        """Solves the assembly and writes its parts' motions (Parts, Motions, Keyframes, ...)."""
+        m = self.assembly_motion(obj, refresh=True)
+        objects = [pm.object for pm in m.part_motions]
+        if list(obj.AssemblyParts) != objects:
+            obj.AssemblyParts = objects
+        obj.Motions = [motion_to_json(pm.motion) for pm in m.part_motions]
+        obj.Keyframes = m.keyframes
+        obj.Departure = m.departure
+        obj.Capped = m.capped
+        obj.MotionReport = m.report
 
     def parts(self, obj):
+        m = self.assembly_motion(obj)
+        if m is not None:  # the shapes at the joint's start value
+            return list(m.parts)
         out = []
         for k, (part, motion) in enumerate(zip(obj.Parts, self.motions(obj))):
             if part is None or not hasattr(part, "Shape") or part.Shape.isNull():
@@ -129,6 +186,14 @@ class ClashFeature(NoState):
     def rigid_parts(self, obj):
         """Every part and t -> its FreeCAD.Placement (relative to the part as linked): what the
         animation export moves the parts' displays by."""
+        m = self.assembly_motion(obj)
+        if m is not None:  # motions of the shapes at the start value: from the part as linked to there first
+            out = []
+            for pm in m.part_motions:
+                at = F.placement_of(pm.motion, obj.T0, obj.T1)
+                to_start = pm.shape.Placement.multiply(pm.object.Shape.Placement.inverse())
+                out.append((pm.object, (lambda at, s: lambda t: at(t).multiply(s))(at, to_start)))
+            return out
         return [(p, F.placement_of(m, obj.T0, obj.T1)) for p, m in zip(obj.Parts, self.motions(obj))]
 
     def study(self, obj):
@@ -136,7 +201,7 @@ class ClashFeature(NoState):
         from ..api.clash import ClashStudy
 
         key = (tuple((p.Name, p.Shape.hashCode(), str(p.Shape.Placement)) for p in obj.Parts), tuple(obj.Motions),
-               obj.T0, obj.T1, obj.Tolerance)
+               obj.T0, obj.T1, obj.Tolerance, id(self.assembly_motion(obj)))
         cached = getattr(self, "_study", None)
         if cached is None or cached[0] != key:
             cached = (key, ClashStudy(self.parts(obj), t0=obj.T0, t1=obj.T1, tolerance=obj.Tolerance))
@@ -149,6 +214,8 @@ class ClashFeature(NoState):
         from .track import _Progress
 
         with keeping_error(self):  # for makeClashStudy, which re-raises it
+            if obj.Assembly is not None:
+                self._from_assembly(obj)
             study = self.study(obj)
             # The task panel's progress (cancellable) when it set one, else FreeCAD's indicator.
             progress = getattr(self, "progress", None) or _Progress(obj.FrameCount)
@@ -254,36 +321,64 @@ def clashes_of(study):
     return out
 
 
-def makeClashStudy(doc, parts, t0=0.0, t1=1.0, frames=101, tolerance=None, name="ClashStudy", sketch_every=-1,
-                   progress=None):
+def makeClashStudy(doc, parts=None, t0=0.0, t1=1.0, frames=101, tolerance=None, name="ClashStudy", sketch_every=-1,
+                   progress=None, assembly=None, joint=None, start=None, end=None, quantity=None, max_keyframes=257):
     """Creates and recomputes a Clash study in `doc` (one undo step); returns it. `parts` is a
-    list of (document object, motion). On failure the document is left as it was and the
+    list of (document object, motion); or, for the Assembly form (FreeCAD 1.0), `assembly`,
+    its `joint` (revolute, slider, cylindrical) and the joint's `start` and `end` values (and
+    `quantity`, `max_keyframes`: see Tracer.AssemblyMotion), the parts and their motions then
+    coming from the assembly's solver. On failure the document is left as it was and the
     error is raised."""
     tolerance = preferences.get()["Tolerance"] if tolerance is None else tolerance
     if doc is None:
         raise InvalidInputError("makeClashStudy: no document")
-    if not isinstance(parts, (list, tuple)) or len(parts) < 2:
-        raise InvalidInputError("makeClashStudy: give at least two (object, motion) parts")
-    objects, motions = [], []
-    for k, item in enumerate(parts):
-        if not isinstance(item, (list, tuple)) or len(item) != 2:
-            raise InvalidInputError(f"makeClashStudy: parts[{k}]: expected (object, motion)")
-        o, motion = item
-        if o is None or getattr(o, "Document", None) != doc or not hasattr(o, "Shape"):
-            raise InvalidInputError(f"makeClashStudy: parts[{k}] is not an object with a shape in the document")
-        if o in objects:
-            raise InvalidInputError(f"makeClashStudy: {o.Label} is given twice")
-        objects.append(o)
-        motions.append(motion_to_json(motion))
+    if assembly is not None:
+        if parts is not None:
+            raise InvalidInputError("makeClashStudy: give either parts or an assembly, not both")
+        from ..api.assembly import _assembly_modules, assembly_parts
+
+        _assembly_modules()  # the clear error where FreeCAD has no Assembly workbench
+        if getattr(assembly, "Document", None) != doc or not assembly.isDerivedFrom("Assembly::AssemblyObject"):
+            raise InvalidInputError("makeClashStudy: assembly is not an Assembly of the document")
+        if joint is None or start is None or end is None:
+            raise InvalidInputError("makeClashStudy: the Assembly form needs joint, start and end")
+        objects = assembly_parts(assembly)
+        motions = [motion_to_json(F.Static())] * len(objects)  # the assembly's solver writes them
+    else:
+        if not isinstance(parts, (list, tuple)) or len(parts) < 2:
+            raise InvalidInputError("makeClashStudy: give at least two (object, motion) parts")
+        objects, motions = [], []
+        for k, item in enumerate(parts):
+            if not isinstance(item, (list, tuple)) or len(item) != 2:
+                raise InvalidInputError(f"makeClashStudy: parts[{k}]: expected (object, motion)")
+            o, motion = item
+            if o is None or getattr(o, "Document", None) != doc or not hasattr(o, "Shape"):
+                raise InvalidInputError(f"makeClashStudy: parts[{k}] is not an object with a shape in the document")
+            if o in objects:
+                raise InvalidInputError(f"makeClashStudy: {o.Label} is given twice")
+            objects.append(o)
+            motions.append(motion_to_json(motion))
     with transaction(doc, "Clash study"):
         obj = doc.addObject("Part::FeaturePython", name)
         ClashFeature(obj)
-        obj.Parts = objects
+        if assembly is None:
+            obj.Parts = objects
+        else:  # links into the assembly (an App::Part) are global: Parts would be out of scope
+            obj.AssemblyParts = objects
         obj.Motions = motions
         obj.T0, obj.T1, obj.FrameCount = float(t0), float(t1), int(frames)
         obj.Tolerance = float(tolerance)
         obj.SketchEvery = int(sketch_every)
         obj.Time = float(t0)
+        if assembly is not None:
+            if isinstance(joint, str):
+                from ..api.assembly import AssemblyMotion
+
+                joint = AssemblyMotion._joint_of(assembly, joint)
+            obj.Assembly, obj.Joint = assembly, joint
+            obj.JointStart, obj.JointEnd = float(start), float(end)
+            obj.JointQuantity = quantity or ""
+            obj.MaxKeyframes = int(max_keyframes)
         if FreeCAD.GuiUp:
             _attach_view_provider(obj)
         obj.Proxy.progress = progress

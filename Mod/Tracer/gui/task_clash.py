@@ -3,11 +3,14 @@ provider (icon, tree children, editing, time slider).
 
     FreeCADGui.Control.showDialog(TaskClash(parts=[crank, rod, frame]))
     FreeCADGui.Control.showDialog(TaskClash(study=study))     # what setEdit does
+    FreeCADGui.Control.showDialog(TaskClash(assembly=asm, joint=revolute))   # FreeCAD 1.0
 
 The form is a table, one row per part: the part, its motion kind and the motion's parameters
 ('x, y, z' for a translation; 'cx, cy, cz; ax, ay, az; angle' for a rotation, '...; advance'
 for a screw; keyframed placements keep the keyframes they have, made by macro), then the time
-range, frame count and tolerance. accept() makes the study (Tracer.makeClashStudy, one undo
+range, frame count and tolerance. For an Assembly (FreeCAD 1.0) the table lists its parts and
+the motions its solver gives them (read only), above the driving joint (its revolute, slider and
+cylindrical joints) and the joint's start and end values. accept() makes the study (Tracer.makeClashStudy, one undo
 step, a progress bar that Escape cancels) or applies the edits in one transaction.
 """
 
@@ -85,12 +88,15 @@ class TaskClash:
 
     current = None  # the open panel, for scripts and tests
 
-    def __init__(self, parts=None, study=None):
+    def __init__(self, parts=None, study=None, assembly=None, joint=None):
         from ..features import preferences
         from ..features.clash import ClashFeature
 
         self.study = study
         self.doc = study.Document if study is not None else FreeCAD.ActiveDocument
+        if study is not None and getattr(study, "Assembly", None) is not None:
+            assembly, joint = study.Assembly, study.Joint
+        self.assembly = assembly
         self.form = QtGui.QWidget()
         self.form.setWindowIcon(QtGui.QIcon(icon("Tracer_Clash")))
         self.form.setWindowTitle("Edit Clash study" if study is not None else "Clash study")
@@ -100,6 +106,8 @@ class TaskClash:
         self.table.horizontalHeader().setStretchLastSection(True)
         self.table.verticalHeader().setVisible(False)
         layout.addWidget(self.table)
+        if assembly is not None:
+            self._assembly_form(layout, study, joint)
         grid = QtGui.QFormLayout()
         self.t0, self.t1 = QtGui.QDoubleSpinBox(), QtGui.QDoubleSpinBox()
         for box in (self.t0, self.t1):
@@ -114,10 +122,17 @@ class TaskClash:
         grid.addRow("Tolerance", self.tolerance)
         layout.addLayout(grid)
         self.parts, self.kept = [], []
+        if assembly is not None:
+            from ..api.assembly import assembly_parts
+
+            motions = ClashFeature.motions(study) if study is not None else []
+            for k, part in enumerate(study.AssemblyParts if study is not None else assembly_parts(assembly)):
+                self.add_row(part, motions[k] if k < len(motions) else None)
         if study is not None:
-            motions = ClashFeature.motions(study)
-            for part, motion in zip(study.Parts, motions):
-                self.add_row(part, motion)
+            if assembly is None:
+                motions = ClashFeature.motions(study)
+                for part, motion in zip(study.Parts, motions):
+                    self.add_row(part, motion)
             self.t0.setValue(study.T0)
             self.t1.setValue(study.T1)
             self.frames.setValue(study.FrameCount)
@@ -125,7 +140,7 @@ class TaskClash:
         else:
             import Tracer
 
-            for part in parts or []:
+            for part in (parts or []) if assembly is None else []:
                 self.add_row(part, Tracer.Static())
             self.t0.setValue(0.0)
             self.t1.setValue(1.0)
@@ -133,7 +148,52 @@ class TaskClash:
             self.tolerance.setText(f"{preferences.get()['Tolerance']:g}")
         TaskClash.current = self
 
+    def _assembly_form(self, layout, study, joint):
+        """The driving joint and its start and end values (the Assembly form)."""
+        from ..api.assembly import drivable_joints
+
+        box = QtGui.QGroupBox(f"Assembly: {self.assembly.Label}", self.form)
+        grid = QtGui.QFormLayout(box)
+        self.joints = drivable_joints(self.assembly)
+        self.joint = QtGui.QComboBox()
+        self.joint.addItems([f"{j.Label} ({j.JointType})" for j in self.joints])
+        if joint in self.joints:
+            self.joint.setCurrentIndex(self.joints.index(joint))
+        self.start, self.end = QtGui.QDoubleSpinBox(), QtGui.QDoubleSpinBox()
+        for spin in (self.start, self.end):
+            spin.setRange(-1e6, 1e6)
+            spin.setDecimals(6)
+        self.start.setValue(study.JointStart if study is not None else 0.0)
+        self.end.setValue(study.JointEnd if study is not None else 90.0)
+        grid.addRow("Joint", self.joint)
+        grid.addRow("Start (degrees or mm)", self.start)
+        grid.addRow("End (degrees or mm)", self.end)
+        self.report = QtGui.QLabel("\n".join(study.MotionReport[:1]) if study is not None else
+                                   "The parts' motions come from the assembly's solver.")
+        self.report.setWordWrap(True)
+        grid.addRow(self.report)
+        layout.addWidget(box)
+
+    def assembly_values(self):
+        if not self.joints:
+            raise ValueError(f"{self.assembly.Label} has no revolute, slider or cylindrical joint to drive it")
+        return {"joint": self.joints[self.joint.currentIndex()], "start": self.start.value(), "end": self.end.value()}
+
     def add_row(self, part, motion):
+        if self.assembly is not None:  # read only: the motion the assembly's solver gave, if any yet
+            from ..features.clash import describe
+
+            r = self.table.rowCount()
+            self.table.insertRow(r)
+            cells = [part.Label, type(motion).__name__ if motion is not None else "from the assembly",
+                     describe(motion) if motion is not None else ""]
+            for c, text in enumerate(cells):
+                item = QtGui.QTableWidgetItem(text)
+                item.setFlags(item.flags() & ~QtCore.Qt.ItemIsEditable)
+                self.table.setItem(r, c, item)
+            self.parts.append(part)
+            self.kept.append(motion)
+            return
         r = self.table.rowCount()
         self.table.insertRow(r)
         item = QtGui.QTableWidgetItem(part.Label)
@@ -183,12 +243,21 @@ class TaskClash:
         from .task_track import busy
 
         try:
-            motions, values = self.motions(), self.values()
+            values = self.values()
+            motions = self.motions() if self.assembly is None else None
+            driving = self.assembly_values() if self.assembly is not None else None
         except Exception as e:
             return self._fail(e)
         try:
             with busy("Tracer: clash study...", values["frames"]) as progress:
-                if self.study is None:
+                if self.assembly is not None and self.study is None:
+                    import Tracer
+
+                    self.study = Tracer.makeClashStudy(self.doc, assembly=self.assembly, progress=progress,
+                                                       **driving, **values)
+                elif self.assembly is not None:
+                    self._apply(None, values, progress, driving)
+                elif self.study is None:
                     import Tracer
 
                     self.study = Tracer.makeClashStudy(self.doc, list(zip(self.parts, motions)), progress=progress,
@@ -201,13 +270,19 @@ class TaskClash:
         self._close()
         return True
 
-    def _apply(self, motions, values, progress):
+    def _apply(self, motions, values, progress, driving=None):
+        """The edits in one transaction: the motions, or for an assembly the driving joint and
+        its values (`driving`), and the time range; then the recompute."""
         from ..features.clash import motion_to_json
         from ..features.document import transaction
 
         study = self.study
         with transaction(self.doc, "Edit Clash study"):
-            study.Motions = [motion_to_json(m) for m in motions]
+            if driving is not None:
+                study.Joint = driving["joint"]
+                study.JointStart, study.JointEnd = driving["start"], driving["end"]
+            else:
+                study.Motions = [motion_to_json(m) for m in motions]
             study.T0, study.T1, study.FrameCount = values["t0"], values["t1"], values["frames"]
             study.Tolerance = values["tolerance"]
             study.Proxy.progress = progress
