@@ -86,8 +86,9 @@ def _ground(asm, obj):
     return g
 
 
-def make_arm_assembly(doc):
-    """The arm assembly at 0 degrees; returns (assembly, revolute joint, parts by name)."""
+def make_arm_assembly(doc, kind="Revolute"):
+    """The arm assembly at 0 degrees, the arm on a `kind` joint (revolute or cylindrical);
+    returns (assembly, that joint, parts by name)."""
     asm = doc.addObject("Assembly::AssemblyObject", "Assembly")
     asm.newObject("Assembly::JointGroup", "Joints")
     parts = {}
@@ -109,7 +110,7 @@ def make_arm_assembly(doc):
     for name in ("Base", "Post", "Wall", "Far"):
         _ground(asm, parts[name])
     base, arm = parts["Base"], parts["Arm"]
-    rev = _joint(asm, "Revolute", (base, _vertex(base, V(-100, -60, -20))), (arm, _vertex(arm, V(-5, -5, 5))),
+    rev = _joint(asm, kind, (base, _vertex(base, V(-100, -60, -20))), (arm, _vertex(arm, V(-5, -5, 5))),
                  offset1=FreeCAD.Placement(V(100, 60, 25), FreeCAD.Rotation()),
                  offset2=FreeCAD.Placement(V(5, 5, 0), FreeCAD.Rotation()))
     clamp = parts["Clamp"]
@@ -384,6 +385,75 @@ class CrankSlider(AssemblyDocument):
         err = self.chain_error(m, mids)
         self.assertGreater(m.departure, 1e-7)
         self.assertAlmostEqual(m.departure, err, delta=1e-6 * err + 1e-9)
+
+
+def make_slider_assembly(doc):
+    """A carriage (20 x 10 x 10 from the origin, its front edges filleted) on a slider joint
+    along x over a grounded bed, a ball of radius 3 at (40, 0, 8) in its way; returns
+    (assembly, slider joint, parts by name)."""
+    asm = doc.addObject("Assembly::AssemblyObject", "Slide")
+    asm.newObject("Assembly::JointGroup", "Joints")
+    p = {}
+    p["Bed"] = _feature(asm, "Bed", Part.makeBox(120, 30, 5), FreeCAD.Placement(V(-10, -15, -10), FreeCAD.Rotation()))
+    carriage = _filleted_box(20, 10, 10, lambda e: e.BoundBox.XMin > 19.9 and e.BoundBox.ZLength > 9)
+    p["Carriage"] = _feature(asm, "Carriage", carriage, FreeCAD.Placement(V(0, -5, 0), FreeCAD.Rotation()))
+    p["Ball"] = _feature(asm, "Ball", Part.makeSphere(3), FreeCAD.Placement(V(40, 0, 8), FreeCAD.Rotation()))
+    doc.recompute()
+    _ground(asm, p["Bed"])
+    _ground(asm, p["Ball"])
+    bed, car = p["Bed"], p["Carriage"]
+    along_x = FreeCAD.Rotation(V(0, 1, 0), 90)
+    joint = _joint(asm, "Slider", (bed, _vertex(bed, V(-10, -15, -10))), (car, _vertex(car, V(0, -5, 0))),
+                   offset1=FreeCAD.Placement(V(10, 15, 10), along_x), offset2=FreeCAD.Placement(V(0, 5, 0), along_x))
+    assert asm.solve() == 0
+    doc.recompute()
+    return asm, joint, p
+
+
+@unittest.skipUnless(HAS_ASSEMBLY, NO_ASSEMBLY)
+class SliderAndCylindrical(unittest.TestCase):
+    def test_slider_translation(self):
+        # The carriage driven 60 along x over [0.5, 2.5]: an exact Translation, the ball met
+        # from s = 17 (its front face reaches the ball) to s = 43 (its back face leaves it).
+        doc = FreeCAD.newDocument("ClashSlide")
+        try:
+            asm, joint, objects = make_slider_assembly(doc)
+            before = document_state(doc)
+            m = Tracer.AssemblyMotion(asm, joint, 0.0, 60.0, t0=0.5, t1=2.5)
+            self.assertEqual(document_state(doc), before)
+            self.assertEqual(m.kinds, ["Static", "Translation", "Static"])
+            pm = m.part_motions[1]
+            self.assertLess((V(*pm.motion.vector) - V(30, 0, 0)).Length, 1e-9)  # 60 over a time of 2
+            at = Tracer.api.fields.placement_of(pm.motion, m.t0, m.t1)
+            car = objects["Carriage"].Shape
+            for t in (0.5, 1.0, 2.5):  # the shape as given, moved, is the carriage slid by 30 (t - t0)
+                moved = pm.shape.copy()
+                moved.Placement = at(t).multiply(moved.Placement)
+                self.assertLess((moved.BoundBox.Center - car.BoundBox.Center - V(30 * (t - 0.5), 0, 0)).Length, 1e-9)
+            res = m.study().run(frames=51)
+            self.assertEqual([r.names for r in res.clashes], [("Carriage", "Ball")])
+            (lo, hi), = res.clashes[0].intervals
+            self.assertAlmostEqual(lo, 0.5 + 2 * 17 / 60, delta=1e-7)
+            self.assertAlmostEqual(hi, 0.5 + 2 * 43 / 60, delta=1e-7)
+        finally:
+            FreeCAD.closeDocument(doc.Name)
+
+    def test_cylindrical(self):
+        doc = FreeCAD.newDocument("ClashCylindrical")
+        try:
+            asm, joint, objects = make_arm_assembly(doc, "Cylindrical")
+            before = document_state(doc)
+            turn = Tracer.AssemblyMotion(asm, joint, 0.0, 90.0)  # the angle; the slide kept
+            lift = Tracer.AssemblyMotion(asm, joint, 0.0, 1.5, quantity="length")  # the slide; the angle kept
+            self.assertEqual(document_state(doc), before)
+            kinds = dict(zip([n for _, _, n in turn.parts], turn.kinds))
+            self.assertEqual((kinds["Arm"], kinds["Clamp"], kinds["Post"]), ("Rotation", "Rotation", "Static"))
+            self.assertAlmostEqual(turn.part_motions[1].motion.angle, 90.0, delta=1e-9)
+            kinds = dict(zip([n for _, _, n in lift.parts], lift.kinds))
+            self.assertEqual((kinds["Arm"], kinds["Clamp"], kinds["Post"]), ("Translation", "Translation", "Static"))
+            self.assertLess((V(*lift.part_motions[1].motion.vector) - V(0, 0, 1.5)).Length, 1e-9)
+        finally:
+            FreeCAD.closeDocument(doc.Name)
 
 
 @unittest.skipUnless(HAS_ASSEMBLY, NO_ASSEMBLY)
