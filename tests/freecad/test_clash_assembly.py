@@ -270,6 +270,21 @@ class ArmAssembly(AssemblyDocument):
                 self.assertNotIn(tuple(sorted(("Far", other), key=self.names.index)), near)
         self.assertEqual(self.res.stats["fallbacks"], 0)
 
+    def test_chains_where_not_exact(self):
+        # exact=False: the arm and the clamp on keyframe chains. A screw chain through turns
+        # about one axis is that turn: the first 5 keyframes do, and the table is the same.
+        m = Tracer.AssemblyMotion(self.asm, self.joint, 0.0, 90.0, tolerance=1e-7, exact=False)
+        kinds = dict(zip(self.names, m.kinds))
+        self.assertEqual((kinds["Arm"], kinds["Clamp"], kinds["Post"]), ("Placements", "Placements", "Static"))
+        self.assertEqual(len(m.keyframes), 5)
+        self.assertLess(m.departure, 1e-9)
+        res = m.study().run(frames=101)
+        self.assertEqual([r.parts for r in res.clashes], [r.parts for r in self.res.clashes])
+        for a, b in zip(res.clashes, self.res.clashes):
+            for (lo, hi), (xlo, xhi) in zip(a.intervals, b.intervals):
+                self.assertAlmostEqual(lo, xlo, delta=1e-8)
+                self.assertAlmostEqual(hi, xhi, delta=1e-8)
+
     def test_post_interval_is_analytic(self):
         # The arm's sides (5 from its centre line) reach the post (radius 4, 50 from the pivot at
         # 45 degrees) while 50 |sin(45 deg - angle)| <= 9.
