@@ -22,6 +22,8 @@ Assembly workbench, checked against answers made without the tracker or the solv
 
 import json
 import math
+import os
+import tempfile
 import unittest
 import warnings
 
@@ -518,6 +520,32 @@ class AssemblyFeature(AssemblyDocument):
         names = {g["names"] for g in Tracer.clashes_of(study)}
         self.assertEqual(names, {("Arm", "Post"), ("Clamp", "Post")})
         self.assertAlmostEqual(Tracer.clashes_of(study)[0]["begin"] * 40, 45 - math.degrees(math.asin(0.18)), delta=1e-6)
+
+    def test_saved_and_reopened(self):
+        doc = FreeCAD.newDocument("ClashAssemblySaved")
+        asm, joint, objects = make_arm_assembly(doc)
+        study = Tracer.makeClashStudy(doc, assembly=asm, joint=joint, start=0.0, end=90.0, frames=11,
+                                      sketch_every=0)
+        table, name, asm_name = Tracer.clashes_of(study), study.Name, asm.Name
+        path = os.path.join(os.environ.get("TRACER_TEST_OUT", tempfile.gettempdir()), "ClashAssemblySaved.FCStd")
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        doc.saveAs(path)
+        FreeCAD.closeDocument(doc.Name)
+        doc = FreeCAD.openDocument(path)
+        try:
+            study = doc.getObject(name)
+            self.assertEqual(Tracer.clashes_of(study), table)
+            self.assertEqual(study.Assembly.Name, asm_name)
+            before = document_state(doc)
+            # The curves at a time inside the arm/post contact (45 degrees): solved again on demand.
+            study.Time = 0.5
+            self.assertGreater(len(study.Shape.Edges), 0)
+            state = document_state(doc)
+            for name, props in before.items():
+                if name != study.Name:
+                    self.assertEqual(state[name], props, name)
+        finally:
+            FreeCAD.closeDocument(doc.Name)
 
     def test_bad_input(self):
         doc = self.doc
