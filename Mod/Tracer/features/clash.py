@@ -157,7 +157,7 @@ class ClashFeature(NoState):
         return cached
 
     def _from_assembly(self, obj):
-        """Solves the assembly and writes its parts' motions (Parts, Motions, Keyframes, ...)."""
+        """Solves the assembly and writes its parts' motions (AssemblyParts, Motions, Keyframes, ...)."""
         m = self.assembly_motion(obj, refresh=True)
         objects = [pm.object for pm in m.part_motions]
         if list(obj.AssemblyParts) != objects:
