@@ -86,6 +86,8 @@ const Field<TrackStats> kTrackStats[] = {
     {"fallbacks", [](const TrackStats& s) { return pyValue(s.fallbacks); }},
     {"retries", [](const TrackStats& s) { return pyValue(s.retries); }},
     {"evolution_reseeds", [](const TrackStats& s) { return pyValue(s.evolutionReseeds); }},
+    {"near_event_frames", [](const TrackStats& s) { return pyValue(s.nearEventFrames); }},
+    {"refined_back_frames", [](const TrackStats& s) { return pyValue(s.refinedBackFrames); }},
     {"seeded_frames", [](const TrackStats& s) { return pyValue(s.seededFrames); }},
     {"unverified_frames", [](const TrackStats& s) { return pyValue(s.unverifiedFrames); }},
     {"snapshot_fallbacks", [](const TrackStats& s) { return pyValue(s.snapshotFallbacks); }},

@@ -349,6 +349,30 @@ class ObjectInput(unittest.TestCase):
         self.assertIsInstance(one, Tracer.Tracker)
         self.assertIsInstance(one.run(frames=3), Tracer.TrackResult)
 
+    def test_solids_of_one_face_are_objects(self):
+        # Part.makeSphere is a solid of one face: two balls are two objects (issue 24, F5: they
+        # got the two-face tracker's result, with no first_contact). Ball B (r = 0.3) from
+        # (2, 0, 0) by (-4, 0, 0) meets ball A (R = 0.5) when the centres are 0.8 apart, t = 0.3;
+        # at t = 0.35 (0.6 apart) they cut a circle of radius sqrt(R^2 - x^2), x = (d^2 + R^2 -
+        # r^2) / 2d; ball B lies inside A (no curve) while the centres are within R - r = 0.2,
+        # t in [0.45, 0.55], and leaves it at t = 0.7.
+        a, b = Part.makeSphere(0.5), Part.makeSphere(0.3, V(2, 0, 0))
+        res = Tracer.Tracker(a, b, fieldB=Tracer.Translation(V(-4, 0, 0)), t0=0, t1=1).run(times=[0, 0.35, 0.5, 1])
+        self.assertIsInstance(res, Tracer.api.objects.ObjectTrackResult)
+        self.assertAlmostEqual(res.first_contact, 0.3, delta=1e-9)
+        d, R, r = 0.6, 0.5, 0.3
+        x = (d * d + R * R - r * r) / (2 * d)
+        self.assertEqual(res.wire_counts(), [0, 1, 0, 0])
+        w = res.frames[1].wires[0]
+        self.assertTrue(w.closed)
+        for p in w.points:
+            self.assertAlmostEqual(p.x, x, delta=1e-7)
+            self.assertAlmostEqual(math.hypot(p.y, p.z), math.sqrt(R * R - x * x), delta=1e-7)
+        self.assertEqual([(round(i.begin, 9), round(i.end, 9)) for i in res.contact_intervals], [(0.3, 0.45), (0.55, 0.7)])
+        # A single face on each side is still a face pair.
+        self.assertIsInstance(Tracer.Tracker(a.Faces[0], b.Faces[0], fieldB=Tracer.Translation(V(-4, 0, 0))),
+                              Tracer.Tracker)
+
     def test_shape_at_a_tolerance_no_fit_reaches(self):
         """A frame's shape at a tolerance no B-spline fit reaches (1e-13): each wire piece is its
         exact samples joined by straight spans instead of an exception. At t = 0.4 the sphere

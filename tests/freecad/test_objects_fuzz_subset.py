@@ -216,17 +216,11 @@ def _problems(r):
 # Scenarios of the subset that fail on the known tracker bugs of issue 24, each with the bug
 # (build/objects_fuzz_findings.md has the reproductions): an unexpected success fails the
 # run, so a fix removes its line here.
-_ITEM3 = ("issue 24 item 3: a frame at an event's very time (here the first contact) holds a curve "
-          "of a later time, its samples off the shapes by 1e-3 and more, and is verified")
-_F1 = ("issue 24, findings F1: a frame at (or within 1e-10 after) the first create event's time "
-       "moves contact_begin and first_contact to the next event")
 _F9 = ("issue 24, findings F9: a curve missed at a frame that is no event's time, the frame verified "
-       "(a default sphere against a revolved knob's pole; a torus turned beside a fused block)")
-# (obj_chamfer_box_pin 0 and 1, item 3 in the full run, pass on the build of 01:17 UTC.)
+       "(a torus turned beside a fused block)")
+# (Fixed, and no longer marked: obj_reverse 1, a frame at a degenerate edge contact's very time;
+# obj_fillet_box_sphere 9, a frame 1.6e-10 after the first creation; obj_revolved_sphere 32.)
 KNOWN_FAILURES = {
-    ("obj_reverse", 1): _ITEM3,
-    ("obj_fillet_box_sphere", 9): _F1,
-    ("obj_revolved_sphere", 32): _F9,
     ("obj_fused_block_torus", 44): _F9,
 }
 

@@ -144,6 +144,16 @@ class ObjectTruth:
 
         kinds = (Part.Plane, Part.Cylinder, Part.Sphere, Part.Cone, Part.Toroid)
         self.analytic = all(isinstance(f.Surface, kinds) for f in list(sc.shape_a.Faces) + list(sc.shape_b.Faces))
+        # A ball (one spherical face, whole): its shell's distance from A's is the distance of
+        # its centre from A's shell less its radius, a point-to-shape distance, which
+        # BRepExtrema gets right where its shell-to-shell one does not (it called a ball and a
+        # plane face 1.5e-4 apart where they were 1e-15 apart: obj_plate_sphere_poles:25).
+        self.ball = None
+        faces_b = sc.shape_b.Faces
+        if len(faces_b) == 1 and isinstance(faces_b[0].Surface, Part.Sphere) and faces_b[0].Area > (
+                1 - 1e-9) * 4 * math.pi * faces_b[0].Surface.Radius ** 2:
+            c = faces_b[0].Surface.Center
+            self.ball = (np.array([c.x, c.y, c.z]), faces_b[0].Surface.Radius)
         self.d_evals = 0
         self.common_evals = 0
 
@@ -166,6 +176,12 @@ class ObjectTruth:
 
     def distance(self, t):
         self.d_evals += 1
+        if self.ball is not None:
+            import FreeCAD
+            import Part
+
+            c = _apply(*self.sc.relative(t), self.ball[0][None, :])[0]
+            return max(0.0, self.a_shell.distToShape(Part.Vertex(FreeCAD.Vector(*c)))[0] - self.ball[1])
         return self.a_shell.distToShape(self.b_at(t))[0]
 
     def overlap(self, t):

@@ -44,13 +44,14 @@ def _faces_of_list(items, what):
 
 
 def is_object(shape):
-    """True for what the object form takes: a list or tuple of faces, or a Part.Shape with more
-    than one face (a single face keeps the two-face Tracker)."""
+    """True for what the object form takes: a list or tuple of faces, or a Part.Shape that is
+    not a lone face (a solid, shell or compound, even of one face: `Part.makeSphere` is a solid
+    of one face, and a ball is an object). A Part.Face keeps the two-face Tracker."""
     import Part
 
     if isinstance(shape, (list, tuple)):
         return True
-    return isinstance(shape, Part.Shape) and not shape.isNull() and shape.ShapeType != "Face" and len(shape.Faces) > 1
+    return isinstance(shape, Part.Shape) and not shape.isNull() and shape.ShapeType != "Face" and len(shape.Faces) > 0
 
 
 def _shape_of(shape, what):

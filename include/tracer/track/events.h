@@ -23,7 +23,17 @@ double timeOffsetForRadius(const IntersectionPair& pair, const TransitionPoint& 
 // A new loop born at an extremum: at time t (on the side of p where the loop exists) a point
 // of the osculating quadric's contour (Algorithm 3's map), refined, then marched round with
 // steps fitted to the loop's size. Throws NotConverged when the loop cannot be built.
+// Where the march fails (so close to p that the surfaces are nearly tangent along the whole
+// loop), the loop is quadricLoop's.
 Loop createLoop(const IntersectionPair& pair, const TransitionPoint& p, double t, const MarchOptions& march);
+
+// The new loop at time t (on the side of extremum p where it exists) as `samples` points of
+// the osculating quadric's contour, each refined onto the exact intersection in the plane
+// through p that holds the common normal and the point's direction (so their order is the
+// contour's). Valid while the loop is small against the curvatures (the contour is then
+// star-shaped about p). Throws NotConverged where a point does not refine.
+Loop quadricLoop(const IntersectionPair& pair, const TransitionPoint& p, double t, double tolerance,
+                 int samples = 32);
 
 // Removes the loop that shrinks into p: the one whose samples all lie within `radius` of it.
 // Returns false (nothing removed) when there is none.

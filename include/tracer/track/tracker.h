@@ -144,6 +144,12 @@ struct TrackStats {
   // Edges found lying on the other face at one instant (boundary_transition.h, EdgeContact),
   // applied as degenerate contacts (the curves seeded afresh after them).
   int edgeContacts = 0;
+  // Frames within an event's offset on its loop's side (just after a creation, just before an
+  // annihilation), whose loop is the quadric's contour (Tracker::curvesNearExtremum).
+  int nearEventFrames = 0;
+  // Frames at an event's very time made from the curves just after it, refined back to that
+  // time (Tracker::curvesRefinedBack: a degenerate contact, a re-join that failed).
+  int refinedBackFrames = 0;
   SeedReport seed;
   // Fallbacks (each the exception, not the rule): events applied by seeding afresh after
   // their surgery failed; surgeries that succeeded on a later, closer try; evolutions
@@ -244,6 +250,21 @@ class Tracker {
   bool curvesAtEvents(const std::vector<const TransitionPoint*>& interior,
                       const std::vector<const BoundaryPoint*>& boundary, double offset,
                       std::vector<Loop> loops, double t, double te, TrackStats& st, Frame& out) const;
+  // The curves at a frame time tf within the surgery offset of the extremum p, on the side
+  // where its loop exists (just after a creation, just before an annihilation), from the loops
+  // at t (the offset before p): the others evolved to tf, p's own loop (taken out where it is
+  // there) made anew as the quadric's contour at tf (quadricLoop). So small a loop has the
+  // surfaces nearly tangent all along it, where neither a march nor the evolution follows it.
+  // False where that cannot be made.
+  // The curves at an event's very time te, where curvesAtEvents cannot make them (a degenerate
+  // contact, whose local picture is not known; a re-join that fails): the curves just after
+  // the event (`loops` at t) refined back onto the intersection at te, sample by sample, the
+  // ends of segments on their boundary curves. False where a sample does not refine, moves
+  // by more than the largest spacing, or two curves come to lie on each other (a contact along
+  // a curve, whose two curves after it are one before).
+  bool curvesRefinedBack(std::vector<Loop> loops, double t, double te, Frame& out) const;
+  bool curvesNearExtremum(const TransitionPoint& p, double offset, std::vector<Loop> loops, double t, double tf,
+                          TrackStats& st, Frame& out) const;
   // Applies the event at p: loops at t = p.t - dir offset on entry, at p.t + dir offset on exit.
   Event applyEvent(const TransitionPoint& p, double offset, std::vector<Loop>& loops, double& t,
                    double& h, TrackStats& st) const;

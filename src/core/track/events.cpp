@@ -79,8 +79,54 @@ Loop createLoop(const IntersectionPair& pair, const TransitionPoint& p, double t
   const LocalScale sc = localScale(pair, p, dt);
   local.spacing.maxSpacing = std::min(march.spacing.maxSpacing, sc.minRadius / 3);
   local.spacing.minSpacing = std::min(march.spacing.minSpacing, local.spacing.maxSpacing / 10);
-  Loop loop = marchCurve(pair, t, q, local);
-  if (!loop.closed) throw NotConverged("createLoop: the new curve is not closed");
+  try {
+    Loop loop = marchCurve(pair, t, q, local);
+    if (loop.closed) return loop;
+  } catch (const NotConverged&) {
+  }
+  // Too close to the transition for a march (its predictor along N x N^ is ill-conditioned
+  // where the surfaces are nearly tangent all along the loop): the contour point by point.
+  return quadricLoop(pair, p, t, march.tolerance);
+}
+
+Loop quadricLoop(const IntersectionPair& pair, const TransitionPoint& p, double t, double tolerance,
+                 int samples) {
+  // Written here: no library refines a contour of an osculating quadric onto an intersection.
+  const double dt = t - p.t;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(0.5 * (p.hessian + p.hessian.transpose()));
+  const Vec2 l = eig.eigenvalues();
+  if (!(l(0) * dt > 0 && l(1) * dt > 0))
+    throw NotConverged("quadricLoop: the transition's contour at this time is not an ellipse");
+  const Vec2 a(std::sqrt(2 * dt / l(0)), std::sqrt(2 * dt / l(1)));
+  // 3D images of the semi-axes: in the pole's tangent frame, else through A's tangent map.
+  auto image = [&](const Vec2& ds) -> Vec3 {
+    if (p.poleSide >= 0) return p.frame * ds;
+    const DeformedD1 x = pair.a().d1(p.s, p.t);
+    return x.X0 * ds.x() + x.X1 * ds.y();
+  };
+  const Vec3 w0 = image(a(0) * eig.eigenvectors().col(0));
+  const Vec3 w1 = image(a(1) * eig.eigenvectors().col(1));
+  const Vec3 n = w0.cross(w1).normalized();
+  Loop loop;
+  loop.closed = true;
+  for (int k = 0; k < samples; ++k) {
+    const double th = 2 * M_PI * k / samples;
+    const Vec2 v = a(0) * std::cos(th) * eig.eigenvectors().col(0) + a(1) * std::sin(th) * eig.eigenvectors().col(1);
+    const Vec3 w = image(v);
+    Sample q;
+    if (p.poleSide >= 0) {
+      q = poleOffsetSample(pair, p, w, t);
+    } else {
+      q.s = pair.a().base().wrap(p.s + v);
+      q.sh = pair.b().base().wrap(p.sh + p.sigma * v);
+    }
+    // On the half-plane through the point that holds the normal and w: one crossing of the loop.
+    const Vec3 across = n.cross(w).normalized();
+    if (!pair.refineOnPlane(q, t, p.point, across, tolerance, 30).converged || !((q.p - p.point).dot(w) > 0))
+      throw NotConverged("quadricLoop: a point of the new loop does not refine onto the intersection");
+    if (q.tangent.dot(across) < 0) q.tangent = -q.tangent;  // along increasing angle
+    loop.samples.push_back(q);
+  }
   return loop;
 }
 

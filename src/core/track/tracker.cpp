@@ -284,10 +284,20 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
     return result;
   }
   // The offset dt_p of each event: from the surgery radius, then small enough that no frame,
-  // no other event and no end of the run falls within it.
+  // no other event and no end of the run falls within it. A loop born just before a frame is
+  // born at the frame's own time (no evolution of a loop so small that the surfaces are nearly
+  // tangent all along it, which stalls: createLoop falls back to the quadric's contour there).
   const double radius = options_.eventRadius * pair_->size();
   // Events within this fraction of the range of each other are simultaneous.
   constexpr double kSimultaneous = 1e-8;
+  // An interior extremum's loop exists on one side of it in time: +1 after it (a creation in
+  // the run's direction), -1 before it (an annihilation); 0 for the other events.
+  auto loopSide = [&](const Scheduled& e) {
+    if (e.boundary) return 0.0;
+    const TransitionType type = result.transitions[e.index].type;
+    if (type != TransitionType::Minimum && type != TransitionType::Maximum) return 0.0;
+    return (type == TransitionType::Minimum) == (dir > 0) ? 1.0 : -1.0;
+  };
   // (Events first..last form the group being applied: they do not limit each other.)
   auto offsetFor = [&](size_t k, size_t first, size_t last) {
     const Scheduled& e = events[k];
@@ -302,7 +312,12 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
       const double gap = std::abs(other - e.t);
       if (gap > atEvent) d = std::min(d, fraction * gap);
     };
-    for (double f : times) limit(f, 0.5);
+    // Frames on an extremum's loop side within its offset do not limit it: curvesNearExtremum
+    // makes them.
+    const double side = loopSide(e);
+    const double unlimited = d;
+    for (double f : times)
+      if (!(side * dir * (f - e.t) > 0 && std::abs(f - e.t) <= unlimited)) limit(f, 0.5);
     for (size_t q = 0; q < events.size(); ++q)
       if (q < first || q > last) limit(events[q].t, 0.4);
     limit(t0_, 0.5);
@@ -401,7 +416,7 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
   // Applies events[first..last]: by surgery, then closer to the event (1/8 and 1/64 of the
   // offset: a surgery disk 2.8 and 8 times smaller, which other arcs near the point leave) where
   // that fails or leaves a count its kinds do not explain, else by seeding afresh after it.
-  auto applyGroup = [&](size_t first, size_t last, size_t degenerate) {
+  auto applyGroupSurgery = [&](size_t first, size_t last, size_t degenerate, std::vector<int>& pending) {
     std::vector<const TransitionPoint*> interior;
     std::vector<const BoundaryPoint*> boundary;
     for (size_t k = first; k <= last; ++k) {
@@ -434,7 +449,29 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
         note("frame at an event's time t=" + std::to_string(times[fi]) + ": " + *failure);
         f.verified = false;
       }
-      if (f.verified) atEvents[fi] = std::move(f);  // else the frame shows the curves after it, unverified
+      if (f.verified)
+        atEvents[fi] = std::move(f);
+      else
+        pending.push_back(fi);  // made from the curves after the group, when it is applied
+    }
+    // Frames within the offset of a lone extremum, on its loop's side: the loop there is made
+    // from the quadric's contour at their own times.
+    if (first == last && degenerate > last && loopSide(events[first]) != 0) {
+      const double side = loopSide(events[first]);
+      const TransitionPoint& p = result.transitions[events[first].index];
+      for (int fi = 0; fi < total; ++fi) {
+        const double gap = dir * (times[fi] - p.t);
+        if (!(side * gap > atEvent && std::abs(gap) <= offset)) continue;
+        Frame f;
+        const auto failure = failureOf([&] {
+          f.verified = curvesNearExtremum(p, offset, loops, t, times[fi], st, f);
+        }, true);
+        if (failure) note("frame near an event at t=" + std::to_string(times[fi]) + ": " + *failure);
+        if (!failure && f.verified) {
+          ++st.nearEventFrames;
+          atEvents[fi] = std::move(f);
+        }
+      }
     }
     const int before = static_cast<int>(loops.size());
     if (apex && first == last) {
@@ -526,9 +563,34 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
     result.events.insert(result.events.end(), made.begin(), made.end());
   };
 
+  // Event k is applied before frame i: it falls before it, or it is an annihilation whose
+  // loop's last moments hold the frame (made by curvesNearExtremum when it is applied).
+  auto due = [&](size_t k, int i) {
+    const double gap = dir * (events[k].t - times[i]);
+    return gap <= atEvent || (loopSide(events[k]) < 0 && gap <= offsetFor(k, k, k));
+  };
+  // A group, then its frames at its very time that curvesAtEvents could not make: the curves
+  // after it refined back to that time, else those curves as they are, not vouched for.
+  auto applyGroup = [&](size_t first, size_t last, size_t degenerate) {
+    std::vector<int> pending;
+    applyGroupSurgery(first, last, degenerate, pending);
+    for (int fi : pending) {
+      Frame f;
+      const auto failure = failureOf([&] { f.verified = curvesRefinedBack(loops, t, times[fi], f); }, true);
+      if (failure || !f.verified) {
+        f = Frame();
+        f.loops = loops;
+        f.sampleTime = t;
+        f.verified = false;
+      } else {
+        ++st.refinedBackFrames;
+      }
+      atEvents[fi] = std::move(f);
+    }
+  };
   size_t next = 0;
   for (int i = 0; i < total; ++i) {
-    while (next < events.size() && dir * (events[next].t - times[i]) <= atEvent) {
+    while (next < events.size() && due(next, i)) {
       // Boundary events at (nearly) the same time, as symmetric faces give, are applied as one
       // group: one cut around all points, one evolution across, one re-join.
       size_t last = next;
@@ -569,7 +631,7 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
     }
     int j = i;
     while (j + 1 < total && j - i + 1 < kFramesPerEvolution &&
-           !(next < events.size() && dir * (events[next].t - times[j + 1]) <= atEvent))
+           !(next < events.size() && due(next, j + 1)))
       ++j;
     advanceFrames(i, j);
     i = j;

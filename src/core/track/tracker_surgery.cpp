@@ -441,6 +441,64 @@ bool Tracker::curvesAtEvents(const std::vector<const TransitionPoint*>& interior
   return true;
 }
 
+namespace {
+// Below this sine of the angle between the normals, a refined sample lies on a tangential
+// contact (curvesRefinedBack).
+constexpr double kTangentialSine = 1e-3;
+}  // namespace
+
+bool Tracker::curvesRefinedBack(std::vector<Loop> loops, double t, double te, Frame& out) const {
+  (void)t;
+  const double tol = 0.1 * options_.tolerance;
+  const double jump = options_.spacing.maxSpacing * pair_->size();
+  for (Loop& l : loops) {
+    for (size_t k = 0; k < l.samples.size(); ++k) {
+      Sample& q = l.samples[k];
+      const Vec3 from = q.p;
+      const bool end = !l.closed && (k == 0 || k + 1 == l.samples.size());
+      const CurveEnd* e = end ? &l.ends[k == 0 ? 0 : 1] : nullptr;
+      const bool ok = e && e->onBoundary() ? solveEnd(*pair_, te, *e, q, tol)
+                                           : pair_->refine(q, te, tol, 20).converged;
+      if (!ok || (q.p - from).norm() > jump) return false;
+      // On a tangential contact (the surfaces share their tangent plane there) the sample
+      // only reaches the tolerance band, anywhere across the contact: no curve to vouch for.
+      const Vec3 na = pair_->a().d1(q.s, te).normal().normalized();
+      const Vec3 nb = pair_->b().d1(q.sh, te).normal().normalized();
+      if (!(na.cross(nb).norm() > kTangentialSine)) return false;
+    }
+    if (!resampleLoop(*pair_, te, options_.spacing, tol, l)) return false;
+  }
+  // Two curves on each other: the contact's single curve, seen twice.
+  const double apart = 10 * options_.tolerance;
+  for (size_t i = 0; i < loops.size(); ++i)
+    for (size_t j = i + 1; j < loops.size(); ++j)
+      for (const Sample& a : loops[i].samples)
+        for (const Sample& b : loops[j].samples)
+          if ((a.p - b.p).norm() <= apart) return false;
+  out.loops = std::move(loops);
+  out.sampleTime = te;
+  return true;
+}
+
+bool Tracker::curvesNearExtremum(const TransitionPoint& p, double offset, std::vector<Loop> loops, double t,
+                                 double tf, TrackStats& st, Frame& out) const {
+  const double tol = 0.1 * options_.tolerance;
+  removeLoopAround(loops, p.point, 3 * localScale(*pair_, p, offset).radius);  // an annihilation's
+  double h = maxStep_;
+  evolve(loops, t, tf, h, st, p.t);
+  Loop born;
+  try {
+    born = quadricLoop(*pair_, p, tf, tol);
+  } catch (const NotConverged&) {
+    return false;
+  }
+  if (!resampleLoop(*pair_, tf, options_.spacing, tol, born)) return false;
+  loops.push_back(std::move(born));
+  out.loops = std::move(loops);
+  out.sampleTime = tf;
+  return true;
+}
+
 std::vector<Event> Tracker::eventsWithoutSurgery(const std::vector<const TransitionPoint*>& interior,
                                                  const std::vector<const BoundaryPoint*>& boundary,
                                                  double offset, int before, int after) const {
