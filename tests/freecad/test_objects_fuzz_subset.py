@@ -216,13 +216,11 @@ def _problems(r):
 # Scenarios of the subset that fail on the known tracker bugs of issue 24, each with the bug
 # (build/objects_fuzz_findings.md has the reproductions): an unexpected success fails the
 # run, so a fix removes its line here.
-_F9 = ("issue 24, findings F9: a curve missed at a frame that is no event's time, the frame verified "
-       "(a torus turned beside a fused block)")
-# (Fixed, and no longer marked: obj_reverse 1, a frame at a degenerate edge contact's very time;
-# obj_fillet_box_sphere 9, a frame 1.6e-10 after the first creation; obj_revolved_sphere 32.)
-KNOWN_FAILURES = {
-    ("obj_fused_block_torus", 44): _F9,
-}
+# Expected failures, each with its bug: none left. (Fixed, and no longer marked: obj_reverse 1, a
+# frame at a degenerate edge contact's very time; obj_fillet_box_sphere 9, a frame 1.6e-10 after
+# the first creation; obj_revolved_sphere 32; obj_fused_block_torus 44, a segment lying wholly in
+# a boundary tangency's surgery disk, lost and its loss called a merge.)
+KNOWN_FAILURES = {}
 
 ObjectFuzzSubset = harness.subset_case("ObjectFuzzSubset", harness.OBJECT_SUBSET, _problems, KNOWN_FAILURES, PROFILE,
                                        "objects_fuzz_subset", summary_objects_table,

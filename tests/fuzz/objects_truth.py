@@ -486,11 +486,7 @@ def check_object_scenario(sc):
 
     def track():
         fa, fb = sc.fields()
-        a, b = sc.shape_a, sc.shape_b
-        if len(a.Faces) == 1 and len(b.Faces) == 1:
-            # Two one-face solids (a revolved knob and a sphere) would get the two-face
-            # Tracker (no wires, no first contact): the object form takes lists of faces.
-            a, b = list(a.Faces), list(b.Faces)
+        a, b = sc.shape_a, sc.shape_b  # (solids of one face too take the object form)
         tr = Tracer.Tracker(a, b, fieldA=fa, fieldB=fb, t0=sc.t0, t1=sc.t1, tolerance=sc.tolerance)
         return tr.run(times=times)
 
@@ -530,6 +526,24 @@ def check_object_scenario(sc):
             if after and not before:
                 fcr["ok"] = True
                 fcr["note"] = "the truth's scan stepped over this contact (witnessed at Tracer's time +- 2e-7)"
+            elif res.first_contact_point is not None:
+                # A touch leaves no common volume to witness it: Tracer's contact point lies on
+                # both shells at Tracer's time (point-to-shape distances, which BRepExtrema gets
+                # right where its shell-to-shell distance of B-spline faces is off by 1e-5).
+                import Part
+
+                Ra, oa = sc.motion_a.rigid(tracer_fc)  # into A's frame, where b_at puts B
+                q = res.first_contact_point
+                p = _to_local(Ra, oa, np.array([[q.x, q.y, q.z]]))[0]
+                import FreeCAD
+
+                v = Part.Vertex(FreeCAD.Vector(*p))
+                da = truth.a_shell.distToShape(v)[0]
+                db = truth.b_at(tracer_fc).distToShape(v)[0]
+                fcr["point_witness"] = [da, db]
+                if max(da, db) <= tol:
+                    fcr["ok"] = True
+                    fcr["note"] = "Tracer's contact point lies on both shells at its time (the truth's distance was off)"
     out["first_contact"] = fcr
 
     check_a = _SurfaceCheck(sc.shape_a, tol)

@@ -258,11 +258,13 @@ class Tracker {
   // False where that cannot be made.
   // The curves at an event's very time te, where curvesAtEvents cannot make them (a degenerate
   // contact, whose local picture is not known; a re-join that fails): the curves just after
-  // the event (`loops` at t) refined back onto the intersection at te, sample by sample, the
-  // ends of segments on their boundary curves. False where a sample does not refine, moves
-  // by more than the largest spacing, or two curves come to lie on each other (a contact along
-  // a curve, whose two curves after it are one before).
-  bool curvesRefinedBack(std::vector<Loop> loops, double t, double te, Frame& out) const;
+  // the event (`loops`) refined back onto the intersection at te, sample by sample, the ends
+  // of segments on their boundary curves. With `contact` (the group holds a degenerate
+  // contact), a curve drawn back onto a tangential contact gives its samples to out.points:
+  // the contact set at te, whose curves after it are born there. False where a sample does
+  // not refine or moves by more than the largest spacing, where two curves come to lie on
+  // each other, or where a curve turns tangential without `contact`.
+  bool curvesRefinedBack(std::vector<Loop> loops, double te, bool contact, Frame& out) const;
   bool curvesNearExtremum(const TransitionPoint& p, double offset, std::vector<Loop> loops, double t, double tf,
                           TrackStats& st, Frame& out) const;
   // Applies the event at p: loops at t = p.t - dir offset on entry, at p.t + dir offset on exit.

@@ -79,9 +79,17 @@ Loop createLoop(const IntersectionPair& pair, const TransitionPoint& p, double t
   const LocalScale sc = localScale(pair, p, dt);
   local.spacing.maxSpacing = std::min(march.spacing.maxSpacing, sc.minRadius / 3);
   local.spacing.minSpacing = std::min(march.spacing.minSpacing, local.spacing.maxSpacing / 10);
+  // The new loop stays within a few radii of its contour round p: a march that went further
+  // (its first sample refined onto another curve nearby) traced that curve, which would be
+  // tracked twice (obj_revolved_sphere:37 of the harness: a create beside a long loop).
+  const double reach = 4 * sc.radius + 10 * march.tolerance;
+  auto nearP = [&](const Loop& l) {
+    return std::all_of(l.samples.begin(), l.samples.end(),
+                       [&](const Sample& x) { return (x.p - p.point).norm() <= reach; });
+  };
   try {
     Loop loop = marchCurve(pair, t, q, local);
-    if (loop.closed) return loop;
+    if (loop.closed && nearP(loop)) return loop;
   } catch (const NotConverged&) {
   }
   // Too close to the transition for a march (its predictor along N x N^ is ill-conditioned
@@ -122,8 +130,9 @@ Loop quadricLoop(const IntersectionPair& pair, const TransitionPoint& p, double 
     }
     // On the half-plane through the point that holds the normal and w: one crossing of the loop.
     const Vec3 across = n.cross(w).normalized();
-    if (!pair.refineOnPlane(q, t, p.point, across, tolerance, 30).converged || !((q.p - p.point).dot(w) > 0))
-      throw NotConverged("quadricLoop: a point of the new loop does not refine onto the intersection");
+    if (!pair.refineOnPlane(q, t, p.point, across, tolerance, 30).converged || !((q.p - p.point).dot(w) > 0) ||
+        (q.p - p.point).norm() > 4 * w.norm() + 10 * tolerance)
+      throw NotConverged("quadricLoop: a point of the new loop does not refine onto the intersection near it");
     if (q.tangent.dot(across) < 0) q.tangent = -q.tangent;  // along increasing angle
     loop.samples.push_back(q);
   }

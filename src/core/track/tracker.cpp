@@ -576,7 +576,9 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
     applyGroupSurgery(first, last, degenerate, pending);
     for (int fi : pending) {
       Frame f;
-      const auto failure = failureOf([&] { f.verified = curvesRefinedBack(loops, t, times[fi], f); }, true);
+      const auto failure = failureOf([&] {
+        f.verified = curvesRefinedBack(loops, times[fi], degenerate <= last, f);
+      }, true);
       if (failure || !f.verified) {
         f = Frame();
         f.loops = loops;

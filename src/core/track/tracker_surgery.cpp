@@ -270,15 +270,22 @@ std::vector<Event> Tracker::applyBoundaryEvents(const std::vector<const Boundary
     } else if (endsAfter == 2) {
       e.kind = fromLoop ? "loop_opens" : "boundary_split";
     } else {
-      // A merge closes a segment when the two ends were one segment's and the curve through
-      // the point is now closed.
-      bool closes = near.size() == 1 && !fromLoop;
-      if (closes) {
-        closes = false;
-        for (const Loop& l : joined)
-          for (const Sample& q : l.samples)
-            if ((q.p - p.point).norm() <= disks[k].radius) closes = l.closed;
-      }
+      // Two ends of one segment meeting close it; the ends of two segments merge them. The
+      // kind comes from the curves before the event, not from what the re-join made: a re-join
+      // that lost the curve (its arc through the disk wandering off where the point is close to
+      // a saddle outside the face) then leaves a count the kind does not explain, and the
+      // surgery is tried again closer to the event (it used to be called a merge, which the
+      // lost curve "explained").
+      // (The curves that reach the disk, not only those cut there: a segment lying wholly in
+      // the disk leaves no piece.)
+      int reaching = 0;
+      bool loopReaching = false;
+      for (size_t o = 0; o < touches[k].size(); ++o)
+        if (touches[k][o]) {
+          ++reaching;
+          loopReaching = loopReaching || wasClosed[o];
+        }
+      const bool closes = reaching == 1 && !loopReaching;
       e.kind = closes ? "segment_closes" : "boundary_merge";
     }
     events.push_back(e);
@@ -445,37 +452,49 @@ namespace {
 // Below this sine of the angle between the normals, a refined sample lies on a tangential
 // contact (curvesRefinedBack).
 constexpr double kTangentialSine = 1e-3;
+// Points a curve drawn back onto a contact set gives the frame at most (curvesRefinedBack).
+constexpr size_t kContactPoints = 32;
 }  // namespace
 
-bool Tracker::curvesRefinedBack(std::vector<Loop> loops, double t, double te, Frame& out) const {
-  (void)t;
+bool Tracker::curvesRefinedBack(std::vector<Loop> loops, double te, bool contact, Frame& out) const {
   const double tol = 0.1 * options_.tolerance;
   const double jump = options_.spacing.maxSpacing * pair_->size();
+  std::vector<Loop> kept;
   for (Loop& l : loops) {
+    bool tangential = false;
     for (size_t k = 0; k < l.samples.size(); ++k) {
       Sample& q = l.samples[k];
       const Vec3 from = q.p;
       const bool end = !l.closed && (k == 0 || k + 1 == l.samples.size());
       const CurveEnd* e = end ? &l.ends[k == 0 ? 0 : 1] : nullptr;
       const bool ok = e && e->onBoundary() ? solveEnd(*pair_, te, *e, q, tol)
-                                           : pair_->refine(q, te, tol, 20).converged;
+                                           : pair_->refine(q, te, tol, 30).converged;
       if (!ok || (q.p - from).norm() > jump) return false;
       // On a tangential contact (the surfaces share their tangent plane there) the sample
       // only reaches the tolerance band, anywhere across the contact: no curve to vouch for.
       const Vec3 na = pair_->a().d1(q.s, te).normal().normalized();
       const Vec3 nb = pair_->b().d1(q.sh, te).normal().normalized();
-      if (!(na.cross(nb).norm() > kTangentialSine)) return false;
+      tangential = tangential || !(na.cross(nb).norm() > kTangentialSine);
+    }
+    if (tangential) {
+      // A curve after a contact along a curve or an area, drawn back onto the contact: its
+      // samples are points of the contact set (on both surfaces), not a curve.
+      if (!contact) return false;
+      const size_t step = std::max<size_t>(1, l.samples.size() / kContactPoints);
+      for (size_t k = 0; k < l.samples.size(); k += step) out.points.push_back(l.samples[k].p);
+      continue;
     }
     if (!resampleLoop(*pair_, te, options_.spacing, tol, l)) return false;
+    kept.push_back(std::move(l));
   }
   // Two curves on each other: the contact's single curve, seen twice.
   const double apart = 10 * options_.tolerance;
-  for (size_t i = 0; i < loops.size(); ++i)
-    for (size_t j = i + 1; j < loops.size(); ++j)
-      for (const Sample& a : loops[i].samples)
-        for (const Sample& b : loops[j].samples)
+  for (size_t i = 0; i < kept.size(); ++i)
+    for (size_t j = i + 1; j < kept.size(); ++j)
+      for (const Sample& a : kept[i].samples)
+        for (const Sample& b : kept[j].samples)
           if ((a.p - b.p).norm() <= apart) return false;
-  out.loops = std::move(loops);
+  out.loops = std::move(kept);
   out.sampleTime = te;
   return true;
 }

@@ -7,6 +7,8 @@
 // tangencies at the same time: two segments after it).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <Geom_BezierSurface.hxx>
 #include <Geom_CylindricalSurface.hxx>
@@ -157,6 +159,26 @@ TEST(TrackDegenerate, TorusFlatOnPlaneMakesTwoCircles) {
   }
   double worstRel = 0;
   for (const Frame& f : res.frames) {
+    if (std::abs(f.time - TorusFlatOnPlane::contact) < 1e-12) {
+      // At the contact's very time the frame is the contact set: points of the circle of
+      // radius R on the plane, no curve (issue 24, item 3; it used to show the two circles of a
+      // later time). A point within 1e-7 of both surfaces lies within sqrt(2 r 2e-7) of the
+      // circle across it (the tube's height over the plane there), 1e-7 above the plane.
+      EXPECT_TRUE(f.verified);
+      EXPECT_TRUE(f.loops.empty());
+      EXPECT_GE(f.points.size(), 16u);
+      std::vector<double> angles;
+      for (const Vec3& q : f.points) {
+        EXPECT_LE(std::abs(q.z()), 1e-7);
+        EXPECT_LE(std::abs(std::hypot(q.x(), q.y()) - TorusFlatOnPlane::R), std::sqrt(4 * TorusFlatOnPlane::r * 1e-7));
+        angles.push_back(std::atan2(q.y(), q.x()));
+      }
+      std::sort(angles.begin(), angles.end());
+      double gap = angles.empty() ? 2 * M_PI : angles.front() + 2 * M_PI - angles.back();
+      for (size_t k = 1; k < angles.size(); ++k) gap = std::max(gap, angles[k] - angles[k - 1]);
+      EXPECT_LT(gap, M_PI / 4);  // round the whole circle
+      continue;
+    }
     if (f.sampleTime < TorusFlatOnPlane::contact) {
       EXPECT_TRUE(f.loops.empty()) << "t=" << f.time;
       continue;
