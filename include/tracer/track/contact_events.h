@@ -4,11 +4,20 @@
 //
 // Each pair's curve count is carried through its events (+1 for a creation, -1 for an
 // annihilation, the fresh seeds' count for a degenerate event) and set again from its frames at
-// every frame; the total over all pairs is the shapes' curve count. Where a frame's count differs
-// from the carried one (a change no event explained: an evolution that was seeded afresh, an
-// event group whose kinds miscount), a change of contact seen there is reported at the frame's
-// time with `exact` false, and a break of contact (or a touch) the events made since the
-// previous frame that the frame contradicts is dropped.
+// every frame; the total over all pairs is the shapes' curve count. Events at (nearly) one time,
+// in every pair, are taken together: a curve handed from one pair to another (an annihilation
+// in one, a creation in the other) is no break. Where a frame's count differs from the carried
+// one (a change no event explained: an evolution that was seeded afresh, an event group whose
+// kinds miscount, as where a curve passes a face's corner from one pair to another), a break of
+// contact (or a touch) the events made since the previous frame that the frame contradicts is
+// dropped, and a change of contact the frame shows that no event made is put at an event since
+// the previous frame that could have made it: for an end the last one that removes a curve, for
+// a begin the first one that adds one, at its time and point, `exact` true (a pair's events
+// before a frame holding its creation's or annihilation's point count too: that frame set no
+// count). Only where there is none is it reported at the frame's time with `exact` false. The
+// frames confirm that the contact changed between them, not which event changed it: the event
+// taken is the likeliest (the last curve to die, the first to be born), and one whose kind
+// changes no count (a 'vertex_jump' that was in fact the death at a corner) is never taken.
 //
 // Contact is the surfaces meeting: a shape lying wholly inside the other (a sphere deep in a box)
 // has no intersection curves and is not in contact by this measure.
@@ -27,7 +36,7 @@ struct ContactEvent {
   Vec3 point = Vec3::Zero();  // where the first curve is born (begin) or the last one dies (end)
   int pair = -1;         // the face pair whose event it is (-1: seen at a frame, or at t0)
   int event = -1;        // the index of that event in the pair's events
-  bool exact = true;     // false: no event explains it; `time` is the frame's where it was seen
+  bool exact = true;     // false: no event could have made it; `time` is the frame's where it was seen
 };
 
 struct ContactInterval {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace tracer {
 
@@ -83,13 +84,21 @@ ContactSummary contactEvents(const std::vector<const TrackResult*>& pairs, const
     inContact = false;
   };
 
+  // Which events may date a change of contact that a frame shows: the events of pair p from
+  // since[p] on came after the last frame that set p's count (a frame holding a creation's or
+  // annihilation's point sets none), and those from changed on after the last change of contact.
+  std::vector<size_t> since(pairs.size(), 0);
+  size_t changed = 0;
+
+  // Applies the events up to `limit` (those within atEvent of it included: the tracker puts
+  // them before a frame there), a group of simultaneous ones (in every pair) at a time: a group
+  // changes the contact once, at its first creation (begin) or last annihilation (end).
   size_t next = 0;
-  for (size_t i = 0; i < times.size(); ++i) {
-    while (next < events.size() && dir * (events[next].t - times[i]) <= atEvent) {
-      // Events at (nearly) one time, in every pair, change the contact once.
+  auto apply = [&](double limit) {
+    while (next < events.size() && dir * (events[next].t - limit) <= atEvent) {
       size_t last = next;
       while (last + 1 < events.size() && std::abs(events[last + 1].t - events[next].t) <= simultaneous &&
-             dir * (events[last + 1].t - times[i]) <= atEvent)
+             dir * (events[last + 1].t - limit) <= atEvent)
         ++last;
       const bool before = total() > 0;
       int firstUp = -1, lastDown = -1;
@@ -107,7 +116,12 @@ ContactSummary contactEvents(const std::vector<const TrackResult*>& pairs, const
         end(e.t, pairs[e.pair]->events[e.index].point, e.pair, e.index, true);
       }
       next = last + 1;
+      if (before != after) changed = next;
     }
+  };
+
+  for (size_t i = 0; i < times.size(); ++i) {
+    apply(times[i]);
     // The frame's own counts: where they differ, the frame is right (it is what is reported).
     bool differs = false;
     for (int p = 0; p < static_cast<int>(pairs.size()); ++p) {
@@ -133,37 +147,56 @@ ContactSummary contactEvents(const std::vector<const TrackResult*>& pairs, const
         open = out.intervals.back();
         out.intervals.pop_back();
         inContact = true;
+        changed = next;
       } else if (last.kind == "contact_begin" && !now) {
         out.events.pop_back();
         inContact = false;
+        changed = next;
         const bool earlier = std::any_of(out.events.begin(), out.events.end(),
                                          [](const ContactEvent& e) { return e.kind == "contact_begin"; });
         if (!earlier && out.intervals.empty()) out.contact = false;
       }
     }
     if (now != inContact) {
-      Vec3 point = Vec3::Zero();
-      for (const TrackResult* r : pairs)
-        if (!r->frames[i].loops.empty() && !r->frames[i].loops.front().samples.empty()) {
-          point = r->frames[i].loops.front().samples.front().p;
-          break;
-        }
-      if (now)
-        begin(times[i], point, -1, -1, false);
-      else
-        end(times[i], point, -1, -1, false);
+      // A change no event made (the kinds miscount, as where a curve passes a face's corner
+      // from one pair to another, and the carried counts drift). If an event since the
+      // previous frame adds a curve (a begin: the first such) or removes one (an end: the
+      // last), the change is taken to be that event's, at its time and point: the frame
+      // confirms that the curves it made or removed are the contact's. Only where none
+      // exists is the frame's time kept, not exact. (The frames cannot tell which event it
+      // was: one that changes no count, such as a 'vertex_jump', is never taken.)
+      int at = -1;
+      for (size_t k = changed; k < next; ++k) {
+        const Timed& e = events[k];
+        if (k < since[e.pair] || (now ? e.change <= 0 : e.change >= 0)) continue;
+        at = static_cast<int>(k);
+        if (now) break;
+      }
+      if (at >= 0) {
+        const Timed& e = events[at];
+        if (now)
+          begin(e.t, pairs[e.pair]->events[e.index].point, e.pair, e.index, true);
+        else
+          end(e.t, pairs[e.pair]->events[e.index].point, e.pair, e.index, true);
+      } else {
+        Vec3 point = Vec3::Zero();
+        for (const TrackResult* r : pairs)
+          if (!r->frames[i].loops.empty() && !r->frames[i].loops.front().samples.empty()) {
+            point = r->frames[i].loops.front().samples.front().p;
+            break;
+          }
+        if (now)
+          begin(times[i], point, -1, -1, false);
+        else
+          end(times[i], point, -1, -1, false);
+      }
+      changed = next;
     }
+    for (int p = 0; p < static_cast<int>(pairs.size()); ++p)
+      if (pairs[p]->frames[i].points.empty()) since[p] = next;
   }
   // Events after the last frame (up to t1).
-  while (next < events.size()) {
-    const bool before = total() > 0;
-    const Timed& e = events[next];
-    count[e.pair] = std::max(0, count[e.pair] + e.change);
-    const bool after = total() > 0;
-    if (!before && after) begin(e.t, pairs[e.pair]->events[e.index].point, e.pair, e.index, true);
-    if (before && !after) end(e.t, pairs[e.pair]->events[e.index].point, e.pair, e.index, true);
-    ++next;
-  }
+  apply(dir * std::numeric_limits<double>::infinity());
   if (inContact) {
     open.end = t1;
     open.toEnd = true;
