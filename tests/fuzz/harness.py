@@ -58,7 +58,10 @@ _SUBSET_SEEDS = {"growing_sphere": (0, 1), "rigid_tool": (0, 1, 3, 4, 6), "morph
 # TrackTracker.CurveAcrossALineWithoutNormalStaysSparse).
 REGRESSIONS = [("bicubic_sheet", 36), ("bspline_sheet", 17), ("rational_sheet", 37), ("bspline_sheet", 46),
                ("revolution_face", 30), ("growing_sphere", 5), ("growing_sphere", 15), ("growing_sphere", 20),
-               ("growing_sphere", 25), ("sweep_face", 48)]
+               ("growing_sphere", 25), ("sweep_face", 48),
+               # A frame at an arc's pass over a cone's apex (2026-12-24): the at-event picture's
+               # disk held the whole arc, which vanished from a verified frame.
+               ("cone_apex", 32)]
 SUBSET = [(family, seed) for family in FAMILIES for seed in _SUBSET_SEEDS.get(family, range(4))]
 SUBSET += [r for r in REGRESSIONS if r not in SUBSET]
 SUBSET = [r for r in SUBSET if r[0] not in OBJECT_FAMILIES]

@@ -416,8 +416,19 @@ bool Tracker::curvesAtEvents(const std::vector<const TransitionPoint*>& interior
     smallest = std::min(smallest, reach);
     if (pointLike) out.points.push_back(p->point);
   }
+  const size_t before = loops.size();
   std::vector<Piece> pieces = cutAround(loops, disks);
   const size_t kept = loops.size();
+  {
+    // A curve wholly inside the disks leaves no piece: only a creation's or an annihilation's
+    // may (its point stands for it); any other would vanish from the picture unseen (an arc
+    // over an apex whose disk holds all of it: cone_apex:32 of the harness).
+    std::vector<int> origins;
+    for (const Piece& q : pieces)
+      if (std::find(origins.begin(), origins.end(), q.origin) == origins.end()) origins.push_back(q.origin);
+    const size_t swallowed = before - kept - origins.size();
+    if (swallowed > out.points.size()) return false;
+  }
   for (const Piece& q : pieces) loops.push_back(q.curve);
   double h = maxStep_;
   const double first = !interior.empty() ? interior.front()->t : boundary.front()->t;
