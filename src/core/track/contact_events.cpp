@@ -94,6 +94,7 @@ ContactSummary contactEvents(const std::vector<const TrackResult*>& pairs, const
   // them before a frame there), a group of simultaneous ones (in every pair) at a time: a group
   // changes the contact once, at its first creation (begin) or last annihilation (end).
   size_t next = 0;
+  size_t touchEnd = 0;  // 1 + the index in out.events of the end of the last touch (0: none)
   auto apply = [&](double limit) {
     while (next < events.size() && dir * (events[next].t - limit) <= atEvent) {
       size_t last = next;
@@ -114,6 +115,20 @@ ContactSummary contactEvents(const std::vector<const TrackResult*>& pairs, const
       } else if (before && !after) {
         const Timed& e = events[lastDown >= 0 ? lastDown : last];
         end(e.t, pairs[e.pair]->events[e.index].point, e.pair, e.index, true);
+      } else if (!before && !after) {
+        // A touch: curves born and gone at one instant (a rounded box's corner balls and its
+        // flat face reaching a plane together: creations and vertex annihilations at one
+        // time), or a contact along a curve or over an area with no curve on either side
+        // (a degenerate event): the shapes meet at that instant.
+        int touch = firstUp;
+        for (size_t k = next; k <= last && touch < 0; ++k)
+          if (pairs[events[k].pair]->events[events[k].index].kind == "degenerate") touch = static_cast<int>(k);
+        if (touch >= 0) {
+          const Timed& e = events[touch];
+          begin(e.t, pairs[e.pair]->events[e.index].point, e.pair, e.index, true);
+          end(e.t, pairs[e.pair]->events[e.index].point, e.pair, e.index, true);
+          touchEnd = out.events.size();  // a frame showing the contact on drops this end
+        }
       }
       next = last + 1;
       if (before != after) changed = next;
@@ -128,6 +143,10 @@ ContactSummary contactEvents(const std::vector<const TrackResult*>& pairs, const
       // A frame at the very time of a creation or annihilation shows the contact point, not a
       // curve: its count is the events' (the carried one).
       if (!pairs[p]->frames[i].points.empty()) continue;
+      // A frame the tracker does not vouch for (its curves seeded afresh after a surgery that
+      // failed, which can miss a curve born a hair's breadth before it) sets no count either:
+      // it does not overrule the events.
+      if (!pairs[p]->frames[i].verified) continue;
       const int c = static_cast<int>(pairs[p]->frames[i].loops.size());
       if (c != count[p]) differs = true;
       count[p] = c;
@@ -140,7 +159,7 @@ ContactSummary contactEvents(const std::vector<const TrackResult*>& pairs, const
     // no break).
     const double previous = i > 0 ? times[i - 1] : t0;
     if (differs && now != inContact && !out.events.empty() && out.events.back().exact &&
-        dir * (out.events.back().time - previous) > 0) {
+        (dir * (out.events.back().time - previous) > 0 || touchEnd == out.events.size())) {
       const ContactEvent last = out.events.back();
       if (last.kind == "contact_end" && now && !out.intervals.empty()) {
         out.events.pop_back();
@@ -193,7 +212,7 @@ ContactSummary contactEvents(const std::vector<const TrackResult*>& pairs, const
       changed = next;
     }
     for (int p = 0; p < static_cast<int>(pairs.size()); ++p)
-      if (pairs[p]->frames[i].points.empty()) since[p] = next;
+      if (pairs[p]->frames[i].points.empty() && pairs[p]->frames[i].verified) since[p] = next;
   }
   // Events after the last frame (up to t1).
   apply(dir * std::numeric_limits<double>::infinity());

@@ -53,6 +53,9 @@ struct Case {
   std::vector<std::pair<double, double>> intervals;  // (begin, end) in the run's order
   int mismatches = 0;  // frames whose counts differ from the carried ones
   int frames = 11;     // frames every 0.1 from the run's start
+  // Frames (pair, time) the tracker did not vouch for, shown without curves (a surgery that
+  // failed a hair's breadth after a creation, its fresh seeding too coarse to find the loop).
+  std::vector<std::pair<int, double>> unvouched;
 };
 
 void PrintTo(const Case& c, std::ostream* os) {
@@ -117,6 +120,10 @@ Built build(const Case& c) {
       for (const Event& e : b.results[p].events)
         if (e.time == t && (e.kind == "create" || e.kind == "annihilate"))
           f.points.push_back(e.point);
+      if (std::find(c.unvouched.begin(), c.unvouched.end(), std::make_pair(p, t)) != c.unvouched.end()) {
+        f.loops.clear();
+        f.verified = false;
+      }
       b.results[p].frames.push_back(f);
     }
   return b;
@@ -314,6 +321,26 @@ std::vector<Case> cases() {
   // As a touch; backward an annihilation of nothing: the count stays 0.
   add(v, scenario("touch_the_frame_contradicts", {{0, {}}}, {{0, "create", 0.52}}), {{}, {}, 1},
       {{}, {}, 0});
+  // A touch: curves born and gone at one instant (a rounded box's corner balls and its flat
+  // face reaching a plane together, obj_fillet_box_rounded_box:19 of the objects harness: its
+  // first contact came 4.8e-3 late, at the next event), or a degenerate contact with no curve
+  // on either side: a zero-length interval at that time.
+  add(v,
+      scenario("touch_of_births_and_deaths_at_one_time", {{0, {}}},
+               {{0, "create", 0.35}, {0, "vertex_annihilate", 0.35}}),
+      {{{kBegin, 0.35, true, 0}, {kEnd, 0.35, true, 0}}, {{0.35, 0.35}}},
+      {{{kBegin, 0.35, true, 1}, {kEnd, 0.35, true, 1}}, {{0.35, 0.35}}});
+  add(v, scenario("touch_of_a_degenerate_contact", {{0, {}}}, {{0, "degenerate", 0.45}}),
+      {{{kBegin, 0.45, true, 0}, {kEnd, 0.45, true, 0}}, {{0.45, 0.45}}},
+      {{{kBegin, 0.45, true, 0}, {kEnd, 0.45, true, 0}}, {{0.45, 0.45}}});
+  // A frame the tracker does not vouch for sets no count: it does not overrule the events (a
+  // frame 8.6e-13 after a creation, unverified and empty, moved the first contact to the next
+  // event: obj_fused_block_torus:43).
+  Case unvouched = scenario("unvouched_frame_does_not_overrule_the_events", {{0, {{0.3, 1}, {0.75, 0}}}},
+                            {{0, "create", 0.3}, {0, "annihilate", 0.75}});
+  unvouched.unvouched = {{0, 0.4}, {0, 0.7}};
+  add(v, unvouched, {{{kBegin, 0.3, true, 0}, {kEnd, 0.75, true, 1}}, {{0.3, 0.75}}},
+      {{{kBegin, 0.75, true, 1}, {kEnd, 0.3, true, 0}}, {{0.75, 0.3}}});
   // Events after the last frame (at 0.8) are grouped as the others: the simultaneous hand-over
   // at 0.85 is no break.
   Case after =
