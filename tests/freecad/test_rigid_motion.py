@@ -52,8 +52,9 @@ class RigidMotionApi(unittest.TestCase):
         # A sphere on the z axis, descending through z = 0 while turning about z: each Chasles
         # screw is about the z axis, so the centre's height is piecewise linear in t.
         times, heights, turns = [0, 0.4, 0.7, 1], [1.5, 0.6, -0.2, -1.5], [0, 50, 120, 200]
-        # (Tilted by 40 degrees about x, so that the sphere's poles never touch the plane first:
-        # a transition exactly at a pole is a known limit of the search.)
+        # (Tilted by 40 degrees about x, so that the sphere touches the plane away from its
+        # poles: the keyframed chain's times are what this checks; poles first are
+        # test_objects' and pole_test's.)
         tilt = FreeCAD.Rotation(FreeCAD.Vector(1, 0, 0), 40)
         keys = [FreeCAD.Placement(FreeCAD.Vector(0, 0, z), FreeCAD.Rotation(FreeCAD.Vector(0, 0, 1), a).multiply(tilt))
                 for z, a in zip(heights, turns)]
