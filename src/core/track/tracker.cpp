@@ -565,9 +565,13 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
 
   // Event k is applied before frame i: it falls before it, or it is an annihilation whose
   // loop's last moments hold the frame (made by curvesNearExtremum when it is applied).
+  std::vector<double> window(events.size(), -1);  // an annihilation's offset, once computed
   auto due = [&](size_t k, int i) {
     const double gap = dir * (events[k].t - times[i]);
-    return gap <= atEvent || (loopSide(events[k]) < 0 && gap <= offsetFor(k, k, k));
+    if (gap <= atEvent) return true;
+    if (loopSide(events[k]) >= 0) return false;
+    if (window[k] < 0) window[k] = offsetFor(k, k, k);
+    return gap <= window[k];
   };
   // A group, then its frames at its very time that curvesAtEvents could not make: the curves
   // after it refined back to that time, else those curves as they are, not vouched for.
