@@ -146,5 +146,10 @@ bool apexCurvePoint(const IntersectionPair& pair, const BoundaryPoint& p, double
 double boundaryOffsetForRadius(const BoundaryPoint& p, double radius);
 // The 3D distance of the ends from p at offset dt (the inverse of the above).
 double boundaryRadius(const BoundaryPoint& p, double dt);
+// How far from p the curves near it reach at offset dt, the disk a surgery or a frame at the
+// event cuts out (2.5 times it): the ends' distance, and at a tangency the arc's depth into
+// the face too (its inward speed over its inward slope); at an apex, three times the offset
+// over the smaller slope (the curves on either side of it).
+double boundaryReach(const BoundaryPoint& p, double dt);
 
 }  // namespace tracer

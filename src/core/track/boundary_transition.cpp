@@ -231,6 +231,15 @@ double boundaryRadius(const BoundaryPoint& p, double dt) {
   return r;
 }
 
+double boundaryReach(const BoundaryPoint& p, double dt) {
+  if (p.kind == BoundaryPointKind::Apex)
+    return 3 * std::abs(dt) / std::max(std::min(std::abs(p.slopes[0]), std::abs(p.slopes[1])), 1e-300);
+  double reach = boundaryRadius(p, dt);
+  if (p.kind == BoundaryPointKind::Tangency)
+    reach = std::max(reach, p.inwardSpeed * std::abs(dt) / std::max(std::abs(p.inwardSlope), 1e-300));
+  return reach;
+}
+
 namespace {
 
 // Newton with a central-difference Jacobian on R(x) = 0, for roots found on approximated

@@ -154,9 +154,7 @@ std::vector<Event> Tracker::applyBoundaryEvents(const std::vector<const Boundary
   std::vector<Disk> disks;
   double smallest = 1e300;
   for (const BoundaryPoint* p : group) {
-    double reach = boundaryRadius(*p, offset);
-    if (p->kind == BoundaryPointKind::Tangency)
-      reach = std::max(reach, p->inwardSpeed * offset / std::max(std::abs(p->inwardSlope), 1e-300));
+    const double reach = boundaryReach(*p, offset);
     disks.push_back({p->point, 2.5 * reach});
     smallest = std::min(smallest, reach);
   }
@@ -404,14 +402,9 @@ bool Tracker::curvesAtEvents(const std::vector<const TransitionPoint*>& interior
     // A segment born or dying on an edge or at a corner, a loop round an apex: their point.
     // Where a curve touches an edge or runs through a corner at te (a boundary split or merge,
     // an end jumping across a corner, arcs over an apex), the curve through the point.
-    double reach = boundaryRadius(*p, offset);
-    bool pointLike = p->slopes[0] * p->slopes[1] > 0;
-    if (p->kind == BoundaryPointKind::Tangency) {
-      reach = std::max(reach, p->inwardSpeed * offset / std::max(std::abs(p->inwardSlope), 1e-300));
-      pointLike = p->curvature * p->inwardSlope > 0;
-    } else if (p->kind == BoundaryPointKind::Apex) {
-      reach = 3 * offset / std::max(std::min(std::abs(p->slopes[0]), std::abs(p->slopes[1])), 1e-300);
-    }
+    const double reach = boundaryReach(*p, offset);
+    const bool pointLike = p->kind == BoundaryPointKind::Tangency ? p->curvature * p->inwardSlope > 0
+                                                                  : p->slopes[0] * p->slopes[1] > 0;
     disks.push_back({p->point, 2.5 * reach});
     smallest = std::min(smallest, reach);
     if (pointLike) out.points.push_back(p->point);
