@@ -250,12 +250,6 @@ class Tracker {
   bool curvesAtEvents(const std::vector<const TransitionPoint*>& interior,
                       const std::vector<const BoundaryPoint*>& boundary, double offset,
                       std::vector<Loop> loops, double t, double te, TrackStats& st, Frame& out) const;
-  // The curves at a frame time tf within the surgery offset of the extremum p, on the side
-  // where its loop exists (just after a creation, just before an annihilation), from the loops
-  // at t (the offset before p): the others evolved to tf, p's own loop (taken out where it is
-  // there) made anew as the quadric's contour at tf (quadricLoop). So small a loop has the
-  // surfaces nearly tangent all along it, where neither a march nor the evolution follows it.
-  // False where that cannot be made.
   // The curves at an event's very time te, where curvesAtEvents cannot make them (a degenerate
   // contact, whose local picture is not known; a re-join that fails): the curves just after
   // the event (`loops`) refined back onto the intersection at te, sample by sample, the ends
@@ -265,6 +259,12 @@ class Tracker {
   // not refine or moves by more than the largest spacing, where two curves come to lie on
   // each other, or where a curve turns tangential without `contact`.
   bool curvesRefinedBack(std::vector<Loop> loops, double te, bool contact, Frame& out) const;
+  // The curves at a frame time tf within the surgery offset of the extremum p, on the side
+  // where its loop exists (just after a creation, just before an annihilation), from the loops
+  // at t (the offset before p): the others evolved to tf, p's own loop (taken out where it is
+  // there) made anew as the quadric's contour at tf (quadricLoop). So small a loop has the
+  // surfaces nearly tangent all along it, where neither a march nor the evolution follows it.
+  // False where that cannot be made.
   bool curvesNearExtremum(const TransitionPoint& p, double offset, std::vector<Loop> loops, double t, double tf,
                           TrackStats& st, Frame& out) const;
   // Applies the event at p: loops at t = p.t - dir offset on entry, at p.t + dir offset on exit.

@@ -103,4 +103,8 @@ std::vector<TransitionPoint> findTransitionPoints(const IntersectionPair& pair, 
 // Throws DegenerateGeometry where T^{0^1^d} = 0 (the relative motion is tangent).
 void classifyTransition(const IntersectionPair& pair, TransitionPoint& p, double degenerateRatio = 1e-8);
 
+// The type a Hessian gives (the signs of its eigenvalues): Degenerate where |det H| is below
+// degenerateRatio |H|^2, else Saddle, Minimum or Maximum.
+TransitionType hessianType(const Eigen::Matrix2d& hessian, double degenerateRatio);
+
 }  // namespace tracer

@@ -14,12 +14,27 @@
 namespace tracer {
 namespace {
 
-// 3D length of a parameter offset ds on A at p (first fundamental form); at a pole point, of
-// the offset ds in p's tangent frame.
-double metricLength(const IntersectionPair& pair, const TransitionPoint& p, const Vec2& ds) {
-  if (p.poleSide >= 0) return (p.frame * ds).norm();
+// The 3D offset of a parameter offset ds on A at p (A's tangent map); at a pole point, of the
+// offset ds in p's tangent frame.
+Vec3 tangentImage(const IntersectionPair& pair, const TransitionPoint& p, const Vec2& ds) {
+  if (p.poleSide >= 0) return p.frame * ds;
   const DeformedD1 x = pair.a().d1(p.s, p.t);
-  return (x.X0 * ds.x() + x.X1 * ds.y()).norm();
+  return x.X0 * ds.x() + x.X1 * ds.y();
+}
+
+// Its length (first fundamental form).
+double metricLength(const IntersectionPair& pair, const TransitionPoint& p, const Vec2& ds) {
+  return tangentImage(pair, p, ds).norm();
+}
+
+// The start, to be refined at time t, of the contour point at parameter offset v from p
+// (Algorithm 3's map: ds = v, ds^ = sigma v; at a pole point, v in its tangent frame, in 3D).
+Sample contourStart(const IntersectionPair& pair, const TransitionPoint& p, const Vec2& v, double t) {
+  if (p.poleSide >= 0) return poleOffsetSample(pair, p, p.frame * v, t);
+  Sample q;
+  q.s = pair.a().base().wrap(p.s + v);
+  q.sh = pair.b().base().wrap(p.sh + p.sigma * v);
+  return q;
 }
 
 // +1 if the sample's tangent points into the face whose boundary curve `end` the sample lies on,
@@ -65,13 +80,7 @@ Loop createLoop(const IntersectionPair& pair, const TransitionPoint& p, double t
   const double lambda = eig.eigenvalues()(k);
   if (!(lambda * dt > 0)) throw NotConverged("createLoop: no loop on this side of the transition point");
   const Vec2 v = std::sqrt(2 * dt / lambda) * eig.eigenvectors().col(k);
-  Sample q;
-  if (p.poleSide >= 0) {
-    q = poleOffsetSample(pair, p, p.frame * v, t);  // v is in the tangent frame there
-  } else {
-    q.s = pair.a().base().wrap(p.s + v);  // Algorithm 3: ds = v, ds^ = sigma v
-    q.sh = pair.b().base().wrap(p.sh + p.sigma * v);
-  }
+  Sample q = contourStart(pair, p, v, t);
   if (!pair.refine(q, t, march.tolerance, 20).converged)
     throw NotConverged("createLoop: the new loop's first sample does not refine onto the intersection");
   // Steps small against the loop (its radius is about |v| in parameters).
@@ -106,28 +115,17 @@ Loop quadricLoop(const IntersectionPair& pair, const TransitionPoint& p, double 
   if (!(l(0) * dt > 0 && l(1) * dt > 0))
     throw NotConverged("quadricLoop: the transition's contour at this time is not an ellipse");
   const Vec2 a(std::sqrt(2 * dt / l(0)), std::sqrt(2 * dt / l(1)));
-  // 3D images of the semi-axes: in the pole's tangent frame, else through A's tangent map.
-  auto image = [&](const Vec2& ds) -> Vec3 {
-    if (p.poleSide >= 0) return p.frame * ds;
-    const DeformedD1 x = pair.a().d1(p.s, p.t);
-    return x.X0 * ds.x() + x.X1 * ds.y();
-  };
-  const Vec3 w0 = image(a(0) * eig.eigenvectors().col(0));
-  const Vec3 w1 = image(a(1) * eig.eigenvectors().col(1));
+  // 3D images of the semi-axes.
+  const Vec3 w0 = tangentImage(pair, p, a(0) * eig.eigenvectors().col(0));
+  const Vec3 w1 = tangentImage(pair, p, a(1) * eig.eigenvectors().col(1));
   const Vec3 n = w0.cross(w1).normalized();
   Loop loop;
   loop.closed = true;
   for (int k = 0; k < samples; ++k) {
     const double th = 2 * M_PI * k / samples;
     const Vec2 v = a(0) * std::cos(th) * eig.eigenvectors().col(0) + a(1) * std::sin(th) * eig.eigenvectors().col(1);
-    const Vec3 w = image(v);
-    Sample q;
-    if (p.poleSide >= 0) {
-      q = poleOffsetSample(pair, p, w, t);
-    } else {
-      q.s = pair.a().base().wrap(p.s + v);
-      q.sh = pair.b().base().wrap(p.sh + p.sigma * v);
-    }
+    const Vec3 w = tangentImage(pair, p, v);
+    Sample q = contourStart(pair, p, v, t);
     // On the half-plane through the point that holds the normal and w: one crossing of the loop.
     const Vec3 across = n.cross(w).normalized();
     if (!pair.refineOnPlane(q, t, p.point, across, tolerance, 30).converged || !((q.p - p.point).dot(w) > 0) ||

@@ -115,13 +115,7 @@ bool addPolePoint(const IntersectionPair& pair, TransitionPoint p, const Vec3& n
   if (!(std::abs(normalSpeed) > 1e-14 * (Ub - Ua).norm())) return false;
   p.hessian = (IIa - IIb) / normalSpeed;
   p.sigma.setZero();
-  const double det = p.hessian.determinant(), norm2 = p.hessian.squaredNorm();
-  if (!(std::abs(det) > degenerateRatio * norm2))
-    p.type = TransitionType::Degenerate;
-  else if (det < 0)
-    p.type = TransitionType::Saddle;
-  else
-    p.type = p.hessian.trace() > 0 ? TransitionType::Minimum : TransitionType::Maximum;
+  p.type = hessianType(p.hessian, degenerateRatio);
   const bool duplicate = std::any_of(points.begin(), points.end(), [&](const TransitionPoint& q) {
     return std::abs(q.t - p.t) <= 1e-9 * range && (q.point - p.point).norm() <= 1e-7 * pair.size();
   });

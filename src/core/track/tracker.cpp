@@ -284,9 +284,9 @@ TrackResult Tracker::run(const std::vector<double>& requested, const ProgressCal
     return result;
   }
   // The offset dt_p of each event: from the surgery radius, then small enough that no frame,
-  // no other event and no end of the run falls within it. A loop born just before a frame is
-  // born at the frame's own time (no evolution of a loop so small that the surfaces are nearly
-  // tangent all along it, which stalls: createLoop falls back to the quadric's contour there).
+  // no other event and no end of the run falls within it (but the frames on an extremum's loop
+  // side, which curvesNearExtremum makes at their own times: a loop that small, the surfaces
+  // nearly tangent all along it, would stall the evolution to them).
   const double radius = options_.eventRadius * pair_->size();
   // Events within this fraction of the range of each other are simultaneous.
   constexpr double kSimultaneous = 1e-8;

@@ -110,14 +110,15 @@ void classifyTransition(const IntersectionPair& pair, TransitionPoint& p, double
       p.hessian(i, j) = h / T01d;
     }
   }
-  const double det = p.hessian.determinant(), scale = p.hessian.squaredNorm();
-  if (!(std::abs(det) > degenerateRatio * scale))
-    p.type = TransitionType::Degenerate;
-  else if (det < 0)
-    p.type = TransitionType::Saddle;
-  else
-    p.type = p.hessian.trace() > 0 ? TransitionType::Minimum : TransitionType::Maximum;
+  p.type = hessianType(p.hessian, degenerateRatio);
   p.point = 0.5 * (x.X + y.X);
+}
+
+TransitionType hessianType(const Eigen::Matrix2d& hessian, double degenerateRatio) {
+  const double det = hessian.determinant(), scale = hessian.squaredNorm();
+  if (!(std::abs(det) > degenerateRatio * scale)) return TransitionType::Degenerate;
+  if (det < 0) return TransitionType::Saddle;
+  return hessian.trace() > 0 ? TransitionType::Minimum : TransitionType::Maximum;
 }
 
 namespace {
