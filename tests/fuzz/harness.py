@@ -69,8 +69,8 @@ SUBSET = [r for r in SUBSET if r[0] not in OBJECT_FAMILIES]
 # of every object family that run within 6 s of CPU (tracker and truth) and never timed out
 # in the full run of 2026-12-24 (bench/fuzz_table.md: the rounded boxes' timeouts, issue 24's
 # findings F2, would take the whole test module down, so obj_revolved_rounded_box 1 and
-# obj_fillet_box_rounded_box 1 are not here), and three scenarios of open failure classes of
-# that run (marked expected failures in the test module, with their bug).
+# obj_fillet_box_rounded_box 1 are not here), and three scenarios of failure classes of that
+# run since fixed, kept as regressions (F1, F9 at a knob's pole, F9 beside a turned torus).
 _OBJECT_SEEDS = {"obj_revolved_rounded_box": (0, 2, 10), "obj_loft_cone": (0, 1, 3), "obj_fillet_box_rounded_box": (0, 2, 5)}
 OBJECT_SUBSET = [(family, seed) for family in OBJECT_FAMILIES for seed in _OBJECT_SEEDS.get(family, range(3))]
 OBJECT_SUBSET += [("obj_fillet_box_sphere", 9), ("obj_revolved_sphere", 32), ("obj_fused_block_torus", 44)]

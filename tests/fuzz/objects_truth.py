@@ -177,11 +177,8 @@ class ObjectTruth:
     def distance(self, t):
         self.d_evals += 1
         if self.ball is not None:
-            import FreeCAD
-            import Part
-
             c = _apply(*self.sc.relative(t), self.ball[0][None, :])[0]
-            return max(0.0, self.a_shell.distToShape(Part.Vertex(FreeCAD.Vector(*c)))[0] - self.ball[1])
+            return max(0.0, self.a_shell.distToShape(_vertex(c))[0] - self.ball[1])
         return self.a_shell.distToShape(self.b_at(t))[0]
 
     def overlap(self, t):
@@ -530,14 +527,9 @@ def check_object_scenario(sc):
                 # A touch leaves no common volume to witness it: Tracer's contact point lies on
                 # both shells at Tracer's time (point-to-shape distances, which BRepExtrema gets
                 # right where its shell-to-shell distance of B-spline faces is off by 1e-5).
-                import Part
-
                 Ra, oa = sc.motion_a.rigid(tracer_fc)  # into A's frame, where b_at puts B
                 q = res.first_contact_point
-                p = _to_local(Ra, oa, np.array([[q.x, q.y, q.z]]))[0]
-                import FreeCAD
-
-                v = Part.Vertex(FreeCAD.Vector(*p))
+                v = _vertex(_to_local(Ra, oa, np.array([[q.x, q.y, q.z]]))[0])
                 da = truth.a_shell.distToShape(v)[0]
                 db = truth.b_at(tracer_fc).distToShape(v)[0]
                 fcr["point_witness"] = [da, db]
